@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(emdem VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+add_compile_options(-Wall -Wextra)
+
+find_package(OpenMP REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(tomlplusplus REQUIRED)
+
+file(GLOB_RECURSE EMDEM_SOURCES CONFIGURE_DEPENDS src/emdem/*.cpp)
+add_library(emdem_core STATIC ${EMDEM_SOURCES})
+target_include_directories(emdem_core PUBLIC src)
+target_link_libraries(emdem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt tomlplusplus::tomlplusplus)
+
+add_executable(emdem apps/emdem/main.cpp)
+target_link_libraries(emdem PRIVATE emdem_core CLI11::CLI11)
+
+option(EMDEM_TESTS "Build the tests" ON)
+if(EMDEM_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

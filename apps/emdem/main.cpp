@@ -1,0 +1,68 @@
+// emdem command line: emdem run CASE.toml [--out DIR] [--threads N] | emdem run --restart CKPT
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "emdem/core/error.hpp"
+#include "emdem/io/case.hpp"
+#include "emdem/scenario/runner.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"emdem: discrete element simulation of particles under load, with contact electrics"};
+  app.require_subcommand(1);
+  auto* run = app.add_subcommand("run", "run a case file, or continue from a checkpoint");
+  std::string case_file, restart, out;
+  int threads = 0;
+  bool quiet = false;
+  run->add_option("case", case_file, "case file (TOML)");
+  run->add_option("--restart", restart, "continue from DIR/checkpoint_*.bin");
+  run->add_option("--out", out, "output directory (default: the case's output.directory)");
+  run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
+  run->add_flag("--quiet", quiet, "no progress lines");
+  auto* check = app.add_subcommand("check", "read and validate a case file without running it");
+  std::string check_file;
+  check->add_option("case", check_file, "case file (TOML)")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*check) {
+      emdem::Case c = emdem::load_case(check_file);
+      fmt::print("{}: {} particles, {} walls, {} materials, dt = {:.4g} s ({:.3g} of the Rayleigh step), {} steps\n",
+                 check_file, c.world.p.size(), c.world.walls.size(), c.world.materials.size(), c.world.dt,
+                 c.world.dt / c.world.rayleigh_step(), c.steps);
+      return 0;
+    }
+    emdem::RunOptions opt;
+    opt.out_dir = out;
+    opt.threads = threads;
+    opt.progress = !quiet;
+    emdem::RunSummary s;
+    if (!restart.empty()) {
+      if (!case_file.empty()) throw emdem::Error("command line", "give either a case file or --restart, not both", "drop one");
+      s = emdem::restart_run(restart, opt);
+    } else {
+      if (case_file.empty()) throw emdem::Error("command line", "no case file given", "run: emdem run cases/settle_box.toml");
+      emdem::Case c = emdem::load_case(case_file);
+      fmt::print("emdem: {} — {} particles, {} walls, dt = {:.4g} s, {} steps\n", c.name, c.world.p.size(),
+                 c.world.walls.size(), c.world.dt, c.steps);
+      std::fflush(stdout);
+      s = emdem::run_case(c, opt);
+    }
+    const double rate = s.seconds > 0 ? s.steps * static_cast<double>(s.particles) / s.seconds : 0;
+    fmt::print("done: {} steps in {:.2f} s ({:.3g} particle-steps/s)\noutputs: {}/series.csv, {}/particles.pvd, {}\n",
+               s.steps, s.seconds, rate, s.out_dir, s.out_dir, s.last_checkpoint);
+    return 0;
+  } catch (const emdem::Error& e) {
+    std::fprintf(stderr, "emdem: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "emdem: error: %s\n", e.what());
+    return 3;
+  }
+}

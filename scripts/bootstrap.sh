@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs the Debian packages emdem needs to build, test and plot, when they are missing.
+# Usage: scripts/bootstrap.sh [extra-package ...]
+set -euo pipefail
+pkgs=(g++ cmake make pkg-config libgtest-dev libfmt-dev libcli11-dev libtomlplusplus-dev
+      libeigen3-dev python3-matplotlib "$@")
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "bootstrap: installing ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi

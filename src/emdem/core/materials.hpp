@@ -1,0 +1,55 @@
+// Materials and the per-pair interaction table, with the constants the contact laws need
+// resolved once (E*, G*, Tsuji beta), so the force loop never recomputes them.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace emdem {
+
+struct Material {
+  std::string name;
+  double youngs_modulus = 0;  // Pa (after stiffness scaling)
+  double poisson_ratio = 0;
+  double density = 0;         // kg/m^3 (after density scaling)
+  double resistivity = 1e20;  // Ohm m (electrical network; insulating by default)
+};
+
+enum class TangentialModel { MindlinNoSlip };
+enum class RollingModel { None, CdtOwn, CdtRelative };  // EDEM CDT (own w), LIGGGHTS cdt (relative w)
+
+struct PairParams {
+  double restitution = 0.5;
+  double friction = 0.5;
+  double rolling_friction = 0.0;
+  TangentialModel tangential = TangentialModel::MindlinNoSlip;
+  RollingModel rolling = RollingModel::None;
+  bool defined = false;
+  // derived (finalize)
+  double e_star = 0;  // effective Young's modulus, eq. 2.9
+  double g_star = 0;  // effective shear modulus, eq. 2.15
+  double beta = 0;    // Tsuji damping ratio from e
+};
+
+class MaterialTable {
+ public:
+  int add(const Material& m);  // returns index; name must be unique
+  int index(const std::string& name) const;  // -1 if unknown
+  int size() const { return static_cast<int>(mats_.size()); }
+  const Material& operator[](int i) const { return mats_[i]; }
+  Material& operator[](int i) { return mats_[i]; }
+  void set_pair(int a, int b, const PairParams& p);
+  const PairParams& pair(int a, int b) const { return pairs_[a * size() + b]; }
+  bool pair_defined(int a, int b) const { return pairs_[a * size() + b].defined; }
+  // Computes the derived constants of every defined pair. Call after all materials and pairs.
+  void finalize();
+
+ private:
+  std::vector<Material> mats_;
+  std::vector<PairParams> pairs_;
+};
+
+double tsuji_beta(double restitution);
+// Rayleigh time step, eq. 2.3, for a sphere of radius r of the material.
+double rayleigh_time_step(const Material& m, double r);
+
+}  // namespace emdem

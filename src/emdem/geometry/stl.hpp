@@ -1,0 +1,28 @@
+// Triangle meshes from ASCII or binary STL, and triangle closest-point queries.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "emdem/core/vec3.hpp"
+
+namespace emdem {
+
+struct Triangle {
+  Vec3 a, b, c;
+};
+
+struct Mesh {
+  std::vector<Triangle> tris;
+  // Every edge shared by exactly two triangles (with opposite orientation not required).
+  bool closed() const;
+};
+
+// Reads an STL file (ASCII "solid ..." or binary); throws Error naming the file on failure.
+Mesh read_stl(const std::string& path);
+
+enum class Feature { Face, Edge, Vertex };
+
+// Closest point on triangle t to p, with the feature it lies on.
+Vec3 closest_point_on_triangle(const Vec3& p, const Triangle& t, Feature& feature);
+
+}  // namespace emdem

@@ -1,0 +1,72 @@
+// Walls: planes, cylinders (inside or outside contact), annular discs and STL meshes, each
+// moving rigidly: prescribed translation, rotation about an axis, or a servo along a
+// direction that drives the normal load to a target force (or pressure times area).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "emdem/core/vec3.hpp"
+#include "emdem/geometry/stl.hpp"
+
+namespace emdem {
+
+enum class WallType { Plane, Cylinder, Annulus, Mesh };
+
+struct WallMotion {
+  Vec3 velocity;             // prescribed translation velocity, m/s
+  Vec3 axis_point;           // rotation axis point (also the torque reference), m
+  Vec3 axis{0, 0, 1};        // unit rotation axis (also the torque axis)
+  double angular_velocity = 0;  // rad/s about axis
+  bool servo = false;
+  Vec3 servo_direction;      // unit direction the wall moves to compress the sample
+  double target_force = 0;   // N (compressive load the particles exert on the wall)
+  double target_force_end = 0;  // N, reached linearly at ramp_time (equal to target when no ramp)
+  double ramp_time = 0;      // s
+  double gain = 0;           // m/(N s)
+  double max_speed = 0;      // m/s
+};
+
+// A contact candidate found by a geometric query, in world coordinates.
+struct WallHit {
+  Vec3 point;    // closest point on the wall
+  Vec3 normal;   // unit, from wall towards the particle centre
+  double gap;    // distance from the particle centre to the surface along normal (overlap = r - gap)
+  Feature feature = Feature::Face;
+};
+
+struct Wall {
+  std::string name;
+  WallType type = WallType::Plane;
+  int material = 0;
+  // reference geometry (t = 0)
+  Vec3 point;              // plane point, cylinder axis point, annulus centre
+  Vec3 normal{0, 0, 1};    // plane normal (into the domain), cylinder axis, annulus normal
+  double radius = 0;       // cylinder
+  double r_in = 0, r_out = 0;  // annulus
+  double lo = -1e300, hi = 1e300;  // cylinder axial extent relative to point
+  bool inside = true;      // cylinder: particles inside
+  Mesh mesh;
+  WallMotion motion;
+  // state
+  Vec3 disp;               // translation so far
+  double angle = 0;        // rotation so far about motion.axis
+  Vec3 vel;                // current translation velocity (servo-controlled or prescribed)
+  Vec3 force, torque;      // load from the particles on the wall; torque about the moved axis point
+  double servo_load = 0;   // compressive load along servo_direction, last step
+
+  Vec3 to_ref(const Vec3& p) const;          // world -> reference frame
+  Vec3 to_world(const Vec3& p) const;        // reference -> world
+  Vec3 dir_to_world(const Vec3& d) const;
+  Vec3 velocity_at(const Vec3& world_point) const;
+  Vec3 torque_point() const { return motion.axis_point + disp; }
+  // Target servo load at time t (linear ramp).
+  double target_at(double t) const;
+
+  // Analytic walls: one hit or none (gap <= reach). Mesh: hit against triangle `tri`.
+  bool query(const Vec3& p, double reach, WallHit& hit) const;
+  bool query_triangle(const Vec3& p, int tri, double reach, WallHit& hit) const;
+  // Advances the rigid motion by dt with the current velocities.
+  void advance(double dt);
+};
+
+}  // namespace emdem

@@ -1,0 +1,414 @@
+#include "emdem/io/case.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "emdem/core/rng.hpp"
+#include "emdem/domain/insertion.hpp"
+#include "emdem/io/particle_files.hpp"
+#include "emdem/io/section.hpp"
+
+namespace emdem {
+
+namespace {
+
+std::string resolve(const std::string& case_path, const std::string& file) {
+  namespace fs = std::filesystem;
+  fs::path p(file);
+  if (p.is_absolute()) return file;
+  return (fs::path(case_path).parent_path() / p).string();
+}
+
+void require(bool ok, const Section& s, const std::string& key, const std::string& what, const std::string& fix) {
+  if (!ok) throw s.error(key, what, fix);
+}
+
+double positive(const Section& s, const std::string& key, const Dim& dim, std::optional<double> def = std::nullopt) {
+  const double v = s.quantity(key, dim, def);
+  require(v > 0, s, key, "must be positive", "give a value > 0");
+  return v;
+}
+
+int material_of(const Section& s, const std::string& key, const MaterialTable& mt, std::optional<std::string> def = {}) {
+  const std::string name = s.str(key, def);
+  const int m = mt.index(name);
+  if (m < 0) throw s.error(key, "unknown material '" + name + "'", "define it in a [[materials]] section first");
+  return m;
+}
+
+void read_materials(const Section& top, World& w) {
+  double dscale = 1, sscale = 1;
+  if (top.has("scaling")) {
+    Section sc = top.sub("scaling");
+    dscale = sc.number("density", 1.0);
+    sscale = sc.number("stiffness", 1.0);
+    require(dscale > 0, sc, "density", "must be positive", "give a factor > 0 (1 = unscaled)");
+    require(sscale > 0, sc, "stiffness", "must be positive", "give a factor > 0 (1 = unscaled)");
+    sc.finish();
+  }
+  const auto mats = top.tables("materials");
+  if (mats.empty()) throw top.error("materials", "is missing", "add at least one [[materials]] section");
+  for (const Section& s : mats) {
+    Material m;
+    m.name = s.str("name");
+    m.youngs_modulus = positive(s, "youngs_modulus", dims::pressure) * sscale;
+    m.poisson_ratio = s.number("poisson_ratio");
+    require(m.poisson_ratio >= 0 && m.poisson_ratio < 0.5, s, "poisson_ratio",
+            "must be in [0, 0.5) for a stable elastic solid", "use e.g. 0.25 (0.5 is incompressible and breaks Hertz)");
+    m.density = positive(s, "density", dims::density) * dscale;
+    m.resistivity = positive(s, "resistivity", dims::resistivity, 1e20);
+    s.finish();
+    try {
+      w.materials.add(m);
+    } catch (const Error& e) {
+      throw s.error("name", "material '" + m.name + "' is defined twice", "give each material a unique name");
+    }
+  }
+  for (const Section& s : top.tables("interactions")) {
+    const auto names = s.strings("materials");
+    require(names.size() == 2, s, "materials", "must name exactly two materials", "write materials = [\"a\", \"b\"]");
+    const int a = w.materials.index(names[0]), b = w.materials.index(names[1]);
+    for (const auto& n : names)
+      require(w.materials.index(n) >= 0, s, "materials", "names the unknown material '" + n + "'",
+              "define it in a [[materials]] section");
+    PairParams p;
+    p.restitution = s.number("restitution");
+    require(p.restitution > 0 && p.restitution <= 1, s, "restitution", "must be in (0, 1]", "use e.g. 0.5");
+    p.friction = s.number("friction");
+    require(p.friction >= 0, s, "friction", "must be >= 0", "use e.g. 0.5");
+    p.rolling_friction = s.number("rolling_friction", 0.0);
+    require(p.rolling_friction >= 0, s, "rolling_friction", "must be >= 0", "use e.g. 0.01");
+    const std::string rm = s.choice("rolling_model", {"edem", "relative"}, "edem");
+    p.rolling = p.rolling_friction > 0 ? (rm == "edem" ? RollingModel::CdtOwn : RollingModel::CdtRelative)
+                                       : RollingModel::None;
+    s.choice("tangential_model", {"mindlin_no_slip"}, "mindlin_no_slip");
+    s.finish();
+    w.materials.set_pair(a, b, p);
+  }
+  w.materials.finalize();
+}
+
+Region read_region(const Section& s) {
+  Region r;
+  const std::string type = s.choice("type", {"box", "cylinder"});
+  if (type == "box") {
+    r.kind = Region::Kind::Box;
+    r.lo = s.vec3("min", dims::length);
+    r.hi = s.vec3("max", dims::length);
+    for (int a = 0; a < 3; ++a) require(r.hi[a] > r.lo[a], s, "max", "must exceed min on every axis", "swap min and max");
+  } else {
+    r.kind = Region::Kind::Cylinder;
+    r.base = s.vec3("base", dims::length);
+    r.radius = positive(s, "radius", dims::length);
+    r.height = positive(s, "height", dims::length);
+  }
+  s.finish();
+  return r;
+}
+
+SizeDistribution read_sizes(const Section& s) {
+  SizeDistribution d;
+  const std::string type = s.choice("type", {"fixed", "uniform", "bins"});
+  if (type == "fixed") {
+    d.kind = SizeDistribution::Kind::Fixed;
+    d.d0 = positive(s, "value", dims::length);
+  } else if (type == "uniform") {
+    d.kind = SizeDistribution::Kind::Uniform;
+    d.d0 = positive(s, "min", dims::length);
+    d.d1 = positive(s, "max", dims::length);
+    require(d.d1 >= d.d0, s, "max", "must be >= min", "swap min and max");
+  } else {
+    d.kind = SizeDistribution::Kind::Bins;
+    d.diameters = s.quantities("diameters", dims::length);
+    std::vector<double> f = s.quantities("fractions", dims::none);
+    const std::string basis = s.choice("basis", {"number", "mass"}, "number");
+    require(!d.diameters.empty() && f.size() == d.diameters.size(), s, "fractions",
+            "needs one fraction per diameter", "give as many fractions as diameters");
+    double sum = 0;
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      require(d.diameters[k] > 0, s, "diameters", "must be positive", "fix the diameters");
+      require(f[k] >= 0, s, "fractions", "must be >= 0", "fix the fractions");
+      if (basis == "mass") f[k] /= d.diameters[k] * d.diameters[k] * d.diameters[k];
+      sum += f[k];
+    }
+    require(sum > 0, s, "fractions", "must not all be zero", "give positive fractions");
+    for (auto& x : f) x /= sum;
+    d.fractions = f;
+  }
+  s.finish();
+  return d;
+}
+
+void read_particles(const Section& top, const std::string& path, World& w, Rng& rng) {
+  std::int64_t next_id = 1;
+  for (const Section& s : top.tables("particles")) {
+    const std::string src = s.choice("source", {"insert", "csv", "lammps", "list"});
+    if (src == "insert") {
+      const long long count = s.integer("count");
+      require(count > 0, s, "count", "must be positive", "give the number of particles");
+      const int mat = material_of(s, "material", w.materials);
+      Region region = read_region(s.sub("region"));
+      SizeDistribution sizes = read_sizes(s.sub("diameter"));
+      const Vec3 vel = s.vec3("velocity", dims::velocity, Vec3{});
+      const long long attempts = s.integer("max_attempts", 1000);
+      s.finish();
+      std::vector<Vec3> pos;
+      std::vector<double> rad;
+      insert_random(region, sizes, static_cast<std::size_t>(count), rng, w.p, static_cast<std::size_t>(attempts),
+                    s.where("count"), pos, rad);
+      for (std::size_t k = 0; k < pos.size(); ++k) w.p.add(next_id++, pos[k], rad[k], w.materials[mat].density, mat, vel);
+    } else if (src == "csv") {
+      const std::string file = resolve(path, s.str("file"));
+      const double scale = s.quantity("length_unit", dims::length, 1.0);
+      const bool has_default = s.has("material");
+      const int def = has_default ? material_of(s, "material", w.materials) : -1;
+      s.finish();
+      for (const auto& r : read_particle_csv(file, scale)) {
+        int m = def;
+        if (!r.material.empty()) {
+          m = w.materials.index(r.material);
+          if (m < 0) throw Error(file, "unknown material '" + r.material + "'", "define it in [[materials]]");
+        }
+        if (m < 0) throw s.error("material", "is missing and the CSV has no material column", "add material = \"...\"");
+        w.p.add(next_id++, r.x, r.radius, w.materials[m].density, m);
+      }
+    } else if (src == "lammps") {
+      const std::string file = resolve(path, s.str("file"));
+      const auto names = s.strings("materials");
+      std::vector<int> mats;
+      for (const auto& n : names) {
+        const int m = w.materials.index(n);
+        if (m < 0) throw s.error("materials", "unknown material '" + n + "'", "define it in [[materials]]");
+        mats.push_back(m);
+      }
+      s.finish();
+      for (const auto& r : read_lammps_data(file)) {
+        const int type = std::stoi(r.material);
+        if (type < 1 || type > static_cast<int>(mats.size()))
+          throw Error(file, "atom type " + r.material + " has no material", "list one material per atom type in materials = [...]");
+        const int m = mats[type - 1];
+        w.p.add(next_id++, r.x, r.radius, w.materials[m].density, m);
+      }
+    } else {
+      const int mat = material_of(s, "material", w.materials);
+      const auto pos = s.vec3s("positions", dims::length);
+      std::vector<double> radii;
+      if (s.has("radii")) {
+        radii = s.quantities("radii", dims::length);
+        for (double r : radii) require(r > 0, s, "radii", "must be positive", "give every radius > 0");
+      } else {
+        radii.assign(pos.size(), positive(s, "radius", dims::length));
+      }
+      require(radii.size() == pos.size(), s, "radii", "needs one radius per position", "match the array lengths");
+      std::vector<Vec3> vel(pos.size()), omg(pos.size());
+      if (s.has("velocities")) vel = s.vec3s("velocities", dims::velocity);
+      if (s.has("angular_velocities")) omg = s.vec3s("angular_velocities", dims::angular_velocity);
+      require(vel.size() == pos.size(), s, "velocities", "needs one velocity per position", "match the array lengths");
+      require(omg.size() == pos.size(), s, "angular_velocities", "needs one entry per position", "match the array lengths");
+      s.finish();
+      for (std::size_t k = 0; k < pos.size(); ++k)
+        w.p.add(next_id++, pos[k], radii[k], w.materials[mat].density, mat, vel[k], omg[k]);
+    }
+  }
+}
+
+Vec3 unit(const Section& s, const std::string& key, std::optional<Vec3> def = std::nullopt) {
+  const Vec3 v = s.vec3(key, dims::none, def);
+  require(norm(v) > 0, s, key, "must not be the zero vector", "give a direction such as [0, 0, 1]");
+  return normalized(v);
+}
+
+void read_walls(const Section& top, const std::string& path, World& w) {
+  int k = 0;
+  for (const Section& s : top.tables("walls")) {
+    Wall wall;
+    wall.name = s.str("name", "wall" + std::to_string(k++));
+    for (const Wall& o : w.walls)
+      if (o.name == wall.name) throw s.error("name", "wall name '" + wall.name + "' is used twice", "give each wall a unique name");
+    wall.material = material_of(s, "material", w.materials);
+    const std::string type = s.choice("type", {"plane", "cylinder", "annulus", "mesh"});
+    Vec3 default_axis{0, 0, 1};
+    if (type == "plane") {
+      wall.type = WallType::Plane;
+      wall.point = s.vec3("point", dims::length);
+      wall.normal = unit(s, "normal");
+      default_axis = wall.normal;
+    } else if (type == "cylinder") {
+      wall.type = WallType::Cylinder;
+      wall.point = s.vec3("point", dims::length);
+      wall.normal = unit(s, "axis", Vec3{0, 0, 1});
+      wall.radius = positive(s, "radius", dims::length);
+      if (s.has("length")) {
+        wall.lo = 0;
+        wall.hi = positive(s, "length", dims::length);
+      }
+      wall.inside = s.choice("side", {"inside", "outside"}, "inside") == "inside";
+      default_axis = wall.normal;
+    } else if (type == "annulus") {
+      wall.type = WallType::Annulus;
+      wall.point = s.vec3("center", dims::length);
+      wall.normal = unit(s, "normal");
+      wall.r_in = s.quantity("inner_radius", dims::length, 0.0);
+      wall.r_out = positive(s, "outer_radius", dims::length);
+      require(wall.r_in >= 0 && wall.r_in < wall.r_out, s, "inner_radius", "must be in [0, outer_radius)", "fix the radii");
+      default_axis = wall.normal;
+    } else {
+      wall.type = WallType::Mesh;
+      const std::string file = resolve(path, s.str("file"));
+      const double scale = s.number("scale", 1.0);
+      require(scale > 0, s, "scale", "must be positive", "e.g. 0.001 for an STL in mm");
+      const Vec3 shift = s.vec3("translate", dims::length, Vec3{});
+      try {
+        wall.mesh = read_stl(file);
+      } catch (const Error& e) {
+        throw s.error("file", e.what(), "give the path of a readable STL, relative to the case file");
+      }
+      for (Triangle& t : wall.mesh.tris) {
+        t.a = t.a * scale + shift;
+        t.b = t.b * scale + shift;
+        t.c = t.c * scale + shift;
+      }
+      wall.point = wall.mesh.tris[0].a;
+    }
+    wall.motion.axis_point = wall.point;
+    wall.motion.axis = default_axis;
+    if (s.has("motion")) {
+      Section m = s.sub("motion");
+      const std::string mt = m.choice("type", {"fixed", "velocity", "rotation", "servo"});
+      wall.motion.axis_point = m.vec3("axis_point", dims::length, wall.point);
+      wall.motion.axis = unit(m, "axis", default_axis);
+      if (mt == "velocity" || mt == "servo") wall.motion.velocity = m.vec3("velocity", dims::velocity, Vec3{});
+      if (mt == "rotation") wall.motion.angular_velocity = m.quantity("angular_velocity", dims::angular_velocity);
+      if (mt == "servo") {
+        WallMotion& sv = wall.motion;
+        sv.servo = true;
+        sv.servo_direction = unit(m, "direction", default_axis);  // planes: along the normal, into the domain
+        if (m.has("target_pressure")) {
+          sv.target_force = m.quantity("target_pressure", dims::pressure) * positive(m, "area", {{2, 0, 0, 0}});
+        } else {
+          sv.target_force = m.quantity("target_force", dims::force);
+        }
+        require(sv.target_force >= 0, m, "target_force", "must be >= 0 (a compressive load)", "give a positive force");
+        sv.target_force_end = m.quantity("target_force_end", dims::force, sv.target_force);
+        sv.ramp_time = m.quantity("ramp_time", dims::time, 0.0);
+        sv.gain = positive(m, "gain", {{-1, -1, 1, 0}});
+        sv.max_speed = positive(m, "max_speed", dims::velocity);
+      }
+      m.finish();
+    }
+    s.finish();
+    w.walls.push_back(std::move(wall));
+  }
+}
+
+std::int64_t every(const Section& s, const std::string& key, double dt, std::optional<double> def) {
+  const double t = s.quantity(key, dims::time, def);
+  if (t <= 0) return 0;
+  return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(t / dt)));
+}
+
+}  // namespace
+
+Case parse_case(const std::string& text, const std::string& path) {
+  Case c;
+  c.path = path;
+  c.text = text;
+  toml::table tbl;
+  try {
+    tbl = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    throw Error(path + ":" + std::to_string(e.source().begin.line), std::string(e.description()),
+                "fix the TOML syntax");
+  }
+  Section top(&tbl, "", path, 1);
+  World& w = c.world;
+  Section sim = top.sub("simulation");
+  c.name = sim.str("name", std::filesystem::path(path).stem().string());
+  c.seed = static_cast<std::uint64_t>(sim.integer("seed", 1));
+  w.gravity = sim.vec3("gravity", dims::acceleration, Vec3{0, 0, -9.81});
+  w.local_damping = sim.number("local_damping", 0.0);
+  require(w.local_damping >= 0 && w.local_damping < 1, sim, "local_damping", "must be in [0, 1)", "use e.g. 0.2 or 0");
+
+  Section dom = top.sub("domain");
+  w.domain.lo = dom.vec3("min", dims::length);
+  w.domain.hi = dom.vec3("max", dims::length);
+  for (int a = 0; a < 3; ++a)
+    require(w.domain.hi[a] > w.domain.lo[a], dom, "max", "must exceed min on every axis", "swap min and max");
+  if (dom.has("periodic")) {
+    const toml::array* pa = tbl["domain"]["periodic"].as_array();
+    require(pa && pa->size() == 3, dom, "periodic", "must be three booleans", "write periodic = [true, true, false]");
+    for (int a = 0; a < 3; ++a) {
+      require(pa->get(a)->is_boolean(), dom, "periodic", "must be three booleans", "write periodic = [true, true, false]");
+      w.domain.periodic[a] = *pa->get(a)->value<bool>();
+    }
+  }
+  dom.finish();
+
+  read_materials(top, w);
+  Rng rng(c.seed);
+  read_particles(top, path, w, rng);
+  read_walls(top, path, w);
+
+  // every material pair that can meet must be defined
+  std::vector<bool> used(w.materials.size(), false), wall_used(w.materials.size(), false);
+  for (int m : w.p.mat) used[m] = true;
+  for (const Wall& wl : w.walls) wall_used[wl.material] = true;
+  for (int a = 0; a < w.materials.size(); ++a)
+    for (int b = 0; b < w.materials.size(); ++b)
+      if (used[a] && (used[b] || wall_used[b]) && !w.materials.pair_defined(a, b))
+        throw top.error("interactions", "no interaction defined for materials '" + w.materials[a].name + "' and '" +
+                                            w.materials[b].name + "'",
+                        "add an [[interactions]] section with materials = [\"" + w.materials[a].name + "\", \"" +
+                            w.materials[b].name + "\"]");
+
+  // time step against the Rayleigh step (eq. 2.3) of the smallest particle
+  double rmax = 0;
+  for (double r : w.p.r) rmax = std::max(rmax, r);
+  const double tr = w.rayleigh_step();
+  if (sim.has("dt")) {
+    w.dt = positive(sim, "dt", dims::time);
+    if (tr > 0 && w.dt > tr) {
+      std::ostringstream os;
+      os << "time step " << w.dt << " s exceeds the Rayleigh step " << tr << " s of the smallest particle";
+      throw sim.error("dt", os.str(), "use dt <= " + std::to_string(0.2 * tr) + " s (20 % of T_R) or dt_fraction = 0.2");
+    }
+  } else {
+    const double frac = sim.number("dt_fraction", 0.2);
+    require(frac > 0 && frac <= 1, sim, "dt_fraction", "must be in (0, 1]", "use e.g. 0.2");
+    if (tr <= 0) throw sim.error("dt", "cannot derive dt without particles", "give dt = \"1e-6 s\"");
+    w.dt = frac * tr;
+  }
+  if (sim.has("steps")) {
+    c.steps = sim.integer("steps");
+  } else {
+    c.steps = static_cast<std::int64_t>(std::llround(positive(sim, "duration", dims::time) / (w.dt > 0 ? w.dt : 1)));
+  }
+  require(c.steps >= 0, sim, "steps", "must be >= 0", "give a number of steps");
+  w.skin = sim.quantity("skin", dims::length, 0.2 * rmax);
+  require(w.skin > 0 || w.p.size() == 0, sim, "skin", "must be positive", "use e.g. 10 % of the largest diameter");
+  sim.finish();
+
+  Section out = top.has("output") ? top.sub("output") : Section(nullptr, "output", path, 1);
+  c.output.directory = out.str("directory", "out/" + c.name);
+  const double dtt = w.dt > 0 ? w.dt : 1;
+  const double total = c.steps * dtt;
+  c.output.series_every = every(out, "series_interval", dtt, total / 200);
+  c.output.vtk_every = every(out, "vtk_interval", dtt, total / 20);
+  c.output.checkpoint_every = every(out, "checkpoint_interval", dtt, total / 4);
+  out.finish();
+  top.finish();
+  return c;
+}
+
+Case load_case(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw Error(path, "cannot open case file", "check the path");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parse_case(ss.str(), path);
+}
+
+}  // namespace emdem

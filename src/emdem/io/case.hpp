@@ -1,0 +1,33 @@
+// A case file (TOML) turned into a World plus run and output settings. docs/cases.md lists
+// every key; unknown keys, wrong units and impossible physics are errors naming the place.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "emdem/solver/world.hpp"
+
+namespace emdem {
+
+struct OutputSettings {
+  std::string directory;             // default out/<name>
+  std::int64_t series_every = 0;     // steps between series rows
+  std::int64_t vtk_every = 0;        // 0 = no snapshots
+  std::int64_t checkpoint_every = 0; // 0 = only at the end
+};
+
+struct Case {
+  std::string path;   // file the case came from
+  std::string text;   // its full text (stored in checkpoints)
+  std::string name;
+  World world;
+  std::int64_t steps = 0;  // total steps of the run (from step 0)
+  std::uint64_t seed = 1;
+  OutputSettings output;
+};
+
+// Reads and validates a case file and builds its world (a restart rebuilds it from the text
+// stored in the checkpoint, then overwrites the state).
+Case load_case(const std::string& path);
+Case parse_case(const std::string& text, const std::string& path);
+
+}  // namespace emdem

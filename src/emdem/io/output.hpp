@@ -1,0 +1,53 @@
+// Writers: atomic file replacement, the CSV time series, VTK XML snapshots (particles,
+// walls) with ParaView .pvd collections, and binary checkpoints that restart a run exactly.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "emdem/io/case.hpp"
+#include "emdem/solver/stepper.hpp"
+
+namespace emdem {
+
+// Writes `content` to path via a temporary file and rename(): readers never see half a file.
+void atomic_write(const std::string& path, const std::string& content);
+
+// series.csv: one row per output, appended with a single write per row so a killed run keeps
+// every complete row. Columns are named with their units.
+class SeriesWriter {
+ public:
+  SeriesWriter(std::string path, const World& w);
+  // Starts a new file, or (restart) keeps the rows up to and including `up_to_step`.
+  void open(bool resume, std::int64_t up_to_step);
+  void write(const World& w, const Stepper& s);
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::string header_;
+};
+
+class VtkWriter {
+ public:
+  explicit VtkWriter(std::string dir) : dir_(std::move(dir)) {}
+  void write(const World& w, std::int64_t index);
+  // On restart: forget snapshots after `up_to_step`.
+  void resume(const World& w, std::int64_t up_to_step);
+
+ private:
+  void write_collections();
+  std::string dir_;
+  std::vector<std::pair<double, std::string>> particles_, walls_;
+};
+
+// Checkpoint: the case text, the full mechanical state and the neighbour data (with contact
+// history), so a restarted run is bit-identical to an uninterrupted one.
+void write_checkpoint(const std::string& path, const Case& c, const Stepper& s);
+// Rebuilds the case from the stored text and restores the state into c.world / s.
+// Returns the case; the stepper must be constructed on the returned case's world afterwards,
+// so this is split in two calls.
+Case read_checkpoint_case(const std::string& path);
+void read_checkpoint_state(const std::string& path, Case& c, Stepper& s);
+
+}  // namespace emdem

@@ -1,0 +1,114 @@
+#include "emdem/io/particle_files.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "emdem/core/error.hpp"
+
+namespace emdem {
+
+namespace {
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) {
+    cell.erase(0, cell.find_first_not_of(" \t\r"));
+    cell.erase(cell.find_last_not_of(" \t\r") + 1);
+    out.push_back(cell);
+  }
+  return out;
+}
+double to_double(const std::string& s, const std::string& where) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(s, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size()) throw Error(where, "'" + s + "' is not a number", "fix the value");
+  return v;
+}
+}  // namespace
+
+std::vector<ParticleRecord> read_particle_csv(const std::string& path, double scale) {
+  std::ifstream f(path);
+  if (!f) throw Error(path, "cannot open particle CSV", "check the path (relative to the case file)");
+  std::string line;
+  if (!std::getline(f, line)) throw Error(path + ":1", "empty file", "write a header x,y,z,radius[,material]");
+  const auto head = split_csv(line);
+  auto col = [&](const std::string& name) {
+    auto it = std::find(head.begin(), head.end(), name);
+    return it == head.end() ? -1 : static_cast<int>(it - head.begin());
+  };
+  const int cx = col("x"), cy = col("y"), cz = col("z"), cr = col("radius"), cm = col("material");
+  if (cx < 0 || cy < 0 || cz < 0 || cr < 0)
+    throw Error(path + ":1", "header must name columns x, y, z, radius (and optionally material)",
+                "write the first line as x,y,z,radius,material");
+  std::vector<ParticleRecord> out;
+  int ln = 1;
+  while (std::getline(f, line)) {
+    ++ln;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    const auto c = split_csv(line);
+    const std::string where = path + ":" + std::to_string(ln);
+    if (static_cast<int>(c.size()) < static_cast<int>(head.size()))
+      throw Error(where, "has " + std::to_string(c.size()) + " columns, the header has " + std::to_string(head.size()),
+                  "give every row all columns");
+    ParticleRecord r;
+    r.x = {to_double(c[cx], where) * scale, to_double(c[cy], where) * scale, to_double(c[cz], where) * scale};
+    r.radius = to_double(c[cr], where) * scale;
+    if (!(r.radius > 0)) throw Error(where, "radius must be positive", "fix the radius");
+    if (cm >= 0) r.material = c[cm];
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::vector<ParticleRecord> read_lammps_data(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw Error(path, "cannot open LAMMPS data file", "check the path (relative to the case file)");
+  std::string line;
+  long long natoms = -1;
+  int ln = 0;
+  std::vector<ParticleRecord> out;
+  bool in_atoms = false;
+  while (std::getline(f, line)) {
+    ++ln;
+    const std::string body = line.substr(0, line.find('#'));
+    std::istringstream ls(body);
+    if (!in_atoms) {
+      if (body.find("atoms") != std::string::npos && natoms < 0) {
+        ls >> natoms;
+        continue;
+      }
+      if (body.find("Atoms") != std::string::npos) {
+        if (line.find('#') != std::string::npos && line.find("sphere") == std::string::npos)
+          throw Error(path + ":" + std::to_string(ln), "Atoms section is not atom_style sphere",
+                      "write the data file with atom_style sphere (id type diameter density x y z)");
+        in_atoms = true;
+      }
+      continue;
+    }
+    if (body.find_first_not_of(" \t\r") == std::string::npos) {
+      if (!out.empty()) break;
+      continue;
+    }
+    long long id;
+    int type;
+    double d, rho, x, y, z;
+    if (!(ls >> id >> type >> d >> rho >> x >> y >> z))
+      throw Error(path + ":" + std::to_string(ln), "malformed atom line", "expected: id type diameter density x y z");
+    if (!(d > 0)) throw Error(path + ":" + std::to_string(ln), "diameter must be positive", "fix the diameter");
+    out.push_back({{x, y, z}, 0.5 * d, std::to_string(type), rho});
+  }
+  if (!in_atoms) throw Error(path, "no Atoms section", "write a LAMMPS data file with an 'Atoms # sphere' section");
+  if (natoms >= 0 && static_cast<long long>(out.size()) != natoms)
+    throw Error(path, "header says " + std::to_string(natoms) + " atoms but " + std::to_string(out.size()) +
+                          " were read", "fix the atom count or the Atoms section");
+  return out;
+}
+
+}  // namespace emdem

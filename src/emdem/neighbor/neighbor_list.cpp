@@ -1,0 +1,158 @@
+#include "emdem/neighbor/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "emdem/core/error.hpp"
+
+namespace emdem {
+
+std::uint32_t PairList::first_of(std::uint32_t pair) const {
+  auto it = std::upper_bound(row.begin(), row.end(), pair);
+  return static_cast<std::uint32_t>(it - row.begin() - 1);
+}
+
+void PairList::build_transpose(std::size_t n) {
+  in_row.assign(n + 1, 0);
+  for (std::uint32_t jj : j) ++in_row[jj + 1];
+  for (std::size_t k = 0; k < n; ++k) in_row[k + 1] += in_row[k];
+  in_pair.resize(j.size());
+  std::vector<std::uint32_t> fill(in_row.begin(), in_row.end() - 1);
+  for (std::uint32_t pr = 0; pr < j.size(); ++pr) in_pair[fill[j[pr]]++] = pr;
+}
+
+void CellGrid::setup(const Domain& d, double cell, std::size_t n_particles) {
+  dom_ = d;
+  const Vec3 L = d.length();
+  // keep the cell count bounded for sparse systems
+  const double max_cells = 8.0 * static_cast<double>(n_particles) + 1e5;
+  for (;;) {
+    double total = 1;
+    for (int a = 0; a < 3; ++a) {
+      nc_[a] = std::max(1, static_cast<int>(std::floor(L[a] / cell)));
+      total *= nc_[a];
+    }
+    if (total <= max_cells) break;
+    cell *= 1.25;
+  }
+  for (int a = 0; a < 3; ++a) {
+    inv_[a] = nc_[a] / L[a];
+    if (d.periodic[a] && L[a] < 2 * cell * 0.999999 && L[a] < cell)
+      throw Error("domain", "periodic length along axis " + std::to_string(a) + " (" + std::to_string(L[a]) +
+                                " m) is shorter than the interaction range " + std::to_string(cell) + " m",
+                  "make the periodic box at least two particle diameters plus the skin long");
+  }
+  start_.assign(count() + 1, 0);
+}
+
+int CellGrid::cell_of(const Vec3& x) const {
+  int c[3];
+  for (int a = 0; a < 3; ++a) {
+    c[a] = static_cast<int>(std::floor((x[a] - dom_.lo[a]) * inv_[a]));
+    c[a] = std::clamp(c[a], 0, nc_[a] - 1);
+  }
+  return (c[2] * nc_[1] + c[1]) * nc_[0] + c[0];
+}
+
+std::vector<std::uint32_t> CellGrid::sort_order(const std::vector<Vec3>& x) const {
+  std::vector<std::uint32_t> cnt(count() + 1, 0), cid(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    cid[i] = cell_of(x[i]);
+    ++cnt[cid[i] + 1];
+  }
+  for (int c = 0; c < count(); ++c) cnt[c + 1] += cnt[c];
+  std::vector<std::uint32_t> perm(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) perm[cnt[cid[i]]++] = static_cast<std::uint32_t>(i);
+  return perm;
+}
+
+void CellGrid::bin(const std::vector<Vec3>& x) {
+  std::fill(start_.begin(), start_.end(), 0);
+  for (const Vec3& p : x) ++start_[cell_of(p) + 1];
+  for (int c = 0; c < count(); ++c) start_[c + 1] += start_[c];
+}
+
+void CellGrid::neighbours(int c, std::vector<int>& out) const {
+  out.clear();
+  const int cx = c % nc_[0], cy = (c / nc_[0]) % nc_[1], cz = c / (nc_[0] * nc_[1]);
+  const int cc[3] = {cx, cy, cz};
+  int lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = -1; hi[a] = 1;
+    if (dom_.periodic[a]) {
+      if (nc_[a] == 1) lo[a] = hi[a] = 0;
+      else if (nc_[a] == 2) { lo[a] = 0; hi[a] = 1; }
+    }
+  }
+  for (int dz = lo[2]; dz <= hi[2]; ++dz)
+    for (int dy = lo[1]; dy <= hi[1]; ++dy)
+      for (int dx = lo[0]; dx <= hi[0]; ++dx) {
+        int n[3] = {cc[0] + dx, cc[1] + dy, cc[2] + dz};
+        bool ok = true;
+        for (int a = 0; a < 3; ++a) {
+          if (n[a] < 0 || n[a] >= nc_[a]) {
+            if (!dom_.periodic[a]) { ok = false; break; }
+            n[a] = (n[a] + nc_[a]) % nc_[a];
+          }
+        }
+        if (ok) out.push_back((n[2] * nc_[1] + n[1]) * nc_[0] + n[0]);
+      }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
+void build_pairs(const CellGrid& grid, const Particles& p, const Domain& d, double skin, PairList& out) {
+  const std::size_t n = p.size();
+  std::vector<std::vector<std::uint32_t>> rows(n);
+  const bool per = d.any_periodic();
+#pragma omp parallel
+  {
+    std::vector<int> nb;
+#pragma omp for schedule(dynamic, 64)
+    for (int c = 0; c < grid.count(); ++c) {
+      if (grid.start(c) == grid.end(c)) continue;
+      grid.neighbours(c, nb);
+      for (std::uint32_t i = grid.start(c); i < grid.end(c); ++i) {
+        auto& row = rows[i];
+        for (int c2 : nb)
+          for (std::uint32_t j = std::max(grid.start(c2), i + 1); j < grid.end(c2); ++j) {
+            Vec3 dx = p.x[i] - p.x[j];
+            if (per) dx = d.min_image(dx);
+            const double cut = p.r[i] + p.r[j] + skin;
+            if (norm2(dx) < cut * cut) row.push_back(j);
+          }
+        std::sort(row.begin(), row.end());
+      }
+    }
+  }
+  out.row.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) out.row[i + 1] = out.row[i] + static_cast<std::uint32_t>(rows[i].size());
+  out.j.resize(out.row[n]);
+  for (std::size_t i = 0; i < n; ++i) std::copy(rows[i].begin(), rows[i].end(), out.j.begin() + out.row[i]);
+  out.spring.assign(out.j.size(), Vec3{});
+  out.build_transpose(n);
+}
+
+void transfer_history(const PairList& old, const std::vector<std::uint32_t>& perm, std::size_t old_n,
+                      PairList& now) {
+  if (old.j.empty()) return;
+  const std::size_t n = now.row.size() - 1;
+  if (old.row.size() != old_n + 1) return;
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    const std::uint32_t oa = perm[a];
+    for (std::uint32_t k = now.row[a]; k < now.row[a + 1]; ++k) {
+      const std::uint32_t ob = perm[now.j[k]];
+      const std::uint32_t lo = std::min(oa, ob), hi = std::max(oa, ob);
+      auto b = old.j.begin() + old.row[lo], e = old.j.begin() + old.row[lo + 1];
+      auto it = std::lower_bound(b, e, hi);
+      if (it != e && *it == hi) {
+        const Vec3 s = old.spring[it - old.j.begin()];
+        now.spring[k] = oa < ob ? s : -s;
+      }
+    }
+  }
+}
+
+}  // namespace emdem

@@ -1,0 +1,57 @@
+// Cell-grid neighbour search with a Verlet skin. Particles are sorted by cell at every
+// rebuild (neighbours near in memory); the half pair list is stored row by row (pairs (i, j)
+// with j > i) with its transpose, so forces can be gathered per particle without atomics and
+// the result does not depend on the thread count. Tangential history lives in the list and
+// is carried across rebuilds.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "emdem/core/particles.hpp"
+#include "emdem/domain/domain.hpp"
+
+namespace emdem {
+
+struct PairList {
+  std::vector<std::uint32_t> row{0};  // size n+1: pairs of i are [row[i], row[i+1])
+  std::vector<std::uint32_t> j;       // partner slot, j > i
+  std::vector<Vec3> spring;           // tangential displacement of i relative to j
+  std::vector<std::uint32_t> in_row{0}, in_pair;  // transpose: pairs where slot k is the j side
+  std::size_t size() const { return j.size(); }
+  std::uint32_t first_of(std::uint32_t pair) const;  // i of a pair (binary search on row)
+  void build_transpose(std::size_t n);
+};
+
+class CellGrid {
+ public:
+  // Cells of at least `cell` size covering the domain; throws when a periodic length is
+  // shorter than two cells' worth of interaction range.
+  void setup(const Domain& d, double cell, std::size_t n_particles);
+  // Stable counting sort of slots by cell index: new slot k <- old slot perm[k].
+  std::vector<std::uint32_t> sort_order(const std::vector<Vec3>& x) const;
+  // After the particles are in sorted order: fill cell ranges.
+  void bin(const std::vector<Vec3>& x);
+  int cell_of(const Vec3& x) const;
+  // Unique neighbour cells (including c itself) of cell c.
+  void neighbours(int c, std::vector<int>& out) const;
+  std::uint32_t start(int c) const { return start_[c]; }
+  std::uint32_t end(int c) const { return start_[c + 1]; }
+  int count() const { return nc_[0] * nc_[1] * nc_[2]; }
+
+ private:
+  Domain dom_;
+  int nc_[3] = {1, 1, 1};
+  double inv_[3] = {1, 1, 1};
+  std::vector<std::uint32_t> start_;
+};
+
+// Builds the half list of all pairs closer than r_i + r_j + skin (minimum image on periodic
+// axes). `x` must be in the grid's sorted order.
+void build_pairs(const CellGrid& grid, const Particles& p, const Domain& d, double skin, PairList& out);
+
+// Copies tangential springs from `old` (built on old slots) into `now`, where old slot of new
+// slot k is perm[k]. A pair found with its ends swapped gets the negated spring.
+void transfer_history(const PairList& old, const std::vector<std::uint32_t>& perm, std::size_t old_n,
+                      PairList& now);
+
+}  // namespace emdem

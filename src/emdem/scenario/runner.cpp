@@ -1,0 +1,107 @@
+#include "emdem/scenario/runner.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include "emdem/io/output.hpp"
+#include "emdem/solver/stepper.hpp"
+
+namespace emdem {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+class Progress {
+ public:
+  Progress(bool on, std::int64_t first, std::int64_t last)
+      : on_(on), tty_(isatty(fileno(stderr))), first_(first), last_(last), t0_(clock::now()), tl_(t0_) {}
+  void update(std::int64_t step, double sim_time, bool force = false) {
+    if (!on_) return;
+    const auto now = clock::now();
+    const double since = std::chrono::duration<double>(now - tl_).count();
+    if (!force && since < (tty_ ? 0.5 : 10.0)) return;
+    tl_ = now;
+    const double el = std::chrono::duration<double>(now - t0_).count();
+    const double rate = el > 0 ? (step - first_) / el : 0;
+    const double eta = rate > 0 ? (last_ - step) / rate : 0;
+    std::fprintf(stderr, "%sstep %lld/%lld  t = %.6g s  %.0f steps/s  ETA %.0f s%s", tty_ ? "\r" : "",
+                 static_cast<long long>(step), static_cast<long long>(last_), sim_time, rate, eta, tty_ ? "   " : "\n");
+    if (force && tty_) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  bool on_, tty_;
+  std::int64_t first_, last_;
+  clock::time_point t0_, tl_;
+};
+
+RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const RunOptions& opt) {
+  World& w = c.world;
+  SeriesWriter series((fs::path(dir) / "series.csv").string(), w);
+  VtkWriter vtk(dir);
+  series.open(resumed, w.step);
+  if (resumed) {
+    vtk.resume(w, w.step);
+  } else {
+    series.write(w, s);
+    if (c.output.vtk_every > 0) vtk.write(w, w.step);
+  }
+  RunSummary sum;
+  sum.out_dir = dir;
+  const std::int64_t first = w.step;
+  Progress prog(opt.progress, first, c.steps);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto checkpoint = [&]() {
+    sum.last_checkpoint = (fs::path(dir) / fmt::format("checkpoint_{:09d}.bin", w.step)).string();
+    write_checkpoint(sum.last_checkpoint, c, s);
+  };
+  while (w.step < c.steps) {
+    s.step();
+    const auto st = w.step;
+    if (st % c.output.series_every == 0 || st == c.steps) series.write(w, s);
+    if (c.output.vtk_every > 0 && (st % c.output.vtk_every == 0 || st == c.steps)) vtk.write(w, st);
+    if ((c.output.checkpoint_every > 0 && st % c.output.checkpoint_every == 0) || st == c.steps) checkpoint();
+    prog.update(st, w.time);
+  }
+  if (w.step == first) checkpoint();
+  prog.update(w.step, w.time, true);
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  sum.steps = w.step - first;
+  sum.particles = w.p.size();
+  return sum;
+}
+
+std::string prepare_dir(const std::string& d) {
+  fs::create_directories(d);
+  return d;
+}
+
+}  // namespace
+
+RunSummary run_case(Case& c, const RunOptions& opt) {
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  const std::string dir = prepare_dir(opt.out_dir.empty() ? c.output.directory : opt.out_dir);
+  Stepper s(c.world);
+  s.setup();
+  return loop(c, s, dir, false, opt);
+}
+
+RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt) {
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  Case c = read_checkpoint_case(checkpoint);
+  Stepper s(c.world);
+  read_checkpoint_state(checkpoint, c, s);
+  const std::string dir =
+      prepare_dir(opt.out_dir.empty() ? fs::path(checkpoint).parent_path().string() : opt.out_dir);
+  return loop(c, s, dir, true, opt);
+}
+
+}  // namespace emdem

@@ -1,0 +1,28 @@
+// Runs a case: the stepping loop, outputs at their intervals, progress, checkpoints.
+#pragma once
+#include <string>
+
+#include "emdem/io/case.hpp"
+
+namespace emdem {
+
+struct RunOptions {
+  std::string out_dir;   // overrides the case's output.directory when not empty
+  int threads = 0;       // 0 = OpenMP default
+  bool progress = true;  // progress lines on stderr
+};
+
+struct RunSummary {
+  std::string out_dir;
+  std::int64_t steps = 0;      // steps taken in this call
+  double seconds = 0;          // wall time of the stepping loop
+  std::size_t particles = 0;
+  std::string last_checkpoint;
+};
+
+// A fresh run of a loaded case.
+RunSummary run_case(Case& c, const RunOptions& opt);
+// Continues from a checkpoint written by run_case, bit-identically.
+RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt);
+
+}  // namespace emdem

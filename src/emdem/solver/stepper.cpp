@@ -1,0 +1,375 @@
+#include "emdem/solver/stepper.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "emdem/contact/hertz_mindlin.hpp"
+
+namespace emdem {
+
+void Stepper::compute_extent() {
+  extent_ = 0;
+  const Vec3 lo = w_.domain.lo, hi = w_.domain.hi;
+  for (const Wall& wall : w_.walls)
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 corner{(c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z};
+      extent_ = std::max(extent_, norm(corner - wall.motion.axis_point));
+    }
+}
+
+void Stepper::setup() {
+  compute_extent();
+  for (Wall& wall : w_.walls)
+    if (!wall.motion.servo) wall.vel = wall.motion.velocity;
+  rebuild();
+  compute_forces();
+}
+
+bool Stepper::needs_rebuild() const {
+  const std::size_t n = w_.p.size();
+  double m2 = 0;
+#pragma omp parallel for reduction(max : m2) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) m2 = std::max(m2, norm2(w_.p.x[i] - x_ref[i]));
+  const double m = std::sqrt(m2);
+  return 2 * m > w_.skin || m + wall_travel > w_.skin;
+}
+
+void Stepper::rebuild() {
+  Particles& p = w_.p;
+  const std::size_t old_n = p.size();
+  std::vector<std::uint32_t> kept;
+  kept.reserve(old_n);
+  for (std::size_t i = 0; i < old_n; ++i) {
+    w_.domain.wrap(p.x[i]);
+    if (!w_.domain.lost(p.x[i])) kept.push_back(static_cast<std::uint32_t>(i));
+  }
+  double rmax = 0;
+  for (std::uint32_t i : kept) rmax = std::max(rmax, p.r[i]);
+  grid_.setup(w_.domain, 2 * rmax + w_.skin, kept.size());
+  std::vector<Vec3> xs(kept.size());
+  for (std::size_t k = 0; k < kept.size(); ++k) xs[k] = p.x[kept[k]];
+  std::vector<std::uint32_t> perm = grid_.sort_order(xs);
+  for (auto& q : perm) q = kept[q];
+  p.permute(perm);
+  lost_ += old_n - p.size();
+  grid_.bin(p.x);
+
+  PairList old = std::move(pairs);
+  pairs = PairList{};
+  build_pairs(grid_, p, w_.domain, w_.skin, pairs);
+  transfer_history(old, perm, old_n, pairs);
+  build_wall_contacts(perm, old_n);
+
+  x_ref = p.x;
+  wall_travel = 0;
+  pf.assign(pairs.size(), Vec3{});
+  pti.assign(pairs.size(), Vec3{});
+  ptj.assign(pairs.size(), Vec3{});
+  pfn.assign(pairs.size(), 0.0);
+  ++rebuilds_;
+}
+
+void Stepper::restore_derived() {
+  pairs.build_transpose(w_.p.size());
+  pf.assign(pairs.size(), Vec3{});
+  pti.assign(pairs.size(), Vec3{});
+  ptj.assign(pairs.size(), Vec3{});
+  pfn.assign(pairs.size(), 0.0);
+  wc.force.assign(wc.size(), Vec3{});
+  wc.point.assign(wc.size(), Vec3{});
+  wc.fn.assign(wc.size(), 0.0);
+  compute_extent();
+}
+
+void Stepper::build_wall_contacts(const std::vector<std::uint32_t>& perm, std::size_t old_n) {
+  const Particles& p = w_.p;
+  const std::size_t n = p.size();
+  struct Entry {
+    std::uint16_t wall;
+    std::int32_t tri;
+  };
+  std::vector<std::vector<Entry>> rows(n);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double reach = p.r[i] + w_.skin;
+    WallHit hit;
+    for (std::size_t wi = 0; wi < w_.walls.size(); ++wi) {
+      const Wall& wall = w_.walls[wi];
+      if (wall.type != WallType::Mesh) {
+        if (wall.query(p.x[i], reach, hit)) rows[i].push_back({static_cast<std::uint16_t>(wi), -1});
+        continue;
+      }
+      const Vec3 q = wall.to_ref(p.x[i]);
+      for (std::size_t t = 0; t < wall.mesh.tris.size(); ++t) {
+        const Triangle& tr = wall.mesh.tris[t];
+        bool out = false;
+        for (int a = 0; a < 3 && !out; ++a) {
+          const double mn = std::min({tr.a[a], tr.b[a], tr.c[a]}), mx = std::max({tr.a[a], tr.b[a], tr.c[a]});
+          out = q[a] < mn - reach || q[a] > mx + reach;
+        }
+        if (!out && wall.query_triangle(p.x[i], static_cast<int>(t), reach, hit))
+          rows[i].push_back({static_cast<std::uint16_t>(wi), static_cast<std::int32_t>(t)});
+      }
+    }
+  }
+  WallContacts now;
+  now.row.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) now.row[i + 1] = now.row[i] + static_cast<std::uint32_t>(rows[i].size());
+  const std::size_t m = now.row[n];
+  now.wall.resize(m);
+  now.tri.resize(m);
+  now.spring.assign(m, Vec3{});
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t k = now.row[i];
+    for (const Entry& e : rows[i]) {
+      now.wall[k] = e.wall;
+      now.tri[k] = e.tri;
+      ++k;
+    }
+  }
+  // carry the tangential history of entries that survive
+  if (wc.row.size() == old_n + 1) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t o = perm[i];
+      for (std::uint32_t k = now.row[i]; k < now.row[i + 1]; ++k)
+        for (std::uint32_t q = wc.row[o]; q < wc.row[o + 1]; ++q)
+          if (wc.wall[q] == now.wall[k] && wc.tri[q] == now.tri[k]) {
+            now.spring[k] = wc.spring[q];
+            break;
+          }
+    }
+  }
+  now.force.assign(m, Vec3{});
+  now.point.assign(m, Vec3{});
+  now.fn.assign(m, 0.0);
+  wc = std::move(now);
+}
+
+// One particle-wall contact through the composed contact law.
+namespace {
+inline void wall_contact(const World& w, std::uint32_t i, const Wall& wall, const WallHit& hit, Vec3& spring,
+                         Vec3& f_out, Vec3& t_out, Vec3& point_out, double& fn_out) {
+  const Particles& p = w.p;
+  const double r = p.r[i];
+  const double delta = r - hit.gap;
+  ContactGeom g;
+  g.n = hit.normal;
+  g.delta = delta;
+  g.r_star = r;
+  g.m_star = p.m[i];
+  g.arm_i = r - 0.5 * delta;
+  g.arm_j = 0;
+  const Vec3 cp = p.x[i] - g.n * g.arm_i;
+  g.v_rel = p.v[i] + cross(p.w[i], g.n * (-g.arm_i)) - wall.velocity_at(cp);
+  g.w_i = p.w[i];
+  g.w_j = wall.motion.axis * wall.motion.angular_velocity;
+  const ContactOut out = contact_force(w.materials.pair(p.mat[i], wall.material), g, w.dt, spring, false);
+  f_out = out.force;
+  t_out = out.torque_i;
+  point_out = cp;
+  fn_out = out.fn_elastic;
+}
+}  // namespace
+
+void Stepper::wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t) {
+  const Particles& p = w_.p;
+  const double r = p.r[i];
+  const std::uint32_t b = wc.row[i], e = wc.row[i + 1];
+  std::uint32_t k = b;
+  while (k < e) {
+    const Wall& wall = w_.walls[wc.wall[k]];
+    if (wall.type != WallType::Mesh) {
+      WallHit hit;
+      if (wall.query(p.x[i], r, hit) && hit.gap < r) {
+        Vec3 tf;
+        wall_contact(w_, i, wall, hit, wc.spring[k], wc.force[k], tf, wc.point[k], wc.fn[k]);
+        f += wc.force[k];
+        t += tf;
+      } else {
+        wc.spring[k] = Vec3{};
+        wc.force[k] = Vec3{};
+        wc.fn[k] = 0;
+      }
+      ++k;
+      continue;
+    }
+    // A mesh: gather the touching triangles of this particle, drop edge/vertex hits that lie
+    // on a triangle already touched on its face, and merge coincident edge/vertex hits.
+    std::uint32_t g_end = k;
+    while (g_end < e && wc.wall[g_end] == wc.wall[k]) ++g_end;
+    constexpr int kMax = 64;
+    std::array<WallHit, kMax> hits;
+    std::array<Vec3, kMax> ref_pts;
+    std::array<bool, kMax> valid{};
+    const int count = static_cast<int>(std::min<std::uint32_t>(g_end - k, kMax));
+    for (int h = 0; h < count; ++h) {
+      valid[h] = wall.query_triangle(p.x[i], wc.tri[k + h], r, hits[h]) && hits[h].gap < r;
+      if (valid[h]) ref_pts[h] = wall.to_ref(hits[h].point);
+    }
+    const double eps = 1e-9 * r;
+    for (int h = 0; h < count; ++h) {
+      if (!valid[h] || hits[h].feature == Feature::Face) continue;
+      for (int m = 0; m < count && valid[h]; ++m) {
+        if (m == h || !valid[m]) continue;
+        if (hits[m].feature == Feature::Face) {
+          Feature ff;
+          const Vec3 c = closest_point_on_triangle(ref_pts[h], wall.mesh.tris[wc.tri[k + m]], ff);
+          if (norm(c - ref_pts[h]) < eps) valid[h] = false;
+        } else if (m < h && norm(ref_pts[m] - ref_pts[h]) < eps) {
+          valid[h] = false;
+        }
+      }
+    }
+    for (int h = 0; h < static_cast<int>(g_end - k); ++h) {
+      const std::uint32_t q = k + h;
+      if (h < count && valid[h]) {
+        Vec3 tf;
+        wall_contact(w_, i, wall, hits[h], wc.spring[q], wc.force[q], tf, wc.point[q], wc.fn[q]);
+        f += wc.force[q];
+        t += tf;
+      } else {
+        wc.spring[q] = Vec3{};
+        wc.force[q] = Vec3{};
+        wc.fn[q] = 0;
+      }
+    }
+    k = g_end;
+  }
+}
+
+void Stepper::compute_forces() {
+  Particles& p = w_.p;
+  const std::size_t n = p.size();
+  const double dt = w_.dt;
+  const bool per = w_.domain.any_periodic();
+  const MaterialTable& mt = w_.materials;
+
+#pragma omp parallel for schedule(dynamic, 128)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 xi = p.x[i];
+    const double ri = p.r[i];
+    for (std::uint32_t k = pairs.row[i]; k < pairs.row[i + 1]; ++k) {
+      const std::uint32_t j = pairs.j[k];
+      Vec3 dx = xi - p.x[j];
+      if (per) dx = w_.domain.min_image(dx);
+      const double d2 = norm2(dx);
+      const double rs = ri + p.r[j];
+      if (d2 >= rs * rs) {
+        pairs.spring[k] = Vec3{};
+        pf[k] = pti[k] = ptj[k] = Vec3{};
+        pfn[k] = 0;
+        continue;
+      }
+      const double d = std::sqrt(d2);
+      ContactGeom g;
+      g.n = dx / d;
+      g.delta = rs - d;
+      g.arm_i = ri - 0.5 * g.delta;
+      g.arm_j = p.r[j] - 0.5 * g.delta;
+      g.r_star = ri * p.r[j] / rs;
+      g.m_star = p.m[i] * p.m[j] / (p.m[i] + p.m[j]);
+      g.v_rel = (p.v[i] + cross(p.w[i], g.n * (-g.arm_i))) - (p.v[j] + cross(p.w[j], g.n * g.arm_j));
+      g.w_i = p.w[i];
+      g.w_j = p.w[j];
+      const ContactOut out = contact_force(mt.pair(p.mat[i], p.mat[j]), g, dt, pairs.spring[k], true);
+      pf[k] = out.force;
+      pti[k] = out.torque_i;
+      ptj[k] = out.torque_j;
+      pfn[k] = out.fn_elastic;
+    }
+  }
+
+  const Vec3 gravity = w_.gravity;
+  const double alpha = w_.local_damping;
+#pragma omp parallel for schedule(dynamic, 128)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 f = gravity * p.m[i];
+    Vec3 t;
+    for (std::uint32_t k = pairs.row[i]; k < pairs.row[i + 1]; ++k) {
+      f += pf[k];
+      t += pti[k];
+    }
+    for (std::uint32_t q = pairs.in_row[i]; q < pairs.in_row[i + 1]; ++q) {
+      const std::uint32_t k = pairs.in_pair[q];
+      f -= pf[k];
+      t += ptj[k];
+    }
+    if (wc.row[i] != wc.row[i + 1]) wall_forces_of(static_cast<std::uint32_t>(i), f, t);
+    if (alpha > 0) {
+      for (int a = 0; a < 3; ++a) {
+        const double sv = p.v[i][a] > 0 ? 1.0 : (p.v[i][a] < 0 ? -1.0 : 0.0);
+        f[a] -= alpha * std::fabs(f[a]) * sv;
+        const double sw = p.w[i][a] > 0 ? 1.0 : (p.w[i][a] < 0 ? -1.0 : 0.0);
+        t[a] -= alpha * std::fabs(t[a]) * sw;
+      }
+    }
+    p.f[i] = f;
+    p.t[i] = t;
+  }
+
+  for (Wall& wall : w_.walls) {
+    wall.force = Vec3{};
+    wall.torque = Vec3{};
+  }
+  for (std::size_t q = 0; q < wc.size(); ++q) {
+    if (wc.fn[q] == 0 && wc.force[q] == Vec3{}) continue;
+    Wall& wall = w_.walls[wc.wall[q]];
+    wall.force -= wc.force[q];
+    wall.torque -= cross(wc.point[q] - wall.torque_point(), wc.force[q]);
+  }
+}
+
+void Stepper::step() {
+  Particles& p = w_.p;
+  const std::size_t n = p.size();
+  const double dt = w_.dt, h = 0.5 * dt;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.v[i] += p.f[i] * (h * p.inv_m[i]);
+    p.w[i] += p.t[i] * (h * p.inv_i[i]);
+    p.x[i] += p.v[i] * dt;
+  }
+  for (Wall& wall : w_.walls) {
+    wall.advance(dt);
+    wall_travel += (norm(wall.vel) + std::fabs(wall.motion.angular_velocity) * extent_) * dt;
+  }
+  w_.time += dt;
+  ++w_.step;
+  if (needs_rebuild()) rebuild();
+  compute_forces();
+  const std::size_t n2 = p.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n2; ++i) {
+    p.v[i] += p.f[i] * (h * p.inv_m[i]);
+    p.w[i] += p.t[i] * (h * p.inv_i[i]);
+  }
+  for (Wall& wall : w_.walls) {
+    if (!wall.motion.servo) continue;
+    const Vec3 d = wall.motion.servo_direction;
+    wall.servo_load = -dot(wall.force, d);
+    double s = wall.motion.gain * (wall.target_at(w_.time) - wall.servo_load);
+    s = std::clamp(s, -wall.motion.max_speed, wall.motion.max_speed);
+    wall.vel = wall.motion.velocity + d * s;
+  }
+}
+
+std::size_t Stepper::pair_contacts() const {
+  std::size_t c = 0;
+  for (double f : pfn) c += f > 0;
+  return c;
+}
+std::size_t Stepper::wall_contacts() const {
+  std::size_t c = 0;
+  for (double f : wc.fn) c += f > 0;
+  return c;
+}
+
+double Stepper::kinetic_energy() const {
+  const Particles& p = w_.p;
+  double e = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) e += 0.5 * p.m[i] * norm2(p.v[i]) + 0.5 / p.inv_i[i] * norm2(p.w[i]);
+  return e;
+}
+
+}  // namespace emdem

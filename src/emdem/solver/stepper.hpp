@@ -1,0 +1,65 @@
+// Velocity-Verlet stepper: neighbour update -> contact forces -> wall forces -> integrate ->
+// servo controllers. Forces are computed per pair into contiguous arrays and gathered per
+// particle, so results are identical for any thread count.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "emdem/neighbor/neighbor_list.hpp"
+#include "emdem/solver/world.hpp"
+
+namespace emdem {
+
+// Particle-wall contact candidates, grouped by particle slot (CSR).
+struct WallContacts {
+  std::vector<std::uint32_t> row{0};
+  std::vector<std::uint16_t> wall;
+  std::vector<std::int32_t> tri;   // triangle for meshes, -1 otherwise
+  std::vector<Vec3> spring;
+  // results of the last force evaluation, per entry
+  std::vector<Vec3> force;         // on the particle
+  std::vector<Vec3> point;         // contact point (world)
+  std::vector<double> fn;          // elastic normal force, 0 when not touching
+  std::size_t size() const { return wall.size(); }
+};
+
+class Stepper {
+ public:
+  explicit Stepper(World& w) : w_(w) {}
+  // Builds neighbour data and computes the initial forces. Call once before step().
+  void setup();
+  void step();
+  // Neighbour rebuild now (also used after restoring a checkpoint without a stored list).
+  void rebuild();
+  void compute_forces();
+
+  std::size_t pair_contacts() const;   // touching particle pairs
+  std::size_t wall_contacts() const;   // touching particle-wall contacts
+  double kinetic_energy() const;       // translational + rotational, J
+  std::int64_t rebuild_count() const { return rebuilds_; }
+  std::size_t lost_particles() const { return lost_; }
+
+  // State carried by checkpoints.
+  PairList pairs;
+  WallContacts wc;
+  std::vector<Vec3> x_ref;
+  double wall_travel = 0;
+  // Per-pair results of the last force evaluation.
+  std::vector<Vec3> pf, pti, ptj;
+  std::vector<double> pfn;
+  // After restoring `pairs`, `wc`, `x_ref` from a checkpoint: rebuild the derived indexes.
+  void restore_derived();
+
+ private:
+  void build_wall_contacts(const std::vector<std::uint32_t>& perm, std::size_t old_n);
+  void wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t);
+  bool needs_rebuild() const;
+  void compute_extent();  // farthest domain corner from any wall axis (rotation travel)
+  World& w_;
+  CellGrid grid_;
+  double extent_ = 0;
+  std::int64_t rebuilds_ = 0;
+  std::size_t lost_ = 0;
+};
+
+}  // namespace emdem

@@ -1,0 +1,29 @@
+// Everything that defines the mechanical state of a simulation.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "emdem/core/materials.hpp"
+#include "emdem/core/particles.hpp"
+#include "emdem/domain/domain.hpp"
+#include "emdem/geometry/wall.hpp"
+
+namespace emdem {
+
+struct World {
+  MaterialTable materials;
+  Particles p;
+  std::vector<Wall> walls;
+  Domain domain;
+  Vec3 gravity;
+  double dt = 0;             // s
+  double time = 0;           // s
+  std::int64_t step = 0;
+  double skin = 0;           // m, Verlet skin
+  double local_damping = 0;  // Cundall non-viscous damping coefficient (0 = off)
+
+  // Smallest Rayleigh step over the particles present (eq. 2.3), 0 when there are none.
+  double rayleigh_step() const;
+};
+
+}  // namespace emdem

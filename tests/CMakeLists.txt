@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(emdem_test name label)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE emdem_core GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE EMDEM_BIN="$<TARGET_FILE:emdem>"
+                                             EMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name} emdem)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+emdem_test(test_units unit)
+emdem_test(test_contact unit)
+emdem_test(test_walls unit)
+emdem_test(test_engine unit)
+emdem_test(test_cli e2e)

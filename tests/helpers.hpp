@@ -1,0 +1,37 @@
+// Test helpers: build a world from an inline case file and step it.
+#pragma once
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "emdem/io/case.hpp"
+#include "emdem/solver/stepper.hpp"
+
+namespace emdem::test {
+
+inline Case make_case(const std::string& toml, const std::string& name = "test.toml") {
+  const auto dir = std::filesystem::temp_directory_path() / "emdem_tests";
+  std::filesystem::create_directories(dir);
+  return parse_case(toml, (dir / name).string());
+}
+
+inline std::string temp_file(const std::string& name, const std::string& content) {
+  const auto dir = std::filesystem::temp_directory_path() / "emdem_tests";
+  std::filesystem::create_directories(dir);
+  const auto p = dir / name;
+  std::ofstream(p) << content;
+  return p.string();
+}
+
+// Header of a case with one material and one interaction; append particles and walls.
+inline std::string base_case(double restitution, double friction, double rolling = 0.0, const std::string& extra_sim = "",
+                             double E = 7e10, double nu = 0.3) {
+  return "[simulation]\nsteps = 1\ndt_fraction = 0.02\ngravity = [0, 0, 0]\n" + extra_sim +
+         "\n[domain]\nmin = [-0.1, -0.1, -0.1]\nmax = [0.1, 0.1, 0.1]\n"
+         "[[materials]]\nname = \"m\"\nyoungs_modulus = " + std::to_string(E) + "\npoisson_ratio = " + std::to_string(nu) +
+         "\ndensity = 2500\n"
+         "[[interactions]]\nmaterials = [\"m\", \"m\"]\nrestitution = " + std::to_string(restitution) +
+         "\nfriction = " + std::to_string(friction) + "\nrolling_friction = " + std::to_string(rolling) + "\n";
+}
+
+}  // namespace emdem::test

@@ -1,0 +1,162 @@
+// The command line as a user meets it: shipped cases run, restarts continue exactly, and bad
+// input gives a one-line error naming the file, line and key, with a non-zero exit.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "helpers.hpp"
+
+namespace fs = std::filesystem;
+using emdem::test::temp_file;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(EMDEM_BIN) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+const char* kGood = R"([simulation]
+duration = "20 us"
+dt_fraction = 0.1
+gravity = [0, 0, 0]
+
+[domain]
+min = [-0.01, -0.01, -0.01]
+max = [0.01, 0.01, 0.01]
+
+[[materials]]
+name = "glass"
+youngs_modulus = "63 GPa"
+poisson_ratio = 0.23
+density = "2500 kg/m^3"
+
+[[interactions]]
+materials = ["glass", "glass"]
+restitution = 0.5
+friction = 0.3
+
+[[particles]]
+source = "list"
+material = "glass"
+radius = "1 mm"
+positions = [["-1.01 mm", 0, 0], ["1.01 mm", 0, 0]]
+)";
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return s.replace(pos, from.size(), to);
+}
+
+void expect_error(const std::string& name, const std::string& text, const std::vector<std::string>& needles) {
+  const std::string path = temp_file(name + ".toml", text);
+  const Result r = run("run " + path + " --quiet --out " + (fs::temp_directory_path() / "emdem_tests" / name).string());
+  EXPECT_NE(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find(name + ".toml"), std::string::npos) << "error must name the file: " << r.out;
+  for (const auto& n : needles) EXPECT_NE(r.out.find(n), std::string::npos) << "missing '" << n << "' in: " << r.out;
+  // one line (plus the trailing newline)
+  EXPECT_LE(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+}
+
+std::string last_line(const std::string& file) {
+  std::ifstream f(file);
+  std::string line, last;
+  while (std::getline(f, line))
+    if (!line.empty()) last = line;
+  return last;
+}
+
+}  // namespace
+
+TEST(Cli, GoodCaseRuns) {
+  const std::string path = temp_file("good.toml", kGood);
+  const Result r = run("check " + path);
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
+TEST(Cli, MissingKey) {
+  expect_error("missing_key", replace(kGood, "density = \"2500 kg/m^3\"\n", ""),
+               {"materials[0].density", "is missing", ":10:"});
+}
+
+TEST(Cli, UnknownKey) {
+  expect_error("unknown_key", replace(kGood, "restitution = 0.5", "restitution = 0.5\nfrictoin = 0.2"),
+               {"interactions[0].frictoin", "unknown key", ":19:"});
+}
+
+TEST(Cli, NegativeRadius) {
+  expect_error("negative_radius", replace(kGood, "radius = \"1 mm\"", "radius = \"-1 mm\""),
+               {"particles[0].radius", "positive"});
+}
+
+TEST(Cli, PoissonRatioAtHalf) {
+  expect_error("poisson", replace(kGood, "poisson_ratio = 0.23", "poisson_ratio = 0.5"),
+               {"materials[0].poisson_ratio", "0.5"});
+}
+
+TEST(Cli, UnreadableStl) {
+  expect_error("bad_stl", std::string(kGood) + "[[walls]]\ntype = \"mesh\"\nmaterial = \"glass\"\nfile = \"no_such_mesh.stl\"\n",
+               {"no_such_mesh.stl", "cannot open"});
+}
+
+TEST(Cli, TimeStepAboveRayleigh) {
+  expect_error("big_dt", replace(kGood, "dt_fraction = 0.1", "dt = \"1 ms\""), {"simulation.dt", "Rayleigh"});
+}
+
+TEST(Cli, WrongUnit) {
+  expect_error("wrong_unit", replace(kGood, "density = \"2500 kg/m^3\"", "density = \"2500 kg/m^2\""),
+               {"materials[0].density", "dimension"});
+}
+
+TEST(Cli, MalformedToml) {
+  expect_error("malformed", replace(kGood, "friction = 0.3", "friction = = 0.3"), {":19:"});
+}
+
+TEST(Cli, MissingInteraction) {
+  expect_error("no_pair", replace(kGood, "materials = [\"glass\", \"glass\"]\n", "materials = [\"glass\", \"steel\"]\n"),
+               {"steel"});
+}
+
+// The shipped case runs; a restart from its mid-run checkpoint ends on the same final state.
+TEST(Cli, ShippedCaseAndRestart) {
+  const fs::path base = fs::temp_directory_path() / "emdem_tests";
+  const std::string a = (base / "cp_full").string(), b = (base / "cp_restart").string();
+  fs::remove_all(a);
+  fs::remove_all(b);
+  const std::string kase = std::string(EMDEM_SOURCE_DIR) + "/cases/collision_pair.toml";
+  Result r = run("run " + kase + " --quiet --out " + a);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("series.csv"), std::string::npos);
+  std::vector<fs::path> cks;
+  for (const auto& e : fs::directory_iterator(a))
+    if (e.path().filename().string().rfind("checkpoint_", 0) == 0) cks.push_back(e.path());
+  std::sort(cks.begin(), cks.end());
+  ASSERT_GE(cks.size(), 2u);
+  fs::create_directories(b);
+  fs::copy_file(a + "/series.csv", b + "/series.csv");
+  r = run("run --restart " + cks[1].string() + " --quiet --out " + b);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(last_line(a + "/series.csv"), last_line(b + "/series.csv"));
+  // the restarted series has no duplicated or missing rows
+  std::ifstream fa(a + "/series.csv"), fb(b + "/series.csv");
+  std::stringstream sa, sb;
+  sa << fa.rdbuf();
+  sb << fb.rdbuf();
+  EXPECT_EQ(sa.str(), sb.str());
+}

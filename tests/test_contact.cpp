@@ -1,0 +1,215 @@
+// Contact-law physics against closed-form solutions (thesis ch. 2.2; SPEC §1).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "helpers_sim.hpp"
+
+using namespace emdem;
+using namespace emdem::test;
+
+namespace {
+
+constexpr double kR = 1e-3, kRho = 2500;
+
+std::string material_block(double E, double nu, double e, double mu, double mur, const std::string& model = "edem") {
+  return "[[materials]]\nname = \"m\"\nyoungs_modulus = " + fmt_num(E) + "\npoisson_ratio = " + fmt_num(nu) +
+         "\ndensity = " + fmt_num(kRho) + "\n[[interactions]]\nmaterials = [\"m\", \"m\"]\nrestitution = " + fmt_num(e) +
+         "\nfriction = " + fmt_num(mu) + "\nrolling_friction = " + fmt_num(mur) + "\nrolling_model = \"" + model + "\"\n";
+}
+
+std::string sim_block(double dt_fraction, double g) {
+  return "[simulation]\nsteps = 1\ndt_fraction = " + fmt_num(dt_fraction) + "\ngravity = [0, 0, " + fmt_num(g) +
+         "]\nskin = 1e-4\n[domain]\nmin = [-0.5, -0.5, -0.5]\nmax = [0.5, 0.5, 0.5]\n";
+}
+
+std::string two_spheres(double v) {
+  const double gap = 1e-6;
+  return "[[particles]]\nsource = \"list\"\nmaterial = \"m\"\nradius = " + fmt_num(kR) + "\npositions = [[" +
+         fmt_num(-kR - gap) + ", 0, 0], [" + fmt_num(kR + gap) + ", 0, 0]]\nvelocities = [[" + fmt_num(v / 2) +
+         ", 0, 0], [" + fmt_num(-v / 2) + ", 0, 0]]\n";
+}
+
+std::string sphere_on_floor(const Vec3& x, const Vec3& v, const Vec3& w) {
+  auto vec = [](const Vec3& a) { return "[" + fmt_num(a.x) + ", " + fmt_num(a.y) + ", " + fmt_num(a.z) + "]"; };
+  return "[[particles]]\nsource = \"list\"\nmaterial = \"m\"\nradius = " + fmt_num(kR) + "\npositions = [" + vec(x) +
+         "]\nvelocities = [" + vec(v) + "]\nangular_velocities = [" + vec(w) +
+         "]\n[[walls]]\nname = \"floor\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\n";
+}
+
+double mass() { return 4.0 / 3.0 * std::numbers::pi * kR * kR * kR * kRho; }
+
+// Runs a binary collision to separation; returns relative normal velocity after, and
+// records contact duration and maximum overlap.
+struct Collision {
+  double v_after = 0, duration = 0, max_overlap = 0, ke_before = 0, ke_after = 0;
+};
+
+Collision collide_pair(double E, double nu, double e, double v, double dt_fraction) {
+  Sim sim(sim_block(dt_fraction, 0) + material_block(E, nu, e, 0.0, 0.0) + two_spheres(v));
+  Collision c;
+  c.ke_before = sim.s->kinetic_energy();
+  bool touched = false;
+  for (int k = 0; k < 10000000; ++k) {
+    sim.step();
+    const std::size_t a = sim.slot(1), b = sim.slot(2);
+    const double ov = 2 * kR - norm(sim.p().x[a] - sim.p().x[b]);
+    if (ov > 0) {
+      touched = true;
+      c.duration += sim.w().dt;
+      c.max_overlap = std::max(c.max_overlap, ov);
+    } else if (touched) {
+      c.v_after = sim.p().v[b].x - sim.p().v[a].x;
+      break;
+    }
+  }
+  c.ke_after = sim.s->kinetic_energy();
+  return c;
+}
+
+}  // namespace
+
+// Hertz impact of two equal spheres, e = 1: delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5) and
+// t_c = 2 (delta_max / v) * Int_0^1 (1 - x^(5/2))^(-1/2) dx (Johnson 1985, ch. 11).
+TEST(HertzImpact, DurationAndMaxOverlapMatchClosedForm) {
+  const double E = 7e10, nu = 0.25, v = 0.5;
+  const Collision c = collide_pair(E, nu, 1.0, v, 0.01);
+  const double e_star = E / (2 * (1 - nu * nu));
+  const double r_star = kR / 2, m_star = mass() / 2;
+  const double dmax = std::pow(15 * m_star * v * v / (16 * e_star * std::sqrt(r_star)), 0.4);
+  const double a = 2.5;
+  const double integral = std::tgamma(1 / a) * std::tgamma(0.5) / (a * std::tgamma(1 / a + 0.5));
+  const double tc = 2 * dmax / v * integral;
+  EXPECT_NEAR(c.max_overlap / dmax, 1.0, 0.01);
+  EXPECT_NEAR(c.duration / tc, 1.0, 0.01);
+  // elastic, frictionless: kinetic energy after equals before
+  EXPECT_NEAR(c.ke_after / c.ke_before, 1.0, 1e-4);
+  EXPECT_NEAR(c.v_after, v, 1e-4 * v);
+}
+
+class Restitution : public ::testing::TestWithParam<double> {};
+
+TEST_P(Restitution, ParticleParticle) {
+  const double e = GetParam();
+  for (double v : {0.1, 1.0}) {
+    const Collision c = collide_pair(7e10, 0.3, e, v, 0.02);
+    EXPECT_NEAR(c.v_after / v, e, 0.01 * e) << "impact speed " << v;
+  }
+}
+
+TEST_P(Restitution, ParticleWall) {
+  const double e = GetParam();
+  const double v = 0.5;
+  Sim sim(sim_block(0.02, 0) + material_block(7e10, 0.3, e, 0.0, 0.0) +
+          sphere_on_floor({0, 0, kR + 1e-6}, {0, 0, -v}, {}));
+  bool touched = false;
+  for (int k = 0; k < 1000000; ++k) {
+    sim.step();
+    if (sim.s->wall_contacts() > 0) touched = true;
+    else if (touched) break;
+  }
+  ASSERT_TRUE(touched);
+  EXPECT_NEAR(sim.p().v[0].z / v, e, 0.01 * e);
+}
+
+INSTANTIATE_TEST_SUITE_P(Coefficients, Restitution, ::testing::Values(0.3, 0.5, 0.8, 0.95));
+
+// A sphere launched sliding (v0, no spin) on a plane: friction mu m g decelerates it and spins
+// it up until the contact point sticks, at v = 5/7 v0 after t = 2 v0 / (7 mu g).
+TEST(Friction, SlidingSphereStartsRollingAtFiveSevenths) {
+  const double E = 1e7, nu = 0.3, mu = 0.3, g = 9.81, v0 = 0.5;
+  const double e_star = E / (2 * (1 - nu * nu));
+  const double overlap = std::pow(3 * mass() * g / (4 * e_star * std::sqrt(kR)), 2.0 / 3.0);
+  Sim sim(sim_block(0.1, -g) + material_block(E, nu, 0.5, mu, 0.0) +
+          sphere_on_floor({0, 0, kR - overlap}, {v0, 0, 0}, {}));
+  const double dt = sim.w().dt;
+  const double t_roll = 2 * v0 / (7 * mu * g);
+  // deceleration while sliding, measured over the middle half of the sliding phase
+  sim.step(static_cast<std::int64_t>(0.25 * t_roll / dt));
+  const double v1 = sim.p().v[0].x, t1 = sim.w().time;
+  sim.step(static_cast<std::int64_t>(0.5 * t_roll / dt));
+  const double v2 = sim.p().v[0].x, t2 = sim.w().time;
+  EXPECT_NEAR((v1 - v2) / (t2 - t1) / (mu * g), 1.0, 0.01);
+  sim.step(static_cast<std::int64_t>(0.5 * t_roll / dt));
+  const double vf = sim.p().v[0].x;
+  const double slip = vf - sim.p().w[0].y * kR;
+  EXPECT_NEAR(vf / (5.0 / 7.0 * v0), 1.0, 0.01);
+  EXPECT_LT(std::fabs(slip), 1e-3 * v0);
+}
+
+// Constant directional torque rolling friction: a rolling sphere decelerates at
+// (5/7) mu_r g and stops after s = v0^2 / (2 (5/7) mu_r g).
+TEST(RollingFriction, RollingSphereStopsAtPredictedDistance) {
+  for (const char* model : {"edem", "relative"}) {
+    const double E = 1e7, nu = 0.3, mu = 0.5, mur = 0.05, g = 9.81, v0 = 0.1;
+    const double e_star = E / (2 * (1 - nu * nu));
+    const double overlap = std::pow(3 * mass() * g / (4 * e_star * std::sqrt(kR)), 2.0 / 3.0);
+    Sim sim(sim_block(0.1, -g) + material_block(E, nu, 0.5, mu, mur, model) +
+            sphere_on_floor({0, 0, kR - overlap}, {v0, 0, 0}, {0, v0 / kR, 0}));
+    const double expected = v0 * v0 / (2 * (5.0 / 7.0) * mur * g);
+    double x_stop = -1;
+    for (int k = 0; k < 2000000; ++k) {
+      sim.step();
+      if (sim.p().v[0].x <= 0) {
+        x_stop = sim.p().x[0].x;
+        break;
+      }
+    }
+    // contact-point arm is R - delta/2 and the normal force is the elastic one: both within 0.1 %
+    EXPECT_NEAR(x_stop / expected, 1.0, 0.01) << model;
+  }
+}
+
+// Oblique impact on a flat wall (Thornton & Wu benchmark). Non-spinning sphere, impact
+// normal speed vn, tangential vt. For vt/vn > 3.5 mu (1+e) the contact slides throughout.
+namespace {
+struct Rebound {
+  double vt, wR, vn;
+};
+Rebound oblique(double vn, double vt, double mu, double e) {
+  Sim sim(sim_block(0.02, 0) + material_block(7e10, 0.3, e, mu, 0.0) +
+          sphere_on_floor({0, 0, kR + 1e-7}, {vt, 0, -vn}, {}));
+  bool touched = false;
+  for (int k = 0; k < 1000000; ++k) {
+    sim.step();
+    if (sim.s->wall_contacts() > 0) touched = true;
+    else if (touched) break;
+  }
+  // rolling in +x on a floor spins about +y
+  return {sim.p().v[0].x, sim.p().w[0].y * kR, sim.p().v[0].z};
+}
+}  // namespace
+
+TEST(ObliqueImpact, GrossSlidingRegime) {
+  const double mu = 0.3, e = 0.5, vn = 1.0;
+  for (double psi : {2.0, 3.0, 5.0}) {
+    ASSERT_GT(psi, 3.5 * mu * (1 + e));
+    const Rebound r = oblique(vn, psi * vn, mu, e);
+    const double vt_expected = psi * vn - mu * (1 + e) * vn;
+    const double wr_expected = 2.5 * mu * (1 + e) * vn;
+    EXPECT_NEAR(r.vt / vt_expected, 1.0, 0.02) << psi;
+    EXPECT_NEAR(r.wR / wr_expected, 1.0, 0.02) << psi;
+    EXPECT_NEAR(r.vn / (e * vn), 1.0, 0.01);
+  }
+}
+
+// Below the threshold the contact sticks for part of the impact. Closed-form expectations that
+// hold whatever the stick/slip history: (1) angular momentum about the contact point is
+// conserved, so w'R = (5/2)(vt - vt') up to the arm R - delta/2 (delta/R < 1e-3 here, so
+// 0.1 %); (2) the tangential impulse never exceeds the Coulomb bound, |vt - vt'| <= mu (1+e) vn;
+// (3) the tangential force reverses, so the contact point leaves slower than rigid sliding
+// would give: vt' - w'R < vt - 3.5 mu (1+e) vn is false, i.e. the slip velocity at exit is
+// smaller in magnitude than the impact slip velocity.
+TEST(ObliqueImpact, StickingRegime) {
+  const double mu = 0.3, e = 0.5, vn = 1.0;
+  for (double psi : {0.2, 0.5, 1.0, 1.4}) {
+    ASSERT_LT(psi, 3.5 * mu * (1 + e));
+    const double vt = psi * vn;
+    const Rebound r = oblique(vn, vt, mu, e);
+    EXPECT_NEAR(r.wR, 2.5 * (vt - r.vt), 1e-3 * std::fabs(2.5 * (vt - r.vt)) + 1e-12) << psi;
+    EXPECT_LE(vt - r.vt, mu * (1 + e) * vn * 1.005) << psi;
+    EXPECT_GT(vt - r.vt, 0) << psi;
+    EXPECT_LT(std::fabs(r.vt - r.wR), vt) << psi;
+  }
+}

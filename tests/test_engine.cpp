@@ -1,0 +1,204 @@
+// Engine-level properties: conservation, periodic images, restart, thread independence,
+// particle sources.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "emdem/core/error.hpp"
+#include "emdem/core/rng.hpp"
+#include "emdem/io/output.hpp"
+#include "emdem/io/particle_files.hpp"
+#include "helpers_sim.hpp"
+
+using namespace emdem;
+using namespace emdem::test;
+
+namespace {
+
+const char* kMat = R"(
+[[materials]]
+name = "m"
+youngs_modulus = 5e6
+poisson_ratio = 0.3
+density = 2500
+[[interactions]]
+materials = ["m", "m"]
+restitution = 0.6
+friction = 0.5
+rolling_friction = 0.02
+)";
+
+// A periodic gas: particles on a jittered lattice with random velocities.
+std::string periodic_gas(int n_side, double L, std::uint64_t seed) {
+  Rng rng(seed);
+  std::string pos, vel;
+  const double h = L / n_side;
+  for (int i = 0; i < n_side; ++i)
+    for (int j = 0; j < n_side; ++j)
+      for (int k = 0; k < n_side; ++k) {
+        pos += "[" + fmt_num((i + 0.5) * h + rng.uniform(-0.1, 0.1) * h) + ", " + fmt_num((j + 0.5) * h) + ", " +
+               fmt_num((k + 0.5) * h) + "],";
+        vel += "[" + fmt_num(rng.uniform(-1, 1.5)) + ", " + fmt_num(rng.uniform(-1, 1)) + ", " + fmt_num(rng.uniform(-1, 1)) + "],";
+      }
+  return "[simulation]\nsteps = 1\ndt_fraction = 0.1\ngravity = [0, 0, 0]\n[domain]\nmin = [0, 0, 0]\nmax = [" +
+         fmt_num(L) + ", " + fmt_num(L) + ", " + fmt_num(L) + "]\nperiodic = [true, true, true]\n" + kMat +
+         "[[particles]]\nsource = \"list\"\nmaterial = \"m\"\nradius = " + fmt_num(0.42 * h) + "\npositions = [" + pos +
+         "]\nvelocities = [" + vel + "]\n";
+}
+
+// Small poured bed with walls, a servo lid and rolling friction: exercises every code path.
+std::string poured_bed(int count) {
+  return std::string("[simulation]\nsteps = 1\ndt_fraction = 0.2\nseed = 3\nskin = 1e-4\n[domain]\nmin = [0, 0, 0]\nmax = [0.01, 0.01, 0.03]\n") +
+         kMat +
+         "[[particles]]\nsource = \"insert\"\ncount = " + std::to_string(count) +
+         "\nmaterial = \"m\"\nregion = { type = \"box\", min = [0, 0, 0], max = [0.01, 0.01, 0.02] }\n"
+         "diameter = { type = \"uniform\", min = \"0.8 mm\", max = \"1.2 mm\" }\nvelocity = [0.1, 0, -0.2]\n"
+         "[[walls]]\nname = \"floor\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\n"
+         "[[walls]]\nname = \"x0\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0, 0]\nnormal = [1, 0, 0]\n"
+         "[[walls]]\nname = \"x1\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0.01, 0, 0]\nnormal = [-1, 0, 0]\n"
+         "[[walls]]\nname = \"y0\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0, 0]\nnormal = [0, 1, 0]\n"
+         "[[walls]]\nname = \"y1\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0.01, 0]\nnormal = [0, -1, 0]\n"
+         "[[walls]]\nname = \"lid\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0, 0.025]\nnormal = [0, 0, -1]\n"
+         "motion = { type = \"servo\", target_force = \"0.01 N\", gain = 0.05, max_speed = \"0.2 m/s\" }\n";
+}
+
+Vec3 momentum(Sim& s) {
+  Vec3 p;
+  for (std::size_t i = 0; i < s.p().size(); ++i) p += s.p().v[i] * s.p().m[i];
+  return p;
+}
+
+// state keyed by id, for exact comparisons across slot orders
+std::vector<double> state_by_id(Sim& s) {
+  std::vector<std::pair<std::int64_t, std::size_t>> order;
+  for (std::size_t i = 0; i < s.p().size(); ++i) order.push_back({s.p().id[i], i});
+  std::sort(order.begin(), order.end());
+  std::vector<double> out;
+  for (auto [id, i] : order)
+    for (const Vec3* v : {&s.p().x[i], &s.p().v[i], &s.p().w[i]}) {
+      out.push_back(v->x);
+      out.push_back(v->y);
+      out.push_back(v->z);
+    }
+  return out;
+}
+
+}  // namespace
+
+// Pair forces are equal and opposite, also across periodic images: total linear momentum of
+// a periodic gas is conserved to round-off (1e-12 of the sum of |m v|).
+TEST(Periodic, MomentumConservedAcrossImages) {
+  const double L = 0.01;
+  Sim s(periodic_gas(6, L, 11));
+  const Vec3 p0 = momentum(s);
+  double scale = 0;
+  for (std::size_t i = 0; i < s.p().size(); ++i) scale += norm(s.p().v[i]) * s.p().m[i];
+  std::size_t contacts = 0;
+  for (int k = 0; k < 4000; ++k) {
+    s.step();
+    contacts += s.s->pair_contacts();
+  }
+  EXPECT_GT(contacts, 1000u);
+  EXPECT_GT(s.s->rebuild_count(), 10);
+  EXPECT_LT(norm(momentum(s) - p0), 1e-12 * scale);
+  for (std::size_t i = 0; i < s.p().size(); ++i) {
+    // wrapped back into the box at every rebuild: never further out than the skin
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GT(s.p().x[i][a], -s.w().skin);
+      EXPECT_LT(s.p().x[i][a], L + s.w().skin);
+    }
+  }
+  EXPECT_EQ(s.p().size(), 216u);
+}
+
+TEST(Periodic, ContactAcrossTheBoundary) {
+  // two spheres touching through the x boundary repel each other
+  const std::string c = std::string("[simulation]\nsteps = 1\ndt_fraction = 0.1\ngravity = [0, 0, 0]\n[domain]\nmin = [0, 0, 0]\nmax = [0.01, 0.01, 0.01]\nperiodic = [true, false, false]\n") +
+                        kMat + "[[particles]]\nsource = \"list\"\nmaterial = \"m\"\nradius = 0.001\npositions = [[0.00095, 0.005, 0.005], [0.00905, 0.005, 0.005]]\n";
+  Sim s(c);
+  EXPECT_EQ(s.s->pair_contacts(), 1u);
+  const std::size_t a = s.slot(1);
+  EXPECT_GT(s.p().f[a].x, 0);  // pushed in +x, away from its image neighbour at x = -0.00095
+}
+
+TEST(Engine, ThreadCountDoesNotChangeResults) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  Sim a(poured_bed(300));
+  a.step(3000);
+  omp_set_num_threads(2);
+  Sim b(poured_bed(300));
+  b.step(3000);
+  omp_set_num_threads(saved);
+  EXPECT_GT(a.s->pair_contacts(), 50u);
+  EXPECT_EQ(state_by_id(a), state_by_id(b));  // bit-identical: forces are gathered in a fixed order
+}
+
+TEST(Engine, RestartIsBitIdentical) {
+  Sim full(poured_bed(300));
+  full.step(3000);
+
+  Sim first(poured_bed(300));
+  first.step(1500);
+  const std::string ck = (std::filesystem::temp_directory_path() / "emdem_tests" / "restart.bin").string();
+  write_checkpoint(ck, *first.c, *first.s);
+  Case c2 = read_checkpoint_case(ck);
+  Stepper s2(c2.world);
+  read_checkpoint_state(ck, c2, s2);
+  for (int k = 0; k < 1500; ++k) s2.step();
+  Sim view(poured_bed(1));  // reuse the id-keyed comparison on the restarted world
+  view.c->world = c2.world;
+  EXPECT_EQ(c2.world.step, 3000);
+  EXPECT_EQ(state_by_id(view), state_by_id(full));
+  EXPECT_EQ(c2.world.walls[5].disp, full.w().walls[5].disp);  // servo lid too
+}
+
+TEST(Engine, MomentumBalanceWithWalls) {
+  // Bed at rest: floor carries the weight minus what the side walls carry by friction.
+  Sim s(poured_bed(300));
+  s.step(30000);
+  double weight = 0;
+  for (double m : s.p().m) weight += m * 9.81;
+  double fz = 0;
+  for (const Wall& w : s.w().walls) fz += w.force.z;
+  EXPECT_LT(s.s->kinetic_energy(), 1e-9);
+  // walls + servo lid balance gravity; KE ~ 0 so net particle force ~ 0
+  EXPECT_NEAR(-fz / weight, 1.0, 0.01);
+}
+
+TEST(Insertion, NonOverlappingInsideRegion) {
+  Sim s(poured_bed(500));
+  const Particles& p = s.p();
+  ASSERT_EQ(p.size(), 500u);
+  double dmin = 1;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_GE(p.r[i], 0.4e-3);
+    EXPECT_LE(p.r[i], 0.6e-3);
+    for (int a = 0; a < 2; ++a) {
+      EXPECT_GE(p.x[i][a] - p.r[i], 0);
+      EXPECT_LE(p.x[i][a] + p.r[i], 0.01);
+    }
+    for (std::size_t j = i + 1; j < p.size(); ++j) dmin = std::min(dmin, norm(p.x[i] - p.x[j]) - p.r[i] - p.r[j]);
+  }
+  EXPECT_GE(dmin, 0);
+  // same seed, same packing
+  Sim t(poured_bed(500));
+  EXPECT_EQ(state_by_id(s), state_by_id(t));
+}
+
+TEST(ParticleFiles, ReadsLammpsDataAndCsv) {
+  const auto recs = read_lammps_data(std::string(EMDEM_SOURCE_DIR) + "/bench/data/bed_settled.data");
+  ASSERT_EQ(recs.size(), 20160u);
+  EXPECT_DOUBLE_EQ(recs[0].radius, 0.001);
+  EXPECT_DOUBLE_EQ(recs[0].density, 2500);
+  EXPECT_DOUBLE_EQ(recs[0].x.x, 0.00207401);
+  const std::string csv = temp_file("p.csv", "x,y,z,radius,material\n1,2,3,0.5,m\n4,5,6,0.25,m\n");
+  const auto c = read_particle_csv(csv, 1e-3);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_DOUBLE_EQ(c[1].x.z, 6e-3);
+  EXPECT_DOUBLE_EQ(c[1].radius, 0.25e-3);
+  EXPECT_THROW(read_particle_csv(temp_file("q.csv", "x,y,z,radius\n1,2,3,-1\n"), 1.0), Error);
+}

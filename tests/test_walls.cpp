@@ -1,0 +1,179 @@
+// Walls: analytic planes versus an STL box, mesh edge/vertex handling, cylinders, annuli, servo.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "emdem/core/error.hpp"
+#include "emdem/geometry/stl.hpp"
+#include "helpers_sim.hpp"
+
+using namespace emdem;
+using namespace emdem::test;
+
+namespace {
+
+const char* kHead = R"(
+[simulation]
+steps = 1
+dt_fraction = 0.1
+gravity = [0, 0, -9.81]
+skin = 2e-4
+[domain]
+min = [-0.02, -0.02, -0.02]
+max = [0.03, 0.03, 0.03]
+[[materials]]
+name = "m"
+youngs_modulus = 1e7
+poisson_ratio = 0.3
+density = 2500
+[[interactions]]
+materials = ["m", "m"]
+restitution = 0.7
+friction = 0.4
+)";
+
+std::string particle(double x, double y, double z, double vx, double vy, double vz, double r = 1e-3) {
+  return "[[particles]]\nsource = \"list\"\nmaterial = \"m\"\nradius = " + fmt_num(r) + "\npositions = [[" + fmt_num(x) +
+         ", " + fmt_num(y) + ", " + fmt_num(z) + "]]\nvelocities = [[" + fmt_num(vx) + ", " + fmt_num(vy) + ", " +
+         fmt_num(vz) + "]]\n";
+}
+
+std::string plane(const std::string& name, Vec3 p, Vec3 n) {
+  return "[[walls]]\nname = \"" + name + "\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [" + fmt_num(p.x) + ", " +
+         fmt_num(p.y) + ", " + fmt_num(p.z) + "]\nnormal = [" + fmt_num(n.x) + ", " + fmt_num(n.y) + ", " +
+         fmt_num(n.z) + "]\n";
+}
+
+// ASCII STL of the box [0, L]^3, two triangles per face, in mm (scaled by the case).
+std::string box_stl(double L) {
+  const Vec3 c[8] = {{0, 0, 0}, {L, 0, 0}, {L, L, 0}, {0, L, 0}, {0, 0, L}, {L, 0, L}, {L, L, L}, {0, L, L}};
+  const int f[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                        {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
+  std::string s = "solid box\n";
+  for (const auto& t : f) {
+    s += " facet normal 0 0 0\n  outer loop\n";
+    for (int k : t) s += "   vertex " + fmt_num(c[k].x) + " " + fmt_num(c[k].y) + " " + fmt_num(c[k].z) + "\n";
+    s += "  endloop\n endfacet\n";
+  }
+  return s + "endsolid box\n";
+}
+
+}  // namespace
+
+TEST(Mesh, ReadsAsciiStlAndChecksClosure) {
+  const std::string path = temp_file("box.stl", box_stl(10));
+  const Mesh m = read_stl(path);
+  EXPECT_EQ(m.tris.size(), 12u);
+  EXPECT_TRUE(m.closed());
+  Mesh open = m;
+  open.tris.pop_back();
+  EXPECT_FALSE(open.closed());
+  EXPECT_THROW(read_stl(temp_file("bad.stl", "this is not an stl")), Error);
+  EXPECT_THROW(read_stl("/nonexistent/file.stl"), Error);
+}
+
+TEST(Mesh, ClosestPointFeatures) {
+  const Triangle t{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  Feature f;
+  Vec3 c = closest_point_on_triangle({0.2, 0.2, 1}, t, f);
+  EXPECT_EQ(f, Feature::Face);
+  EXPECT_NEAR(norm(c - Vec3{0.2, 0.2, 0}), 0, 1e-15);
+  c = closest_point_on_triangle({0.5, -1, 0.3}, t, f);
+  EXPECT_EQ(f, Feature::Edge);
+  EXPECT_NEAR(norm(c - Vec3{0.5, 0, 0}), 0, 1e-15);
+  c = closest_point_on_triangle({-1, -1, 0}, t, f);
+  EXPECT_EQ(f, Feature::Vertex);
+  EXPECT_NEAR(norm(c), 0, 1e-15);
+}
+
+// The same bouncing sphere inside analytic planes and inside an STL box of the same walls
+// follows the same trajectory. The STL vertices (mm x 0.001) differ from the plane positions
+// at round-off, which dozens of impacts amplify; 1e-7 of the box (1 nm) bounds that.
+TEST(Mesh, StlBoxMatchesAnalyticPlanes) {
+  const double L = 0.01;
+  const std::string ball = particle(0.003, 0.004, 0.006, 0.21, -0.13, 0.05);
+  std::string planes = std::string(kHead) + ball + plane("x0", {0, 0, 0}, {1, 0, 0}) + plane("x1", {L, 0, 0}, {-1, 0, 0}) +
+                       plane("y0", {0, 0, 0}, {0, 1, 0}) + plane("y1", {0, L, 0}, {0, -1, 0}) +
+                       plane("z0", {0, 0, 0}, {0, 0, 1}) + plane("z1", {0, 0, L}, {0, 0, -1});
+  const std::string stl = temp_file("box_mm.stl", box_stl(10));
+  std::string mesh = std::string(kHead) + ball + "[[walls]]\nname = \"box\"\ntype = \"mesh\"\nmaterial = \"m\"\nfile = \"" +
+                     stl + "\"\nscale = 0.001\n";
+  Sim a(planes), b(mesh);
+  int contacts = 0;
+  for (int k = 0; k < 40000; ++k) {
+    a.step();
+    b.step();
+    ASSERT_EQ(a.s->wall_contacts(), b.s->wall_contacts()) << "step " << k;
+    contacts += a.s->wall_contacts() > 0;
+  }
+  EXPECT_GT(contacts, 100);  // it did hit walls
+  EXPECT_LT(norm(a.p().x[0] - b.p().x[0]), 1e-7 * L);
+  EXPECT_LT(norm(a.p().v[0] - b.p().v[0]), 1e-7 * 0.3);
+}
+
+// A sphere resting on the shared diagonal of two coplanar triangles, and one resting on a
+// convex box edge, each gets exactly one contact carrying its weight.
+TEST(Mesh, SharedEdgesAndVerticesAreCountedOnce) {
+  const std::string stl = temp_file("box_mm2.stl", box_stl(10));
+  for (Vec3 at : {Vec3{0.005, 0.005, 0.011}, Vec3{0.0, 0.005, 0.011}, Vec3{0.0, 0.0, 0.011}}) {
+    // on the top face: over the diagonal, over the edge x = 0, over the corner (0, 0)
+    Sim s(std::string(kHead) + particle(at.x, at.y, at.z, 0, 0, 0) +
+          "[[walls]]\nname = \"box\"\ntype = \"mesh\"\nmaterial = \"m\"\nfile = \"" + stl + "\"\nscale = 0.001\n");
+    s.step(20000);  // settle
+    ASSERT_EQ(s.p().size(), 1u);
+    EXPECT_EQ(s.s->wall_contacts(), 1u) << at.x << " " << at.y << " z " << s.p().x[0].z << " n " << s.s->wc.size();
+    const double weight = s.p().m[0] * 9.81;
+    EXPECT_NEAR(-s.w().walls[0].force.z / weight, 1.0, 1e-3);
+  }
+}
+
+// A sphere rolling inside a cylinder stays in it; one outside bounces off it.
+TEST(Cylinder, InsideAndOutsideContact) {
+  const std::string cyl_in = "[[walls]]\nname = \"tube\"\ntype = \"cylinder\"\nmaterial = \"m\"\npoint = [0, 0, -0.02]\n"
+                             "axis = [0, 0, 1]\nradius = 0.005\nside = \"inside\"\n";
+  Sim a(std::string(kHead) + particle(0, 0, 0, 0.3, 0.1, 0) + cyl_in + plane("floor", {0, 0, -0.001}, {0, 0, 1}));
+  ASSERT_EQ(a.p().size(), 1u);
+  double rmax = 0;
+  for (int k = 0; k < 20000; ++k) {
+    a.step();
+    const Vec3 x = a.p().x[0];
+    rmax = std::max(rmax, std::hypot(x.x, x.y));
+  }
+  EXPECT_LT(rmax, 0.005);            // never through the wall
+  EXPECT_GT(rmax, 0.005 - 1e-3 - 1e-4);  // but it reached it
+  const std::string cyl_out = "[[walls]]\nname = \"post\"\ntype = \"cylinder\"\nmaterial = \"m\"\npoint = [0, 0, -0.02]\n"
+                              "axis = [0, 0, 1]\nradius = 0.002\nside = \"outside\"\n";
+  Sim b(std::string(kHead) + particle(0.0035, 0, 0, -0.2, 0, 0) + cyl_out + plane("floor", {0, 0, -0.001}, {0, 0, 1}));
+  b.step(5000);
+  ASSERT_EQ(b.p().size(), 1u);
+  EXPECT_GT(b.p().v[0].x, 0);  // bounced back
+  EXPECT_GT(b.p().x[0].x, 0.003);
+}
+
+// Sphere at rest on an annulus: weight carried; a sphere over the hole falls through.
+TEST(Annulus, SupportsOnRingAndNotInHole) {
+  const std::string ring = "[[walls]]\nname = \"ring\"\ntype = \"annulus\"\nmaterial = \"m\"\ncenter = [0, 0, 0]\n"
+                           "normal = [0, 0, 1]\ninner_radius = 0.003\nouter_radius = 0.006\n";
+  Sim a(std::string(kHead) + particle(0.0045, 0, 0.00105, 0, 0, 0) + ring);
+  a.step(20000);
+  EXPECT_NEAR(-a.w().walls[0].force.z / (a.p().m[0] * 9.81), 1.0, 1e-3);
+  Sim b(std::string(kHead) + particle(0, 0, 0.002, 0, 0, 0) + ring);
+  b.step(5000);  // 43 ms: free fall of 9 mm
+  ASSERT_EQ(b.p().size(), 1u);
+  EXPECT_LT(b.p().x[0].z, -0.005);
+}
+
+// A servo lid pressing a column of one sphere on a floor reaches the target force.
+TEST(Servo, DrivesWallToTargetForce) {
+  const std::string walls = plane("floor", {0, 0, 0}, {0, 0, 1}) +
+                            "[[walls]]\nname = \"lid\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0, 0.0021]\n"
+                            "normal = [0, 0, -1]\nmotion = { type = \"servo\", target_force = \"0.05 N\", gain = 0.02, "
+                            "max_speed = \"0.05 m/s\" }\n";
+  Sim s(std::string(kHead) + particle(0, 0, 0.001, 0, 0, 0) + walls);
+  s.step(60000);
+  ASSERT_EQ(s.p().size(), 1u);
+  const Wall& lid = s.w().walls[1];
+  EXPECT_NEAR(lid.force.z / 0.05, 1.0, 0.01);  // lid pushed up by 0.05 N
+  EXPECT_NEAR(-s.w().walls[0].force.z, 0.05 + s.p().m[0] * 9.81, 1e-3 * 0.05);
+}
