@@ -36,7 +36,7 @@ void atomic_write(const std::string& path, const std::string& content) {
 // ---------------------------------------------------------------------------------- series
 
 SeriesWriter::SeriesWriter(std::string path, const World& w) : path_(std::move(path)) {
-  header_ = "time_s,step,kinetic_energy_J,contacts,pair_contacts,wall_contacts,particles";
+  header_ = "time_s,step,kinetic_energy_J,translational_energy_J,contacts,pair_contacts,wall_contacts,particles";
   for (const Wall& wl : w.walls) {
     for (const char* c : {"fx_N", "fy_N", "fz_N", "tx_Nm", "ty_Nm", "tz_Nm", "dx_m", "dy_m", "dz_m"})
       header_ += "," + wl.name + "_" + c;
@@ -64,7 +64,8 @@ void SeriesWriter::open(bool resume, std::int64_t up_to_step) {
 
 void SeriesWriter::write(const World& w, const Stepper& s) {
   const std::size_t pc = s.pair_contacts(), wcn = s.wall_contacts();
-  std::string row = fmt::format("{:.9e},{},{:.9e},{},{},{},{}", w.time, w.step, s.kinetic_energy(), pc + wcn, pc,
+  std::string row = fmt::format("{:.9e},{},{:.9e},{:.9e},{},{},{},{}", w.time, w.step, s.kinetic_energy(),
+                                s.translational_energy(), pc + wcn, pc,
                                 wcn, w.p.size());
   for (const Wall& wl : w.walls)
     row += fmt::format(",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}", wl.force.x, wl.force.y,

@@ -365,6 +365,13 @@ std::size_t Stepper::wall_contacts() const {
   return c;
 }
 
+double Stepper::translational_energy() const {
+  const Particles& p = w_.p;
+  double e = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) e += 0.5 * p.m[i] * norm2(p.v[i]);
+  return e;
+}
+
 double Stepper::kinetic_energy() const {
   const Particles& p = w_.p;
   double e = 0;

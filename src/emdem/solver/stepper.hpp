@@ -36,6 +36,7 @@ class Stepper {
   std::size_t pair_contacts() const;   // touching particle pairs
   std::size_t wall_contacts() const;   // touching particle-wall contacts
   double kinetic_energy() const;       // translational + rotational, J
+  double translational_energy() const; // sum of m v^2 / 2, J
   std::int64_t rebuild_count() const { return rebuilds_; }
   std::size_t lost_particles() const { return lost_; }
 
