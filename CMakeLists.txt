@@ -7,7 +7,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+option(EMDEM_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
+# -fno-math-errno: sqrt without errno side effects, so the contact loop vectorises
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -fno-math-errno")
+if(EMDEM_NATIVE)
+  string(APPEND CMAKE_CXX_FLAGS_RELEASE " -march=native")
+endif()
 add_compile_options(-Wall -Wextra)
 
 find_package(OpenMP REQUIRED)

@@ -10,9 +10,6 @@
 
 namespace emdem {
 
-// sqrt(5/6) * 2, the Tsuji/EDEM damping prefactor.
-inline constexpr double kTsujiPrefactor = 1.8257418583505538;
-
 // Geometry and kinematics of one contact, as seen from body i.
 struct ContactGeom {
   Vec3 n;          // unit normal, from j (or the wall) towards i
@@ -33,45 +30,40 @@ struct ContactOut {
 };
 
 // --- sub-models ---------------------------------------------------------------------------
+// Each takes the contact radius a = sqrt(R* delta) computed once per contact.
 
-// Hertz normal force (2.11) and normal stiffness S_n = 2 E* sqrt(R* delta).
-inline void hertz_normal(double e_star, double r_star, double delta, double& fn, double& sn) {
-  const double a = std::sqrt(r_star * delta);  // contact radius
+// Hertz normal force (2.11) f_n = 4/3 E* sqrt(R*) delta^1.5 and stiffness S_n = 2 E* a.
+inline void hertz_normal(double e_star, double a, double delta, double& fn, double& sn) {
   sn = 2.0 * e_star * a;
-  fn = (2.0 / 3.0) * sn * delta;  // = 4/3 E* sqrt(R*) delta^1.5
-}
-
-// Tsuji damping force (vector) opposing the relative velocity component v; beta <= 0.
-inline Vec3 tsuji_damping(double beta, double stiffness, double m_star, const Vec3& v) {
-  return v * (kTsujiPrefactor * beta * std::sqrt(stiffness * m_star));
+  fn = (2.0 / 3.0) * sn * delta;
 }
 
 // Mindlin no-slip tangential spring with Coulomb limit mu * fn_limit. `spring` is the stored
-// tangential displacement of i relative to j; it is rotated into the current tangent plane,
-// advanced by v_t dt and rescaled when the contact slides. fn_limit is the elastic (Hertz)
-// normal force: it is never negative, and the friction impulse over an impact is then mu times
-// the normal impulse, as the impulse-level solutions (Thornton's oblique impact) assume. The
-// total force would include the attractive tail of the Tsuji damping at separation and give a
-// 3 % larger friction impulse at e = 0.5 (docs/theory.md).
-inline Vec3 mindlin_no_slip(const PairParams& p, double g_star, double r_star, double delta, double m_star,
-                            double fn_limit, const Vec3& n, const Vec3& vt, double dt, Vec3& spring) {
-  // keep the spring in the tangent plane with its length unchanged
+// tangential displacement of i relative to j; it is rotated into the current tangent plane
+// (length kept), advanced by v_t dt and rescaled when the contact slides. S_t = 8 G* a
+// (eq. 2.19); the Tsuji damping coefficient c_t = damp sqrt(S_t m*) is passed in.
+// fn_limit is the elastic (Hertz) normal force: it is never negative, and the friction
+// impulse over an impact is then mu times the normal impulse, as the impulse-level solutions
+// (Thornton's oblique impact) assume. The total force would include the attractive tail of
+// the Tsuji damping at separation and give a 3 % larger friction impulse at e = 0.5
+// (docs/theory.md).
+inline Vec3 mindlin_no_slip(double mu, double st, double ct, double fn_limit, const Vec3& n, const Vec3& vt,
+                            double dt, Vec3& spring) {
+  // written without branches (selects only) so that the pair loop vectorises
   const double s2 = norm2(spring);
-  if (s2 > 0) {
-    Vec3 s = spring - n * dot(spring, n);
-    const double s2n = norm2(s);
-    spring = s2n > 0 ? s * std::sqrt(s2 / s2n) : Vec3{};
-  }
-  spring += vt * dt;
-  const double st = 8.0 * g_star * std::sqrt(r_star * delta);  // k_t, eq. 2.19
-  Vec3 ft = spring * (-st) + tsuji_damping(p.beta, st, m_star, vt);
-  const double limit = p.friction * fn_limit;
+  const double sn = dot(spring, n);
+  const Vec3 s = spring - n * sn;
+  const double s2n = norm2(s);
+  const double keep = s2n > 0 ? std::sqrt(s2 / s2n) : 0.0;
+  spring = s * keep + vt * dt;
+  Vec3 ft = spring * (-st) + vt * ct;
+  const double limit = mu * fn_limit;
   const double f2 = norm2(ft);
-  if (f2 > limit * limit) {
-    const double fmag = std::sqrt(f2);
-    ft = fmag > 0 ? ft * (limit / fmag) : Vec3{};
-    spring = ft * (-1.0 / st);
-  }
+  const bool slides = f2 > limit * limit;
+  const double scale = slides ? limit / std::sqrt(f2) : 1.0;
+  ft *= scale;
+  const double inv_st = st > 0 ? -1.0 / st : 0.0;
+  spring = slides ? ft * inv_st : spring;
   return ft;
 }
 
@@ -102,26 +94,34 @@ inline void rolling_cdt(const PairParams& p, double fn, const ContactGeom& g, bo
 
 // --- composed law --------------------------------------------------------------------------
 
-inline ContactOut contact_force(const PairParams& p, const ContactGeom& g, double dt, Vec3& spring,
-                                bool j_is_particle) {
-  ContactOut out{};
-  double fn = 0, sn = 0;
-  hertz_normal(p.e_star, g.r_star, g.delta, fn, sn);
+// Normal (Hertz + Tsuji damping) and tangential (Mindlin no-slip + Coulomb) parts, without
+// branches so the pair loop vectorises. delta = 0 gives zero force and clears the spring.
+inline ContactOut hertz_mindlin(const PairParams& p, const ContactGeom& g, double dt, Vec3& spring) {
+  ContactOut out;
+  const double a = std::sqrt(g.r_star * g.delta);
+  double fn, sn;
+  hertz_normal(p.e_star, a, g.delta, fn, sn);
   const double vn = dot(g.v_rel, g.n);
-  const double fn_total = fn + kTsujiPrefactor * p.beta * std::sqrt(sn * g.m_star) * vn;
+  const double cn = p.damp * std::sqrt(sn * g.m_star);  // Tsuji normal damping coefficient (< 0)
+  const double fn_total = g.delta > 0 ? fn + cn * vn : 0.0;
   const Vec3 vt = g.v_rel - g.n * vn;
-  Vec3 ft;
-  switch (p.tangential) {
-    case TangentialModel::MindlinNoSlip:
-      ft = mindlin_no_slip(p, p.g_star, g.r_star, g.delta, g.m_star, fn, g.n, vt, dt, spring);
-      break;
-  }
+  const Vec3 ft = mindlin_no_slip(p.friction, 8.0 * p.g_star * a, cn * p.st_over_sn_sqrt, fn, g.n, vt, dt, spring);
+  spring = g.delta > 0 ? spring : Vec3{};
   out.force = g.n * fn_total + ft;
   out.fn_elastic = fn;
   // tangential force acts at the contact point: arm from i's centre is -arm_i n
-  out.torque_i = cross(g.n * (-g.arm_i), ft);
-  out.torque_j = cross(g.n * g.arm_j, -ft);
-  rolling_cdt(p, fn, g, j_is_particle, out.torque_i, out.torque_j);
+  const Vec3 nxf = cross(g.n, ft);
+  out.torque_i = nxf * (-g.arm_i);
+  out.torque_j = nxf * (-g.arm_j);
+  return out;
+}
+
+// The full law of a pair: Hertz-Mindlin plus rolling friction. New tangential or rolling
+// sub-models (HMD, HMT) are selected per pair type here and in the pair loop's kernel choice.
+inline ContactOut contact_force(const PairParams& p, const ContactGeom& g, double dt, Vec3& spring,
+                                bool j_is_particle) {
+  ContactOut out = hertz_mindlin(p, g, dt, spring);
+  rolling_cdt(p, out.fn_elastic, g, j_is_particle, out.torque_i, out.torque_j);
   return out;
 }
 

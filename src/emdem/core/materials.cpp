@@ -40,6 +40,7 @@ double tsuji_beta(double e) {
 
 void MaterialTable::finalize() {
   const int n = size();
+  any_rolling_ = false;
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b) {
       PairParams& p = pairs_[a * n + b];
@@ -53,6 +54,9 @@ void MaterialTable::finalize() {
       const double gb = B.youngs_modulus / (2 * (1 + B.poisson_ratio));
       p.g_star = 1.0 / ((2 - A.poisson_ratio) / ga + (2 - B.poisson_ratio) / gb);
       p.beta = tsuji_beta(p.restitution);
+      p.damp = 1.8257418583505538 * p.beta;  // 2 sqrt(5/6) beta
+      p.st_over_sn_sqrt = std::sqrt(4 * p.g_star / p.e_star);
+      any_rolling_ = any_rolling_ || p.rolling != RollingModel::None;
     }
 }
 

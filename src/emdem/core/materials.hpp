@@ -28,6 +28,8 @@ struct PairParams {
   double e_star = 0;  // effective Young's modulus, eq. 2.9
   double g_star = 0;  // effective shear modulus, eq. 2.15
   double beta = 0;    // Tsuji damping ratio from e
+  double damp = 0;    // 2 sqrt(5/6) beta: damping force = damp sqrt(S m*) v
+  double st_over_sn_sqrt = 0;  // sqrt(S_t / S_n) = sqrt(4 G* / E*)
 };
 
 class MaterialTable {
@@ -42,10 +44,12 @@ class MaterialTable {
   bool pair_defined(int a, int b) const { return pairs_[a * size() + b].defined; }
   // Computes the derived constants of every defined pair. Call after all materials and pairs.
   void finalize();
+  bool any_rolling() const { return any_rolling_; }
 
  private:
   std::vector<Material> mats_;
   std::vector<PairParams> pairs_;
+  bool any_rolling_ = false;
 };
 
 double tsuji_beta(double restitution);

@@ -8,11 +8,6 @@
 
 namespace emdem {
 
-std::uint32_t PairList::first_of(std::uint32_t pair) const {
-  auto it = std::upper_bound(row.begin(), row.end(), pair);
-  return static_cast<std::uint32_t>(it - row.begin() - 1);
-}
-
 void PairList::build_transpose(std::size_t n) {
   in_row.assign(n + 1, 0);
   for (std::uint32_t jj : j) ++in_row[jj + 1];
@@ -20,6 +15,9 @@ void PairList::build_transpose(std::size_t n) {
   in_pair.resize(j.size());
   std::vector<std::uint32_t> fill(in_row.begin(), in_row.end() - 1);
   for (std::uint32_t pr = 0; pr < j.size(); ++pr) in_pair[fill[j[pr]]++] = pr;
+  i.resize(j.size());
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::uint32_t k = row[a]; k < row[a + 1]; ++k) i[k] = static_cast<std::uint32_t>(a);
 }
 
 void CellGrid::setup(const Domain& d, double cell, std::size_t n_particles) {
@@ -109,7 +107,7 @@ void build_pairs(const CellGrid& grid, const Particles& p, const Domain& d, doub
 #pragma omp parallel
   {
     std::vector<int> nb;
-#pragma omp for schedule(dynamic, 64)
+#pragma omp for schedule(static)
     for (int c = 0; c < grid.count(); ++c) {
       if (grid.start(c) == grid.end(c)) continue;
       grid.neighbours(c, nb);

@@ -17,9 +17,9 @@ struct PairList {
   std::vector<std::uint32_t> j;       // partner slot, j > i
   std::vector<Vec3> spring;           // tangential displacement of i relative to j
   std::vector<std::uint32_t> in_row{0}, in_pair;  // transpose: pairs where slot k is the j side
+  std::vector<std::uint32_t> i;       // first slot of each pair (derived from row)
   std::size_t size() const { return j.size(); }
-  std::uint32_t first_of(std::uint32_t pair) const;  // i of a pair (binary search on row)
-  void build_transpose(std::size_t n);
+  void build_transpose(std::size_t n);  // fills in_row, in_pair and i
 };
 
 class CellGrid {

@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include <omp.h>
+
 #include "emdem/contact/hertz_mindlin.hpp"
 
 namespace emdem {
@@ -90,7 +92,7 @@ void Stepper::build_wall_contacts(const std::vector<std::uint32_t>& perm, std::s
     std::int32_t tri;
   };
   std::vector<std::vector<Entry>> rows(n);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const double reach = p.r[i] + w_.skin;
     WallHit hit;
@@ -238,51 +240,108 @@ void Stepper::wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t) {
   }
 }
 
+namespace {
+
+// Hertz-Mindlin force of the listed pairs [k0, k1), flat over the pairs and free of branches,
+// so the compiler vectorises it (gathers for the particle data); a pair that does not touch
+// gets delta = 0 and zero output.
+struct PairKernelArgs {
+  const Vec3 *x, *v, *w;
+  const double *r, *m;
+  const int* mat;
+  const std::uint32_t *pi, *pj;
+  Vec3* spring;
+  const PairParams* table;
+  int nm;
+  Vec3 *f_out, *ti_out, *tj_out;
+  double* fn_out;
+};
+
+// Every array a restrict-qualified parameter: GCC only then trusts that the gathers of
+// particle data do not alias the stores of results.
+template <bool Periodic>
+void pair_range(const Vec3* __restrict x, const Vec3* __restrict v, const Vec3* __restrict w,
+                const double* __restrict r, const double* __restrict m, const int* __restrict mat,
+                const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj, Vec3* __restrict spring,
+                const PairParams* __restrict table, int nm, Vec3* __restrict f_out, Vec3* __restrict ti_out,
+                Vec3* __restrict tj_out, double* __restrict fn_out, const Domain& dom, double dt, std::size_t k0,
+                std::size_t k1) {
+#pragma GCC ivdep
+  for (std::size_t k = k0; k < k1; ++k) {
+    const std::uint32_t i = pi[k], j = pj[k];
+    Vec3 dx = x[i] - x[j];
+    if constexpr (Periodic) dx = dom.min_image(dx);
+    const double d2 = norm2(dx);
+    const double ri = r[i], rj = r[j], rs = ri + rj;
+    const double mi = m[i], mj = m[j];
+    const double d = std::sqrt(d2) + 1e-300;
+    const double inv = 1.0 / (d * rs * (mi + mj));  // one division for 1/d, R* and m*
+    ContactGeom g;
+    g.n = dx * (rs * (mi + mj) * inv);
+    g.delta = d2 < rs * rs ? rs - d : 0.0;
+    g.arm_i = ri - 0.5 * g.delta;
+    g.arm_j = rj - 0.5 * g.delta;
+    g.r_star = ri * rj * (mi + mj) * d * inv;
+    g.m_star = mi * mj * rs * d * inv;
+    g.v_rel = (v[i] + cross(w[i], g.n * (-g.arm_i))) - (v[j] + cross(w[j], g.n * g.arm_j));
+    Vec3 s{spring[k].x, spring[k].y, spring[k].z};
+    const ContactOut out = hertz_mindlin(table[mat[i] * nm + mat[j]], g, dt, s);
+    // component stores: aggregate copies stop GCC's vectoriser
+    spring[k].x = s.x; spring[k].y = s.y; spring[k].z = s.z;
+    f_out[k].x = out.force.x; f_out[k].y = out.force.y; f_out[k].z = out.force.z;
+    ti_out[k].x = out.torque_i.x; ti_out[k].y = out.torque_i.y; ti_out[k].z = out.torque_i.z;
+    tj_out[k].x = out.torque_j.x; tj_out[k].y = out.torque_j.y; tj_out[k].z = out.torque_j.z;
+    fn_out[k] = out.fn_elastic;
+  }
+}
+
+template <bool Periodic>
+void pair_kernel(const PairKernelArgs& a, const Domain& dom, double dt, std::size_t np) {
+#pragma omp parallel
+  {
+    // equal static blocks: results do not depend on the split (each pair is independent)
+    const std::size_t nt = omp_get_num_threads(), t = omp_get_thread_num();
+    pair_range<Periodic>(a.x, a.v, a.w, a.r, a.m, a.mat, a.pi, a.pj, a.spring, a.table, a.nm, a.f_out, a.ti_out,
+                         a.tj_out, a.fn_out, dom, dt, np * t / nt, np * (t + 1) / nt);
+  }
+}
+
+}  // namespace
+
 void Stepper::compute_forces() {
   Particles& p = w_.p;
   const std::size_t n = p.size();
   const double dt = w_.dt;
-  const bool per = w_.domain.any_periodic();
   const MaterialTable& mt = w_.materials;
-
-#pragma omp parallel for schedule(dynamic, 128)
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 xi = p.x[i];
-    const double ri = p.r[i];
-    for (std::uint32_t k = pairs.row[i]; k < pairs.row[i + 1]; ++k) {
-      const std::uint32_t j = pairs.j[k];
-      Vec3 dx = xi - p.x[j];
-      if (per) dx = w_.domain.min_image(dx);
-      const double d2 = norm2(dx);
-      const double rs = ri + p.r[j];
-      if (d2 >= rs * rs) {
-        pairs.spring[k] = Vec3{};
-        pf[k] = pti[k] = ptj[k] = Vec3{};
-        pfn[k] = 0;
-        continue;
-      }
-      const double d = std::sqrt(d2);
+  const PairKernelArgs args{p.x.data(), p.v.data(), p.w.data(), p.r.data(), p.m.data(), p.mat.data(),
+                            pairs.i.data(), pairs.j.data(), pairs.spring.data(), &mt.pair(0, 0), mt.size(),
+                            pf.data(), pti.data(), ptj.data(), pfn.data()};
+  if (w_.domain.any_periodic())
+    pair_kernel<true>(args, w_.domain, dt, pairs.size());
+  else
+    pair_kernel<false>(args, w_.domain, dt, pairs.size());
+  if (mt.any_rolling()) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      if (pfn[k] <= 0) continue;
+      const std::uint32_t i = pairs.i[k], j = pairs.j[k];
+      const PairParams& pp = mt.pair(p.mat[i], p.mat[j]);
+      if (pp.rolling == RollingModel::None) continue;
+      Vec3 dx = w_.domain.min_image(p.x[i] - p.x[j]);
+      const double d = norm(dx), delta = p.r[i] + p.r[j] - d;
       ContactGeom g;
-      g.n = dx / d;
-      g.delta = rs - d;
-      g.arm_i = ri - 0.5 * g.delta;
-      g.arm_j = p.r[j] - 0.5 * g.delta;
-      g.r_star = ri * p.r[j] / rs;
-      g.m_star = p.m[i] * p.m[j] / (p.m[i] + p.m[j]);
-      g.v_rel = (p.v[i] + cross(p.w[i], g.n * (-g.arm_i))) - (p.v[j] + cross(p.w[j], g.n * g.arm_j));
+      g.arm_i = p.r[i] - 0.5 * delta;
+      g.arm_j = p.r[j] - 0.5 * delta;
+      g.r_star = p.r[i] * p.r[j] / (p.r[i] + p.r[j]);
       g.w_i = p.w[i];
       g.w_j = p.w[j];
-      const ContactOut out = contact_force(mt.pair(p.mat[i], p.mat[j]), g, dt, pairs.spring[k], true);
-      pf[k] = out.force;
-      pti[k] = out.torque_i;
-      ptj[k] = out.torque_j;
-      pfn[k] = out.fn_elastic;
+      rolling_cdt(pp, pfn[k], g, true, pti[k], ptj[k]);
     }
   }
 
   const Vec3 gravity = w_.gravity;
   const double alpha = w_.local_damping;
-#pragma omp parallel for schedule(dynamic, 128)
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f = gravity * p.m[i];
     Vec3 t;
