@@ -28,15 +28,6 @@ void Stepper::setup() {
   compute_forces();
 }
 
-bool Stepper::needs_rebuild() const {
-  const std::size_t n = w_.p.size();
-  double m2 = 0;
-#pragma omp parallel for reduction(max : m2) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) m2 = std::max(m2, norm2(w_.p.x[i] - x_ref[i]));
-  const double m = std::sqrt(m2);
-  return 2 * m > w_.skin || m + wall_travel > w_.skin;
-}
-
 void Stepper::rebuild() {
   Particles& p = w_.p;
   const std::size_t old_n = p.size();
@@ -308,7 +299,7 @@ void pair_kernel(const PairKernelArgs& a, const Domain& dom, double dt, std::siz
 
 }  // namespace
 
-void Stepper::compute_forces() {
+void Stepper::compute_forces(double kick) {
   Particles& p = w_.p;
   const std::size_t n = p.size();
   const double dt = w_.dt;
@@ -365,6 +356,10 @@ void Stepper::compute_forces() {
     }
     p.f[i] = f;
     p.t[i] = t;
+    if (kick > 0) {  // second half of velocity Verlet, fused to save a pass over the particles
+      p.v[i] += f * (kick * p.inv_m[i]);
+      p.w[i] += t * (kick * p.inv_i[i]);
+    }
   }
 
   for (Wall& wall : w_.walls) {
@@ -383,11 +378,14 @@ void Stepper::step() {
   Particles& p = w_.p;
   const std::size_t n = p.size();
   const double dt = w_.dt, h = 0.5 * dt;
-#pragma omp parallel for schedule(static)
+  // first half kick and drift, with the largest displacement since the last rebuild
+  double m2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : m2)
   for (std::size_t i = 0; i < n; ++i) {
     p.v[i] += p.f[i] * (h * p.inv_m[i]);
     p.w[i] += p.t[i] * (h * p.inv_i[i]);
     p.x[i] += p.v[i] * dt;
+    m2 = std::max(m2, norm2(p.x[i] - x_ref[i]));
   }
   for (Wall& wall : w_.walls) {
     wall.advance(dt);
@@ -395,14 +393,10 @@ void Stepper::step() {
   }
   w_.time += dt;
   ++w_.step;
-  if (needs_rebuild()) rebuild();
-  compute_forces();
-  const std::size_t n2 = p.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n2; ++i) {
-    p.v[i] += p.f[i] * (h * p.inv_m[i]);
-    p.w[i] += p.t[i] * (h * p.inv_i[i]);
-  }
+  // a pair can close by twice the largest displacement; a wall contact by displacement + wall travel
+  const double disp = std::sqrt(m2);
+  if (2 * disp > w_.skin || disp + wall_travel > w_.skin) rebuild();
+  compute_forces(h);
   for (Wall& wall : w_.walls) {
     if (!wall.motion.servo) continue;
     const Vec3 d = wall.motion.servo_direction;

@@ -31,7 +31,8 @@ class Stepper {
   void step();
   // Neighbour rebuild now (also used after restoring a checkpoint without a stored list).
   void rebuild();
-  void compute_forces();
+  // Forces and torques on every particle and wall; with kick > 0 also v += kick f/m (and w).
+  void compute_forces(double kick = 0);
 
   std::size_t pair_contacts() const;   // touching particle pairs
   std::size_t wall_contacts() const;   // touching particle-wall contacts
@@ -54,7 +55,6 @@ class Stepper {
  private:
   void build_wall_contacts(const std::vector<std::uint32_t>& perm, std::size_t old_n);
   void wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t);
-  bool needs_rebuild() const;
   void compute_extent();  // farthest domain corner from any wall axis (rotation travel)
   World& w_;
   CellGrid grid_;
