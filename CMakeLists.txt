@@ -19,11 +19,12 @@ find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 file(GLOB_RECURSE EMDEM_SOURCES CONFIGURE_DEPENDS src/emdem/*.cpp)
 add_library(emdem_core STATIC ${EMDEM_SOURCES})
 target_include_directories(emdem_core PUBLIC src)
-target_link_libraries(emdem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt tomlplusplus::tomlplusplus)
+target_link_libraries(emdem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt tomlplusplus::tomlplusplus Eigen3::Eigen)
 
 add_executable(emdem apps/emdem/main.cpp)
 target_link_libraries(emdem PRIVATE emdem_core CLI11::CLI11)

@@ -25,6 +25,11 @@ int main(int argc, char** argv) {
   std::string check_file;
   check->add_option("case", check_file, "case file (TOML)")->required();
 
+  auto* netcmd = app.add_subcommand("network", "solve the resistor network of a case's initial state or of a checkpoint");
+  std::string net_input, net_export;
+  netcmd->add_option("input", net_input, "case file (TOML) or checkpoint_*.bin")->required();
+  netcmd->add_option("--export", net_export, "write conductance.mtx, rhs.mtx, nodes.csv and potentials.csv here");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -38,6 +43,7 @@ int main(int argc, char** argv) {
                  c.world.dt / c.world.rayleigh_step(), c.steps);
       return 0;
     }
+    if (*netcmd) return emdem::network_command(net_input, net_export);
     emdem::RunOptions opt;
     opt.out_dir = out;
     opt.threads = threads;

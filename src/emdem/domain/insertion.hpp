@@ -14,6 +14,7 @@ struct Region {
   Vec3 base;            // cylinder: centre of the bottom face; axis is +z
   double radius = 0, height = 0;
   bool contains_sphere(const Vec3& c, double r) const;
+  bool contains(const Vec3& c) const { return contains_sphere(c, 0.0); }
   Vec3 sample(Rng& rng) const;  // uniform point inside
   void bounds(Vec3& lo_out, Vec3& hi_out) const;
 };

@@ -1,5 +1,6 @@
 #include "emdem/io/case.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -304,6 +305,47 @@ void read_walls(const Section& top, const std::string& path, World& w) {
   }
 }
 
+void read_electric(const Section& top, Case& c) {
+  if (!top.has("electric")) return;
+  Section e = top.sub("electric");
+  ElectricSettings& es = c.electric;
+  es.enabled = true;
+  std::vector<std::pair<std::string, Region>> sets;
+  for (const Section& ps : e.tables("particle_sets")) {
+    const std::string name = ps.str("name");
+    sets.emplace_back(name, read_region(ps.sub("region")));
+    ps.finish();
+  }
+  auto electrode = [&](const std::string& key) {
+    Electrode el;
+    el.name = e.str(key);
+    for (std::size_t k = 0; k < c.world.walls.size(); ++k)
+      if (c.world.walls[k].name == el.name) el.wall = static_cast<int>(k);
+    if (el.wall < 0) {
+      auto it = std::find_if(sets.begin(), sets.end(), [&](const auto& s2) { return s2.first == el.name; });
+      if (it == sets.end())
+        throw e.error(key, "'" + el.name + "' is neither a wall nor a particle set",
+                      "name a [[walls]] entry or an [[electric.particle_sets]] entry");
+      el.region = it->second;
+    }
+    return el;
+  };
+  es.source = electrode("source");
+  es.sink = electrode("sink");
+  if (es.source.name == es.sink.name) throw e.error("sink", "is the same electrode as source", "name two different electrodes");
+  const std::string mode = e.choice("mode", {"voltage", "current"});
+  es.mode = mode == "voltage" ? ElectricSettings::Mode::Voltage : ElectricSettings::Mode::Current;
+  es.value = mode == "voltage" ? positive(e, "voltage", dims::voltage) : positive(e, "current", dims::current);
+  es.solver = e.choice("solver", {"direct", "cg"}, "direct") == "direct" ? ElectricSettings::Solver::Direct
+                                                                         : ElectricSettings::Solver::CG;
+  es.tolerance = e.number("tolerance", 1e-12);
+  require(es.tolerance > 0 && es.tolerance < 1, e, "tolerance", "must be in (0, 1)", "use e.g. 1e-12");
+  const double iv = e.quantity("interval", dims::time, 0.0);
+  require(iv >= 0, e, "interval", "must be >= 0", "give a time, or leave it out to solve at output times");
+  es.every = iv > 0 ? std::max<std::int64_t>(1, std::llround(iv / c.world.dt)) : 0;
+  e.finish();
+}
+
 std::int64_t every(const Section& s, const std::string& key, double dt, std::optional<double> def) {
   const double t = s.quantity(key, dims::time, def);
   if (t <= 0) return 0;
@@ -391,6 +433,7 @@ Case parse_case(const std::string& text, const std::string& path) {
   require(w.skin > 0 || w.p.size() == 0, sim, "skin", "must be positive", "use e.g. 10 % of the largest diameter");
   sim.finish();
 
+  read_electric(top, c);
   Section out = top.has("output") ? top.sub("output") : Section(nullptr, "output", path, 1);
   c.output.directory = out.str("directory", "out/" + c.name);
   const double dtt = w.dt > 0 ? w.dt : 1;

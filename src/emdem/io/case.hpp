@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "emdem/electric/network.hpp"
 #include "emdem/solver/world.hpp"
 
 namespace emdem {
@@ -23,6 +24,7 @@ struct Case {
   std::int64_t steps = 0;  // total steps of the run (from step 0)
   std::uint64_t seed = 1;
   OutputSettings output;
+  ElectricSettings electric;
 };
 
 // Reads and validates a case file and builds its world (a restart rebuilds it from the text

@@ -35,12 +35,14 @@ void atomic_write(const std::string& path, const std::string& content) {
 
 // ---------------------------------------------------------------------------------- series
 
-SeriesWriter::SeriesWriter(std::string path, const World& w) : path_(std::move(path)) {
+SeriesWriter::SeriesWriter(std::string path, const World& w, bool electric)
+    : path_(std::move(path)), electric_(electric) {
   header_ = "time_s,step,kinetic_energy_J,translational_energy_J,contacts,pair_contacts,wall_contacts,particles";
   for (const Wall& wl : w.walls) {
     for (const char* c : {"fx_N", "fy_N", "fz_N", "tx_Nm", "ty_Nm", "tz_Nm", "dx_m", "dy_m", "dz_m"})
       header_ += "," + wl.name + "_" + c;
   }
+  if (electric_) header_ += ",resistance_ohm,current_A,voltage_V,conducting_particles,branches,kirchhoff_error";
   header_ += "\n";
 }
 
@@ -62,7 +64,7 @@ void SeriesWriter::open(bool resume, std::int64_t up_to_step) {
   atomic_write(path_, content);
 }
 
-void SeriesWriter::write(const World& w, const Stepper& s) {
+void SeriesWriter::write(const World& w, const Stepper& s, const NetworkResult* net) {
   const std::size_t pc = s.pair_contacts(), wcn = s.wall_contacts();
   std::string row = fmt::format("{:.9e},{},{:.9e},{:.9e},{},{},{},{}", w.time, w.step, s.kinetic_energy(),
                                 s.translational_energy(), pc + wcn, pc,
@@ -70,6 +72,13 @@ void SeriesWriter::write(const World& w, const Stepper& s) {
   for (const Wall& wl : w.walls)
     row += fmt::format(",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}", wl.force.x, wl.force.y,
                        wl.force.z, wl.torque.x, wl.torque.y, wl.torque.z, wl.disp.x, wl.disp.y, wl.disp.z);
+  if (electric_) {
+    if (net && net->solved)
+      row += fmt::format(",{:.12e},{:.12e},{:.12e},{},{},{:.3e}", net->resistance, net->current, net->voltage, net->active,
+                         net->branches.size(), net->kirchhoff_error);
+    else
+      row += ",nan,nan,nan,0,0,nan";
+  }
   row += "\n";
   const int fd = ::open(path_.c_str(), O_WRONLY | O_APPEND);
   if (fd < 0) throw Error(path_, "cannot append to series file", "check the output directory");
@@ -163,7 +172,7 @@ std::string pvd(const std::vector<std::pair<double, std::string>>& items) {
 
 }  // namespace
 
-void VtkWriter::write(const World& w, std::int64_t index) {
+void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* net) {
   const Particles& p = w.p;
   const std::size_t n = p.size();
   std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
@@ -186,6 +195,17 @@ void VtkWriter::write(const World& w, std::int64_t index) {
   data_array(s, "velocity", 3, vec_values(p.v));
   data_array(s, "angular_velocity", 3, vec_values(p.w));
   data_array(s, "force", 3, vec_values(p.f));
+  if (net && net->solved) {
+    std::string v;
+    for (double x : net->potential) v += fmt::format("{:.12g} ", x);
+    data_array(s, "potential_V", 1, v);
+    v.clear();
+    for (double x : net->particle_current) v += fmt::format("{:.9g} ", x);
+    data_array(s, "current_A", 1, v);
+    v.clear();
+    for (auto x : net->electroactive) v += fmt::format("{} ", static_cast<int>(x));
+    data_array(s, "electroactive", 1, v, "UInt8");
+  }
   s += "      </PointData>\n      <Verts>\n";
   {
     std::string c, o;
@@ -235,17 +255,51 @@ void VtkWriter::write(const World& w, std::int64_t index) {
 
   particles_.emplace_back(w.time, pname);
   walls_.emplace_back(w.time, wname);
+  if (net && net->solved) {
+    std::vector<Vec3> bp;
+    for (const Branch& b : net->branches) {
+      bp.push_back(b.pa);
+      bp.push_back(b.pb);
+    }
+    const std::size_t nb = net->branches.size();
+    std::string bs = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+                     "  <PolyData>\n";
+    bs += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfLines=\"{}\">\n      <Points>\n", 2 * nb, nb);
+    data_array(bs, "Points", 3, vec_values(bp));
+    bs += "      </Points>\n      <CellData Scalars=\"current_A\">\n";
+    std::string cur, fnv, g, c, o;
+    for (std::size_t k = 0; k < nb; ++k) {
+      cur += fmt::format("{:.9g} ", std::fabs(net->branches[k].current));
+      fnv += fmt::format("{:.9g} ", net->branches[k].fn);
+      g += fmt::format("{:.9g} ", net->branches[k].conductance);
+      c += fmt::format("{} {} ", 2 * k, 2 * k + 1);
+      o += fmt::format("{} ", 2 * (k + 1));
+    }
+    data_array(bs, "current_A", 1, cur);
+    data_array(bs, "normal_force_N", 1, fnv);
+    data_array(bs, "conductance_S", 1, g);
+    bs += "      </CellData>\n      <Lines>\n";
+    data_array(bs, "connectivity", 1, c, "Int64");
+    data_array(bs, "offsets", 1, o, "Int64");
+    bs += "      </Lines>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+    const std::string bname = fmt::format("branches_{:09d}.vtp", index);
+    atomic_write((fs::path(dir_) / bname).string(), bs);
+    branches_.emplace_back(w.time, bname);
+    atomic_write((fs::path(dir_) / fmt::format("electroactivity_{:09d}.csv", index)).string(), electroactivity_csv(w, *net));
+  }
   write_collections();
 }
 
 void VtkWriter::write_collections() {
   atomic_write((fs::path(dir_) / "particles.pvd").string(), pvd(particles_));
   atomic_write((fs::path(dir_) / "walls.pvd").string(), pvd(walls_));
+  if (!branches_.empty()) atomic_write((fs::path(dir_) / "branches.pvd").string(), pvd(branches_));
 }
 
 void VtkWriter::resume(const World& w, std::int64_t up_to_step) {
   particles_.clear();
   walls_.clear();
+  branches_.clear();
   std::vector<std::int64_t> steps;
   if (fs::exists(dir_))
     for (const auto& e : fs::directory_iterator(dir_)) {
@@ -259,6 +313,8 @@ void VtkWriter::resume(const World& w, std::int64_t up_to_step) {
   for (auto st : steps) {
     particles_.emplace_back(st * w.dt, fmt::format("particles_{:09d}.vtp", st));
     walls_.emplace_back(st * w.dt, fmt::format("walls_{:09d}.vtp", st));
+    const std::string b = fmt::format("branches_{:09d}.vtp", st);
+    if (fs::exists(fs::path(dir_) / b)) branches_.emplace_back(st * w.dt, b);
   }
   write_collections();
 }

@@ -17,28 +17,32 @@ void atomic_write(const std::string& path, const std::string& content);
 // every complete row. Columns are named with their units.
 class SeriesWriter {
  public:
-  SeriesWriter(std::string path, const World& w);
+  // With electric = true the rows carry the network columns (resistance_ohm, current_A, ...).
+  SeriesWriter(std::string path, const World& w, bool electric = false);
   // Starts a new file, or (restart) keeps the rows up to and including `up_to_step`.
   void open(bool resume, std::int64_t up_to_step);
-  void write(const World& w, const Stepper& s);
+  void write(const World& w, const Stepper& s, const NetworkResult* net = nullptr);
   const std::string& path() const { return path_; }
 
  private:
   std::string path_;
   std::string header_;
+  bool electric_;
 };
 
 class VtkWriter {
  public:
   explicit VtkWriter(std::string dir) : dir_(std::move(dir)) {}
-  void write(const World& w, std::int64_t index);
+  // Particles and walls; with a network result also node potentials and particle currents,
+  // the branches as lines (current, normal force) and the electroactivity CSV.
+  void write(const World& w, std::int64_t index, const NetworkResult* net = nullptr);
   // On restart: forget snapshots after `up_to_step`.
   void resume(const World& w, std::int64_t up_to_step);
 
  private:
   void write_collections();
   std::string dir_;
-  std::vector<std::pair<double, std::string>> particles_, walls_;
+  std::vector<std::pair<double, std::string>> particles_, walls_, branches_;
 };
 
 // Checkpoint: the case text, the full mechanical state and the neighbour data (with contact

@@ -8,6 +8,8 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include "emdem/core/error.hpp"
+#include "emdem/electric/network.hpp"
 #include "emdem/io/output.hpp"
 #include "emdem/solver/stepper.hpp"
 
@@ -45,14 +47,24 @@ class Progress {
 
 RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const RunOptions& opt) {
   World& w = c.world;
-  SeriesWriter series((fs::path(dir) / "series.csv").string(), w);
+  SeriesWriter series((fs::path(dir) / "series.csv").string(), w, c.electric.enabled);
+  Network network(c.electric);
+  NetworkResult net;
+  // the network is solved every `every` steps, or at output times when that is 0
+  auto solve_if = [&](bool output_now) {
+    if (!c.electric.enabled) return;
+    const bool due = c.electric.every > 0 ? w.step % c.electric.every == 0 : output_now;
+    if (due) net = network.solve(w, s);
+  };
+  const NetworkResult* netp = c.electric.enabled ? &net : nullptr;
   VtkWriter vtk(dir);
   series.open(resumed, w.step);
   if (resumed) {
     vtk.resume(w, w.step);
   } else {
-    series.write(w, s);
-    if (c.output.vtk_every > 0) vtk.write(w, w.step);
+    solve_if(true);
+    series.write(w, s, netp);
+    if (c.output.vtk_every > 0) vtk.write(w, w.step, netp);
   }
   RunSummary sum;
   sum.out_dir = dir;
@@ -66,8 +78,11 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   while (w.step < c.steps) {
     s.step();
     const auto st = w.step;
-    if (st % c.output.series_every == 0 || st == c.steps) series.write(w, s);
-    if (c.output.vtk_every > 0 && (st % c.output.vtk_every == 0 || st == c.steps)) vtk.write(w, st);
+    const bool row = st % c.output.series_every == 0 || st == c.steps;
+    const bool snap = c.output.vtk_every > 0 && (st % c.output.vtk_every == 0 || st == c.steps);
+    solve_if(row || snap);
+    if (row) series.write(w, s, netp);
+    if (snap) vtk.write(w, st, netp);
     if ((c.output.checkpoint_every > 0 && st % c.output.checkpoint_every == 0) || st == c.steps) checkpoint();
     prog.update(st, w.time);
   }
@@ -102,6 +117,34 @@ RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt) {
   const std::string dir =
       prepare_dir(opt.out_dir.empty() ? fs::path(checkpoint).parent_path().string() : opt.out_dir);
   return loop(c, s, dir, true, opt);
+}
+
+int network_command(const std::string& input, const std::string& export_dir) {
+  const bool ckpt = fs::path(input).extension() == ".bin";
+  Case c = ckpt ? read_checkpoint_case(input) : load_case(input);
+  if (!c.electric.enabled)
+    throw Error(input, "the case has no [electric] section", "add one naming source and sink electrodes (docs/cases.md)");
+  Stepper s(c.world);
+  if (ckpt) {
+    read_checkpoint_state(input, c, s);
+    s.compute_forces();  // contact forces of the stored state (the state itself is not continued)
+  } else {
+    s.setup();
+  }
+  Network net(c.electric);
+  const NetworkResult r = net.solve(c.world, s);
+  fmt::print("resistance_ohm = {:.12g}\ncurrent_A = {:.12g}\nvoltage_V = {:.12g}\nconducting_particles = {}\n"
+             "branches = {}\nkirchhoff_error = {:.3g}\n",
+             r.resistance, r.current, r.voltage, r.active, r.branches.size(), r.kirchhoff_error);
+  if (!export_dir.empty()) {
+    net.export_system(export_dir);
+    std::string pot = "particle_id,potential_V,current_A\n";
+    for (std::size_t i = 0; i < c.world.p.size(); ++i)
+      pot += fmt::format("{},{:.17g},{:.17g}\n", c.world.p.id[i], r.potential[i], r.particle_current[i]);
+    atomic_write((fs::path(export_dir) / "potentials.csv").string(), pot);
+    fmt::print("exported: {}/conductance.mtx, rhs.mtx, nodes.csv, potentials.csv\n", export_dir);
+  }
+  return 0;
 }
 
 }  // namespace emdem

@@ -24,5 +24,8 @@ struct RunSummary {
 RunSummary run_case(Case& c, const RunOptions& opt);
 // Continues from a checkpoint written by run_case, bit-identically.
 RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt);
+// `emdem network`: solves the network of a case's initial state (or a checkpoint's state),
+// prints the result and optionally exports the reduced system. Returns the exit code.
+int network_command(const std::string& input, const std::string& export_dir);
 
 }  // namespace emdem

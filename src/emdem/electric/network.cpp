@@ -1,0 +1,272 @@
+#include "emdem/electric/network.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <unordered_map>
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+#include <fmt/format.h>
+
+#include "emdem/core/error.hpp"
+#include "emdem/electric/resistance.hpp"
+#include "emdem/io/output.hpp"
+
+namespace emdem {
+
+namespace {
+
+struct UnionFind {
+  std::vector<std::uint32_t> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+}  // namespace
+
+NetworkResult Network::solve(const World& w, const Stepper& st) {
+  const Particles& p = w.p;
+  const std::size_t n = p.size();
+  const MaterialTable& mt = w.materials;
+  NetworkResult res;
+  res.solved = true;
+  res.potential.assign(n, 0.0);
+  res.particle_current.assign(n, 0.0);
+  res.electroactive.assign(n, 0);
+
+  // electrode membership of particle sets: 0 none, 1 source, 2 sink
+  std::vector<std::uint8_t> fixed(n, 0);
+  for (int e = 0; e < 2; ++e) {
+    const Electrode& el = e == 0 ? s_.source : s_.sink;
+    if (el.wall >= 0) continue;
+    for (std::size_t i = 0; i < n; ++i)
+      if (el.region.contains(p.x[i])) {
+        if (fixed[i] != 0)
+          throw Error("electric", "particle " + std::to_string(p.id[i]) + " lies in both electrode sets",
+                      "make the source and sink regions disjoint");
+        fixed[i] = static_cast<std::uint8_t>(e + 1);
+      }
+  }
+
+  // branches from touching contacts
+  for (std::size_t k = 0; k < st.pairs.size(); ++k) {
+    const double fn = st.pfn[k];
+    if (fn <= 0) continue;
+    const std::uint32_t i = st.pairs.i[k], j = st.pairs.j[k];
+    const Vec3 dx = w.domain.min_image(p.x[i] - p.x[j]);
+    const double L = norm(dx);
+    const PairParams& pp = mt.pair(p.mat[i], p.mat[j]);
+    const double R = branch_resistance_pp(mt[p.mat[i]].resistivity, mt[p.mat[j]].resistivity, p.r[i], p.r[j], L, fn,
+                                          pp.e_star);
+    res.branches.push_back({i, static_cast<std::int64_t>(j), 1.0 / R, fn, p.x[i], p.x[i] - dx});
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t q = st.wc.row[i]; q < st.wc.row[i + 1]; ++q) {
+      const double fn = st.wc.fn[q];
+      if (fn <= 0) continue;
+      const int wall = st.wc.wall[q];
+      const int e = wall == s_.source.wall ? 0 : (wall == s_.sink.wall ? 1 : -1);
+      if (e < 0) continue;  // walls other than the electrodes insulate
+      const int wm = w.walls[wall].material;
+      const double e_star = mt.pair(p.mat[i], wm).e_star;
+      // overlap from the Hertz law the force came from: fn = 4/3 E* sqrt(r) delta^1.5
+      const double delta = std::pow(3.0 * fn / (4.0 * e_star * std::sqrt(p.r[i])), 2.0 / 3.0);
+      const double R = branch_resistance_pw(mt[p.mat[i]].resistivity, mt[wm].resistivity, p.r[i], delta, fn, e_star);
+      res.branches.push_back({static_cast<std::uint32_t>(i), -1 - e, 1.0 / R, fn, p.x[i], st.wc.point[q]});
+    }
+
+  // connectivity: node n is the source, n + 1 the sink
+  UnionFind uf(n + 2);
+  auto node_of = [&](std::int64_t b) { return b >= 0 ? static_cast<std::uint32_t>(b) : static_cast<std::uint32_t>(n + (-1 - b)); };
+  for (std::size_t i = 0; i < n; ++i)
+    if (fixed[i]) uf.unite(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n + fixed[i] - 1));
+  for (const Branch& b : res.branches) uf.unite(b.a, node_of(b.b));
+  const std::uint32_t root = uf.find(static_cast<std::uint32_t>(n));
+  res.open = root != uf.find(static_cast<std::uint32_t>(n + 1));
+  node_id_.clear();
+  triplets_.clear();
+  rhs_.clear();
+  if (res.open) {
+    res.resistance = std::numeric_limits<double>::infinity();
+    res.current = s_.mode == ElectricSettings::Mode::Voltage ? 0.0 : s_.value;
+    res.voltage = s_.mode == ElectricSettings::Mode::Voltage ? s_.value : std::numeric_limits<double>::infinity();
+    return res;
+  }
+
+  // unknowns: active particles not held by an electrode
+  std::vector<std::int32_t> unknown(n, -1);
+  std::vector<double> known(n + 2, 0.0);  // unit-voltage solve: source 1 V, sink 0 V
+  known[n] = 1.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (uf.find(static_cast<std::uint32_t>(i)) != root) continue;
+    ++res.active;
+    if (fixed[i]) {
+      known[i] = fixed[i] == 1 ? 1.0 : 0.0;
+      continue;
+    }
+    unknown[i] = static_cast<std::int32_t>(node_id_.size());
+    node_id_.push_back(p.id[i]);
+  }
+  const std::size_t m = node_id_.size();
+  std::vector<double> diag(m, 0.0);
+  rhs_.assign(m, 0.0);
+  auto add_branch = [&](std::uint32_t a, std::uint32_t b, double g) {
+    const std::int32_t ua = a < n ? unknown[a] : -1, ub = b < n ? unknown[b] : -1;
+    if (ua >= 0) {
+      diag[ua] += g;
+      if (ub >= 0) triplets_.emplace_back(ua, ub, -g);
+      else rhs_[ua] += g * known[b];
+    }
+    if (ub >= 0) {
+      diag[ub] += g;
+      if (ua >= 0) triplets_.emplace_back(ub, ua, -g);
+      else rhs_[ub] += g * known[a];
+    }
+  };
+  for (const Branch& b : res.branches)
+    if (uf.find(b.a) == root) add_branch(b.a, node_of(b.b), b.conductance);
+  for (std::size_t k = 0; k < m; ++k) triplets_.emplace_back(static_cast<int>(k), static_cast<int>(k), diag[k]);
+
+  // symmetric diagonal scaling: unit diagonal whatever the conductance contrast
+  std::vector<double> scale(m);
+  for (std::size_t k = 0; k < m; ++k) scale[k] = 1.0 / std::sqrt(diag[k]);
+  Eigen::SparseMatrix<double> K(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+  {
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(triplets_.size());
+    for (const auto& [a, b, g] : triplets_) t.emplace_back(a, b, g * scale[a] * scale[b]);
+    K.setFromTriplets(t.begin(), t.end());
+  }
+  Eigen::VectorXd bvec(static_cast<Eigen::Index>(m)), y(static_cast<Eigen::Index>(m));
+  for (std::size_t k = 0; k < m; ++k) bvec[k] = rhs_[k] * scale[k];
+  if (m > 0) {
+    if (s_.solver == ElectricSettings::Solver::Direct) {
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(K);
+      if (ldlt.info() != Eigen::Success)
+        throw Error("electric", "factorisation of the conductance matrix failed", "report this case");
+      y = ldlt.solve(bvec);
+    } else {
+      Eigen::VectorXd guess = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m));
+      if (!last_ids_.empty()) {  // warm start from the previous potentials, matched by particle id
+        std::unordered_map<std::int64_t, double> prev;
+        for (std::size_t k = 0; k < last_ids_.size(); ++k) prev[last_ids_[k]] = last_solution_[k];
+        for (std::size_t k = 0; k < m; ++k) {
+          auto it = prev.find(node_id_[k]);
+          if (it != prev.end()) guess[k] = it->second / scale[k];
+        }
+      }
+      Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
+                               Eigen::IncompleteCholesky<double>> cg;
+      cg.setTolerance(s_.tolerance);
+      cg.setMaxIterations(static_cast<Eigen::Index>(10 * m + 100));
+      cg.compute(K);
+      y = cg.solveWithGuess(bvec, guess);
+      res.iterations = static_cast<int>(cg.iterations());
+      if (cg.info() != Eigen::Success)
+        throw Error("electric", fmt::format("CG did not converge in {} iterations (residual {:.3g})", cg.iterations(), cg.error()),
+                    "use solver = \"direct\" or a looser tolerance");
+    }
+  }
+  std::vector<double> V(n + 2, 0.0);
+  for (std::size_t i = 0; i < n; ++i) V[i] = unknown[i] >= 0 ? y[unknown[i]] * scale[unknown[i]] : known[i];
+  V[n] = 1.0;
+  V[n + 1] = 0.0;
+  last_ids_ = node_id_;
+  last_solution_.assign(m, 0.0);
+  for (std::size_t k = 0; k < m; ++k) last_solution_[k] = y[k] * scale[k];
+
+  // currents of the unit solve; the current leaving the source electrode sets the resistance
+  std::vector<double> net(n + 2, 0.0), through(n + 2, 0.0);  // per node: sum of leaving currents, of |I|
+  for (Branch& b : res.branches) {
+    if (uf.find(b.a) != root) continue;
+    const std::uint32_t nb = node_of(b.b);
+    b.current = b.conductance * (V[b.a] - V[nb]);
+    net[b.a] += b.current;
+    net[nb] -= b.current;
+    through[b.a] += std::fabs(b.current);
+    through[nb] += std::fabs(b.current);
+  }
+  double i_source = net[n], i_sink = -net[n + 1];
+  for (std::size_t i = 0; i < n; ++i) {
+    if (fixed[i] == 1) i_source += net[i];
+    if (fixed[i] == 2) i_sink -= net[i];
+  }
+  if (!(i_source > 0)) throw Error("electric", "no current leaves the source in a connected network", "report this case");
+  res.resistance = 1.0 / i_source;
+  if (std::fabs(i_source - i_sink) > 1e-9 * i_source)
+    throw Error("electric", fmt::format("current is not conserved: {:.12g} A in, {:.12g} A out", i_source, i_sink),
+                "use solver = \"direct\" or a tighter tolerance");
+  for (std::size_t i = 0; i < n; ++i)
+    if (unknown[i] >= 0 && through[i] > 0) res.kirchhoff_error = std::max(res.kirchhoff_error, std::fabs(net[i]) / through[i]);
+
+  // scale the unit solution to the imposed condition
+  const double s = s_.mode == ElectricSettings::Mode::Voltage ? s_.value : s_.value * res.resistance;
+  res.voltage = s;
+  res.current = s / res.resistance;
+  for (std::size_t i = 0; i < n; ++i) {
+    res.potential[i] = uf.find(static_cast<std::uint32_t>(i)) == root ? V[i] * s : 0.0;
+    res.particle_current[i] = 0.5 * through[i] * s;
+    res.electroactive[i] = res.particle_current[i] > 1e-9 * res.current ? 1 : 0;
+  }
+  for (Branch& b : res.branches) b.current *= s;
+  return res;
+}
+
+void Network::export_system(const std::string& dir) const {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  std::string a = "%%MatrixMarket matrix coordinate real symmetric\n% emdem reduced conductance matrix K (S), lower triangle\n";
+  std::size_t lower = 0;
+  for (const auto& [r, c, g] : triplets_) lower += r >= c;
+  a += fmt::format("{} {} {}\n", node_id_.size(), node_id_.size(), lower);
+  // duplicates (several branches between one pair of nodes) are summed by Matrix Market readers
+  for (const auto& [r, c, g] : triplets_)
+    if (r >= c) a += fmt::format("{} {} {:.17g}\n", r + 1, c + 1, g);
+  atomic_write((fs::path(dir) / "conductance.mtx").string(), a);
+  std::string b = "%%MatrixMarket matrix array real general\n% right-hand side for a 1 V source, 0 V sink (A)\n";
+  b += fmt::format("{} 1\n", rhs_.size());
+  for (double v : rhs_) b += fmt::format("{:.17g}\n", v);
+  atomic_write((fs::path(dir) / "rhs.mtx").string(), b);
+  std::string ids = "row,particle_id\n";
+  for (std::size_t k = 0; k < node_id_.size(); ++k) ids += fmt::format("{},{}\n", k + 1, node_id_[k]);
+  atomic_write((fs::path(dir) / "nodes.csv").string(), ids);
+}
+
+const std::vector<double>& bs1377_sieves() {
+  static const std::vector<double> s = {63e-6,  75e-6,  150e-6, 212e-6, 300e-6, 425e-6, 600e-6,
+                                        1.18e-3, 2e-3,  3.35e-3, 5e-3,  6.3e-3, 10e-3,  14e-3,
+                                        20e-3,  28e-3,  37.5e-3, 50e-3, 63e-3,  75e-3};
+  return s;
+}
+
+std::string electroactivity_csv(const World& w, const NetworkResult& r) {
+  const auto& sv = bs1377_sieves();
+  std::vector<std::size_t> all(sv.size() + 1, 0), act(sv.size() + 1, 0);
+  for (std::size_t i = 0; i < w.p.size(); ++i) {
+    const double d = 2 * w.p.r[i];
+    const std::size_t c = static_cast<std::size_t>(std::upper_bound(sv.begin(), sv.end(), d) - sv.begin());
+    ++all[c];
+    act[c] += i < r.electroactive.size() && r.electroactive[i];
+  }
+  std::string s = "lower_aperture_m,upper_aperture_m,fragments,electroactive,electroactivity_index\n";
+  for (std::size_t c = 0; c <= sv.size(); ++c) {
+    if (all[c] == 0) continue;
+    const double lo = c == 0 ? 0.0 : sv[c - 1];
+    const double hi = c == sv.size() ? std::numeric_limits<double>::infinity() : sv[c];
+    s += fmt::format("{:.6g},{:.6g},{},{},{:.6g}\n", lo, hi, all[c], act[c], static_cast<double>(act[c]) / all[c]);
+  }
+  return s;
+}
+
+}  // namespace emdem
