@@ -148,50 +148,96 @@ NetworkResult Network::solve(const World& w, const Stepper& st) {
     for (const auto& [a, b, g] : triplets_) t.emplace_back(a, b, g * scale[a] * scale[b]);
     K.setFromTriplets(t.begin(), t.end());
   }
-  Eigen::VectorXd bvec(static_cast<Eigen::Index>(m)), y(static_cast<Eigen::Index>(m));
+  Eigen::VectorXd bvec(static_cast<Eigen::Index>(m)), y = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m));
   for (std::size_t k = 0; k < m; ++k) bvec[k] = rhs_[k] * scale[k];
+  // potentials are refined in extended precision: in a network with 14 decades of contrast the
+  // currents of the most conductive branches are small differences of potentials near 1 V
+  std::vector<long double> Vx(m, 0.0L);
   if (m > 0) {
-    if (s_.solver == ElectricSettings::Solver::Direct) {
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(K);
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
+    const bool direct = s_.solver == ElectricSettings::Solver::Direct;
+    if (direct) {
+      ldlt.compute(K);
       if (ldlt.info() != Eigen::Success)
         throw Error("electric", "factorisation of the conductance matrix failed", "report this case");
-      y = ldlt.solve(bvec);
     } else {
-      Eigen::VectorXd guess = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m));
-      if (!last_ids_.empty()) {  // warm start from the previous potentials, matched by particle id
-        std::unordered_map<std::int64_t, double> prev;
-        for (std::size_t k = 0; k < last_ids_.size(); ++k) prev[last_ids_[k]] = last_solution_[k];
-        for (std::size_t k = 0; k < m; ++k) {
-          auto it = prev.find(node_id_[k]);
-          if (it != prev.end()) guess[k] = it->second / scale[k];
-        }
-      }
-      Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
-                               Eigen::IncompleteCholesky<double>> cg;
       cg.setTolerance(s_.tolerance);
       cg.setMaxIterations(static_cast<Eigen::Index>(10 * m + 100));
       cg.compute(K);
-      y = cg.solveWithGuess(bvec, guess);
-      res.iterations = static_cast<int>(cg.iterations());
+    }
+    auto solve_scaled = [&](const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess) -> Eigen::VectorXd {
+      if (direct) return ldlt.solve(rhs);
+      Eigen::VectorXd out = cg.solveWithGuess(rhs, guess);
+      res.iterations += static_cast<int>(cg.iterations());
       if (cg.info() != Eigen::Success)
         throw Error("electric", fmt::format("CG did not converge in {} iterations (residual {:.3g})", cg.iterations(), cg.error()),
                     "use solver = \"direct\" or a looser tolerance");
+      return out;
+    };
+    Eigen::VectorXd guess = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m));
+    if (!direct && !last_ids_.empty()) {  // warm start from the previous potentials, matched by particle id
+      std::unordered_map<std::int64_t, double> prev;
+      for (std::size_t k = 0; k < last_ids_.size(); ++k) prev[last_ids_[k]] = last_solution_[k];
+      for (std::size_t k = 0; k < m; ++k) {
+        auto it = prev.find(node_id_[k]);
+        if (it != prev.end()) guess[k] = it->second / scale[k];
+      }
     }
+    y = solve_scaled(bvec, guess);
+    for (std::size_t k = 0; k < m; ++k) Vx[k] = static_cast<long double>(y[k]) * scale[k];
+    // iterative refinement: the residual is Kirchhoff's law evaluated branch by branch in
+    // extended precision (an assembled diagonal would already have lost the smallest
+    // conductances next to the largest), corrected with the same factorisation
+    auto potential = [&](std::uint32_t node) -> long double {
+      if (node < n && unknown[node] >= 0) return Vx[unknown[node]];
+      return node < n ? known[node] : (node == n ? 1.0L : 0.0L);
+    };
+    Eigen::VectorXd resid(static_cast<Eigen::Index>(m));
+    const double bnorm = bvec.cwiseAbs().maxCoeff();
+    double rnorm = 0;
+    for (int pass = 0; pass < 4; ++pass) {
+      std::vector<long double> rr(m, 0.0L);
+      for (const Branch& b : res.branches) {
+        if (uf.find(b.a) != root) continue;
+        const std::uint32_t nb = node_of(b.b);
+        const long double i_ab = b.conductance * (potential(b.a) - potential(nb));
+        if (unknown[b.a] >= 0) rr[unknown[b.a]] -= i_ab;
+        if (nb < n && unknown[nb] >= 0) rr[unknown[nb]] += i_ab;
+      }
+      for (std::size_t k = 0; k < m; ++k) resid[k] = static_cast<double>(rr[k]) * scale[k];
+      rnorm = resid.cwiseAbs().maxCoeff();
+      if (pass == 3 || rnorm <= 1e-19 * bnorm) break;
+      const Eigen::VectorXd dy = solve_scaled(resid, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m)));
+      for (std::size_t k = 0; k < m; ++k) Vx[k] += static_cast<long double>(dy[k]) * scale[k];
+    }
+    res.residual = bnorm > 0 ? rnorm / bnorm : 0.0;
+    if (!(res.residual < 1e-9))
+      throw Error("electric", fmt::format("network solve residual {:.3g} too large", res.residual),
+                  direct ? "report this case" : "use solver = \"direct\" or a tighter tolerance");
   }
   std::vector<double> V(n + 2, 0.0);
-  for (std::size_t i = 0; i < n; ++i) V[i] = unknown[i] >= 0 ? y[unknown[i]] * scale[unknown[i]] : known[i];
+  std::vector<long double> VL(n + 2, 0.0L);
+  for (std::size_t i = 0; i < n; ++i) VL[i] = unknown[i] >= 0 ? Vx[unknown[i]] : known[i];
+  VL[n] = 1.0L;
+  for (std::size_t i = 0; i < n; ++i) V[i] = static_cast<double>(VL[i]);
   V[n] = 1.0;
   V[n + 1] = 0.0;
   last_ids_ = node_id_;
   last_solution_.assign(m, 0.0);
-  for (std::size_t k = 0; k < m; ++k) last_solution_[k] = y[k] * scale[k];
+  for (std::size_t k = 0; k < m; ++k) last_solution_[k] = static_cast<double>(Vx[k]);
 
-  // currents of the unit solve; the current leaving the source electrode sets the resistance
+  // currents of the unit solve. The resistance comes from the dissipated power, R = (1 V)^2 / P
+  // with P = sum G dV^2: a branch with a tiny potential drop (where dV suffers cancellation)
+  // contributes only in proportion to that drop, so R stays accurate at any contrast.
   std::vector<double> net(n + 2, 0.0), through(n + 2, 0.0);  // per node: sum of leaving currents, of |I|
+  long double power = 0;
   for (Branch& b : res.branches) {
     if (uf.find(b.a) != root) continue;
     const std::uint32_t nb = node_of(b.b);
-    b.current = b.conductance * (V[b.a] - V[nb]);
+    const long double dv = VL[b.a] - VL[nb];
+    b.current = static_cast<double>(b.conductance * dv);
+    power += b.conductance * dv * dv;
     net[b.a] += b.current;
     net[nb] -= b.current;
     through[b.a] += std::fabs(b.current);
@@ -202,11 +248,10 @@ NetworkResult Network::solve(const World& w, const Stepper& st) {
     if (fixed[i] == 1) i_source += net[i];
     if (fixed[i] == 2) i_sink -= net[i];
   }
-  if (!(i_source > 0)) throw Error("electric", "no current leaves the source in a connected network", "report this case");
-  res.resistance = 1.0 / i_source;
-  if (std::fabs(i_source - i_sink) > 1e-9 * i_source)
-    throw Error("electric", fmt::format("current is not conserved: {:.12g} A in, {:.12g} A out", i_source, i_sink),
-                "use solver = \"direct\" or a tighter tolerance");
+  if (!(power > 0)) throw Error("electric", "no power is dissipated in a connected network", "report this case");
+  res.resistance = static_cast<double>(1.0L / power);
+  res.current_in = i_source * 1.0;
+  res.current_out = i_sink * 1.0;
   for (std::size_t i = 0; i < n; ++i)
     if (unknown[i] >= 0 && through[i] > 0) res.kirchhoff_error = std::max(res.kirchhoff_error, std::fabs(net[i]) / through[i]);
 
@@ -220,6 +265,8 @@ NetworkResult Network::solve(const World& w, const Stepper& st) {
     res.electroactive[i] = res.particle_current[i] > 1e-9 * res.current ? 1 : 0;
   }
   for (Branch& b : res.branches) b.current *= s;
+  res.current_in *= s;
+  res.current_out *= s;
   return res;
 }
 

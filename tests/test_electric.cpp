@@ -1,0 +1,181 @@
+// Electrical contact model and network solve against closed forms and hand-solved circuits.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "emdem/electric/network.hpp"
+#include "emdem/electric/resistance.hpp"
+#include "helpers_sim.hpp"
+
+using namespace emdem;
+using namespace emdem::test;
+
+namespace {
+
+// Independent evaluation of (4.5): R = int_0^s rho dz / (pi (r^2 - z^2)), composite Simpson.
+double integrate_sphere(double rho, double r, double s) {
+  const int n = 200000;
+  const double h = s / n;
+  double acc = 0;
+  for (int k = 0; k <= n; ++k) {
+    const double z = k * h;
+    const double f = rho / (std::numbers::pi * (r * r - z * z));
+    acc += f * (k == 0 || k == n ? 1 : (k % 2 ? 4 : 2));
+  }
+  return acc * h / 3;
+}
+
+}  // namespace
+
+TEST(Resistance, SphereTermsMatchTheIntegral) {
+  // equal and unequal radii: D = (ri^2 - rj^2 + L^2) / (2L) is the integration limit (4.7-4.10)
+  for (auto [ri, rj, L] : {std::tuple{1e-3, 1e-3, 1.998e-3}, std::tuple{1e-3, 0.4e-3, 1.39e-3},
+                           std::tuple{0.4e-3, 1e-3, 1.39e-3}}) {
+    const double D = (ri * ri - rj * rj + L * L) / (2 * L);
+    EXPECT_NEAR(sphere_resistance(2.0, ri, rj, L) / integrate_sphere(2.0, ri, D), 1.0, 1e-6);
+  }
+  // wall: the limit is r - delta (4.13)
+  const double r = 0.5e-3, delta = 2e-6;
+  EXPECT_NEAR(sphere_resistance_wall(3.0, r, delta) / integrate_sphere(3.0, r, r - delta), 1.0, 1e-6);
+}
+
+TEST(Resistance, HolmWithHertzRadiusIsTheSecondFormOf44) {
+  const double rho_i = 5.56e6, rho_j = 1e-8, fn = 3.7, r_star = 0.25e-3, e_star = 4.1e10;
+  const double rc = hertz_contact_radius(fn, r_star, e_star);
+  EXPECT_NEAR(rc, std::pow(3 * fn * r_star / (4 * e_star), 1.0 / 3.0), 1e-18);
+  const double second_form = 0.5 * (rho_i + rho_j) * std::cbrt(e_star / (6 * fn * r_star));
+  EXPECT_NEAR(holm_resistance(rho_i, rho_j, rc) / second_form, 1.0, 1e-14);
+}
+
+TEST(Resistance, BranchSumsAndContrast) {
+  // a silica (5.56e6 ohm m) particle against a metal-like (1e-8 ohm m) one: the sum of the terms
+  const double ri = 0.5e-3, rj = 0.3e-3, L = 0.799e-3, fn = 0.2, e_star = 3e10;
+  const double r_star = ri * rj / (ri + rj);
+  const double expected = sphere_resistance(5.56e6, ri, rj, L) +
+                          holm_resistance(5.56e6, 1e-8, hertz_contact_radius(fn, r_star, e_star)) +
+                          sphere_resistance(1e-8, rj, ri, L);
+  EXPECT_DOUBLE_EQ(branch_resistance_pp(5.56e6, 1e-8, ri, rj, L, fn, e_star), expected);
+  EXPECT_GT(branch_resistance_pp(5.56e6, 1e-8, ri, rj, L, fn, e_star) / branch_resistance_pp(1e-8, 1e-8, ri, rj, L, fn, e_star),
+            1e13);
+  // particle-wall (4.15)
+  const double delta = 1e-6;
+  EXPECT_DOUBLE_EQ(branch_resistance_pw(8e-8, 1.8e-8, ri, delta, fn, e_star),
+                   8e-8 / (2 * std::numbers::pi * ri) * std::log(2 * ri / delta - 1) +
+                       0.5 * (8e-8 + 1.8e-8) * std::cbrt(e_star / (6 * fn * ri)));
+}
+
+namespace {
+
+// A row of touching spheres along x between two plates, with no motion (dt tiny, one force
+// evaluation); materials alternate to build conductance contrast.
+std::string chain_case(int n, const std::string& mat_list, const std::string& extra = "") {
+  std::string pos;
+  for (int k = 0; k < n; ++k) pos += "[" + fmt_num(1e-3 + k * 1.998e-3) + ", 0, 0],";
+  const double right = 1e-3 + (n - 1) * 1.998e-3 + 0.999e-3;
+  return std::string("[simulation]\nsteps = 1\ndt_fraction = 0.01\ngravity = [0, 0, 0]\n[domain]\nmin = [-0.01, -0.01, -0.01]\nmax = [0.1, 0.01, 0.01]\n") +
+         "[[materials]]\nname = \"metal\"\nyoungs_modulus = 2e11\npoisson_ratio = 0.3\ndensity = 7800\nresistivity = 1e-8\n"
+         "[[materials]]\nname = \"silica\"\nyoungs_modulus = 2e11\npoisson_ratio = 0.3\ndensity = 7800\nresistivity = 5.56e6\n"
+         "[[interactions]]\nmaterials = [\"metal\", \"metal\"]\nrestitution = 0.5\nfriction = 0.3\n"
+         "[[interactions]]\nmaterials = [\"metal\", \"silica\"]\nrestitution = 0.5\nfriction = 0.3\n"
+         "[[interactions]]\nmaterials = [\"silica\", \"silica\"]\nrestitution = 0.5\nfriction = 0.3\n" + mat_list +
+         "\npositions = [" + pos + "]\n"
+         "[[walls]]\nname = \"left\"\ntype = \"plane\"\nmaterial = \"metal\"\npoint = [0.001e-3, 0, 0]\nnormal = [1, 0, 0]\n"
+         "[[walls]]\nname = \"right\"\ntype = \"plane\"\nmaterial = \"metal\"\npoint = [" + fmt_num(right) + ", 0, 0]\nnormal = [-1, 0, 0]\n"
+         "[electric]\nsource = \"left\"\nsink = \"right\"\nmode = \"voltage\"\nvoltage = \"0.5 V\"\n" + extra;
+}
+
+// Closed-form series resistance of what the stepper sees: every branch recomputed from the
+// contact forces by the resistance functions (independent of the network code).
+double series_sum(Sim& s) {
+  double R = 0;
+  const Particles& p = s.p();
+  const MaterialTable& mt = s.w().materials;
+  for (std::size_t k = 0; k < s.s->pairs.size(); ++k)
+    if (s.s->pfn[k] > 0) {
+      const auto i = s.s->pairs.i[k], j = s.s->pairs.j[k];
+      R += branch_resistance_pp(mt[p.mat[i]].resistivity, mt[p.mat[j]].resistivity, p.r[i], p.r[j], norm(p.x[i] - p.x[j]),
+                                s.s->pfn[k], mt.pair(p.mat[i], p.mat[j]).e_star);
+    }
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (auto q = s.s->wc.row[i]; q < s.s->wc.row[i + 1]; ++q)
+      if (s.s->wc.fn[q] > 0) {
+        const double fn = s.s->wc.fn[q], es = mt.pair(p.mat[i], 0).e_star;
+        const double delta = std::pow(3 * fn / (4 * es * std::sqrt(p.r[i])), 2.0 / 3.0);
+        R += branch_resistance_pw(mt[p.mat[i]].resistivity, 1e-8, p.r[i], delta, fn, es);
+      }
+  return R;
+}
+
+}  // namespace
+
+TEST(Network, SeriesChainAcross14Decades) {
+  // metal and silica alternate: branch conductances differ by ~1e14
+  for (const char* solver : {"direct", "cg"}) {
+    std::string mats = "[[particles]]\nsource = \"list\"\nmaterial = \"metal\"\nradius = 1e-3";
+    Sim s(chain_case(6, mats, std::string("solver = \"") + solver + "\"\n"));
+    // replace every other particle's material by silica (before the network solve)
+    for (std::size_t i = 0; i < s.p().size(); ++i)
+      if (s.p().id[i] % 2 == 0) s.p().mat[i] = 1;
+    s.s->compute_forces();
+    Network net(s.c->electric);
+    const NetworkResult r = net.solve(s.w(), *s.s);
+    ASSERT_FALSE(r.open);
+    const double R = series_sum(s);
+    EXPECT_NEAR(r.resistance / R, 1.0, 1e-9) << solver;
+    EXPECT_NEAR(r.current, 0.5 / R, 1e-9 * 0.5 / R);
+    EXPECT_LT(r.residual, 1e-15);
+    // The current through the electrode branches (conductance ~1e3 S carrying ~3e-12 A, a
+    // potential drop of ~3e-15 V under 0.5 V) is a difference of potentials near 0.5 V: with
+    // extended-precision potentials (64-bit mantissa, 5e-20 relative) it is good to ~1e-4.
+    EXPECT_NEAR(r.current_in / r.current, 1.0, 1e-4) << solver;
+    EXPECT_NEAR(r.current_out / r.current, 1.0, 1e-4) << solver;
+    // potentials fall monotonically along the chain
+    std::vector<std::pair<double, double>> xv;
+    for (std::size_t i = 0; i < s.p().size(); ++i) xv.push_back({s.p().x[i].x, r.potential[i]});
+    std::sort(xv.begin(), xv.end());
+    for (std::size_t k = 1; k < xv.size(); ++k) EXPECT_LT(xv[k].second, xv[k - 1].second);
+  }
+}
+
+TEST(Network, FloatingClusterAndOpenCircuit) {
+  std::string mats = "[[particles]]\nsource = \"list\"\nmaterial = \"metal\"\nradius = 1e-3";
+  std::string c = chain_case(4, mats);
+  // an extra pair of touching particles far from the chain: a floating cluster
+  c = c.replace(c.find("positions = ["), 13, "positions = [[0.003, 0.005, 0], [0.004998, 0.005, 0], ");
+  Sim s(c);
+  Network net(s.c->electric);
+  const NetworkResult r = net.solve(s.w(), *s.s);
+  ASSERT_FALSE(r.open);
+  EXPECT_EQ(r.active, 4u);
+  for (std::size_t i = 0; i < s.p().size(); ++i)
+    if (s.p().x[i].y > 0.004) {
+      EXPECT_EQ(r.potential[i], 0.0);
+      EXPECT_EQ(r.particle_current[i], 0.0);
+      EXPECT_EQ(r.electroactive[i], 0);
+    }
+  // the floating pair's own contact is not on the path: subtract it from the branch sum
+  EXPECT_GT(s.s->pair_contacts(), 3u);
+  // open circuit: move the right plate away
+  s.w().walls[1].disp = {0.01, 0, 0};
+  s.s->rebuild();
+  s.s->compute_forces();
+  const NetworkResult o = net.solve(s.w(), *s.s);
+  EXPECT_TRUE(o.open);
+  EXPECT_TRUE(std::isinf(o.resistance));
+  EXPECT_EQ(o.current, 0.0);
+}
+
+TEST(Network, ImposedCurrentScalesPotentials) {
+  std::string mats = "[[particles]]\nsource = \"list\"\nmaterial = \"metal\"\nradius = 1e-3";
+  Sim s(chain_case(5, mats));
+  ElectricSettings es = s.c->electric;
+  es.mode = ElectricSettings::Mode::Current;
+  es.value = 0.01;
+  Network net(es);
+  const NetworkResult r = net.solve(s.w(), *s.s);
+  EXPECT_NEAR(r.current, 0.01, 1e-15);
+  EXPECT_NEAR(r.voltage, 0.01 * r.resistance, 1e-12 * r.voltage);
+  // branch currents all equal the imposed current in a series chain
+  for (const Branch& b : r.branches) EXPECT_NEAR(std::fabs(b.current), 0.01, 1e-9 * 0.01);
+}

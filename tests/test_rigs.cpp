@@ -1,0 +1,128 @@
+// The shipped validation rigs of the electro-mechanical model (thesis 4.4), run end to end
+// from their case files; resistance against load compared with the closed forms, evaluated
+// independently here from the measured wall force (Hertz overlap from the force).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "emdem/io/case.hpp"
+#include "emdem/scenario/runner.hpp"
+
+using namespace emdem;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::map<std::string, double>> run_rig(const std::string& name) {
+  Case c = load_case(std::string(EMDEM_SOURCE_DIR) + "/cases/" + name + ".toml");
+  RunOptions opt;
+  opt.out_dir = (fs::temp_directory_path() / "emdem_tests" / name).string();
+  opt.progress = false;
+  fs::remove_all(opt.out_dir);
+  run_case(c, opt);
+  std::ifstream f(opt.out_dir + "/series.csv");
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> head;
+  {
+    std::stringstream ss(line);
+    std::string h;
+    while (std::getline(ss, h, ',')) head.push_back(h);
+  }
+  std::vector<std::map<std::string, double>> rows;
+  while (std::getline(f, line)) {
+    std::stringstream ss(line);
+    std::string v;
+    std::map<std::string, double> row;
+    for (const auto& h : head) {
+      std::getline(ss, v, ',');
+      row[h] = std::strtod(v.c_str(), nullptr);
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+double e_star(double E1, double n1, double E2, double n2) { return 1 / ((1 - n1 * n1) / E1 + (1 - n2 * n2) / E2); }
+double hertz_overlap(double F, double es, double rs) { return std::pow(3 * F / (4 * es * std::sqrt(rs)), 2.0 / 3.0); }
+
+// eq. 4.15 for one particle-wall contact at force F
+double r_pw(double rho, double rho_w, double r, double es, double F) {
+  const double d = hertz_overlap(F, es, r);
+  return rho / (2 * std::numbers::pi * r) * std::log(2 * r / d - 1) + 0.5 * (rho + rho_w) * std::cbrt(es / (6 * F * r));
+}
+// eq. 4.11 for two equal spheres at force F
+double r_pp(double rho, double r, double es, double F) {
+  const double rs = r / 2, L = 2 * r - hertz_overlap(F, es, rs), D = L / 2;
+  return 2 * rho / (2 * std::numbers::pi * r) * std::log((r + D) / (r - D)) + rho * std::cbrt(es / (6 * F * rs));
+}
+
+}  // namespace
+
+// Quasi-static rows: both walls carry the same load (within 0.2 %), so the single-force closed
+// forms apply. While the servo first closes on the sample the two forces differ, and the wall
+// force then also holds damping, while the resistance follows the elastic force.
+bool quasi_static(const std::map<std::string, double>& r) {
+  const double top = r.at("top_fz_N"), bottom = -r.at("bottom_fz_N");
+  return top > 0 && std::fabs(top - bottom) < 2e-3 * top;
+}
+
+// Rig 1 (Table 4.1): nickel ball between copper pads; R against eq. 4.21 = 2 x eq. 4.15.
+TEST(Rigs, SingleParticleCompressionMatchesEq421) {
+  const auto rows = run_rig("rig_single_particle");
+  const double es = e_star(199.5e9, 0.312, 129.8e9, 0.343);
+  int checked = 0;
+  double fmax = 0, fmin = 1e9;
+  for (const auto& r : rows) {
+    const double F = r.at("top_fz_N");
+    if (F < 0.1) continue;
+    if (!quasi_static(r)) continue;
+    const double R421 = 8e-8 / (std::numbers::pi * 0.5e-3) * std::log(2 * 0.5e-3 / hertz_overlap(F, es, 0.5e-3) - 1) +
+                        (8e-8 + 1.8e-8) * std::cbrt(es / (6 * F * 0.5e-3));
+    EXPECT_NEAR(r.at("resistance_ohm") / R421, 1.0, 0.01) << "F = " << F;
+    EXPECT_NEAR(R421 / (2 * r_pw(8e-8, 1.8e-8, 0.5e-3, es, F)), 1.0, 1e-12);
+    fmax = std::max(fmax, F);
+    fmin = std::min(fmin, F);
+    ++checked;
+  }
+  EXPECT_GT(checked, 150);
+  EXPECT_LT(fmin, 1.0);    // the low-load end of the range ...
+  EXPECT_GT(fmax, 195.0);  // ... and the high-load end are both covered
+}
+
+// Rig 2 (Table 4.1): nickel-nickel contact; the electrodes are the two balls, R = eq. 4.11.
+TEST(Rigs, ParticleParticleContactMatchesEq411) {
+  const auto rows = run_rig("rig_particle_pair");
+  const double es = e_star(199.5e9, 0.312, 199.5e9, 0.312);
+  int checked = 0;
+  for (const auto& r : rows) {
+    const double F = r.at("top_fz_N");
+    if (F < 0.1 || !quasi_static(r)) continue;
+    EXPECT_NEAR(r.at("resistance_ohm") / r_pp(8e-8, 0.5e-3, es, F), 1.0, 0.01) << "F = " << F;
+    ++checked;
+  }
+  EXPECT_GT(checked, 150);
+}
+
+// Rig 3 (Table 4.2): 41 stainless beads; R = 2 R_iw + 40 R_ij; the imposed current gives
+// the electrode voltage.
+TEST(Rigs, BeadChainMatchesSeriesSum) {
+  const auto rows = run_rig("rig_bead_chain");
+  const double es = e_star(1.95e11, 0.27, 1.95e11, 0.27), rho = 72e-8, r = 4e-3;
+  int checked = 0;
+  for (const auto& row : rows) {
+    const double F = row.at("top_fz_N");
+    if (F < 1 || !quasi_static(row)) continue;
+    const double R = 2 * r_pw(rho, rho, r, es, F) + 40 * r_pp(rho, r, es, F);
+    EXPECT_NEAR(row.at("resistance_ohm") / R, 1.0, 0.01) << "F = " << F;
+    EXPECT_NEAR(row.at("voltage_V"), 1e-4 * row.at("resistance_ohm"), 1e-9 * row.at("voltage_V"));
+    EXPECT_EQ(row.at("conducting_particles"), 41);
+    ++checked;
+  }
+  EXPECT_GT(checked, 150);
+}
