@@ -1,4 +1,6 @@
 // emdem command line: emdem run CASE.toml [--out DIR] [--threads N] | emdem run --restart CKPT
+#include <malloc.h>
+
 #include <cstdio>
 #include <iostream>
 
@@ -10,6 +12,10 @@
 #include "emdem/scenario/runner.hpp"
 
 int main(int argc, char** argv) {
+  // Large blocks (neighbour lists, network buffers) come from the heap and are reused, not
+  // mapped afresh on each rebuild or solve: first-touch page faults are slow on virtual machines.
+  mallopt(M_MMAP_THRESHOLD, 512 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{"emdem: discrete element simulation of particles under load, with contact electrics"};
   app.require_subcommand(1);
   auto* run = app.add_subcommand("run", "run a case file, or continue from a checkpoint");
@@ -29,6 +35,11 @@ int main(int argc, char** argv) {
   std::string net_input, net_export;
   netcmd->add_option("input", net_input, "case file (TOML) or checkpoint_*.bin")->required();
   netcmd->add_option("--export", net_export, "write conductance.mtx, rhs.mtx, nodes.csv and potentials.csv here");
+  std::string net_solver;
+  int net_repeat = 1;
+  netcmd->add_option("--repeat", net_repeat, "solve this many times and report the fastest (as in a run)")
+      ->check(CLI::PositiveNumber);
+  netcmd->add_option("--solver", net_solver, "override the case's solver")->check(CLI::IsMember({"direct", "cg"}));
 
   try {
     app.parse(argc, argv);
@@ -43,7 +54,7 @@ int main(int argc, char** argv) {
                  c.world.dt / c.world.rayleigh_step(), c.steps);
       return 0;
     }
-    if (*netcmd) return emdem::network_command(net_input, net_export);
+    if (*netcmd) return emdem::network_command(net_input, net_export, net_solver, net_repeat);
     emdem::RunOptions opt;
     opt.out_dir = out;
     opt.threads = threads;

@@ -60,16 +60,28 @@ NetworkResult Network::solve(const World& w, const Stepper& st) {
   }
 
   // branches from touching contacts
-  for (std::size_t k = 0; k < st.pairs.size(); ++k) {
+  // conductance of every touching pair, in parallel; then compacted in pair order
+  const std::size_t np = st.pairs.size();
+  g_pair_.resize(np);
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < np; ++k) {
     const double fn = st.pfn[k];
-    if (fn <= 0) continue;
+    if (fn <= 0) {
+      g_pair_[k] = 0;
+      continue;
+    }
+    const std::uint32_t i = st.pairs.i[k], j = st.pairs.j[k];
+    const double L = norm(w.domain.min_image(p.x[i] - p.x[j]));
+    const double R = branch_resistance_pp(mt[p.mat[i]].resistivity, mt[p.mat[j]].resistivity, p.r[i], p.r[j], L, fn,
+                                          mt.pair(p.mat[i], p.mat[j]).e_star);
+    g_pair_[k] = 1.0 / R;
+  }
+  res.branches.reserve(np / 2 + st.wc.size());
+  for (std::size_t k = 0; k < np; ++k) {
+    if (g_pair_[k] <= 0) continue;
     const std::uint32_t i = st.pairs.i[k], j = st.pairs.j[k];
     const Vec3 dx = w.domain.min_image(p.x[i] - p.x[j]);
-    const double L = norm(dx);
-    const PairParams& pp = mt.pair(p.mat[i], p.mat[j]);
-    const double R = branch_resistance_pp(mt[p.mat[i]].resistivity, mt[p.mat[j]].resistivity, p.r[i], p.r[j], L, fn,
-                                          pp.e_star);
-    res.branches.push_back({i, static_cast<std::int64_t>(j), 1.0 / R, fn, p.x[i], p.x[i] - dx});
+    res.branches.push_back({i, static_cast<std::int64_t>(j), g_pair_[k], st.pfn[k], p.x[i], p.x[i] - dx});
   }
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t q = st.wc.row[i]; q < st.wc.row[i + 1]; ++q) {
@@ -154,7 +166,7 @@ NetworkResult Network::solve(const World& w, const Stepper& st) {
   // currents of the most conductive branches are small differences of potentials near 1 V
   std::vector<long double> Vx(m, 0.0L);
   if (m > 0) {
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;  // AMD ordering
     Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
     const bool direct = s_.solver == ElectricSettings::Solver::Direct;
     if (direct) {
@@ -196,7 +208,14 @@ NetworkResult Network::solve(const World& w, const Stepper& st) {
     Eigen::VectorXd resid(static_cast<Eigen::Index>(m));
     const double bnorm = bvec.cwiseAbs().maxCoeff();
     double rnorm = 0;
-    for (int pass = 0; pass < 4; ++pass) {
+    // refinement pays only where conductances span more decades than double precision resolves
+    double gmin = std::numeric_limits<double>::infinity(), gmax = 0;
+    for (const Branch& b : res.branches) {
+      gmin = std::min(gmin, b.conductance);
+      gmax = std::max(gmax, b.conductance);
+    }
+    const int passes = gmax > 1e6 * gmin ? 4 : 1;
+    for (int pass = 0; pass < passes; ++pass) {
       std::vector<long double> rr(m, 0.0L);
       for (const Branch& b : res.branches) {
         if (uf.find(b.a) != root) continue;
@@ -207,7 +226,7 @@ NetworkResult Network::solve(const World& w, const Stepper& st) {
       }
       for (std::size_t k = 0; k < m; ++k) resid[k] = static_cast<double>(rr[k]) * scale[k];
       rnorm = resid.cwiseAbs().maxCoeff();
-      if (pass == 3 || rnorm <= 1e-19 * bnorm) break;
+      if (pass == passes - 1 || rnorm <= 1e-19 * bnorm) break;
       const Eigen::VectorXd dy = solve_scaled(resid, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m)));
       for (std::size_t k = 0; k < m; ++k) Vx[k] += static_cast<long double>(dy[k]) * scale[k];
     }

@@ -2,8 +2,9 @@
 // electrode, one branch per conducting contact, Kirchhoff's current law at every particle
 // node. Nodes not connected to both electrodes are dropped (they carry no current); an open
 // circuit gives infinite resistance. The reduced Laplacian is symmetrically diagonally
-// scaled and solved by a sparse LDL^T factorisation (default) or preconditioned CG with a
-// warm start; every solve checks Kirchhoff's law node by node.
+// scaled and solved by a sparse LDL^T factorisation (Eigen, AMD ordering; default) or
+// preconditioned CG with a warm start, refined in extended precision; every solve checks
+// its residual.
 #pragma once
 #include <cstdint>
 #include <limits>
@@ -74,6 +75,7 @@ class Network {
   std::vector<double> rhs_;
   std::vector<double> last_solution_;
   std::vector<std::int64_t> last_ids_;
+  std::vector<double> g_pair_;  // work buffer
 };
 
 // BS 1377-2 test sieve apertures (m), ascending.

@@ -20,8 +20,11 @@ Vec3 Wall::velocity_at(const Vec3& wp) const {
 }
 
 double Wall::target_at(double t) const {
-  if (motion.ramp_time <= 0 || t >= motion.ramp_time) return motion.ramp_time > 0 ? motion.target_force_end : motion.target_force;
-  return motion.target_force + (motion.target_force_end - motion.target_force) * (t / motion.ramp_time);
+  const double a = motion.ramp_start, b = motion.ramp_start + motion.ramp_time;
+  if (motion.ramp_time <= 0) return t < a ? motion.target_force : motion.target_force_end;
+  if (t <= a) return motion.target_force;
+  if (t >= b) return motion.target_force_end;
+  return motion.target_force + (motion.target_force_end - motion.target_force) * ((t - a) / motion.ramp_time);
 }
 
 void Wall::advance(double dt) {

@@ -22,6 +22,7 @@ struct WallMotion {
   double target_force = 0;   // N (compressive load the particles exert on the wall)
   double target_force_end = 0;  // N, reached linearly at ramp_time (equal to target when no ramp)
   double ramp_time = 0;      // s
+  double ramp_start = 0;     // s: the ramp begins here (target_force held before)
   double gain = 0;           // m/(N s)
   double max_speed = 0;      // m/s
 };

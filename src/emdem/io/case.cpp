@@ -295,6 +295,9 @@ void read_walls(const Section& top, const std::string& path, World& w) {
         require(sv.target_force >= 0, m, "target_force", "must be >= 0 (a compressive load)", "give a positive force");
         sv.target_force_end = m.quantity("target_force_end", dims::force, sv.target_force);
         sv.ramp_time = m.quantity("ramp_time", dims::time, 0.0);
+        sv.ramp_start = m.quantity("ramp_start", dims::time, 0.0);
+        require(sv.ramp_time >= 0 && sv.ramp_start >= 0, m, "ramp_time", "ramp_time and ramp_start must be >= 0",
+                "give times >= 0");
         sv.gain = positive(m, "gain", {{-1, -1, 1, 0}});
         sv.max_speed = positive(m, "max_speed", dims::velocity);
       }

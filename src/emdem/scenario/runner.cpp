@@ -119,7 +119,7 @@ RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt) {
   return loop(c, s, dir, true, opt);
 }
 
-int network_command(const std::string& input, const std::string& export_dir) {
+int network_command(const std::string& input, const std::string& export_dir, const std::string& solver, int repeat) {
   const bool ckpt = fs::path(input).extension() == ".bin";
   Case c = ckpt ? read_checkpoint_case(input) : load_case(input);
   if (!c.electric.enabled)
@@ -131,11 +131,23 @@ int network_command(const std::string& input, const std::string& export_dir) {
   } else {
     s.setup();
   }
+  if (solver == "direct") c.electric.solver = ElectricSettings::Solver::Direct;
+  if (solver == "cg") c.electric.solver = ElectricSettings::Solver::CG;
   Network net(c.electric);
-  const NetworkResult r = net.solve(c.world, s);
-  fmt::print("resistance_ohm = {:.12g}\ncurrent_A = {:.12g}\nvoltage_V = {:.12g}\nconducting_particles = {}\n"
-             "branches = {}\nkirchhoff_error = {:.3g}\n",
-             r.resistance, r.current, r.voltage, r.active, r.branches.size(), r.kirchhoff_error);
+  NetworkResult r;
+  double secs = 0, first = 0;
+  for (int k = 0; k < repeat; ++k) {  // later solves reuse memory, as repeated solves in a run do
+    const auto t0 = std::chrono::steady_clock::now();
+    r = net.solve(c.world, s);
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    secs = k == 0 ? t : std::min(secs, t);
+    if (k == 0) first = t;
+  }
+  fmt::print("resistance_ohm = {:.15g}\ncurrent_A = {:.12g}\nvoltage_V = {:.12g}\nparticles = {}\n"
+             "conducting_particles = {}\nbranches = {}\nkirchhoff_error = {:.3g}\nresidual = {:.3g}\n"
+             "cg_iterations = {}\nsolve_seconds = {:.4f}\nfirst_solve_seconds = {:.4f}\n",
+             r.resistance, r.current, r.voltage, c.world.p.size(), r.active, r.branches.size(), r.kirchhoff_error,
+             r.residual, r.iterations, secs, first);
   if (!export_dir.empty()) {
     net.export_system(export_dir);
     std::string pot = "particle_id,potential_V,current_A\n";

@@ -26,6 +26,7 @@ RunSummary run_case(Case& c, const RunOptions& opt);
 RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt);
 // `emdem network`: solves the network of a case's initial state (or a checkpoint's state),
 // prints the result and optionally exports the reduced system. Returns the exit code.
-int network_command(const std::string& input, const std::string& export_dir);
+int network_command(const std::string& input, const std::string& export_dir, const std::string& solver = "",
+                    int repeat = 1);
 
 }  // namespace emdem

@@ -1,0 +1,159 @@
+#!/usr/bin/python3
+"""Plots of the electro-mechanical validation rigs (thesis 4.4) from their outputs.
+
+Run the rigs first (scripts/run.sh rig_single_particle, ... ; outputs in out/<case>/), then
+    /usr/bin/python3 tools/plot_rigs.py [OUT_DIR] [DOCS_DIR]
+Writes docs/rigs/*.png and prints the numbers quoted in docs/rigs.md. The closed forms here
+are evaluated independently of emdem from the measured piston force (Hertz overlap from F).
+"""
+import csv
+import glob
+import math
+import os
+import re
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+OUT = sys.argv[1] if len(sys.argv) > 1 else "out"
+DOCS = sys.argv[2] if len(sys.argv) > 2 else "docs/rigs"
+os.makedirs(DOCS, exist_ok=True)
+
+
+def rows(case):
+    path = os.path.join(OUT, case, "series.csv")
+    if not os.path.exists(path):
+        print(f"skip {case}: no {path}")
+        return None
+    return list(csv.DictReader(open(path)))
+
+
+def e_star(E1, n1, E2, n2):
+    return 1 / ((1 - n1 ** 2) / E1 + (1 - n2 ** 2) / E2)
+
+
+def overlap(F, es, rs):
+    return (3 * F / (4 * es * math.sqrt(rs))) ** (2 / 3)
+
+
+def r_pw(rho, rho_w, r, es, F):  # eq. 4.15
+    d = overlap(F, es, r)
+    return rho / (2 * math.pi * r) * math.log(2 * r / d - 1) + 0.5 * (rho + rho_w) * (es / (6 * F * r)) ** (1 / 3)
+
+
+def r_pp(rho, r, es, F):  # eq. 4.11, equal spheres
+    rs = r / 2
+    L = 2 * r - overlap(F, es, rs)
+    D = L / 2
+    return 2 * rho / (2 * math.pi * r) * math.log((r + D) / (r - D)) + rho * (es / (6 * F * rs)) ** (1 / 3)
+
+
+def quasi_static(row):
+    top, bottom = float(row["top_fz_N"]), -float(row["bottom_fz_N"])
+    return top > 0.1 and abs(top - bottom) < 2e-3 * top
+
+
+def rig_curve(case, closed, title, label, fname):
+    rs = rows(case)
+    if rs is None:
+        return
+    pts = [(float(r["top_fz_N"]), float(r["resistance_ohm"])) for r in rs if quasi_static(r)]
+    F = [p[0] for p in pts]
+    R = [p[1] for p in pts]
+    err = max(abs(r / closed(f) - 1) for f, r in pts)
+    fl = [F[0] * (F[-1] / F[0]) ** (k / 200) for k in range(201)]
+    plt.figure(figsize=(6, 4.2))
+    plt.plot(fl, [closed(f) * 1e3 for f in fl], "-", color="tab:blue", label=label)
+    plt.plot(F[::4], [r * 1e3 for r in R[::4]], "o", ms=3.5, color="tab:red", label="emdem")
+    plt.xlabel("normal force (N)")
+    plt.ylabel("resistance (mOhm)")
+    plt.title(title)
+    plt.legend()
+    plt.grid(alpha=0.3)
+    plt.tight_layout()
+    plt.savefig(os.path.join(DOCS, fname), dpi=120)
+    plt.close()
+    print(f"{case}: {len(pts)} quasi-static points, F {F[0]:.3g}..{F[-1]:.4g} N, "
+          f"R {R[0]:.4g}..{R[-1]:.4g} ohm, max |R/closed - 1| = {err:.2e}")
+
+
+def read_vtp(path):
+    """Points and point-data arrays of an ASCII .vtp written by emdem."""
+    text = open(path).read()
+    arrays = {}
+    for m in re.finditer(r'<DataArray type="[^"]+" Name="([^"]+)" NumberOfComponents="(\d)" format="ascii">\s*([^<]*)</DataArray>', text):
+        vals = [float(v) for v in m.group(3).split()]
+        comps = int(m.group(2))
+        arrays[m.group(1)] = [vals[i:i + comps] for i in range(0, len(vals), comps)] if comps > 1 else vals
+    return arrays
+
+
+def main():
+    es_nc = e_star(199.5e9, 0.312, 129.8e9, 0.343)
+    rig_curve("rig_single_particle", lambda F: 2 * r_pw(8e-8, 1.8e-8, 0.5e-3, es_nc, F),
+              "Rig 1: nickel ball between copper pads (Fig. 4.5)", "eq. 4.21", "rig1_single_particle.png")
+    es_nn = e_star(199.5e9, 0.312, 199.5e9, 0.312)
+    rig_curve("rig_particle_pair", lambda F: r_pp(8e-8, 0.5e-3, es_nn, F),
+              "Rig 2: nickel-nickel contact (Fig. 4.6)", "eq. 4.11", "rig2_particle_pair.png")
+    es_ss = e_star(1.95e11, 0.27, 1.95e11, 0.27)
+    chain = lambda F: 2 * r_pw(72e-8, 72e-8, 4e-3, es_ss, F) + 40 * r_pp(72e-8, 4e-3, es_ss, F)
+    rig_curve("rig_bead_chain", chain, "Rig 3: chain of 41 stainless beads (Fig. 4.9)",
+              "series sum 2 R_iw + 40 R_ij", "rig3_bead_chain_resistance.png")
+    # potential along the chain at the snapshot nearest 100 N (thesis Fig. 4.8: 100 N, 1e-4 A)
+    rs = rows("rig_bead_chain")
+    if rs:
+        snaps = sorted(glob.glob(os.path.join(OUT, "rig_bead_chain", "particles_*.vtp")))
+        best = None
+        for s in snaps:
+            step = int(re.search(r"_(\d+)\.vtp", s).group(1))
+            row = min(rs, key=lambda r: abs(int(r["step"]) - step))
+            F = float(row["top_fz_N"])
+            if best is None or abs(F - 100) < abs(best[1] - 100):
+                best = (s, F)
+        a = read_vtp(best[0])
+        zs = sorted(zip([p[2] for p in a["Points"]], a["potential_V"]))
+        plt.figure(figsize=(6, 4.2))
+        plt.plot([z * 1e3 for z, _ in zs], [v * 1e3 for _, v in zs], "o-", ms=4, color="tab:red")
+        plt.xlabel("bead centre height (mm)")
+        plt.ylabel("potential (mV)")
+        plt.title(f"Rig 3: potential along the chain at {best[1]:.0f} N, 1e-4 A (Fig. 4.8)")
+        plt.grid(alpha=0.3)
+        plt.tight_layout()
+        plt.savefig(os.path.join(DOCS, "rig3_bead_chain_potential.png"), dpi=120)
+        plt.close()
+        print(f"rig_bead_chain potential at {best[1]:.1f} N: top bead {zs[-1][1]:.4g} V, bottom bead {zs[0][1]:.4g} V")
+    # steel beds: R(F) in the loading phase and the high-load exponent
+    fig = plt.figure(figsize=(6, 4.2))
+    any_bed = False
+    for L, colour in ((3, "tab:blue"), (5, "tab:green"), (10, "tab:red")):
+        rs = rows(f"rig_steel_bed_{L}")
+        if not rs:
+            continue
+        pts = [(float(r["piston_fz_N"]), float(r["resistance_ohm"])) for r in rs
+               if float(r["time_s"]) > 0.1 and float(r["piston_fz_N"]) > 5 and r["resistance_ohm"] not in ("inf", "nan")]
+        if len(pts) < 10:
+            continue
+        any_bed = True
+        hi = [(math.log(f), math.log(r)) for f, r in pts if f > 200]
+        n = len(hi)
+        mx = sum(x for x, _ in hi) / n
+        my = sum(y for _, y in hi) / n
+        slope = sum((x - mx) * (y - my) for x, y in hi) / sum((x - mx) ** 2 for x, _ in hi)
+        plt.loglog([p[0] for p in pts], [p[1] * 1e3 for p in pts], ".", ms=3, color=colour,
+                   label=f"{L} layers, n = {slope:.3f} (F > 200 N)")
+        print(f"rig_steel_bed_{L}: {len(pts)} points, R({pts[0][0]:.3g} N) = {pts[0][1]:.4g} ohm, "
+              f"R({pts[-1][0]:.4g} N) = {pts[-1][1]:.4g} ohm, fitted n = {slope:.4f}")
+    if any_bed:
+        plt.xlabel("piston force (N)")
+        plt.ylabel("resistance (mOhm)")
+        plt.title("Rig 4: steel particle beds, 0.01 A (Fig. 4.12)")
+        plt.legend()
+        plt.grid(alpha=0.3, which="both")
+        plt.tight_layout()
+        plt.savefig(os.path.join(DOCS, "rig4_steel_beds.png"), dpi=120)
+    plt.close(fig)
+
+
+main()
