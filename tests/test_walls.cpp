@@ -177,3 +177,21 @@ TEST(Servo, DrivesWallToTargetForce) {
   EXPECT_NEAR(lid.force.z / 0.05, 1.0, 0.01);  // lid pushed up by 0.05 N
   EXPECT_NEAR(-s.w().walls[0].force.z, 0.05 + s.p().m[0] * 9.81, 1e-3 * 0.05);
 }
+
+// With an approach speed the servo closes a gap at that speed until it first carries load,
+// then follows the proportional law to the target.
+TEST(Servo, ApproachSpeedClosesTheGapThenHolds) {
+  const std::string walls = plane("floor", {0, 0, 0}, {0, 0, 1}) +
+                            "[[walls]]\nname = \"lid\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0, 0.007]\n"
+                            "normal = [0, 0, -1]\nmotion = { type = \"servo\", target_force = \"0.05 N\", gain = 0.02, "
+                            "max_speed = \"0.05 m/s\", approach_speed = \"0.1 m/s\" }\n";
+  Sim s(std::string(kHead) + particle(0, 0, 0.001, 0, 0, 0) + walls);
+  const double dt = s.w().dt;
+  // 5 mm gap at 0.1 m/s: contact after 50 ms; without approach speed gain x target = 1 mm/s
+  const auto steps = static_cast<std::int64_t>(0.045 / dt);
+  s.step(steps);
+  EXPECT_NEAR(s.w().walls[1].disp.z, -0.1 * (steps - 1) * dt, 1e-9);  // the servo acts from the second step
+  s.step(static_cast<std::int64_t>(0.4 / dt));
+  EXPECT_EQ(s.w().walls[1].engaged, 1);
+  EXPECT_NEAR(s.w().walls[1].force.z / 0.05, 1.0, 0.01);
+}

@@ -300,6 +300,8 @@ void read_walls(const Section& top, const std::string& path, World& w) {
                 "give times >= 0");
         sv.gain = positive(m, "gain", {{-1, -1, 1, 0}});
         sv.max_speed = positive(m, "max_speed", dims::velocity);
+        sv.approach_speed = m.quantity("approach_speed", dims::velocity, 0.0);
+        require(sv.approach_speed >= 0, m, "approach_speed", "must be >= 0", "give a speed, or 0 for none");
       }
       m.finish();
     }

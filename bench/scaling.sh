@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Cost per particle-step against bed size: static settled beds of about 5k, 20k, 80k, 320k and
+# 1M spheres (tiles of bench/data/bed_settled.data side by side; a corner for 5k), same physics
+# as bench/cases/bed_static.toml, 2 threads, STEPS steps each; also peak memory per particle
+# of emdem and of LIGGGHTS (1 rank) on the 20k bed. Usage: bench/scaling.sh [STEPS]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+steps=${1:-1000}
+scripts/bootstrap.sh liggghts openmpi-bin
+scripts/build.sh >/dev/null
+tmp=$(mktemp -d)
+echo "| spheres | particle-steps/s (2 threads) | ns per particle-step | peak RSS (MB) | bytes per particle |"
+echo "|---|---|---|---|---|"
+for n in 5000 20160 80640 322560 1008000; do
+  got=$(/usr/bin/python3 bench/make_tiled_bed.py "$n" "$tmp/bed.csv")
+  # extents of the tiled bed
+  read -r xmax ymax < <(awk -F, 'NR>1 {if ($1>x) x=$1; if ($2>y) y=$2} END {printf "%.4f %.4f\n", x+0.0011, y+0.0011}' "$tmp/bed.csv")
+  sed -e "s/^steps = 10000/steps = $steps/" \
+      -e "s|max = \[\"60 mm\", \"60 mm\", \"100 mm\"\]|max = [$xmax, $ymax, 0.1]|" \
+      -e "s|source = \"lammps\"|source = \"csv\"|" \
+      -e "s|file = \"../data/bed_settled.data\"|file = \"$tmp/bed.csv\"\nmaterial = \"bead\"|" \
+      -e "/^materials = \[\"bead\"\]$/d" \
+      -e "s|point = \[\"60 mm\", 0, 0\]|point = [$xmax, 0, 0]|" \
+      -e "s|point = \[0, \"60 mm\", 0\]|point = [0, $ymax, 0]|" \
+      bench/cases/bed_static.toml > "$tmp/bed.toml"
+  /usr/bin/time -f "%M" -o "$tmp/rss" build/emdem run "$tmp/bed.toml" --threads 2 --quiet --out "$tmp/out" > "$tmp/log"
+  secs=$(sed -n 's/^done: [0-9]* steps in \([0-9.]*\) s.*/\1/p' "$tmp/log")
+  rss=$(cat "$tmp/rss")
+  awk -v n="$got" -v s="$steps" -v t="$secs" -v r="$rss" 'BEGIN{printf "| %d | %.3g | %.1f | %.0f | %.0f |\n", n, n*s/t, t*1e9/(n*s), r/1024, r*1024/n}'
+done
+/usr/bin/time -f "%M" -o "$tmp/rss_l" bash -c "cd bench/peers/liggghts && liggghts -in in.bed -var data ../../data/bed_settled.data -var nsteps 100 -log none > /dev/null 2>&1"
+echo
+awk -v r="$(cat "$tmp/rss_l")" 'BEGIN{printf "LIGGGHTS 3.8, 1 rank, 20160-sphere bed: peak RSS %.0f MB, %.0f bytes per particle\n", r/1024, r*1024/20160}'
+rm -rf "$tmp"
