@@ -49,9 +49,9 @@ int main(int argc, char** argv) {
   try {
     if (*check) {
       emdem::Case c = emdem::load_case(check_file);
-      fmt::print("{}: {} particles, {} walls, {} materials, dt = {:.4g} s ({:.3g} of the Rayleigh step), {} steps\n",
-                 check_file, c.world.p.size(), c.world.walls.size(), c.world.materials.size(), c.world.dt,
-                 c.world.dt / c.world.rayleigh_step(), c.steps);
+      fmt::print("{}: {} particles, {} bonds, {} walls, {} materials, dt = {:.4g} s ({:.3g} of the Rayleigh step), {} steps\n",
+                 check_file, c.world.p.size(), c.world.bonds.size(), c.world.walls.size(), c.world.materials.size(),
+                 c.world.dt, c.world.dt / c.world.rayleigh_step(), c.steps);
       return 0;
     }
     if (*netcmd) return emdem::network_command(net_input, net_export, net_solver, net_repeat);

@@ -5,7 +5,7 @@
 namespace emdem {
 
 void Particles::add(std::int64_t pid, const Vec3& pos, double radius, double density, int material,
-                    const Vec3& vel, const Vec3& omega) {
+                    const Vec3& vel, const Vec3& omega, std::int32_t cluster_id) {
   const double mass = 4.0 / 3.0 * std::numbers::pi * radius * radius * radius * density;
   x.push_back(pos);
   v.push_back(vel);
@@ -18,6 +18,7 @@ void Particles::add(std::int64_t pid, const Vec3& pos, double radius, double den
   inv_i.push_back(1.0 / (0.4 * mass * radius * radius));
   mat.push_back(material);
   id.push_back(pid);
+  cluster.push_back(cluster_id);
 }
 
 namespace {
@@ -31,7 +32,7 @@ void apply(std::vector<T>& a, const std::vector<std::uint32_t>& perm) {
 
 void Particles::permute(const std::vector<std::uint32_t>& perm) {
   apply(x, perm); apply(v, perm); apply(w, perm); apply(f, perm); apply(t, perm);
-  apply(r, perm); apply(m, perm); apply(inv_m, perm); apply(inv_i, perm); apply(mat, perm); apply(id, perm);
+  apply(r, perm); apply(m, perm); apply(inv_m, perm); apply(inv_i, perm); apply(mat, perm); apply(id, perm); apply(cluster, perm);
 }
 
 void Particles::set_density(int material, double density) {

@@ -15,13 +15,13 @@ bool Region::contains_sphere(const Vec3& c, double r) const {
       if (c[a] - r < lo[a] || c[a] + r > hi[a]) return false;
     return true;
   }
-  const double dx = c.x - base.x, dy = c.y - base.y;
-  return std::sqrt(dx * dx + dy * dy) + r <= radius && c.z - r >= base.z && c.z + r <= base.z + height;
+  const double dx = c.x - base.x, dy = c.y - base.y, rho = std::sqrt(dx * dx + dy * dy);
+  return rho + r <= radius && rho - r >= inner_radius && c.z - r >= base.z && c.z + r <= base.z + height;
 }
 
 Vec3 Region::sample(Rng& rng) const {
   if (kind == Kind::Box) return {rng.uniform(lo.x, hi.x), rng.uniform(lo.y, hi.y), rng.uniform(lo.z, hi.z)};
-  const double rr = radius * std::sqrt(rng.uniform());
+  const double rr = std::sqrt(inner_radius * inner_radius + (radius * radius - inner_radius * inner_radius) * rng.uniform());
   const double th = 2 * std::numbers::pi * rng.uniform();
   return {base.x + rr * std::cos(th), base.y + rr * std::sin(th), base.z + height * rng.uniform()};
 }

@@ -13,6 +13,7 @@ struct Region {
   Vec3 lo, hi;          // box
   Vec3 base;            // cylinder: centre of the bottom face; axis is +z
   double radius = 0, height = 0;
+  double inner_radius = 0;  // cylinder: a cylindrical shell when > 0 (the HPT bin)
   bool contains_sphere(const Vec3& c, double r) const;
   bool contains(const Vec3& c) const { return contains_sphere(c, 0.0); }
   Vec3 sample(Rng& rng) const;  // uniform point inside

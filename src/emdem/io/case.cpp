@@ -6,7 +6,12 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <fmt/format.h>
+#include <limits>
+#include <numbers>
+#include <unordered_map>
 
+#include "emdem/bond/cluster.hpp"
 #include "emdem/core/rng.hpp"
 #include "emdem/domain/insertion.hpp"
 #include "emdem/io/particle_files.hpp"
@@ -105,6 +110,9 @@ Region read_region(const Section& s) {
     r.base = s.vec3("base", dims::length);
     r.radius = positive(s, "radius", dims::length);
     r.height = positive(s, "height", dims::length);
+    r.inner_radius = s.quantity("inner_radius", dims::length, 0.0);
+    require(r.inner_radius >= 0 && r.inner_radius < r.radius, s, "inner_radius", "must be in [0, radius)",
+            "give the inner radius of the shell, e.g. \"5.25 mm\"");
   }
   s.finish();
   return r;
@@ -212,6 +220,68 @@ void read_particles(const Section& top, const std::string& path, World& w, Rng& 
       s.finish();
       for (std::size_t k = 0; k < pos.size(); ++k)
         w.p.add(next_id++, pos[k], radii[k], w.materials[mat].density, mat, vel[k], omg[k]);
+    }
+  }
+}
+
+void read_clusters(const Section& top, const std::string& path, World& w, Rng& rng) {
+  std::int64_t next_id = 1;
+  for (auto id : w.p.id) next_id = std::max(next_id, id + 1);
+  std::int32_t next_cluster = 0;
+  for (const Section& s : top.tables("clusters")) {
+    const int mat = material_of(s, "material", w.materials);
+    Section t = s.sub("template");
+    const std::string type = t.choice("type", {"sphere", "ellipsoid", "csv"});
+    std::vector<Fragment> frags;
+    if (type == "csv") {
+      frags = read_cluster_csv(resolve(path, t.str("file")), t.quantity("length_unit", dims::length, 1.0));
+    } else {
+      const Vec3 axes = type == "sphere" ? Vec3{1, 1, 1} * positive(t, "diameter", dims::length)
+                                         : t.vec3("axes", dims::length);
+      for (int a = 0; a < 3; ++a) require(axes[a] > 0, t, "axes", "must be positive", "give three lengths > 0");
+      frags = fill_ellipsoid(axes, positive(t, "fragment_diameter", dims::length));
+    }
+    t.finish();
+    Section b = s.sub("bond");
+    BondParams bp;
+    bp.kn = positive(b, "normal_stiffness", dims::stiffness_per_area);
+    const double kratio = b.number("stiffness_ratio", 1.0);  // k_n / k_t
+    require(kratio > 0, b, "stiffness_ratio", "must be positive", "k_n / k_t, e.g. 1.0");
+    bp.kt = bp.kn / kratio;
+    bp.sigma_max = positive(b, "tensile_strength", dims::pressure);
+    const double sratio = b.number("strength_ratio", 1.0);  // sigma_max / tau_max
+    require(sratio > 0, b, "strength_ratio", "must be positive", "sigma_max / tau_max, e.g. 1.0");
+    bp.tau_max = bp.sigma_max / sratio;
+    bp.lambda = b.number("disk_scale", 1.0);
+    require(bp.lambda > 0, b, "disk_scale", "must be positive", "R_B = disk_scale x min(r_i, r_j), e.g. 1.25");
+    bp.contact_factor = b.number("contact_radius_factor", 1.05);
+    require(bp.contact_factor >= 1, b, "contact_radius_factor", "must be >= 1", "e.g. 1.05");
+    b.finish();
+    const Vec3 vel = s.vec3("velocity", dims::velocity, Vec3{});
+    std::vector<Vec3> centres;
+    const bool random_orientation = s.boolean("random_orientation", s.has("count"));
+    if (s.has("positions")) {
+      centres = s.vec3s("positions", dims::length);
+    } else {
+      const long long count = s.integer("count");
+      require(count > 0, s, "count", "must be positive", "give the number of clusters");
+      Region region = read_region(s.sub("region"));
+      SizeDistribution sd;
+      sd.d0 = 2 * bounding_radius(frags);
+      std::vector<double> radii;
+      insert_random(region, sd, static_cast<std::size_t>(count), rng, w.p, static_cast<std::size_t>(s.integer("max_attempts", 1000)),
+                    s.where("count"), centres, radii);
+    }
+    s.finish();
+    const std::uint16_t pi = static_cast<std::uint16_t>(w.bonds.params.size());
+    w.bonds.params.push_back(bp);
+    for (const Vec3& c : centres) {
+      const Rotation rot = random_orientation ? Rotation::random(rng) : Rotation{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+      const std::size_t first = w.p.size();
+      for (const Fragment& f : frags)
+        w.p.add(next_id++, c + rot(f.x), f.r, w.materials[mat].density, mat, vel, {}, next_cluster);
+      form_cluster_bonds(w.p, first, frags.size(), pi, bp, w.bonds);
+      ++next_cluster;
     }
   }
 }
@@ -397,6 +467,7 @@ Case parse_case(const std::string& text, const std::string& path) {
   read_materials(top, w);
   Rng rng(c.seed);
   read_particles(top, path, w, rng);
+  read_clusters(top, path, w, rng);
   read_walls(top, path, w);
 
   // every material pair that can meet must be defined
@@ -427,6 +498,23 @@ Case parse_case(const std::string& text, const std::string& path) {
     require(frac > 0 && frac <= 1, sim, "dt_fraction", "must be in (0, 1]", "use e.g. 0.2");
     if (tr <= 0) throw sim.error("dt", "cannot derive dt without particles", "give dt = \"1e-6 s\"");
     w.dt = frac * tr;
+  }
+  // bonds: the stiffest bond on the lightest fragment sets a second stability limit
+  if (w.bonds.size() > 0 && w.dt > 0) {
+    std::unordered_map<std::int64_t, double> mass;
+    for (std::size_t i = 0; i < w.p.size(); ++i) mass[w.p.id[i]] = w.p.m[i];
+    double limit = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < w.bonds.size(); ++k) {
+      const BondParams& bp = w.bonds.params[w.bonds.param[k]];
+      const double A = std::numbers::pi * w.bonds.rb[k] * w.bonds.rb[k];
+      const double m = std::min(mass[w.bonds.a[k]], mass[w.bonds.b[k]]);
+      limit = std::min(limit, std::sqrt(m / (std::max(bp.kn, bp.kt) * A)));
+    }
+    if (w.dt > limit)
+      throw sim.error(sim.has("dt") ? "dt" : "dt_fraction",
+                      fmt::format("time step {:.4g} s exceeds the stability limit {:.4g} s of the stiffest bond "
+                                  "(sqrt(m / (k A)))", w.dt, limit),
+                      fmt::format("use dt <= {:.3g} s", 0.5 * limit));
   }
   if (sim.has("steps")) {
     c.steps = sim.integer("steps");

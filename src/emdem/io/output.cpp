@@ -8,6 +8,7 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <unordered_map>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -42,6 +43,8 @@ SeriesWriter::SeriesWriter(std::string path, const World& w, bool electric)
     for (const char* c : {"fx_N", "fy_N", "fz_N", "tx_Nm", "ty_Nm", "tz_Nm", "dx_m", "dy_m", "dz_m"})
       header_ += "," + wl.name + "_" + c;
   }
+  bonded_ = w.bonds.size() > 0;
+  if (bonded_) header_ += ",bonds,broken_bonds,fragments";
   if (electric_) header_ += ",resistance_ohm,current_A,voltage_V,conducting_particles,branches,kirchhoff_error";
   header_ += "\n";
 }
@@ -72,6 +75,10 @@ void SeriesWriter::write(const World& w, const Stepper& s, const NetworkResult* 
   for (const Wall& wl : w.walls)
     row += fmt::format(",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}", wl.force.x, wl.force.y,
                        wl.force.z, wl.torque.x, wl.torque.y, wl.torque.z, wl.disp.x, wl.disp.y, wl.disp.z);
+  if (bonded_) {
+    const std::size_t broken = w.bonds.broken_count();
+    row += fmt::format(",{},{},{}", w.bonds.size() - broken, broken, count_fragments(w.bonds, s.bond_index, w.p));
+  }
   if (electric_) {
     if (net && net->solved)
       row += fmt::format(",{:.12e},{:.12e},{:.12e},{},{},{:.3e}", net->resistance, net->current, net->voltage, net->active,
@@ -191,6 +198,9 @@ void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* n
     v.clear();
     for (int m : p.mat) v += fmt::format("{} ", m);
     data_array(s, "material", 1, v, "Int32");
+    v.clear();
+    for (int c : p.cluster) v += fmt::format("{} ", c);
+    data_array(s, "cluster", 1, v, "Int32");
   }
   data_array(s, "velocity", 3, vec_values(p.v));
   data_array(s, "angular_velocity", 3, vec_values(p.w));
@@ -255,6 +265,36 @@ void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* n
 
   particles_.emplace_back(w.time, pname);
   walls_.emplace_back(w.time, wname);
+  if (w.bonds.size()) {  // intact bonds as lines with their normal (tension > 0) and shear force
+    std::unordered_map<std::int64_t, std::size_t> slot;
+    for (std::size_t i = 0; i < p.size(); ++i) slot[p.id[i]] = i;
+    std::vector<Vec3> bp;
+    std::string fnv, ftv, c, o;
+    std::size_t nb = 0;
+    for (std::size_t k = 0; k < w.bonds.size(); ++k) {
+      auto ia = slot.find(w.bonds.a[k]), ib = slot.find(w.bonds.b[k]);
+      if (w.bonds.broken[k] || ia == slot.end() || ib == slot.end()) continue;
+      bp.push_back(p.x[ia->second]);
+      bp.push_back(p.x[ib->second]);
+      fnv += fmt::format("{:.9g} ", w.bonds.fn[k]);
+      ftv += fmt::format("{:.9g} ", norm(w.bonds.ft[k]));
+      c += fmt::format("{} {} ", 2 * nb, 2 * nb + 1);
+      ++nb;
+      o += fmt::format("{} ", 2 * nb);
+    }
+    std::string bs = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+                     "  <PolyData>\n";
+    bs += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfLines=\"{}\">\n      <Points>\n", 2 * nb, nb);
+    data_array(bs, "Points", 3, vec_values(bp));
+    bs += "      </Points>\n      <CellData Scalars=\"normal_force_N\">\n";
+    data_array(bs, "normal_force_N", 1, fnv);
+    data_array(bs, "shear_force_N", 1, ftv);
+    bs += "      </CellData>\n      <Lines>\n";
+    data_array(bs, "connectivity", 1, c, "Int64");
+    data_array(bs, "offsets", 1, o, "Int64");
+    bs += "      </Lines>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+    atomic_write((fs::path(dir_) / fmt::format("bonds_{:09d}.vtp", index)).string(), bs);
+  }
   if (net && net->solved) {
     std::vector<Vec3> bp;
     for (const Branch& b : net->branches) {
@@ -398,6 +438,9 @@ void state(S& io, Case& c, Stepper& s) {
   io(s.pairs.row); io(s.pairs.j); io(s.pairs.spring);
   io(s.wc.row); io(s.wc.wall); io(s.wc.tri); io(s.wc.spring);
   io(s.x_ref); io(s.wall_travel);
+  Bonds& b = w.bonds;
+  io(b.a); io(b.b); io(b.param); io(b.rb); io(b.fn); io(b.mn); io(b.ft); io(b.mt); io(b.broken);
+  io(p.cluster);
 }
 
 }  // namespace

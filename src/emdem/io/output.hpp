@@ -28,6 +28,7 @@ class SeriesWriter {
   std::string path_;
   std::string header_;
   bool electric_;
+  bool bonded_ = false;
 };
 
 class VtkWriter {

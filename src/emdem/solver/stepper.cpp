@@ -54,6 +54,7 @@ void Stepper::rebuild() {
   transfer_history(old, perm, old_n, pairs);
   build_wall_contacts(perm, old_n);
 
+  if (w_.bonds.size()) bond_index.build(w_.bonds, p);
   x_ref = p.x;
   wall_travel = 0;
   pf.assign(pairs.size(), Vec3{});
@@ -65,6 +66,7 @@ void Stepper::rebuild() {
 
 void Stepper::restore_derived() {
   pairs.build_transpose(w_.p.size());
+  if (w_.bonds.size()) bond_index.build(w_.bonds, w_.p);
   pf.assign(pairs.size(), Vec3{});
   pti.assign(pairs.size(), Vec3{});
   ptj.assign(pairs.size(), Vec3{});
@@ -330,6 +332,9 @@ void Stepper::compute_forces(double kick) {
     }
   }
 
+  const bool bonded = w_.bonds.size() > 0;
+  if (bonded)
+    bonds_broken_last_step = update_bonds(w_.bonds, bond_index, p, w_.domain, dt, bond_f, bond_ta, bond_tb);
   const Vec3 gravity = w_.gravity;
   const double alpha = w_.local_damping;
 #pragma omp parallel for schedule(static)
@@ -346,6 +351,18 @@ void Stepper::compute_forces(double kick) {
       t += ptj[k];
     }
     if (wc.row[i] != wc.row[i + 1]) wall_forces_of(static_cast<std::uint32_t>(i), f, t);
+    if (bonded)
+      for (std::uint32_t q = bond_index.row[i]; q < bond_index.row[i + 1]; ++q) {
+        const std::int32_t e = bond_index.entry[q];
+        const std::size_t k = static_cast<std::size_t>(std::abs(e) - 1);
+        if (e > 0) {
+          f += bond_f[k];
+          t += bond_ta[k];
+        } else {
+          f -= bond_f[k];
+          t += bond_tb[k];
+        }
+      }
     if (alpha > 0) {
       for (int a = 0; a < 3; ++a) {
         const double sv = p.v[i][a] > 0 ? 1.0 : (p.v[i][a] < 0 ? -1.0 : 0.0);

@@ -49,6 +49,10 @@ class Stepper {
   // Per-pair results of the last force evaluation.
   std::vector<Vec3> pf, pti, ptj;
   std::vector<double> pfn;
+  // Bonds: slot lookup (rebuilt with the neighbour list) and per-bond results.
+  BondIndex bond_index;
+  std::vector<Vec3> bond_f, bond_ta, bond_tb;
+  std::size_t bonds_broken_last_step = 0;
   // After restoring `pairs`, `wc`, `x_ref` from a checkpoint: rebuild the derived indexes.
   void restore_derived();
 

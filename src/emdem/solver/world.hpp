@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "emdem/bond/bonds.hpp"
 #include "emdem/core/materials.hpp"
 #include "emdem/core/particles.hpp"
 #include "emdem/domain/domain.hpp"
@@ -14,6 +15,7 @@ struct World {
   MaterialTable materials;
   Particles p;
   std::vector<Wall> walls;
+  Bonds bonds;               // bonded particle model (empty when no clusters)
   Domain domain;
   Vec3 gravity;
   double dt = 0;             // s

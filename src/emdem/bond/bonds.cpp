@@ -1,0 +1,160 @@
+#include "emdem/bond/bonds.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+
+#include "emdem/core/error.hpp"
+
+namespace emdem {
+
+std::size_t Bonds::broken_count() const {
+  return static_cast<std::size_t>(std::count(broken.begin(), broken.end(), std::uint8_t{1}));
+}
+
+void Bonds::add(std::int64_t ia, std::int64_t ib, double radius, std::uint16_t param_index) {
+  a.push_back(ia);
+  b.push_back(ib);
+  param.push_back(param_index);
+  rb.push_back(radius);
+  fn.push_back(0);
+  mn.push_back(0);
+  ft.push_back({});
+  mt.push_back({});
+  broken.push_back(0);
+}
+
+double Bonds::stored_energy() const {
+  double e = 0;
+  for (std::size_t k = 0; k < size(); ++k) {
+    if (broken[k]) continue;
+    const BondParams& bp = params[param[k]];
+    const double A = std::numbers::pi * rb[k] * rb[k], J = 0.5 * A * rb[k] * rb[k];
+    e += fn[k] * fn[k] / (2 * bp.kn * A) + norm2(ft[k]) / (2 * bp.kt * A) + mn[k] * mn[k] / (2 * bp.kt * J) +
+         norm2(mt[k]) / (bp.kn * J);
+  }
+  return e;
+}
+
+void form_cluster_bonds(const Particles& p, std::size_t first, std::size_t count, std::uint16_t param_index,
+                        const BondParams& bp, Bonds& bonds) {
+  for (std::size_t i = first; i < first + count; ++i)
+    for (std::size_t j = i + 1; j < first + count; ++j) {
+      const double reach = bp.contact_factor * (p.r[i] + p.r[j]);
+      if (norm2(p.x[i] - p.x[j]) <= reach * reach)
+        bonds.add(p.id[i], p.id[j], bp.lambda * std::min(p.r[i], p.r[j]), param_index);
+    }
+}
+
+void BondIndex::build(const Bonds& bonds, const Particles& p) {
+  std::int64_t max_id = 0;
+  for (auto id : p.id) max_id = std::max(max_id, id);
+  std::vector<std::uint32_t> slot_of(static_cast<std::size_t>(max_id + 1), UINT32_MAX);
+  for (std::size_t i = 0; i < p.size(); ++i) slot_of[p.id[i]] = static_cast<std::uint32_t>(i);
+  const std::size_t nb = bonds.size();
+  slot_a.resize(nb);
+  slot_b.resize(nb);
+  row.assign(p.size() + 1, 0);
+  for (std::size_t k = 0; k < nb; ++k) {
+    const auto a = bonds.a[k] <= max_id ? slot_of[bonds.a[k]] : UINT32_MAX;
+    const auto b = bonds.b[k] <= max_id ? slot_of[bonds.b[k]] : UINT32_MAX;
+    slot_a[k] = a;
+    slot_b[k] = b;
+    if (bonds.broken[k] || a == UINT32_MAX || b == UINT32_MAX) continue;  // broken, or an end was lost
+    ++row[a + 1];
+    ++row[b + 1];
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) row[i + 1] += row[i];
+  entry.assign(row.back(), 0);
+  std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
+  for (std::size_t k = 0; k < nb; ++k) {
+    if (bonds.broken[k] || slot_a[k] == UINT32_MAX || slot_b[k] == UINT32_MAX) continue;
+    entry[fill[slot_a[k]]++] = static_cast<std::int32_t>(k + 1);
+    entry[fill[slot_b[k]]++] = -static_cast<std::int32_t>(k + 1);
+  }
+}
+
+namespace {
+inline Vec3 in_plane(const Vec3& v, const Vec3& n) {
+  // rotate v into the plane normal to n keeping its length
+  const double m2 = norm2(v);
+  if (m2 == 0) return v;
+  const Vec3 q = v - n * dot(v, n);
+  const double q2 = norm2(q);
+  return q2 > 0 ? q * std::sqrt(m2 / q2) : Vec3{};
+}
+}  // namespace
+
+std::size_t update_bonds(Bonds& bonds, const BondIndex& idx, const Particles& p, const Domain& dom, double dt,
+                         std::vector<Vec3>& force_a, std::vector<Vec3>& torque_a, std::vector<Vec3>& torque_b) {
+  const std::size_t nb = bonds.size();
+  force_a.resize(nb);
+  torque_a.resize(nb);
+  torque_b.resize(nb);
+  std::size_t newly_broken = 0;
+#pragma omp parallel for schedule(static) reduction(+ : newly_broken)
+  for (std::size_t k = 0; k < nb; ++k) {
+    force_a[k] = torque_a[k] = torque_b[k] = Vec3{};
+    if (bonds.broken[k]) continue;
+    const std::uint32_t i = idx.slot_a[k], j = idx.slot_b[k];
+    if (i == UINT32_MAX || j == UINT32_MAX) {  // an end left the domain
+      bonds.broken[k] = 1;
+      ++newly_broken;
+      continue;
+    }
+    const BondParams& bp = bonds.params[bonds.param[k]];
+    const Vec3 d = dom.min_image(p.x[j] - p.x[i]);
+    const double L = norm(d);
+    const Vec3 n = d / L;
+    const double overlap = p.r[i] + p.r[j] - L;
+    const double arm_i = p.r[i] - 0.5 * overlap, arm_j = p.r[j] - 0.5 * overlap;
+    const Vec3 v_rel = (p.v[j] + cross(p.w[j], n * (-arm_j))) - (p.v[i] + cross(p.w[i], n * arm_i));
+    const double vn = dot(v_rel, n);
+    const Vec3 vt = v_rel - n * vn;
+    const Vec3 w_rel = p.w[j] - p.w[i];
+    const double wn = dot(w_rel, n);
+    const Vec3 wt = w_rel - n * wn;
+    const double R = bonds.rb[k];
+    const double A = std::numbers::pi * R * R, J = 0.5 * A * R * R;
+    // increments (2.27-2.30), signs as forces and moments on the a end
+    bonds.fn[k] += bp.kn * A * vn * dt;
+    bonds.ft[k] = in_plane(bonds.ft[k], n) + vt * (bp.kt * A * dt);
+    bonds.mn[k] += bp.kt * J * wn * dt;
+    bonds.mt[k] = in_plane(bonds.mt[k], n) + wt * (bp.kn * 0.5 * J * dt);
+    // breakage (2.31, 2.32): tension positive
+    const double sigma = bonds.fn[k] / A + norm(bonds.mt[k]) * R / (0.5 * J);
+    const double tau = norm(bonds.ft[k]) / A + std::fabs(bonds.mn[k]) * R / J;
+    if (sigma > bp.sigma_max || tau > bp.tau_max) {
+      bonds.broken[k] = 1;
+      bonds.fn[k] = bonds.mn[k] = 0;
+      bonds.ft[k] = bonds.mt[k] = Vec3{};
+      ++newly_broken;
+      continue;
+    }
+    force_a[k] = n * bonds.fn[k] + bonds.ft[k];
+    const Vec3 nxf = cross(n, bonds.ft[k]);
+    torque_a[k] = n * bonds.mn[k] + bonds.mt[k] + nxf * arm_i;
+    torque_b[k] = -(n * bonds.mn[k]) - bonds.mt[k] + nxf * arm_j;
+  }
+  return newly_broken;
+}
+
+std::size_t count_fragments(const Bonds& bonds, const BondIndex& idx, const Particles& p) {
+  std::vector<std::uint32_t> parent(p.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto find = [&](std::uint32_t a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  for (std::size_t k = 0; k < bonds.size(); ++k) {
+    if (bonds.broken[k] || idx.slot_a[k] == UINT32_MAX || idx.slot_b[k] == UINT32_MAX) continue;
+    const auto ra = find(idx.slot_a[k]), rb = find(idx.slot_b[k]);
+    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+  }
+  std::size_t pieces = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) pieces += p.cluster[i] >= 0 && find(static_cast<std::uint32_t>(i)) == i;
+  return pieces;
+}
+
+}  // namespace emdem

@@ -1,0 +1,59 @@
+#include "emdem/bond/cluster.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "emdem/io/particle_files.hpp"
+
+namespace emdem {
+
+std::vector<Fragment> fill_ellipsoid(const Vec3& axes, double frag) {
+  const double r = 0.5 * frag;
+  const Vec3 semi{0.5 * axes.x - r, 0.5 * axes.y - r, 0.5 * axes.z - r};
+  std::vector<Fragment> out;
+  if (semi.x <= 0 || semi.y <= 0 || semi.z <= 0) {
+    out.push_back({{}, r});
+    return out;
+  }
+  const int n[3] = {static_cast<int>(semi.x / frag) + 1, static_cast<int>(semi.y / frag) + 1,
+                    static_cast<int>(semi.z / frag) + 1};
+  for (int k = -n[2]; k <= n[2]; ++k)
+    for (int j = -n[1]; j <= n[1]; ++j)
+      for (int i = -n[0]; i <= n[0]; ++i) {
+        const Vec3 x{i * frag, j * frag, k * frag};
+        const double q = (x.x * x.x) / (semi.x * semi.x) + (x.y * x.y) / (semi.y * semi.y) + (x.z * x.z) / (semi.z * semi.z);
+        if (q <= 1.0 + 1e-12) out.push_back({x, r});
+      }
+  return out;
+}
+
+std::vector<Fragment> read_cluster_csv(const std::string& path, double scale) {
+  std::vector<Fragment> out;
+  for (const auto& rec : read_particle_csv(path, scale)) out.push_back({rec.x, rec.radius});
+  return out;
+}
+
+double bounding_radius(const std::vector<Fragment>& t) {
+  double b = 0;
+  for (const auto& f : t) b = std::max(b, norm(f.x) + f.r);
+  return b;
+}
+
+Vec3 Rotation::operator()(const Vec3& v) const {
+  return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+          m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
+}
+
+Rotation Rotation::random(Rng& rng) {
+  const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
+  const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
+  const double w = a * std::sin(2 * std::numbers::pi * u2), x = a * std::cos(2 * std::numbers::pi * u2);
+  const double y = b * std::sin(2 * std::numbers::pi * u3), z = b * std::cos(2 * std::numbers::pi * u3);
+  Rotation r;
+  r.m[0][0] = 1 - 2 * (y * y + z * z); r.m[0][1] = 2 * (x * y - z * w);     r.m[0][2] = 2 * (x * z + y * w);
+  r.m[1][0] = 2 * (x * y + z * w);     r.m[1][1] = 1 - 2 * (x * x + z * z); r.m[1][2] = 2 * (y * z - x * w);
+  r.m[2][0] = 2 * (x * z - y * w);     r.m[2][1] = 2 * (y * z + x * w);     r.m[2][2] = 1 - 2 * (x * x + y * y);
+  return r;
+}
+
+}  // namespace emdem

@@ -1,0 +1,31 @@
+// Cluster templates: the fragments of one grain, relative to its centre.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "emdem/core/rng.hpp"
+#include "emdem/core/vec3.hpp"
+
+namespace emdem {
+
+struct Fragment {
+  Vec3 x;    // relative to the cluster centre
+  double r;
+};
+
+// Mono-sized fragments of diameter `frag` on a simple cubic lattice (spacing frag, one site
+// at the centre), keeping those wholly inside the ellipsoid of full axis lengths `axes`
+// (a sphere when all three are equal).
+std::vector<Fragment> fill_ellipsoid(const Vec3& axes, double frag);
+// Fragments from a CSV file x,y,z,radius (relative to the cluster centre), lengths scaled.
+std::vector<Fragment> read_cluster_csv(const std::string& path, double length_scale);
+// Radius of the sphere about the centre that holds every fragment.
+double bounding_radius(const std::vector<Fragment>& t);
+// Uniformly random rotation (a unit quaternion, Shoemake) applied to v.
+struct Rotation {
+  double m[3][3];
+  Vec3 operator()(const Vec3& v) const;
+  static Rotation random(Rng& rng);
+};
+
+}  // namespace emdem
