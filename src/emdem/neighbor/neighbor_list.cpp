@@ -106,22 +106,25 @@ void build_pairs(const CellGrid& grid, const Particles& p, const Domain& d, doub
   const bool per = d.any_periodic();
 #pragma omp parallel
   {
+    // over particles (not cells): empty cells cost nothing and threads get equal particle counts
     std::vector<int> nb;
+    int last = -1;
 #pragma omp for schedule(static)
-    for (int c = 0; c < grid.count(); ++c) {
-      if (grid.start(c) == grid.end(c)) continue;
-      grid.neighbours(c, nb);
-      for (std::uint32_t i = grid.start(c); i < grid.end(c); ++i) {
-        auto& row = rows[i];
-        for (int c2 : nb)
-          for (std::uint32_t j = std::max(grid.start(c2), i + 1); j < grid.end(c2); ++j) {
-            Vec3 dx = p.x[i] - p.x[j];
-            if (per) dx = d.min_image(dx);
-            const double cut = p.r[i] + p.r[j] + skin;
-            if (norm2(dx) < cut * cut) row.push_back(j);
-          }
-        std::sort(row.begin(), row.end());
+    for (std::size_t i = 0; i < n; ++i) {
+      const int c = grid.cell_of(p.x[i]);
+      if (c != last) {
+        grid.neighbours(c, nb);
+        last = c;
       }
+      auto& row = rows[i];
+      for (int c2 : nb)
+        for (std::uint32_t j = std::max<std::uint32_t>(grid.start(c2), static_cast<std::uint32_t>(i) + 1); j < grid.end(c2); ++j) {
+          Vec3 dx = p.x[i] - p.x[j];
+          if (per) dx = d.min_image(dx);
+          const double cut = p.r[i] + p.r[j] + skin;
+          if (norm2(dx) < cut * cut) row.push_back(j);
+        }
+      std::sort(row.begin(), row.end());
     }
   }
   out.row.assign(n + 1, 0);

@@ -10,6 +10,17 @@
 
 namespace emdem {
 
+void Stepper::balance_work() {
+  const std::size_t n = w_.p.size();
+  work_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t c = 2 + (pairs.row[i + 1] - pairs.row[i]) + (pairs.in_row[i + 1] - pairs.in_row[i]) +
+                      8 * (wc.row[i + 1] - wc.row[i]);
+    if (bond_index.row.size() == n + 1) c += bond_index.row[i + 1] - bond_index.row[i];
+    work_[i + 1] = work_[i] + c;
+  }
+}
+
 void Stepper::compute_extent() {
   extent_ = 0;
   const Vec3 lo = w_.domain.lo, hi = w_.domain.hi;
@@ -55,6 +66,7 @@ void Stepper::rebuild() {
   build_wall_contacts(perm, old_n);
 
   if (w_.bonds.size()) bond_index.build(w_.bonds, p);
+  balance_work();
   x_ref = p.x;
   wall_travel = 0;
   pf.assign(pairs.size(), Vec3{});
@@ -67,6 +79,7 @@ void Stepper::rebuild() {
 void Stepper::restore_derived() {
   pairs.build_transpose(w_.p.size());
   if (w_.bonds.size()) bond_index.build(w_.bonds, w_.p);
+  balance_work();
   pf.assign(pairs.size(), Vec3{});
   pti.assign(pairs.size(), Vec3{});
   ptj.assign(pairs.size(), Vec3{});
@@ -337,8 +350,16 @@ void Stepper::compute_forces(double kick) {
     bonds_broken_last_step = update_bonds(w_.bonds, bond_index, p, w_.domain, dt, bond_f, bond_ta, bond_tb);
   const Vec3 gravity = w_.gravity;
   const double alpha = w_.local_damping;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+  if (work_.size() != n + 1) balance_work();
+#pragma omp parallel
+  {
+    // contiguous ranges of equal work (contacts, wall entries, bonds), not of equal particle
+    // count: a settled pile and the particles still falling above it cost very differently
+    const std::size_t nt = omp_get_num_threads(), th = omp_get_thread_num();
+    const std::uint64_t total = work_[n];
+    const std::size_t i0 = std::lower_bound(work_.begin(), work_.end(), total * th / nt) - work_.begin();
+    const std::size_t i1 = th + 1 == nt ? n : std::lower_bound(work_.begin(), work_.end(), total * (th + 1) / nt) - work_.begin();
+  for (std::size_t i = i0; i < std::min(i1, n); ++i) {
     Vec3 f = gravity * p.m[i];
     Vec3 t;
     for (std::uint32_t k = pairs.row[i]; k < pairs.row[i + 1]; ++k) {
@@ -377,6 +398,7 @@ void Stepper::compute_forces(double kick) {
       p.v[i] += f * (kick * p.inv_m[i]);
       p.w[i] += t * (kick * p.inv_i[i]);
     }
+  }
   }
 
   for (Wall& wall : w_.walls) {

@@ -59,12 +59,14 @@ class Stepper {
  private:
   void build_wall_contacts(const std::vector<std::uint32_t>& perm, std::size_t old_n);
   void wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t);
-  void compute_extent();  // farthest domain corner from any wall axis (rotation travel)
+  void compute_extent();
+  void balance_work();  // prefix sums of per-particle gather work, for thread ranges  // farthest domain corner from any wall axis (rotation travel)
   World& w_;
   CellGrid grid_;
   double extent_ = 0;
   std::int64_t rebuilds_ = 0;
   std::size_t lost_ = 0;
+  std::vector<std::uint64_t> work_;
 };
 
 }  // namespace emdem

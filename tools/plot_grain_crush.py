@@ -1,0 +1,43 @@
+#!/usr/bin/python3
+"""Platen force and bond breakage against platen displacement for the grain-crush cases.
+Run scripts/run.sh grain_crush and scripts/run.sh grain_crush_weak first, then
+    /usr/bin/python3 tools/plot_grain_crush.py [OUT_DIR] [DOCS_DIR]"""
+import csv
+import os
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+OUT = sys.argv[1] if len(sys.argv) > 1 else "out"
+DOCS = sys.argv[2] if len(sys.argv) > 2 else "docs/bonds"
+os.makedirs(DOCS, exist_ok=True)
+fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
+for case, colour, label in (("grain_crush", "tab:blue", "thesis bonds (sigma_max 1e8 Pa)"),
+                            ("grain_crush_weak", "tab:red", "weak bonds (sigma_max 2e5 Pa)")):
+    path = os.path.join(OUT, case, "series.csv")
+    if not os.path.exists(path):
+        print(f"skip {case}: no {path}")
+        continue
+    rows = list(csv.DictReader(open(path)))
+    disp = [-float(r["top_dz_m"]) * 1e3 for r in rows]
+    force = [float(r["top_fz_N"]) for r in rows]
+    broken = [int(r["broken_bonds"]) for r in rows]
+    total = int(rows[0]["bonds"]) + int(rows[0]["broken_bonds"])
+    ax1.plot(disp, force, color=colour, label=label)
+    ax2.plot(disp, [100.0 * b / total for b in broken], color=colour, label=label)
+    peak = max(force)
+    print(f"{case}: {total} bonds; peak platen force {peak:.4g} N at {disp[force.index(peak)]:.3f} mm; "
+          f"broken at the end {broken[-1]} ({100.0 * broken[-1] / total:.1f} %); fragments at the end {rows[-1]['fragments']}")
+ax1.set_xlabel("platen displacement (mm)")
+ax1.set_ylabel("platen force (N)")
+ax1.set_yscale("symlog", linthresh=1e-3)
+ax1.grid(alpha=0.3)
+ax1.legend()
+ax2.set_xlabel("platen displacement (mm)")
+ax2.set_ylabel("broken bonds (%)")
+ax2.grid(alpha=0.3)
+fig.suptitle("1 mm silica grain, 0.1 mm fragments, crushed between steel platens at 0.05 m/s")
+fig.tight_layout()
+fig.savefig(os.path.join(DOCS, "grain_crush.png"), dpi=120)
