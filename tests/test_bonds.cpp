@@ -4,7 +4,10 @@
 #include <cmath>
 #include <numbers>
 
+#include <unordered_map>
+
 #include "emdem/bond/cluster.hpp"
+#include "emdem/core/error.hpp"
 #include "helpers_sim.hpp"
 
 using namespace emdem;
@@ -235,4 +238,73 @@ TEST(Bonds, CrushedGrainBreaksAndDissipates) {
   EXPECT_LT(strong.worst_balance, 1e-3);
   std::printf("peak platen force %.4g N (sigma 2e5 Pa, %zu of %zu bonds broken), %.4g N (8e5 Pa, %zu broken)\n",
               weak.peak, weak.broken, weak.bonds, strong.peak, strong.broken);
+}
+
+namespace {
+std::string cube_stl(double L) {  // closed ASCII STL of the cube [-L/2, L/2]^3
+  const double h = L / 2;
+  const Vec3 c[8] = {{-h, -h, -h}, {h, -h, -h}, {h, h, -h}, {-h, h, -h}, {-h, -h, h}, {h, -h, h}, {h, h, h}, {-h, h, h}};
+  const int f[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                        {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
+  std::string s = "solid cube\n";
+  for (const auto& t : f) {
+    s += " facet normal 0 0 0\n  outer loop\n";
+    for (int k : t) s += "   vertex " + fmt_num(c[k].x) + " " + fmt_num(c[k].y) + " " + fmt_num(c[k].z) + "\n";
+    s += "  endloop\n endfacet\n";
+  }
+  return s + "endsolid cube\n";
+}
+}  // namespace
+
+TEST(Clusters, StlShellFillAndWindingNumber) {
+  const Mesh cube = read_stl(temp_file("cube.stl", cube_stl(1e-3)));
+  EXPECT_NEAR(winding_number(cube, {0, 0, 0}), 1.0, 1e-12);
+  EXPECT_NEAR(winding_number(cube, {0.4e-3, -0.49e-3, 0.1e-3}), 1.0, 1e-9);
+  EXPECT_NEAR(winding_number(cube, {0.6e-3, 0, 0}), 0.0, 1e-12);
+  // 0.2 mm fragments wholly inside a 1 mm cube: centres at 0, +-0.2, +-0.4 mm on each axis
+  const auto frags = fill_mesh(cube, 0.2e-3, "cube.stl");
+  EXPECT_EQ(frags.size(), 125u);
+  for (const auto& fr : frags)
+    for (int a = 0; a < 3; ++a) EXPECT_LE(std::fabs(fr.x[a]) + fr.r, 0.5e-3 + 1e-12);
+  Mesh open = cube;
+  open.tris.pop_back();
+  EXPECT_THROW(fill_mesh(open, 0.2e-3, "open.stl"), Error);
+  // the same through a case file
+  Sim s("[simulation]\nsteps = 1\ndt = 1e-8\ngravity = [0, 0, 0]\n[domain]\nmin = [-0.01, -0.01, -0.01]\nmax = [0.01, 0.01, 0.01]\n"
+        "[[materials]]\nname = \"m\"\nyoungs_modulus = 1e8\npoisson_ratio = 0.3\ndensity = 2500\n"
+        "[[interactions]]\nmaterials = [\"m\", \"m\"]\nrestitution = 0.5\nfriction = 0.5\n"
+        "[[clusters]]\nmaterial = \"m\"\ntemplate = { type = \"stl\", file = \"" + temp_file("cube_mm.stl", cube_stl(1.0)) +
+        "\", scale = 0.001, fragment_diameter = 0.2e-3 }\nbond = { normal_stiffness = 1e10, tensile_strength = 1e8 }\npositions = [[0, 0, 0]]\n");
+  EXPECT_EQ(s.p().size(), 125u);
+  EXPECT_EQ(s.w().bonds.size(), 300u);  // 3 x 5 x 5 x 4 lattice edges
+}
+
+// Clusters inserted into the HPT bin (cylindrical shell, inner d 10.5 mm, outer 18 mm, height
+// 2 mm) at random positions and orientations: every fragment inside, no two clusters overlap.
+TEST(Clusters, RandomInsertionIntoTheHptBin) {
+  Sim s("[simulation]\nsteps = 1\ndt_fraction = 0.2\ngravity = [0, 0, 0]\n[domain]\nmin = [-0.01, -0.01, -0.001]\nmax = [0.01, 0.01, 0.003]\n"
+        "[[materials]]\nname = \"m\"\nyoungs_modulus = 7e8\npoisson_ratio = 0.3\ndensity = 26500\n"
+        "[[interactions]]\nmaterials = [\"m\", \"m\"]\nrestitution = 0.5\nfriction = 0.5\n"
+        "[[clusters]]\nmaterial = \"m\"\ntemplate = { type = \"sphere\", diameter = \"1 mm\", fragment_diameter = \"0.1 mm\" }\n"
+        "bond = { normal_stiffness = 1e10, tensile_strength = 1e8, disk_scale = 1.25 }\ncount = 16\n"
+        "region = { type = \"cylinder\", base = [0, 0, 0], radius = \"9 mm\", inner_radius = \"5.25 mm\", height = \"2 mm\" }\n");
+  const Particles& p = s.p();
+  ASSERT_EQ(p.size(), 16u * 389u);
+  EXPECT_EQ(s.w().bonds.size(), 16u * 960u);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double rho = std::hypot(p.x[i].x, p.x[i].y);
+    EXPECT_LE(rho + p.r[i], 9e-3 + 1e-9);
+    EXPECT_GE(rho - p.r[i], 5.25e-3 - 1e-9);
+    EXPECT_GE(p.x[i].z - p.r[i], -1e-9);
+    EXPECT_LE(p.x[i].z + p.r[i], 2e-3 + 1e-9);
+  }
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j)
+      if (p.cluster[i] != p.cluster[j]) {
+        ASSERT_GE(norm(p.x[i] - p.x[j]), p.r[i] + p.r[j] - 1e-12);
+      }
+  // bonds only inside a cluster
+  std::unordered_map<std::int64_t, int> cl;
+  for (std::size_t i = 0; i < p.size(); ++i) cl[p.id[i]] = p.cluster[i];
+  for (std::size_t k = 0; k < s.w().bonds.size(); ++k) EXPECT_EQ(cl[s.w().bonds.a[k]], cl[s.w().bonds.b[k]]);
 }

@@ -160,3 +160,13 @@ TEST(Cli, ShippedCaseAndRestart) {
   sb << fb.rdbuf();
   EXPECT_EQ(sa.str(), sb.str());
 }
+
+TEST(Cli, NonClosedStlTemplate) {
+  const std::string stl = temp_file("open_shell.stl",
+                                    "solid s\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex 0 1 0\n"
+                                    "  endloop\n endfacet\nendsolid s\n");
+  expect_error("open_template", std::string(kGood) + "[[clusters]]\nmaterial = \"glass\"\ntemplate = { type = \"stl\", file = \"" + stl +
+                                    "\", fragment_diameter = 0.1 }\nbond = { normal_stiffness = 1e10, tensile_strength = 1e8 }\n"
+                                    "positions = [[0, 0, 0]]\n",
+               {"clusters[0].template.file", "not closed"});
+}

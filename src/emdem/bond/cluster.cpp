@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "emdem/core/error.hpp"
 #include "emdem/io/particle_files.hpp"
 
 namespace emdem {
@@ -24,6 +25,54 @@ std::vector<Fragment> fill_ellipsoid(const Vec3& axes, double frag) {
         const double q = (x.x * x.x) / (semi.x * semi.x) + (x.y * x.y) / (semi.y * semi.y) + (x.z * x.z) / (semi.z * semi.z);
         if (q <= 1.0 + 1e-12) out.push_back({x, r});
       }
+  return out;
+}
+
+double winding_number(const Mesh& mesh, const Vec3& p) {
+  // sum of the signed solid angles of the triangles seen from p (Van Oosterom & Strackee)
+  double omega = 0;
+  for (const Triangle& t : mesh.tris) {
+    const Vec3 a = t.a - p, b = t.b - p, c = t.c - p;
+    const double la = norm(a), lb = norm(b), lc = norm(c);
+    const double num = dot(a, cross(b, c));
+    const double den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
+    omega += 2 * std::atan2(num, den);
+  }
+  return omega / (4 * std::numbers::pi);
+}
+
+std::vector<Fragment> fill_mesh(const Mesh& mesh, double frag, const std::string& name) {
+  if (!mesh.closed())
+    throw Error(name, "the STL surface is not closed (some edge is not shared by exactly two triangles)",
+                "repair the mesh so it encloses a volume, e.g. with MeshLab's 'close holes'");
+  Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (const Triangle& t : mesh.tris)
+    for (const Vec3& v : {t.a, t.b, t.c})
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], v[k]);
+        hi[k] = std::max(hi[k], v[k]);
+      }
+  const Vec3 centre = (lo + hi) * 0.5;
+  const double r = 0.5 * frag;
+  int n[3];
+  for (int k = 0; k < 3; ++k) n[k] = static_cast<int>((hi[k] - lo[k]) / (2 * frag)) + 1;
+  std::vector<Fragment> out;
+  for (int k = -n[2]; k <= n[2]; ++k)
+    for (int j = -n[1]; j <= n[1]; ++j)
+      for (int i = -n[0]; i <= n[0]; ++i) {
+        const Vec3 x = centre + Vec3{i * frag, j * frag, k * frag};
+        if (winding_number(mesh, x) < 0.5) continue;
+        bool clear = true;
+        for (const Triangle& t : mesh.tris) {
+          Feature f;
+          if (norm2(closest_point_on_triangle(x, t, f) - x) < r * r * (1 - 1e-9)) {  // touching counts as inside
+            clear = false;
+            break;
+          }
+        }
+        if (clear) out.push_back({x - centre, r});
+      }
+  if (out.empty()) throw Error(name, "no fragment fits inside the mesh", "use smaller fragments or check the STL scale");
   return out;
 }
 

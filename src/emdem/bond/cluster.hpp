@@ -5,6 +5,7 @@
 
 #include "emdem/core/rng.hpp"
 #include "emdem/core/vec3.hpp"
+#include "emdem/geometry/stl.hpp"
 
 namespace emdem {
 
@@ -17,6 +18,12 @@ struct Fragment {
 // at the centre), keeping those wholly inside the ellipsoid of full axis lengths `axes`
 // (a sphere when all three are equal).
 std::vector<Fragment> fill_ellipsoid(const Vec3& axes, double frag);
+// Same lattice, keeping the fragments wholly inside a closed triangle mesh (inside by the
+// winding number, clear of the surface by the fragment radius), centred on the mesh's
+// bounding-box centre. Throws Error naming the file if the mesh is not closed.
+std::vector<Fragment> fill_mesh(const Mesh& mesh, double frag, const std::string& name);
+// Winding number of a closed mesh about p: 1 inside, 0 outside (robust near the surface).
+double winding_number(const Mesh& mesh, const Vec3& p);
 // Fragments from a CSV file x,y,z,radius (relative to the cluster centre), lengths scaled.
 std::vector<Fragment> read_cluster_csv(const std::string& path, double length_scale);
 // Radius of the sphere about the centre that holds every fragment.

@@ -231,9 +231,29 @@ void read_clusters(const Section& top, const std::string& path, World& w, Rng& r
   for (const Section& s : top.tables("clusters")) {
     const int mat = material_of(s, "material", w.materials);
     Section t = s.sub("template");
-    const std::string type = t.choice("type", {"sphere", "ellipsoid", "csv"});
+    const std::string type = t.choice("type", {"sphere", "ellipsoid", "stl", "csv"});
     std::vector<Fragment> frags;
-    if (type == "csv") {
+    if (type == "stl") {
+      const std::string file = resolve(path, t.str("file"));
+      const double scale = t.number("scale", 1.0);
+      require(scale > 0, t, "scale", "must be positive", "e.g. 0.001 for an STL in mm");
+      Mesh mesh;
+      try {
+        mesh = read_stl(file);
+      } catch (const Error& e) {
+        throw Error(t.where("file"), e.what());
+      }
+      for (Triangle& tr : mesh.tris) {
+        tr.a = tr.a * scale;
+        tr.b = tr.b * scale;
+        tr.c = tr.c * scale;
+      }
+      try {
+        frags = fill_mesh(mesh, positive(t, "fragment_diameter", dims::length), file);
+      } catch (const Error& e) {
+        throw Error(t.where("file"), e.what());
+      }
+    } else if (type == "csv") {
       frags = read_cluster_csv(resolve(path, t.str("file")), t.quantity("length_unit", dims::length, 1.0));
     } else {
       const Vec3 axes = type == "sphere" ? Vec3{1, 1, 1} * positive(t, "diameter", dims::length)
@@ -335,7 +355,7 @@ void read_walls(const Section& top, const std::string& path, World& w) {
       try {
         wall.mesh = read_stl(file);
       } catch (const Error& e) {
-        throw s.error("file", e.what(), "give the path of a readable STL, relative to the case file");
+        throw Error(s.where("file"), e.what());
       }
       for (Triangle& t : wall.mesh.tris) {
         t.a = t.a * scale + shift;
