@@ -3,4 +3,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh
-ctest --test-dir build --output-on-failure -j"$(nproc)" "$@"
+# one OpenMP thread per test while ctest runs tests side by side (spinning threads would
+# oversubscribe the cores); the thread-independence test sets its own thread counts
+OMP_NUM_THREADS=1 ctest --test-dir build --output-on-failure -j"$(nproc)" "$@"

@@ -142,7 +142,7 @@ TEST(Bonds, CantileverDeflectsAsEulerBernoulli) {
   for (int k = 0; k <= N; ++k) csv += fmt_num(k * L) + ",0,0," + fmt_num(kR) + "\n";
   const std::string file = temp_file("chain.csv", csv);
   const double kn = 1e12, kt = 1e12;
-  const std::string c = std::string("[simulation]\nsteps = 1\ndt = 2e-7\ngravity = [0, 0, -9.81]\nskin = 1e-4\nlocal_damping = 0.7\n") +
+  const std::string c = std::string("[simulation]\nsteps = 1\ndt = 5e-7\ngravity = [0, 0, -9.81]\nskin = 1e-4\nlocal_damping = 0.7\n") +
                         "[domain]\nmin = [-0.05, -0.05, -0.05]\nmax = [0.05, 0.05, 0.05]\n"
                         "[[materials]]\nname = \"m\"\nyoungs_modulus = 1e6\npoisson_ratio = 0.3\ndensity = 2500\n"
                         "[[interactions]]\nmaterials = [\"m\", \"m\"]\nrestitution = 0.5\nfriction = 0.5\n"
@@ -164,7 +164,7 @@ TEST(Bonds, CantileverDeflectsAsEulerBernoulli) {
     }
   }
   s.s->compute_forces();
-  s.step(1500000);
+  s.step(600000);
   const double tip = s.p().x[s.slot(N + 1)].z;
   // discrete solution: loads m g at fragments 1..N (tip m_tip), rotational springs at the bond
   // points x_b = (k + 1/2) L, shear springs k_t A per bond

@@ -41,7 +41,32 @@ void CellGrid::setup(const Domain& d, double cell, std::size_t n_particles) {
                                 " m) is shorter than the interaction range " + std::to_string(cell) + " m",
                   "make the periodic box at least two particle diameters plus the skin long");
   }
-  start_.assign(count() + 1, 0);
+  const std::size_t nc = static_cast<std::size_t>(count());
+  if (rank_.size() != nc || order_.size() != nc) {  // Morton order of the cells, when the grid changed
+    auto spread = [](std::uint64_t v) {  // 21 bits -> every third bit
+      v &= 0x1fffff;
+      v = (v | v << 32) & 0x1f00000000ffffULL;
+      v = (v | v << 16) & 0x1f0000ff0000ffULL;
+      v = (v | v << 8) & 0x100f00f00f00f00fULL;
+      v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+      v = (v | v << 2) & 0x1249249249249249ULL;
+      return v;
+    };
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(nc);
+    for (std::size_t c = 0; c < nc; ++c) {
+      const std::uint64_t x = c % nc_[0], y = (c / nc_[0]) % nc_[1], z = c / (static_cast<std::size_t>(nc_[0]) * nc_[1]);
+      keys[c] = {spread(x) | spread(y) << 1 | spread(z) << 2, static_cast<std::uint32_t>(c)};
+    }
+    std::sort(keys.begin(), keys.end());
+    rank_.resize(nc);
+    order_.resize(nc);
+    for (std::size_t k = 0; k < nc; ++k) {
+      order_[k] = keys[k].second;
+      rank_[keys[k].second] = static_cast<std::uint32_t>(k);
+    }
+  }
+  start_.assign(nc, 0);
+  end_.assign(nc, 0);
 }
 
 int CellGrid::cell_of(const Vec3& x) const {
@@ -54,21 +79,28 @@ int CellGrid::cell_of(const Vec3& x) const {
 }
 
 std::vector<std::uint32_t> CellGrid::sort_order(const std::vector<Vec3>& x) const {
-  std::vector<std::uint32_t> cnt(count() + 1, 0), cid(x.size());
+  std::vector<std::uint32_t> cnt(count() + 1, 0), key(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) {
-    cid[i] = cell_of(x[i]);
-    ++cnt[cid[i] + 1];
+    key[i] = rank_[cell_of(x[i])];
+    ++cnt[key[i] + 1];
   }
   for (int c = 0; c < count(); ++c) cnt[c + 1] += cnt[c];
   std::vector<std::uint32_t> perm(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) perm[cnt[cid[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < x.size(); ++i) perm[cnt[key[i]]++] = static_cast<std::uint32_t>(i);
   return perm;
 }
 
 void CellGrid::bin(const std::vector<Vec3>& x) {
-  std::fill(start_.begin(), start_.end(), 0);
-  for (const Vec3& p : x) ++start_[cell_of(p) + 1];
-  for (int c = 0; c < count(); ++c) start_[c + 1] += start_[c];
+  // particles are in Morton order of their cells: each cell's particles are contiguous
+  std::vector<std::uint32_t> cnt(count(), 0);
+  for (const Vec3& p : x) ++cnt[cell_of(p)];
+  std::uint32_t acc = 0;
+  for (std::size_t k = 0; k < order_.size(); ++k) {
+    const std::uint32_t c = order_[k];
+    start_[c] = acc;
+    acc += cnt[c];
+    end_[c] = acc;
+  }
 }
 
 void CellGrid::neighbours(int c, std::vector<int>& out) const {

@@ -27,7 +27,8 @@ class CellGrid {
   // Cells of at least `cell` size covering the domain; throws when a periodic length is
   // shorter than two cells' worth of interaction range.
   void setup(const Domain& d, double cell, std::size_t n_particles);
-  // Stable counting sort of slots by cell index: new slot k <- old slot perm[k].
+  // Stable counting sort of slots by cell, cells taken in Morton (Z-curve) order so that
+  // neighbouring cells in every direction stay near in memory: new slot k <- old slot perm[k].
   std::vector<std::uint32_t> sort_order(const std::vector<Vec3>& x) const;
   // After the particles are in sorted order: fill cell ranges.
   void bin(const std::vector<Vec3>& x);
@@ -35,14 +36,15 @@ class CellGrid {
   // Unique neighbour cells (including c itself) of cell c.
   void neighbours(int c, std::vector<int>& out) const;
   std::uint32_t start(int c) const { return start_[c]; }
-  std::uint32_t end(int c) const { return start_[c + 1]; }
+  std::uint32_t end(int c) const { return end_[c]; }
   int count() const { return nc_[0] * nc_[1] * nc_[2]; }
 
  private:
   Domain dom_;
   int nc_[3] = {1, 1, 1};
   double inv_[3] = {1, 1, 1};
-  std::vector<std::uint32_t> start_;
+  std::vector<std::uint32_t> start_, end_;
+  std::vector<std::uint32_t> rank_, order_;  // cell -> Morton rank, rank -> cell
 };
 
 // Builds the half list of all pairs closer than r_i + r_j + skin (minimum image on periodic
