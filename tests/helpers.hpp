@@ -1,5 +1,6 @@
 // Test helpers: build a world from an inline case file and step it.
 #pragma once
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -32,6 +33,26 @@ inline std::string base_case(double restitution, double friction, double rolling
          "\ndensity = 2500\n"
          "[[interactions]]\nmaterials = [\"m\", \"m\"]\nrestitution = " + std::to_string(restitution) +
          "\nfriction = " + std::to_string(friction) + "\nrolling_friction = " + std::to_string(rolling) + "\n";
+}
+
+// ASCII STL of the axis-aligned box [lo, hi], two triangles per face, outward normals.
+inline std::string box_stl(double lo, double hi) {
+  auto num = [](double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return std::string(b);
+  };
+  const double c[8][3] = {{lo, lo, lo}, {hi, lo, lo}, {hi, hi, lo}, {lo, hi, lo},
+                          {lo, lo, hi}, {hi, lo, hi}, {hi, hi, hi}, {lo, hi, hi}};
+  const int f[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                        {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
+  std::string s = "solid box\n";
+  for (const auto& t : f) {
+    s += " facet normal 0 0 0\n  outer loop\n";
+    for (int k : t) s += "   vertex " + num(c[k][0]) + " " + num(c[k][1]) + " " + num(c[k][2]) + "\n";
+    s += "  endloop\n endfacet\n";
+  }
+  return s + "endsolid box\n";
 }
 
 }  // namespace emdem::test

@@ -240,24 +240,8 @@ TEST(Bonds, CrushedGrainBreaksAndDissipates) {
               weak.peak, weak.broken, weak.bonds, strong.peak, strong.broken);
 }
 
-namespace {
-std::string cube_stl(double L) {  // closed ASCII STL of the cube [-L/2, L/2]^3
-  const double h = L / 2;
-  const Vec3 c[8] = {{-h, -h, -h}, {h, -h, -h}, {h, h, -h}, {-h, h, -h}, {-h, -h, h}, {h, -h, h}, {h, h, h}, {-h, h, h}};
-  const int f[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
-                        {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
-  std::string s = "solid cube\n";
-  for (const auto& t : f) {
-    s += " facet normal 0 0 0\n  outer loop\n";
-    for (int k : t) s += "   vertex " + fmt_num(c[k].x) + " " + fmt_num(c[k].y) + " " + fmt_num(c[k].z) + "\n";
-    s += "  endloop\n endfacet\n";
-  }
-  return s + "endsolid cube\n";
-}
-}  // namespace
-
 TEST(Clusters, StlShellFillAndWindingNumber) {
-  const Mesh cube = read_stl(temp_file("cube.stl", cube_stl(1e-3)));
+  const Mesh cube = read_stl(temp_file("cube.stl", box_stl(-0.5e-3, 0.5e-3)));
   EXPECT_NEAR(winding_number(cube, {0, 0, 0}), 1.0, 1e-12);
   EXPECT_NEAR(winding_number(cube, {0.4e-3, -0.49e-3, 0.1e-3}), 1.0, 1e-9);
   EXPECT_NEAR(winding_number(cube, {0.6e-3, 0, 0}), 0.0, 1e-12);
@@ -273,7 +257,7 @@ TEST(Clusters, StlShellFillAndWindingNumber) {
   Sim s("[simulation]\nsteps = 1\ndt = 1e-8\ngravity = [0, 0, 0]\n[domain]\nmin = [-0.01, -0.01, -0.01]\nmax = [0.01, 0.01, 0.01]\n"
         "[[materials]]\nname = \"m\"\nyoungs_modulus = 1e8\npoisson_ratio = 0.3\ndensity = 2500\n"
         "[[interactions]]\nmaterials = [\"m\", \"m\"]\nrestitution = 0.5\nfriction = 0.5\n"
-        "[[clusters]]\nmaterial = \"m\"\ntemplate = { type = \"stl\", file = \"" + temp_file("cube_mm.stl", cube_stl(1.0)) +
+        "[[clusters]]\nmaterial = \"m\"\ntemplate = { type = \"stl\", file = \"" + temp_file("cube_mm.stl", box_stl(-0.5, 0.5)) +
         "\", scale = 0.001, fragment_diameter = 0.2e-3 }\nbond = { normal_stiffness = 1e10, tensile_strength = 1e8 }\npositions = [[0, 0, 0]]\n");
   EXPECT_EQ(s.p().size(), 125u);
   EXPECT_EQ(s.w().bonds.size(), 300u);  // 3 x 5 x 5 x 4 lattice edges

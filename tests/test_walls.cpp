@@ -45,24 +45,10 @@ std::string plane(const std::string& name, Vec3 p, Vec3 n) {
          fmt_num(n.z) + "]\n";
 }
 
-// ASCII STL of the box [0, L]^3, two triangles per face, in mm (scaled by the case).
-std::string box_stl(double L) {
-  const Vec3 c[8] = {{0, 0, 0}, {L, 0, 0}, {L, L, 0}, {0, L, 0}, {0, 0, L}, {L, 0, L}, {L, L, L}, {0, L, L}};
-  const int f[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
-                        {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
-  std::string s = "solid box\n";
-  for (const auto& t : f) {
-    s += " facet normal 0 0 0\n  outer loop\n";
-    for (int k : t) s += "   vertex " + fmt_num(c[k].x) + " " + fmt_num(c[k].y) + " " + fmt_num(c[k].z) + "\n";
-    s += "  endloop\n endfacet\n";
-  }
-  return s + "endsolid box\n";
-}
-
 }  // namespace
 
 TEST(Mesh, ReadsAsciiStlAndChecksClosure) {
-  const std::string path = temp_file("box.stl", box_stl(10));
+  const std::string path = temp_file("box.stl", box_stl(0, 10));
   const Mesh m = read_stl(path);
   EXPECT_EQ(m.tris.size(), 12u);
   EXPECT_TRUE(m.closed());
@@ -96,7 +82,7 @@ TEST(Mesh, StlBoxMatchesAnalyticPlanes) {
   std::string planes = std::string(kHead) + ball + plane("x0", {0, 0, 0}, {1, 0, 0}) + plane("x1", {L, 0, 0}, {-1, 0, 0}) +
                        plane("y0", {0, 0, 0}, {0, 1, 0}) + plane("y1", {0, L, 0}, {0, -1, 0}) +
                        plane("z0", {0, 0, 0}, {0, 0, 1}) + plane("z1", {0, 0, L}, {0, 0, -1});
-  const std::string stl = temp_file("box_mm.stl", box_stl(10));
+  const std::string stl = temp_file("box_mm.stl", box_stl(0, 10));
   std::string mesh = std::string(kHead) + ball + "[[walls]]\nname = \"box\"\ntype = \"mesh\"\nmaterial = \"m\"\nfile = \"" +
                      stl + "\"\nscale = 0.001\n";
   Sim a(planes), b(mesh);
@@ -115,7 +101,7 @@ TEST(Mesh, StlBoxMatchesAnalyticPlanes) {
 // A sphere resting on the shared diagonal of two coplanar triangles, and one resting on a
 // convex box edge, each gets exactly one contact carrying its weight.
 TEST(Mesh, SharedEdgesAndVerticesAreCountedOnce) {
-  const std::string stl = temp_file("box_mm2.stl", box_stl(10));
+  const std::string stl = temp_file("box_mm2.stl", box_stl(0, 10));
   for (Vec3 at : {Vec3{0.005, 0.005, 0.011}, Vec3{0.0, 0.005, 0.011}, Vec3{0.0, 0.0, 0.011}}) {
     // on the top face: over the diagonal, over the edge x = 0, over the corner (0, 0)
     Sim s(std::string(kHead) + particle(at.x, at.y, at.z, 0, 0, 0) +

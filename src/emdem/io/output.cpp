@@ -177,6 +177,31 @@ std::string pvd(const std::vector<std::pair<double, std::string>>& items) {
   return s;
 }
 
+// A set of line segments (point pairs) with one value per segment and per named array.
+std::string lines_vtp(const std::vector<Vec3>& ends, const std::vector<std::pair<const char*, std::vector<double>>>& cells) {
+  const std::size_t nl = ends.size() / 2;
+  std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+                  "  <PolyData>\n";
+  s += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfLines=\"{}\">\n      <Points>\n", 2 * nl, nl);
+  data_array(s, "Points", 3, vec_values(ends));
+  s += fmt::format("      </Points>\n      <CellData Scalars=\"{}\">\n", cells.empty() ? "" : cells[0].first);
+  for (const auto& [name, values] : cells) {
+    std::string v;
+    for (double x : values) v += fmt::format("{:.9g} ", x);
+    data_array(s, name, 1, v);
+  }
+  s += "      </CellData>\n      <Lines>\n";
+  std::string c, o;
+  for (std::size_t k = 0; k < nl; ++k) {
+    c += fmt::format("{} {} ", 2 * k, 2 * k + 1);
+    o += fmt::format("{} ", 2 * (k + 1));
+  }
+  data_array(s, "connectivity", 1, c, "Int64");
+  data_array(s, "offsets", 1, o, "Int64");
+  s += "      </Lines>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  return s;
+}
+
 }  // namespace
 
 void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* net) {
@@ -268,62 +293,32 @@ void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* n
   if (w.bonds.size()) {  // intact bonds as lines with their normal (tension > 0) and shear force
     std::unordered_map<std::int64_t, std::size_t> slot;
     for (std::size_t i = 0; i < p.size(); ++i) slot[p.id[i]] = i;
-    std::vector<Vec3> bp;
-    std::string fnv, ftv, c, o;
-    std::size_t nb = 0;
+    std::vector<Vec3> ends;
+    std::vector<double> fnv, ftv;
     for (std::size_t k = 0; k < w.bonds.size(); ++k) {
       auto ia = slot.find(w.bonds.a[k]), ib = slot.find(w.bonds.b[k]);
       if (w.bonds.broken[k] || ia == slot.end() || ib == slot.end()) continue;
-      bp.push_back(p.x[ia->second]);
-      bp.push_back(p.x[ib->second]);
-      fnv += fmt::format("{:.9g} ", w.bonds.fn[k]);
-      ftv += fmt::format("{:.9g} ", norm(w.bonds.ft[k]));
-      c += fmt::format("{} {} ", 2 * nb, 2 * nb + 1);
-      ++nb;
-      o += fmt::format("{} ", 2 * nb);
+      ends.push_back(p.x[ia->second]);
+      ends.push_back(p.x[ib->second]);
+      fnv.push_back(w.bonds.fn[k]);
+      ftv.push_back(norm(w.bonds.ft[k]));
     }
-    std::string bs = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-                     "  <PolyData>\n";
-    bs += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfLines=\"{}\">\n      <Points>\n", 2 * nb, nb);
-    data_array(bs, "Points", 3, vec_values(bp));
-    bs += "      </Points>\n      <CellData Scalars=\"normal_force_N\">\n";
-    data_array(bs, "normal_force_N", 1, fnv);
-    data_array(bs, "shear_force_N", 1, ftv);
-    bs += "      </CellData>\n      <Lines>\n";
-    data_array(bs, "connectivity", 1, c, "Int64");
-    data_array(bs, "offsets", 1, o, "Int64");
-    bs += "      </Lines>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
-    atomic_write((fs::path(dir_) / fmt::format("bonds_{:09d}.vtp", index)).string(), bs);
+    atomic_write((fs::path(dir_) / fmt::format("bonds_{:09d}.vtp", index)).string(),
+                 lines_vtp(ends, {{"normal_force_N", fnv}, {"shear_force_N", ftv}}));
   }
-  if (net && net->solved) {
-    std::vector<Vec3> bp;
+  if (net && net->solved) {  // conducting contacts as lines with current and normal force
+    std::vector<Vec3> ends;
+    std::vector<double> cur, fnv, g;
     for (const Branch& b : net->branches) {
-      bp.push_back(b.pa);
-      bp.push_back(b.pb);
+      ends.push_back(b.pa);
+      ends.push_back(b.pb);
+      cur.push_back(std::fabs(b.current));
+      fnv.push_back(b.fn);
+      g.push_back(b.conductance);
     }
-    const std::size_t nb = net->branches.size();
-    std::string bs = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-                     "  <PolyData>\n";
-    bs += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfLines=\"{}\">\n      <Points>\n", 2 * nb, nb);
-    data_array(bs, "Points", 3, vec_values(bp));
-    bs += "      </Points>\n      <CellData Scalars=\"current_A\">\n";
-    std::string cur, fnv, g, c, o;
-    for (std::size_t k = 0; k < nb; ++k) {
-      cur += fmt::format("{:.9g} ", std::fabs(net->branches[k].current));
-      fnv += fmt::format("{:.9g} ", net->branches[k].fn);
-      g += fmt::format("{:.9g} ", net->branches[k].conductance);
-      c += fmt::format("{} {} ", 2 * k, 2 * k + 1);
-      o += fmt::format("{} ", 2 * (k + 1));
-    }
-    data_array(bs, "current_A", 1, cur);
-    data_array(bs, "normal_force_N", 1, fnv);
-    data_array(bs, "conductance_S", 1, g);
-    bs += "      </CellData>\n      <Lines>\n";
-    data_array(bs, "connectivity", 1, c, "Int64");
-    data_array(bs, "offsets", 1, o, "Int64");
-    bs += "      </Lines>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
     const std::string bname = fmt::format("branches_{:09d}.vtp", index);
-    atomic_write((fs::path(dir_) / bname).string(), bs);
+    atomic_write((fs::path(dir_) / bname).string(),
+                 lines_vtp(ends, {{"current_A", cur}, {"normal_force_N", fnv}, {"conductance_S", g}}));
     branches_.emplace_back(w.time, bname);
     atomic_write((fs::path(dir_) / fmt::format("electroactivity_{:09d}.csv", index)).string(), electroactivity_csv(w, *net));
   }
