@@ -8,6 +8,7 @@
 
 #include "emdem/bond/cluster.hpp"
 #include "emdem/core/error.hpp"
+#include "emdem/io/output.hpp"
 #include "helpers_sim.hpp"
 
 using namespace emdem;
@@ -119,7 +120,8 @@ double break_value(const Vec3& v2, const Vec3& w2, int kind) {
 
 // Breakage (eq. 2.31, 2.32) in tension at sigma_max, in shear at tau_max, in twist at
 // M_n = tau_max J / R_B and in bending at M_t = sigma_max (J/2) / R_B. Increments are 0.1 % of
-// the threshold, so the stress at the last intact step is within 0.1 % below it.
+// the threshold, so the stress at the last intact step is within 0.1 % below it (bending: the
+// moving contact point also loads the shear spring, which must not break the bond first).
 TEST(Bonds, BreakAtTheirStrengths) {
   const double dt = 1e-8;
   const double u_t = kSigma / kKn / 1000 / dt, u_s = kTau / kKt / 1000 / dt;
@@ -127,7 +129,9 @@ TEST(Bonds, BreakAtTheirStrengths) {
   EXPECT_NEAR(break_value({0, u_s, 0}, {}, 1) / kTau, 1.0, 0.01);
   const double w_twist = kTau / (kKt * kRB) / 1000 / dt, w_bend = kSigma / (kKn * kRB) / 1000 / dt;
   EXPECT_NEAR(break_value({}, {w_twist, 0, 0}, 2) / kTau, 1.0, 0.01);
-  EXPECT_NEAR(break_value({}, {0, 0, w_bend}, 3) / kSigma, 1.0, 0.02);  // shear from the rolling contact point adds < 1 %
+  const double bend = break_value({}, {0, 0, w_bend}, 3);
+  std::printf("bending break stress / sigma_max = %.6f\n", bend / kSigma);
+  EXPECT_NEAR(bend / kSigma, 1.0, 0.01);
 }
 
 // A straight chain of bonded fragments clamped at one end, loaded at the tip (a heavy tip
@@ -291,4 +295,32 @@ TEST(Clusters, RandomInsertionIntoTheHptBin) {
   std::unordered_map<std::int64_t, int> cl;
   for (std::size_t i = 0; i < p.size(); ++i) cl[p.id[i]] = p.cluster[i];
   for (std::size_t k = 0; k < s.w().bonds.size(); ++k) EXPECT_EQ(cl[s.w().bonds.a[k]], cl[s.w().bonds.b[k]]);
+}
+
+// Bond forces and moments, broken flags and cluster ids go through a checkpoint: a restarted
+// crush ends bit-identical to an uninterrupted one.
+TEST(Bonds, RestartIsBitIdentical) {
+  const std::string c = std::string("[simulation]\nsteps = 1\ndt_fraction = 0.2\ngravity = [0, 0, 0]\nskin = 2e-5\n") +
+                        "[domain]\nmin = [-0.002, -0.002, -0.001]\nmax = [0.002, 0.002, 0.002]\n"
+                        "[[materials]]\nname = \"silica\"\nyoungs_modulus = 7e8\npoisson_ratio = 0.3\ndensity = 26500\n"
+                        "[[interactions]]\nmaterials = [\"silica\", \"silica\"]\nrestitution = 0.8\nfriction = 0.5\n"
+                        "[[clusters]]\nmaterial = \"silica\"\ntemplate = { type = \"sphere\", diameter = 0.6e-3, fragment_diameter = 0.1e-3 }\n"
+                        "bond = { normal_stiffness = 1e13, tensile_strength = 2e5 }\npositions = [[0, 0, 0.3e-3]]\n"
+                        "[[walls]]\nname = \"bottom\"\ntype = \"plane\"\nmaterial = \"silica\"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\n"
+                        "[[walls]]\nname = \"top\"\ntype = \"plane\"\nmaterial = \"silica\"\npoint = [0, 0, 0.6e-3]\nnormal = [0, 0, -1]\n"
+                        "motion = { type = \"velocity\", velocity = [0, 0, -0.05] }\n";
+  Sim full(c), first(c);
+  full.step(4000);
+  first.step(2000);
+  const std::string ck = temp_file("bond_restart.bin", "");
+  write_checkpoint(ck, *first.c, *first.s);
+  Case c2 = read_checkpoint_case(ck);
+  Stepper s2(c2.world);
+  read_checkpoint_state(ck, c2, s2);
+  for (int k = 0; k < 2000; ++k) s2.step();
+  EXPECT_GT(full.w().bonds.broken_count(), 0u);
+  EXPECT_EQ(c2.world.bonds.broken, full.w().bonds.broken);
+  EXPECT_EQ(c2.world.bonds.fn, full.w().bonds.fn);
+  EXPECT_EQ(c2.world.p.cluster, full.w().p.cluster);
+  EXPECT_EQ(c2.world.p.x, full.p().x);
 }
