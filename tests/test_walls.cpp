@@ -164,8 +164,8 @@ TEST(Servo, DrivesWallToTargetForce) {
   EXPECT_NEAR(-s.w().walls[0].force.z, 0.05 + s.p().m[0] * 9.81, 1e-3 * 0.05);
 }
 
-// With an approach speed the servo closes a gap at that speed until it first carries load,
-// then follows the proportional law to the target.
+// With an approach speed the servo closes a gap at that speed while it carries no load, then
+// follows the proportional law to the target (the sphere's bounces die out).
 TEST(Servo, ApproachSpeedClosesTheGapThenHolds) {
   const std::string walls = plane("floor", {0, 0, 0}, {0, 0, 1}) +
                             "[[walls]]\nname = \"lid\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0, 0.007]\n"
@@ -178,6 +178,5 @@ TEST(Servo, ApproachSpeedClosesTheGapThenHolds) {
   s.step(steps);
   EXPECT_NEAR(s.w().walls[1].disp.z, -0.1 * (steps - 1) * dt, 1e-9);  // the servo acts from the second step
   s.step(static_cast<std::int64_t>(0.4 / dt));
-  EXPECT_EQ(s.w().walls[1].engaged, 1);
   EXPECT_NEAR(s.w().walls[1].force.z / 0.05, 1.0, 0.01);
 }

@@ -26,7 +26,7 @@ struct WallMotion {
   double ramp_start = 0;     // s: the ramp begins here (target_force held before)
   double gain = 0;           // m/(N s)
   double max_speed = 0;      // m/s
-  double approach_speed = 0; // m/s until the wall first carries load (0: proportional law only)
+  double approach_speed = 0; // m/s while the wall carries no load (0: proportional law only)
 };
 
 // A contact candidate found by a geometric query, in world coordinates.
@@ -56,7 +56,6 @@ struct Wall {
   Vec3 vel;                // current translation velocity (servo-controlled or prescribed)
   Vec3 force, torque;      // load from the particles on the wall; torque about the moved axis point
   double servo_load = 0;   // compressive load along servo_direction, last step
-  std::uint8_t engaged = 0;  // servo has carried load at least once (ends the approach)
 
   Vec3 to_ref(const Vec3& p) const;          // world -> reference frame
   Vec3 to_world(const Vec3& p) const;        // reference -> world

@@ -429,7 +429,7 @@ void state(S& io, Case& c, Stepper& s) {
   std::uint64_t nw = w.walls.size();
   io(nw);
   if (nw != w.walls.size()) throw Error("checkpoint", "wall count differs from the case", "restart with the same case");
-  for (Wall& wl : w.walls) { io(wl.disp); io(wl.angle); io(wl.vel); io(wl.force); io(wl.torque); io(wl.servo_load); io(wl.engaged); }
+  for (Wall& wl : w.walls) { io(wl.disp); io(wl.angle); io(wl.vel); io(wl.force); io(wl.torque); io(wl.servo_load); }
   io(s.pairs.row); io(s.pairs.j); io(s.pairs.spring);
   io(s.wc.row); io(s.wc.wall); io(s.wc.tri); io(s.wc.spring);
   io(s.x_ref); io(s.wall_travel);

@@ -442,8 +442,7 @@ void Stepper::step() {
     wall.servo_load = -dot(wall.force, d);
     double s = wall.motion.gain * (wall.target_at(w_.time) - wall.servo_load);
     s = std::clamp(s, -wall.motion.max_speed, wall.motion.max_speed);
-    if (wall.servo_load > 0) wall.engaged = 1;
-    if (!wall.engaged && wall.motion.approach_speed > 0) s = wall.motion.approach_speed;  // closing in
+    if (wall.servo_load <= 0 && wall.motion.approach_speed > 0) s = wall.motion.approach_speed;  // closing in
     wall.vel = wall.motion.velocity + d * s;
   }
 }
