@@ -131,8 +131,17 @@ def main():
         rs = rows(f"rig_steel_bed_{L}")
         if not rs:
             continue
+        # quasi-static rows only: piston load plus the bed's weight balance what the base and the
+        # cylinder wall (by friction) carry, within 5 % of the piston load
+        weight = int(rs[-1]["particles"]) * 7850 * 4 / 3 * math.pi * 1e-9 * 9.81
+
+        def balanced(r):
+            fp, fb, fc = float(r["piston_fz_N"]), -float(r["base_fz_N"]), -float(r["cylinder_fz_N"])
+            return abs(fp + weight - fb - fc) < 0.05 * fp
+
         pts = [(float(r["piston_fz_N"]), float(r["resistance_ohm"])) for r in rs
-               if float(r["time_s"]) > 0.1 and float(r["piston_fz_N"]) > 5 and r["resistance_ohm"] not in ("inf", "nan")]
+               if float(r["time_s"]) > 0.1 and float(r["piston_fz_N"]) > 5 and r["resistance_ohm"] not in ("inf", "nan")
+               and balanced(r)]
         if len(pts) < 10:
             continue
         any_bed = True
@@ -143,7 +152,7 @@ def main():
         slope = sum((x - mx) * (y - my) for x, y in hi) / sum((x - mx) ** 2 for x, _ in hi)
         plt.loglog([p[0] for p in pts], [p[1] * 1e3 for p in pts], ".", ms=3, color=colour,
                    label=f"{L} layers, n = {slope:.3f} (F > 200 N)")
-        print(f"rig_steel_bed_{L}: {len(pts)} points, R({pts[0][0]:.3g} N) = {pts[0][1]:.4g} ohm, "
+        print(f"rig_steel_bed_{L}: weight {weight:.3f} N, {len(pts)} quasi-static points, R({pts[0][0]:.3g} N) = {pts[0][1]:.4g} ohm, "
               f"R({pts[-1][0]:.4g} N) = {pts[-1][1]:.4g} ohm, fitted n = {slope:.4f}")
     if any_bed:
         plt.xlabel("piston force (N)")
