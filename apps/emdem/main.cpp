@@ -74,6 +74,7 @@ int main(int argc, char** argv) {
     const double rate = s.seconds > 0 ? s.steps * static_cast<double>(s.particles) / s.seconds : 0;
     fmt::print("done: {} steps in {:.2f} s ({:.3g} particle-steps/s)\noutputs: {}/series.csv, {}/particles.pvd, {}\n",
                s.steps, s.seconds, rate, s.out_dir, s.out_dir, s.last_checkpoint);
+    if (s.lost > 0) fmt::print("note: {} particles left the domain and were removed\n", s.lost);
     return 0;
   } catch (const emdem::Error& e) {
     std::fprintf(stderr, "emdem: error: %s\n", e.what());

@@ -14,14 +14,12 @@ struct Material {
   double resistivity = 1e20;  // Ohm m (electrical network; insulating by default)
 };
 
-enum class TangentialModel { MindlinNoSlip };
 enum class RollingModel { None, CdtOwn, CdtRelative };  // EDEM CDT (own w), LIGGGHTS cdt (relative w)
 
 struct PairParams {
   double restitution = 0.5;
   double friction = 0.5;
   double rolling_friction = 0.0;
-  TangentialModel tangential = TangentialModel::MindlinNoSlip;
   RollingModel rolling = RollingModel::None;
   bool defined = false;
   // derived (finalize)

@@ -53,10 +53,6 @@ double SizeDistribution::max_diameter() const {
   if (kind == Kind::Bins) return *std::max_element(diameters.begin(), diameters.end());
   return kind == Kind::Uniform ? std::max(d0, d1) : d0;
 }
-double SizeDistribution::min_diameter() const {
-  if (kind == Kind::Bins) return *std::min_element(diameters.begin(), diameters.end());
-  return kind == Kind::Uniform ? std::min(d0, d1) : d0;
-}
 
 void insert_random(const Region& region, const SizeDistribution& sizes, std::size_t count, Rng& rng,
                    const Particles& existing, std::size_t max_attempts, const std::string& where,

@@ -27,7 +27,6 @@ struct SizeDistribution {
   std::vector<double> fractions;    // bins: number fraction of each bin (normalised)
   double sample(Rng& rng) const;    // a diameter
   double max_diameter() const;
-  double min_diameter() const;
 };
 
 // Places `count` spheres of sampled diameters (largest first) in the region without

@@ -90,7 +90,7 @@ void read_materials(const Section& top, World& w) {
     const std::string rm = s.choice("rolling_model", {"edem", "relative"}, "edem");
     p.rolling = p.rolling_friction > 0 ? (rm == "edem" ? RollingModel::CdtOwn : RollingModel::CdtRelative)
                                        : RollingModel::None;
-    s.choice("tangential_model", {"mindlin_no_slip"}, "mindlin_no_slip");
+    s.choice("tangential_model", {"mindlin_no_slip"}, "mindlin_no_slip");  // the only one so far (HMD/HMT: later)
     s.finish();
     w.materials.set_pair(a, b, p);
   }

@@ -91,6 +91,7 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   sum.steps = w.step - first;
   sum.particles = w.p.size();
+  sum.lost = s.lost_particles();
   return sum;
 }
 

@@ -18,6 +18,7 @@ struct RunSummary {
   double seconds = 0;          // wall time of the stepping loop
   std::size_t particles = 0;
   std::string last_checkpoint;
+  std::size_t lost = 0;        // particles that left the domain and were removed
 };
 
 // A fresh run of a loaded case.
