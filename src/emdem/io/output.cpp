@@ -358,7 +358,8 @@ void VtkWriter::resume(const World& w, std::int64_t up_to_step) {
 
 namespace {
 
-constexpr char kMagic[8] = {'E', 'M', 'D', 'E', 'M', 'C', 'K', '1'};
+// Bump the last character whenever the checkpoint layout changes: an older file is then refused.
+constexpr char kMagic[8] = {'E', 'M', 'D', 'E', 'M', 'C', 'K', '2'};
 
 struct Out {
   std::string buf;
@@ -415,7 +416,7 @@ In load(const std::string& path) {
   in.path = path;
   in.buf.assign((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   if (in.buf.size() < 8 || std::memcmp(in.buf.data(), kMagic, 8) != 0)
-    throw Error(path, "not an emdem checkpoint", "give a checkpoint_*.bin file written by emdem run");
+    throw Error(path, "not an emdem checkpoint of this version", "give a checkpoint_*.bin written by this build of emdem run");
   in.pos = 8;
   return in;
 }
