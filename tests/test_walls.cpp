@@ -180,3 +180,31 @@ TEST(Servo, ApproachSpeedClosesTheGapThenHolds) {
   s.step(static_cast<std::int64_t>(0.4 / dt));
   EXPECT_NEAR(s.w().walls[1].force.z / 0.05, 1.0, 0.01);
 }
+
+// A sphere sliding, then rolling with rolling friction, across the shared diagonal of a
+// two-triangle STL floor follows the analytic plane: same end point within 1e-6 of the
+// distance travelled. (The tangential spring is kept per triangle; while sliding it sits at
+// the Coulomb limit and while rolling it is tiny, so the hand-over at the edge does not show.
+// A particle at rest on a triangle edge under a tangential load would show it.)
+TEST(Mesh, CrossingTriangleEdgesMatchesPlane) {
+  const std::string floor_stl = temp_file("floor.stl",
+                                          "solid f\n facet normal 0 0 1\n  outer loop\n   vertex -20 -20 0\n   vertex 20 -20 0\n"
+                                          "   vertex 20 20 0\n  endloop\n endfacet\n facet normal 0 0 1\n  outer loop\n"
+                                          "   vertex -20 -20 0\n   vertex 20 20 0\n   vertex -20 20 0\n  endloop\n endfacet\nendsolid f\n");
+  const std::string head = std::string(kHead) + "rolling_friction = 0.05\n";
+  // start left of the diagonal y = x and slide in +x across it (contact at y = -2 mm: crosses at
+  // x = -2 mm, 5 ms in, while still sliding: rolling starts after 2 v0 / (7 mu g) = 7 ms)
+  const double overlap = 3.3e-6;
+  const std::string ball = "[[particles]]\nsource = \"list\"\nmaterial = \"m\"\nradius = 0.001\npositions = [[-0.0025, -0.002, " +
+                           fmt_num(0.001 - overlap) + "]]\nvelocities = [[0.1, 0, 0]]\nangular_velocities = [[0, 0, 0]]\n";  // sliding: the spring sits at the Coulomb limit
+  Sim a(head + ball + plane("floor", {0, 0, 0}, {0, 0, 1}));
+  Sim b(head + ball + "[[walls]]\nname = \"floor\"\ntype = \"mesh\"\nmaterial = \"m\"\nfile = \"" + floor_stl + "\"\nscale = 0.001\n");
+  for (int k = 0; k < 20000; ++k) {
+    a.step();
+    b.step();
+  }
+  const double rolled = a.p().x[0].x + 0.0025;
+  EXPECT_GT(a.p().x[0].x, 0.0);  // it crossed the diagonal (x = -2 mm) well before stopping
+  EXPECT_LT(std::fabs(a.p().x[0].x - b.p().x[0].x), 1e-6 * rolled);
+  EXPECT_LT(std::fabs(a.p().x[0].y - b.p().x[0].y), 1e-6 * rolled);
+}
