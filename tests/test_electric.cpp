@@ -2,7 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <numbers>
+#include <sstream>
 
 #include "emdem/electric/network.hpp"
 #include "emdem/electric/resistance.hpp"
@@ -178,4 +182,51 @@ TEST(Network, ImposedCurrentScalesPotentials) {
   EXPECT_NEAR(r.voltage, 0.01 * r.resistance, 1e-12 * r.voltage);
   // branch currents all equal the imposed current in a series chain
   for (const Branch& b : r.branches) EXPECT_NEAR(std::fabs(b.current), 0.01, 1e-9 * 0.01);
+}
+
+// The exported system (Matrix Market K and b, node ids) reproduces the solve: K V = b with the
+// potentials of a unit source voltage, V read back per node id.
+TEST(Network, ExportedSystemChecksIndependently) {
+  std::string mats = "[[particles]]\nsource = \"list\"\nmaterial = \"metal\"\nradius = 1e-3";
+  Sim s(chain_case(6, mats));
+  ElectricSettings es = s.c->electric;
+  es.value = 1.0;  // unit voltage: the exported rhs is for 1 V
+  Network net(es);
+  const NetworkResult r = net.solve(s.w(), *s.s);
+  const std::string dir = (std::filesystem::temp_directory_path() / "emdem_tests" / "export").string();
+  net.export_system(dir);
+  std::map<std::int64_t, double> v_of_id;
+  for (std::size_t i = 0; i < s.p().size(); ++i) v_of_id[s.p().id[i]] = r.potential[i];
+  std::ifstream nodes(dir + "/nodes.csv"), km(dir + "/conductance.mtx"), bm(dir + "/rhs.mtx");
+  std::string line;
+  std::getline(nodes, line);
+  std::vector<double> V;
+  while (std::getline(nodes, line)) V.push_back(v_of_id.at(std::stoll(line.substr(line.find(',') + 1))));
+  auto skip_comments = [](std::ifstream& f) {
+    std::string l;
+    while (std::getline(f, l))
+      if (l[0] != '%') return l;
+    return l;
+  };
+  std::istringstream kh(skip_comments(km));
+  std::size_t rows, cols, nnz;
+  kh >> rows >> cols >> nnz;
+  ASSERT_EQ(rows, V.size());
+  std::vector<double> KV(rows, 0.0);
+  for (std::size_t k = 0; k < nnz; ++k) {
+    std::size_t a, b;
+    double g;
+    km >> a >> b >> g;
+    KV[a - 1] += g * V[b - 1];
+    if (a != b) KV[b - 1] += g * V[a - 1];  // symmetric storage, lower triangle
+  }
+  std::istringstream bh(skip_comments(bm));
+  std::size_t brows, bcols;
+  bh >> brows >> bcols;
+  ASSERT_EQ(brows, rows);
+  for (std::size_t k = 0; k < rows; ++k) {
+    double b;
+    bm >> b;
+    EXPECT_NEAR(KV[k], b, 1e-9 * std::fabs(b) + 1e-12 * 1e3) << "row " << k;
+  }
 }
