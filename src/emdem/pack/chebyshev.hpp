@@ -1,0 +1,24 @@
+// Largest inscribed sphere (Chebyshev centre) of a convex polyhedron {x : n_i . x <= b_i}:
+// maximise r subject to n_i . x + r |n_i| <= b_i, a linear programme in (x, y, z, r), solved
+// exactly by enumerating the vertices of its feasible set (every 4 active constraints).
+// Voro-Pack step 4 (thesis ch. 3.6.2).
+#pragma once
+#include <vector>
+
+#include "emdem/core/vec3.hpp"
+
+namespace emdem {
+
+struct HalfSpace {
+  Vec3 n;     // outward normal (any length)
+  double b;   // n . x <= b inside
+};
+
+struct Sphere {
+  Vec3 c;
+  double r = -1;  // < 0 when the set is empty or unbounded
+};
+
+Sphere chebyshev_centre(const std::vector<HalfSpace>& faces);
+
+}  // namespace emdem

@@ -1,0 +1,79 @@
+#include "emdem/pack/psd.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "emdem/core/error.hpp"
+
+namespace emdem {
+
+Psd read_psd_csv(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw Error(path, "cannot open size distribution file", "check the path");
+  std::string line;
+  std::getline(f, line);
+  const char sep = line.find('\t') != std::string::npos ? '\t' : ',';
+  double unit = 0;
+  if (line.find("size_um") != std::string::npos) unit = 1e-6;
+  if (line.find("size_mm") != std::string::npos) unit = 1e-3;
+  if (unit == 0)
+    throw Error(path + ":1", "the header must name the size column size_um or size_mm",
+                "write e.g. size_um,passing_percent");
+  Psd p;
+  int ln = 1;
+  while (std::getline(f, line)) {
+    ++ln;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::stringstream ss(line);
+    std::string a, b;
+    std::getline(ss, a, sep);
+    std::getline(ss, b, sep);
+    char* e1 = nullptr;
+    char* e2 = nullptr;
+    const double s = std::strtod(a.c_str(), &e1), q = std::strtod(b.c_str(), &e2);
+    const std::string where = path + ":" + std::to_string(ln);
+    if (e1 == a.c_str() || e2 == b.c_str()) throw Error(where, "expected two numbers", "write size,percent");
+    if (!(s > 0)) throw Error(where, "size must be positive", "fix the size");
+    if (q < 0 || q > 100) throw Error(where, "percent passing must be in [0, 100]", "fix the percentage");
+    if (!p.size.empty() && (s * unit <= p.size.back() || q < p.passing.back()))
+      throw Error(where, "sizes must increase and percent passing must not decrease", "sort the rows by size");
+    p.size.push_back(s * unit);
+    p.passing.push_back(q);
+  }
+  if (p.size.size() < 2) throw Error(path, "needs at least two rows", "give the cumulative distribution");
+  return p;
+}
+
+std::vector<double> passing_of(const std::vector<double>& d, const std::vector<double>& at) {
+  double total = 0;
+  for (double x : d) total += x * x * x;
+  std::vector<double> out;
+  for (double s : at) {
+    double v = 0;
+    for (double x : d)
+      if (x <= s) v += x * x * x;
+    out.push_back(total > 0 ? 100.0 * v / total : 0.0);
+  }
+  return out;
+}
+
+double r_squared(const std::vector<double>& x, const std::vector<double>& y) {
+  double mean = 0;
+  for (double v : y) mean += v;
+  mean /= static_cast<double>(y.size());
+  double ss_res = 0, ss_tot = 0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    ss_res += (x[i] - y[i]) * (x[i] - y[i]);
+    ss_tot += (mean - y[i]) * (mean - y[i]);
+  }
+  return 1.0 - ss_res / ss_tot;
+}
+
+double rmse(const std::vector<double>& x, const std::vector<double>& y) {
+  double s = 0;
+  for (std::size_t i = 0; i < y.size(); ++i) s += (x[i] - y[i]) * (x[i] - y[i]);
+  return std::sqrt(s / static_cast<double>(y.size()));
+}
+
+}  // namespace emdem

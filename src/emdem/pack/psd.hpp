@@ -1,0 +1,22 @@
+// Fragment size distributions: the binned target (size, cumulative % passing by volume) read
+// from CSV, and the goodness of fit of a produced distribution, R^2 (eq. 3.6) and RMSE (3.7).
+#pragma once
+#include <string>
+#include <vector>
+
+namespace emdem {
+
+struct Psd {
+  std::vector<double> size;     // m, ascending
+  std::vector<double> passing;  // cumulative % passing by volume, non-decreasing, last 100
+};
+
+// Two columns with the size unit in the header (size_um or size_mm), comma or tab separated.
+Psd read_psd_csv(const std::string& path);
+// Cumulative % passing by volume of the spheres (diameters in m) at each size of `at`.
+std::vector<double> passing_of(const std::vector<double>& diameters, const std::vector<double>& at);
+// R^2 = 1 - sum (X - Y)^2 / sum (mean(Y) - Y)^2 and RMSE = sqrt(mean (X - Y)^2), X predicted.
+double r_squared(const std::vector<double>& predicted, const std::vector<double>& actual);
+double rmse(const std::vector<double>& predicted, const std::vector<double>& actual);
+
+}  // namespace emdem
