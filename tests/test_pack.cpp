@@ -84,3 +84,29 @@ TEST(Psd, ReadsUnitsAndSeparatorsAndRejectsBadFiles) {
   EXPECT_THROW(read_psd_csv(temp_file("psd_bad.csv", "size,passing\n1,2\n")), Error);    // no unit
   EXPECT_THROW(read_psd_csv(temp_file("psd_dec.csv", "size_um,p\n100,50\n50,60\n")), Error);  // not sorted
 }
+
+// Step 1: a lognormal-like distribution over one decade (50-500 um), sampled to the volume of
+// a 1 mm grain: the produced volume distribution fits the target with R^2 >= 0.99, and the
+// total volume is within one largest sphere of the target. Same seed, same sizes.
+TEST(Psd, SampledDiametersFollowTheTarget) {
+  Psd psd;
+  const double sizes_um[] = {50, 75, 100, 150, 200, 300, 400, 500};
+  const double passing[] = {2, 8, 20, 45, 65, 88, 97, 100};
+  for (int k = 0; k < 8; ++k) {
+    psd.size.push_back(sizes_um[k] * 1e-6);
+    psd.passing.push_back(passing[k]);
+  }
+  const double V = 3.141592653589793 / 6 * 1e-9;  // a 1 mm sphere
+  Rng rng(42), rng2(42);
+  const auto d = sample_diameters(psd, V, rng);
+  double v = 0;
+  for (double x : d) v += 3.141592653589793 / 6 * x * x * x;
+  // each bin stops within half of its largest sphere: the sum of those halves over these bins
+  // (1.15e8 um^3 x pi/6) is below one 500 um sphere
+  EXPECT_NEAR(v, V, 3.141592653589793 / 6 * 125e-12);
+  const auto produced = passing_of(d, psd.size);
+  EXPECT_GE(r_squared(produced, psd.passing), 0.99);
+  EXPECT_EQ(d, sample_diameters(psd, V, rng2));
+  std::printf("%zu fragments, R^2 = %.4f, RMSE = %.2f %%\n", d.size(), r_squared(produced, psd.passing),
+              rmse(produced, psd.passing));
+}

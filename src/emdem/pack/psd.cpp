@@ -1,5 +1,6 @@
 #include "emdem/pack/psd.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -43,6 +44,26 @@ Psd read_psd_csv(const std::string& path) {
   }
   if (p.size.size() < 2) throw Error(path, "needs at least two rows", "give the cumulative distribution");
   return p;
+}
+
+std::vector<double> sample_diameters(const Psd& psd, double volume, Rng& rng) {
+  std::vector<double> d;
+  const double pi6 = 3.14159265358979323846 / 6.0;
+  for (std::size_t k = 0; k < psd.size.size(); ++k) {
+    const double lo = k == 0 ? 0.5 * psd.size[0] : psd.size[k - 1], hi = psd.size[k];
+    const double share = (psd.passing[k] - (k == 0 ? 0.0 : psd.passing[k - 1])) / 100.0 * volume;
+    double filled = 0;
+    // add spheres while that brings the bin closer to its share
+    for (;;) {
+      const double x = rng.uniform(lo, hi);
+      const double v = pi6 * x * x * x;
+      if (filled + 0.5 * v > share) break;
+      d.push_back(x);
+      filled += v;
+    }
+  }
+  std::sort(d.begin(), d.end(), std::greater<>());
+  return d;
 }
 
 std::vector<double> passing_of(const std::vector<double>& d, const std::vector<double>& at) {

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "emdem/core/rng.hpp"
+
 namespace emdem {
 
 struct Psd {
@@ -13,6 +15,10 @@ struct Psd {
 
 // Two columns with the size unit in the header (size_um or size_mm), comma or tab separated.
 Psd read_psd_csv(const std::string& path);
+// Voro-Pack step 1: diameters drawn to a total solid volume, each bin (size_{k-1}, size_k]
+// filled with spheres of diameters uniform in the bin until it holds its volume share
+// (P_k - P_{k-1}) / 100 of the total (the first bin starts at half the first size). Largest first.
+std::vector<double> sample_diameters(const Psd& psd, double volume, Rng& rng);
 // Cumulative % passing by volume of the spheres (diameters in m) at each size of `at`.
 std::vector<double> passing_of(const std::vector<double>& diameters, const std::vector<double>& at);
 // R^2 = 1 - sum (X - Y)^2 / sum (mean(Y) - Y)^2 and RMSE = sqrt(mean (X - Y)^2), X predicted.
