@@ -24,6 +24,13 @@ inline std::string temp_file(const std::string& name, const std::string& content
   return p.string();
 }
 
+// A number written so that it reads back exactly.
+inline std::string fmt_num(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
 // Header of a case with one material and one interaction; append particles and walls.
 inline std::string base_case(double restitution, double friction, double rolling = 0.0, const std::string& extra_sim = "",
                              double E = 7e10, double nu = 0.3) {
@@ -37,11 +44,6 @@ inline std::string base_case(double restitution, double friction, double rolling
 
 // ASCII STL of the axis-aligned box [lo, hi], two triangles per face, outward normals.
 inline std::string box_stl(double lo, double hi) {
-  auto num = [](double v) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.17g", v);
-    return std::string(b);
-  };
   const double c[8][3] = {{lo, lo, lo}, {hi, lo, lo}, {hi, hi, lo}, {lo, hi, lo},
                           {lo, lo, hi}, {hi, lo, hi}, {hi, hi, hi}, {lo, hi, hi}};
   const int f[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
@@ -49,7 +51,7 @@ inline std::string box_stl(double lo, double hi) {
   std::string s = "solid box\n";
   for (const auto& t : f) {
     s += " facet normal 0 0 0\n  outer loop\n";
-    for (int k : t) s += "   vertex " + num(c[k][0]) + " " + num(c[k][1]) + " " + num(c[k][2]) + "\n";
+    for (int k : t) s += "   vertex " + fmt_num(c[k][0]) + " " + fmt_num(c[k][1]) + " " + fmt_num(c[k][2]) + "\n";
     s += "  endloop\n endfacet\n";
   }
   return s + "endsolid box\n";

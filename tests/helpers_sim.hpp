@@ -26,10 +26,4 @@ struct Sim {
   }
 };
 
-inline std::string fmt_num(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-
 }  // namespace emdem::test

@@ -150,13 +150,19 @@ TEST(Annulus, SupportsOnRingAndNotInHole) {
   EXPECT_LT(b.p().x[0].z, -0.005);
 }
 
+namespace {
+// One sphere on a floor under a servo lid at height z holding 0.05 N; `extra` adds motion keys.
+std::string lid_case(double z, const std::string& extra) {
+  return std::string(kHead) + particle(0, 0, 0.001, 0, 0, 0) + plane("floor", {0, 0, 0}, {0, 0, 1}) +
+         "[[walls]]\nname = \"lid\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0, " + fmt_num(z) +
+         "]\nnormal = [0, 0, -1]\nmotion = { type = \"servo\", target_force = \"0.05 N\", gain = 0.02, "
+         "max_speed = \"0.05 m/s\"" + extra + " }\n";
+}
+}  // namespace
+
 // A servo lid pressing a column of one sphere on a floor reaches the target force.
 TEST(Servo, DrivesWallToTargetForce) {
-  const std::string walls = plane("floor", {0, 0, 0}, {0, 0, 1}) +
-                            "[[walls]]\nname = \"lid\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0, 0.0021]\n"
-                            "normal = [0, 0, -1]\nmotion = { type = \"servo\", target_force = \"0.05 N\", gain = 0.02, "
-                            "max_speed = \"0.05 m/s\" }\n";
-  Sim s(std::string(kHead) + particle(0, 0, 0.001, 0, 0, 0) + walls);
+  Sim s(lid_case(0.0021, ""));
   s.step(60000);
   ASSERT_EQ(s.p().size(), 1u);
   const Wall& lid = s.w().walls[1];
@@ -167,11 +173,7 @@ TEST(Servo, DrivesWallToTargetForce) {
 // With an approach speed the servo closes a gap at that speed while it carries no load, then
 // follows the proportional law to the target (the sphere's bounces die out).
 TEST(Servo, ApproachSpeedClosesTheGapThenHolds) {
-  const std::string walls = plane("floor", {0, 0, 0}, {0, 0, 1}) +
-                            "[[walls]]\nname = \"lid\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0, 0.007]\n"
-                            "normal = [0, 0, -1]\nmotion = { type = \"servo\", target_force = \"0.05 N\", gain = 0.02, "
-                            "max_speed = \"0.05 m/s\", approach_speed = \"0.1 m/s\" }\n";
-  Sim s(std::string(kHead) + particle(0, 0, 0.001, 0, 0, 0) + walls);
+  Sim s(lid_case(0.007, ", approach_speed = \"0.1 m/s\""));
   const double dt = s.w().dt;
   // 5 mm gap at 0.1 m/s: contact after 50 ms; without approach speed gain x target = 1 mm/s
   const auto steps = static_cast<std::int64_t>(0.045 / dt);

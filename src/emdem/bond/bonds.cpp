@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <numeric>
 
 #include "emdem/core/error.hpp"
+#include "emdem/core/union_find.hpp"
 
 namespace emdem {
 
@@ -141,19 +141,11 @@ std::size_t update_bonds(Bonds& bonds, const BondIndex& idx, const Particles& p,
 }
 
 std::size_t count_fragments(const Bonds& bonds, const BondIndex& idx, const Particles& p) {
-  std::vector<std::uint32_t> parent(p.size());
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto find = [&](std::uint32_t a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  };
-  for (std::size_t k = 0; k < bonds.size(); ++k) {
-    if (bonds.broken[k] || idx.slot_a[k] == UINT32_MAX || idx.slot_b[k] == UINT32_MAX) continue;
-    const auto ra = find(idx.slot_a[k]), rb = find(idx.slot_b[k]);
-    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
-  }
+  UnionFind uf(p.size());
+  for (std::size_t k = 0; k < bonds.size(); ++k)
+    if (!bonds.broken[k] && idx.slot_a[k] != UINT32_MAX && idx.slot_b[k] != UINT32_MAX) uf.unite(idx.slot_a[k], idx.slot_b[k]);
   std::size_t pieces = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) pieces += p.cluster[i] >= 0 && find(static_cast<std::uint32_t>(i)) == i;
+  for (std::size_t i = 0; i < p.size(); ++i) pieces += p.cluster[i] >= 0 && uf.find(static_cast<std::uint32_t>(i)) == i;
   return pieces;
 }
 

@@ -12,28 +12,12 @@
 #include <fmt/format.h>
 
 #include "emdem/core/error.hpp"
+#include "emdem/core/union_find.hpp"
 #include "emdem/electric/resistance.hpp"
 #include "emdem/io/output.hpp"
 
 namespace emdem {
 
-namespace {
-
-struct UnionFind {
-  std::vector<std::uint32_t> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
-
-}  // namespace
 
 NetworkResult Network::solve(const World& w, const Stepper& st) {
   const Particles& p = w.p;

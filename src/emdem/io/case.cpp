@@ -224,6 +224,25 @@ void read_particles(const Section& top, const std::string& path, World& w, Rng& 
   }
 }
 
+// An STL file scaled by the section's `scale` (0.001 for an STL in mm) and shifted; a read
+// error names the case file and key.
+Mesh read_mesh(const Section& s, const std::string& file, const Vec3& shift) {
+  const double scale = s.number("scale", 1.0);
+  require(scale > 0, s, "scale", "must be positive", "e.g. 0.001 for an STL in mm");
+  Mesh mesh;
+  try {
+    mesh = read_stl(file);
+  } catch (const Error& e) {
+    throw Error(s.where("file"), e.what());
+  }
+  for (Triangle& tr : mesh.tris) {
+    tr.a = tr.a * scale + shift;
+    tr.b = tr.b * scale + shift;
+    tr.c = tr.c * scale + shift;
+  }
+  return mesh;
+}
+
 void read_clusters(const Section& top, const std::string& path, World& w, Rng& rng) {
   std::int64_t next_id = 1;
   for (auto id : w.p.id) next_id = std::max(next_id, id + 1);
@@ -235,19 +254,7 @@ void read_clusters(const Section& top, const std::string& path, World& w, Rng& r
     std::vector<Fragment> frags;
     if (type == "stl") {
       const std::string file = resolve(path, t.str("file"));
-      const double scale = t.number("scale", 1.0);
-      require(scale > 0, t, "scale", "must be positive", "e.g. 0.001 for an STL in mm");
-      Mesh mesh;
-      try {
-        mesh = read_stl(file);
-      } catch (const Error& e) {
-        throw Error(t.where("file"), e.what());
-      }
-      for (Triangle& tr : mesh.tris) {
-        tr.a = tr.a * scale;
-        tr.b = tr.b * scale;
-        tr.c = tr.c * scale;
-      }
+      const Mesh mesh = read_mesh(t, file, Vec3{});
       try {
         frags = fill_mesh(mesh, positive(t, "fragment_diameter", dims::length), file);
       } catch (const Error& e) {
@@ -349,19 +356,7 @@ void read_walls(const Section& top, const std::string& path, World& w) {
     } else {
       wall.type = WallType::Mesh;
       const std::string file = resolve(path, s.str("file"));
-      const double scale = s.number("scale", 1.0);
-      require(scale > 0, s, "scale", "must be positive", "e.g. 0.001 for an STL in mm");
-      const Vec3 shift = s.vec3("translate", dims::length, Vec3{});
-      try {
-        wall.mesh = read_stl(file);
-      } catch (const Error& e) {
-        throw Error(s.where("file"), e.what());
-      }
-      for (Triangle& t : wall.mesh.tris) {
-        t.a = t.a * scale + shift;
-        t.b = t.b * scale + shift;
-        t.c = t.c * scale + shift;
-      }
+      wall.mesh = read_mesh(s, file, s.vec3("translate", dims::length, Vec3{}));
       wall.point = wall.mesh.tris[0].a;
     }
     wall.motion.axis_point = wall.point;

@@ -21,6 +21,13 @@ void Stepper::balance_work() {
   }
 }
 
+void Stepper::reset_pair_results() {
+  pf.assign(pairs.size(), Vec3{});
+  pti.assign(pairs.size(), Vec3{});
+  ptj.assign(pairs.size(), Vec3{});
+  pfn.assign(pairs.size(), 0.0);
+}
+
 void Stepper::compute_extent() {
   extent_ = 0;
   const Vec3 lo = w_.domain.lo, hi = w_.domain.hi;
@@ -69,10 +76,7 @@ void Stepper::rebuild() {
   balance_work();
   x_ref = p.x;
   wall_travel = 0;
-  pf.assign(pairs.size(), Vec3{});
-  pti.assign(pairs.size(), Vec3{});
-  ptj.assign(pairs.size(), Vec3{});
-  pfn.assign(pairs.size(), 0.0);
+  reset_pair_results();
   ++rebuilds_;
 }
 
@@ -80,10 +84,7 @@ void Stepper::restore_derived() {
   pairs.build_transpose(w_.p.size());
   if (w_.bonds.size()) bond_index.build(w_.bonds, w_.p);
   balance_work();
-  pf.assign(pairs.size(), Vec3{});
-  pti.assign(pairs.size(), Vec3{});
-  ptj.assign(pairs.size(), Vec3{});
-  pfn.assign(pairs.size(), 0.0);
+  reset_pair_results();
   wc.force.assign(wc.size(), Vec3{});
   wc.point.assign(wc.size(), Vec3{});
   wc.fn.assign(wc.size(), 0.0);

@@ -60,7 +60,8 @@ class Stepper {
   void build_wall_contacts(const std::vector<std::uint32_t>& perm, std::size_t old_n);
   void wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t);
   void compute_extent();
-  void balance_work();  // prefix sums of per-particle gather work, for thread ranges  // farthest domain corner from any wall axis (rotation travel)
+  void balance_work();
+  void reset_pair_results();  // per-pair force records sized to the pair list, zeroed  // prefix sums of per-particle gather work, for thread ranges  // farthest domain corner from any wall axis (rotation travel)
   World& w_;
   CellGrid grid_;
   double extent_ = 0;
