@@ -20,11 +20,15 @@ find_package(fmt REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# voro++ (Debian voro++-dev) ships no CMake or pkg-config file
+find_path(VORO_INCLUDE_DIR voro++/voro++.hh REQUIRED)
+find_library(VORO_LIBRARY voro++ REQUIRED)
 
 file(GLOB_RECURSE EMDEM_SOURCES CONFIGURE_DEPENDS src/emdem/*.cpp)
 add_library(emdem_core STATIC ${EMDEM_SOURCES})
 target_include_directories(emdem_core PUBLIC src)
-target_link_libraries(emdem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt tomlplusplus::tomlplusplus Eigen3::Eigen)
+target_include_directories(emdem_core SYSTEM PRIVATE ${VORO_INCLUDE_DIR})
+target_link_libraries(emdem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt tomlplusplus::tomlplusplus Eigen3::Eigen ${VORO_LIBRARY})
 
 add_executable(emdem apps/emdem/main.cpp)
 target_link_libraries(emdem PRIVATE emdem_core CLI11::CLI11)

@@ -170,3 +170,51 @@ TEST(Cli, NonClosedStlTemplate) {
                                     "positions = [[0, 0, 0]]\n",
                {"clusters[0].template.file", "not closed"});
 }
+
+// emdem pack end to end: the cluster and its side files are written, the report names R^2, and
+// the cluster CSV is a [[clusters]] template as it stands (emdem check counts its fragments).
+TEST(Cli, PackWritesAClusterACaseCanUse) {
+  const fs::path dir = fs::temp_directory_path() / "emdem_tests" / "pack";
+  fs::create_directories(dir);
+  const std::string out = (dir / "grain.csv").string();
+  const std::string psd = std::string(EMDEM_SOURCE_DIR) + "/cases/pack/lognormal_50_500um.csv";
+  const Result r = run("pack --shape sphere:0.8mm --psd " + psd + " --seed 3 --out " + out +
+                       " --format edem,pfc3d,yade,lammps,lammps-mol --threads 1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("R^2 = "), std::string::npos) << r.out;
+  for (const char* f : {"grain.csv", "grain_edem.csv", "grain_pfc3d.p3dat", "grain_yade.py", "grain.data", "grain.mol",
+                        "grain_fsd.csv", "grain_convergence.csv"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  std::ifstream in(out);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) n += !line.empty() && line[0] != '#' && line[0] != 'x';
+  ASSERT_GT(n, 100);
+  const std::string c = std::string(kGood) + "[[clusters]]\nmaterial = \"glass\"\ntemplate = { type = \"csv\", file = \"" + out +
+                        "\" }\nbond = { normal_stiffness = 1e13, tensile_strength = 1e8 }\npositions = [[0, 0, \"5 mm\"]]\n";
+  const Result chk = run("check " + temp_file("pack_case.toml", replace(c, "dt_fraction = 0.1", "dt_fraction = 0.01")));
+  ASSERT_EQ(chk.code, 0) << chk.out;
+  EXPECT_NE(chk.out.find(std::to_string(n + 2) + " particles"), std::string::npos) << chk.out;  // + the two listed
+}
+
+TEST(Cli, PackRejectsBadInput) {
+  const std::string psd = std::string(EMDEM_SOURCE_DIR) + "/cases/pack/lognormal_50_500um.csv";
+  const std::string out = (fs::temp_directory_path() / "emdem_tests" / "bad_pack.csv").string();
+  struct Bad {
+    std::string args, needle;
+  } bad[] = {
+      {"--shape cube:1mm --psd " + psd, "use sphere:D, ellipsoid:A,B,C or stl:FILE"},
+      {"--shape sphere:1kg --psd " + psd, "--shape sphere:1kg"},
+      {"--shape sphere:1mm --psd " + temp_file("nounit.csv", "size,p\n1,50\n2,100\n"), "size_um or size_mm"},
+      {"--shape stl:" + temp_file("open_pack.stl", "solid s\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n"
+                                                   "   vertex 0 1 0\n  endloop\n endfacet\nendsolid s\n") + " --psd " + psd,
+       "not closed"},
+      {"--shape sphere:1mm --psd " + psd + " --format abaqus", "unknown format"},
+      {"--shape sphere:1mm --psd " + psd + " --density 1.5", "--density"},
+  };
+  for (const auto& b : bad) {
+    const Result r = run("pack " + b.args + " --out " + out);
+    EXPECT_EQ(r.code, 2) << b.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(b.needle), std::string::npos) << b.args << "\n" << r.out;
+  }
+}

@@ -20,7 +20,7 @@ TEST(Chebyshev, CubeGivesHalfItsSide) {
     cube.push_back({n, 1.0 + L});   // x_a <= 1 + L
     cube.push_back({-n, -1.0});     // x_a >= 1
   }
-  const Sphere s = chebyshev_centre(cube);
+  const Sphere s = chebyshev_centre(cube, {1.2, 2.9, 1.5});  // any inside point
   EXPECT_NEAR(s.r, L / 2, 1e-12);
   EXPECT_NEAR(norm(s.c - Vec3{1 + L / 2, 1 + L / 2, 1 + L / 2}), 0, 1e-12);
 }
@@ -43,7 +43,7 @@ TEST(Chebyshev, RandomCellsAgreeWithBruteForce) {
       f.push_back({n, 1.5});
       f.push_back({-n, 1.5});
     }
-    const Sphere s = chebyshev_centre(f);
+    const Sphere s = chebyshev_centre(f, {0, 0, 0});
     ASSERT_GT(s.r, 0);
     const int g = 60;
     const double h = 3.0 / g;
@@ -59,6 +59,82 @@ TEST(Chebyshev, RandomCellsAgreeWithBruteForce) {
     EXPECT_GE(s.r, best - 1e-12);                  // the exact optimum is never worse
     EXPECT_LE(s.r - best, std::sqrt(3.0) * h / 2);  // and a grid point lies within half a diagonal
   }
+}
+
+// Reference: every vertex of the LP's feasible set (4 active constraints) checked; the best
+// feasible one is the optimum. Slow (m^4) but independent of the simplex.
+static Sphere chebyshev_by_enumeration(const std::vector<HalfSpace>& f) {
+  Sphere best;
+  const std::size_t m = f.size();
+  for (std::size_t i = 0; i < m; ++i)
+    for (std::size_t j = i + 1; j < m; ++j)
+      for (std::size_t k = j + 1; k < m; ++k)
+        for (std::size_t l = k + 1; l < m; ++l) {
+          const std::size_t idx[4] = {i, j, k, l};
+          double a[4][5];
+          for (int q = 0; q < 4; ++q) {
+            const double len = norm(f[idx[q]].n);
+            a[q][0] = f[idx[q]].n.x / len, a[q][1] = f[idx[q]].n.y / len, a[q][2] = f[idx[q]].n.z / len;
+            a[q][3] = 1, a[q][4] = f[idx[q]].b / len;
+          }
+          bool ok = true;
+          for (int c = 0; c < 4 && ok; ++c) {
+            int p = c;
+            for (int r = c + 1; r < 4; ++r)
+              if (std::fabs(a[r][c]) > std::fabs(a[p][c])) p = r;
+            if (std::fabs(a[p][c]) < 1e-12) ok = false;
+            if (!ok) break;
+            for (int k2 = 0; k2 < 5; ++k2) std::swap(a[p][k2], a[c][k2]);
+            for (int r = 0; r < 4; ++r)
+              if (r != c) {
+                const double g = a[r][c] / a[c][c];
+                for (int k2 = c; k2 < 5; ++k2) a[r][k2] -= g * a[c][k2];
+              }
+          }
+          if (!ok) continue;
+          const Vec3 c{a[0][4] / a[0][0], a[1][4] / a[1][1], a[2][4] / a[2][2]};
+          const double r = a[3][4] / a[3][3];
+          if (r <= best.r) continue;
+          bool feasible = true;
+          for (const auto& h : f) feasible = feasible && (dot(h.n, c) + r * norm(h.n) <= h.b + 1e-10);
+          if (feasible) best = {c, r};
+        }
+  return best;
+}
+
+// Many random cells with up to 40 faces, many of them redundant or nearly parallel (a
+// degenerate start for the simplex): the simplex radius equals the enumeration's to 1e-10.
+TEST(Chebyshev, SimplexMatchesVertexEnumeration) {
+  Rng rng(11);
+  for (int cell = 0; cell < 200; ++cell) {
+    std::vector<HalfSpace> f;
+    const int nf = 4 + cell % 37;
+    for (int k = 0; k < nf; ++k) {
+      const double z = rng.uniform(-1, 1), ph = rng.uniform(0, 2 * 3.141592653589793);
+      const Vec3 n{std::sqrt(1 - z * z) * std::cos(ph), std::sqrt(1 - z * z) * std::sin(ph), z};
+      f.push_back({n, cell % 3 == 0 ? 1.0 : rng.uniform(0.3, 1.0)});  // every third: all tangent to a sphere
+    }
+    for (int a = 0; a < 3; ++a) {
+      Vec3 n;
+      n[a] = 1;
+      f.push_back({n, 1.2});
+      f.push_back({-n, 1.2});
+    }
+    const Sphere s = chebyshev_centre(f, {0, 0, 0});
+    const Sphere e = chebyshev_by_enumeration(f);
+    ASSERT_GT(e.r, 0);
+    EXPECT_NEAR(s.r, e.r, 1e-10) << "cell " << cell;
+    for (const auto& h : f) EXPECT_LE(dot(h.n, s.c) + s.r * norm(h.n), h.b + 1e-10);
+  }
+  // a point outside gives no sphere
+  std::vector<HalfSpace> box;
+  for (int a = 0; a < 3; ++a) {
+    Vec3 n;
+    n[a] = 1;
+    box.push_back({n, 1});
+    box.push_back({-n, 1});
+  }
+  EXPECT_LT(chebyshev_centre(box, {2, 0, 0}).r, 0);
 }
 
 TEST(Psd, FitMeasuresMatchHandCalculation) {
@@ -109,4 +185,200 @@ TEST(Psd, SampledDiametersFollowTheTarget) {
   EXPECT_EQ(d, sample_diameters(psd, V, rng2));
   std::printf("%zu fragments, R^2 = %.4f, RMSE = %.2f %%\n", d.size(), r_squared(produced, psd.passing),
               rmse(produced, psd.passing));
+}
+
+// ---- Voro-Pack steps 3-5 and the whole pipeline ----
+#include <algorithm>
+#include <fstream>
+#include <set>
+
+#include "emdem/bond/cluster.hpp"
+#include "emdem/io/particle_files.hpp"
+#include "emdem/pack/export.hpp"
+#include "emdem/pack/laguerre.hpp"
+#include "emdem/pack/shell.hpp"
+#include "emdem/pack/voropack.hpp"
+
+namespace {
+const std::string kPsd = std::string(EMDEM_SOURCE_DIR) + "/cases/pack/lognormal_50_500um.csv";
+
+std::vector<Vec3> random_points(Rng& rng, std::size_t n, const Vec3& lo, const Vec3& hi) {
+  std::vector<Vec3> x(n);
+  for (auto& p : x) p = {rng.uniform(lo.x, hi.x), rng.uniform(lo.y, hi.y), rng.uniform(lo.z, hi.z)};
+  return x;
+}
+}  // namespace
+
+// Periodic radical tessellation: the cells tile the box (volumes sum to it), every centroid
+// satisfies its own cell's planes, and the cells do not depend on the thread count. Radii span
+// a decade, so some generators are swallowed; those carry no volume.
+TEST(Laguerre, PeriodicCellsTileTheBox) {
+  Rng rng(3);
+  const Vec3 lo{-1, -0.5, 0}, hi{1, 0.5, 0.8};
+  const auto x = random_points(rng, 500, lo, hi);
+  std::vector<double> r(500);
+  for (auto& v : r) v = rng.uniform(0.01, 0.1);
+  const auto c1 = laguerre_cells(lo, hi, x, r, true, 1), c2 = laguerre_cells(lo, hi, x, r, true, 2);
+  double vol = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    vol += c1[i].volume;
+    EXPECT_EQ(c1[i].volume, c2[i].volume);
+    if (!c1[i].exists) continue;
+    ASSERT_GE(c1[i].faces.size(), 4u);
+    for (const auto& f : c1[i].faces) EXPECT_LE(dot(f.n, c1[i].centroid), f.b + 1e-12);
+  }
+  EXPECT_NEAR(vol, 2.0 * 1.0 * 0.8, 1e-10);
+  // equal radii: the power diagram is the Voronoi diagram; a generator is nearer its own
+  // centroid than any other generator's image is (centroid lies in the cell)
+  std::vector<double> req(500, 0.05);
+  const auto cv = laguerre_cells(lo, hi, x, req, false, 2);
+  for (std::size_t i = 0; i < 50; ++i) {
+    ASSERT_TRUE(cv[i].exists);
+    const Vec3 c = cv[i].centroid;
+    double own = norm(c - x[i]);
+    for (std::size_t j = 0; j < x.size(); ++j)
+      for (int a = -1; a <= 1; ++a)
+        for (int b = -1; b <= 1; ++b)
+          for (int d = -1; d <= 1; ++d) {
+            const Vec3 img = x[j] + Vec3{2.0 * a, 1.0 * b, 0.8 * d};
+            EXPECT_GE(norm(c - img), own - 1e-12);
+          }
+  }
+}
+
+// Distance to an ellipsoid against a brute-force minimum over a fine surface grid (never
+// below the exact distance by more than rounding, and within the grid's resolution), and the
+// closed forms for a sphere and for points on the axes.
+TEST(Shell, EllipsoidDistanceAgreesWithSurfaceSampling) {
+  const Vec3 e{1.0, 0.6, 0.3};
+  EXPECT_NEAR(ellipsoid_distance(e, {0, 0, 0}), 0.3, 1e-15);        // centre: the short semi-axis
+  EXPECT_NEAR(ellipsoid_distance(e, {0.2, 0, 0}), 0.3 * std::sqrt(1 - 0.2 * 0.2 / (1 - 0.09)), 1e-9);
+  EXPECT_NEAR(ellipsoid_distance(e, {2.0, 0, 0}), 1.0, 1e-12);      // outside on the long axis
+  EXPECT_NEAR(ellipsoid_distance({0.5, 0.5, 0.5}, {0.1, 0.2, -0.1}), 0.5 - std::sqrt(0.06), 1e-12);
+  Rng rng(8);
+  const int g = 600;
+  std::vector<Vec3> surf;
+  for (int i = 0; i <= g; ++i)
+    for (int j = 0; j < 2 * g; ++j) {
+      const double th = 3.141592653589793 * i / g, ph = 3.141592653589793 * j / g;
+      surf.push_back({e.x * std::sin(th) * std::cos(ph), e.y * std::sin(th) * std::sin(ph), e.z * std::cos(th)});
+    }
+  for (int k = 0; k < 12; ++k) {
+    const Vec3 p{rng.uniform(-1.2, 1.2), rng.uniform(-0.8, 0.8), rng.uniform(-0.5, 0.5)};
+    double brute = 1e9;
+    for (const auto& s : surf) brute = std::min(brute, norm(s - p));
+    const double d = ellipsoid_distance(e, p);
+    EXPECT_LE(d, brute + 1e-12);
+    EXPECT_GE(d, brute - 4e-3);  // grid spacing ~ pi / 600
+  }
+}
+
+TEST(Shell, ParsesShapesAndRefusesOpenMeshes) {
+  using emdem::test::temp_file;
+  const Shell s = Shell::parse("sphere:1mm");
+  EXPECT_NEAR(s.hi().x, 0.5e-3, 1e-18);
+  EXPECT_TRUE(s.inside({0.49e-3, 0, 0}));
+  EXPECT_FALSE(s.inside({0.3e-3, 0.3e-3, 0.3e-3}));
+  EXPECT_NEAR(s.clearance({0.1e-3, 0, 0}), 0.4e-3, 1e-15);
+  const Shell el = Shell::parse("ellipsoid:2 mm,1mm,0.5mm");
+  EXPECT_NEAR(el.volume(), 4.0 / 3.0 * 3.141592653589793 * 1e-3 * 0.5e-3 * 0.25e-3, 1e-20);
+  const Shell box = Shell::parse("stl:" + temp_file("pack_box.stl", emdem::test::box_stl(0, 2)), 1e-3);
+  EXPECT_NEAR(box.volume(), 8e-9, 1e-20);          // recentred: [-1, 1] mm
+  EXPECT_TRUE(box.inside({0.9e-3, -0.9e-3, 0.9e-3}));
+  EXPECT_FALSE(box.inside({1.1e-3, 0, 0}));
+  EXPECT_NEAR(box.clearance({0.5e-3, 0, 0.2e-3}), 0.5e-3, 1e-15);
+  const std::string open = temp_file("pack_open.stl",
+                                     "solid s\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n"
+                                     "   vertex 0 1 0\n  endloop\n endfacet\nendsolid s\n");
+  EXPECT_THROW(Shell::parse("stl:" + open), Error);
+  EXPECT_THROW(Shell::parse("cube:1mm"), Error);
+  EXPECT_THROW(Shell::parse("sphere:-1mm"), Error);
+  EXPECT_THROW(Shell::parse("ellipsoid:1mm,2mm"), Error);
+  EXPECT_THROW(Shell::parse("sphere:1 kg"), Error);
+}
+
+namespace {
+// No two fragments overlap (beyond rounding of the cell planes), brute force over all pairs.
+void expect_no_overlaps(const std::vector<Fragment>& f) {
+  double worst = 0;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    for (std::size_t j = i + 1; j < f.size(); ++j)
+      worst = std::max(worst, (f[i].r + f[j].r - norm(f[i].x - f[j].x)) / (f[i].r + f[j].r));
+  EXPECT_LT(worst, 1e-9);
+}
+}  // namespace
+
+// A 1 mm sphere filled from a lognormal-like distribution spanning one decade (50-500 um):
+// R^2 >= 0.95 (the bar), no overlaps, centres inside; the same seed gives the same
+// cluster and the thread count changes nothing.
+TEST(VoroPack, SphereFollowsTheDistribution) {
+  const Psd psd = read_psd_csv(kPsd);
+  const Shell shell = Shell::sphere(1e-3);
+  VoroPackOptions opt;
+  opt.threads = 2;
+  const VoroPackResult a = voro_pack(shell, psd, 7, opt);
+  std::printf("%zu fragments, %zu steps, R^2 = %.4f, RMSE = %.2f %%\n", a.fragments.size(), a.convergence.size(),
+              a.r2, a.rmse);
+  EXPECT_TRUE(a.converged);
+  EXPECT_GT(a.fragments.size(), 300u);
+  EXPECT_GE(a.r2, 0.95);
+  for (const auto& f : a.fragments) EXPECT_TRUE(shell.inside(f.x));
+  expect_no_overlaps(a.fragments);
+  // the convergence record: weights grow to full size, then gamma (eq. 3.5) under tolerance
+  EXPECT_EQ(a.convergence.back().weight_scale, 1.0);
+  EXPECT_LT(a.convergence.back().gamma, a.convergence.front().gamma);
+  opt.threads = 1;
+  const VoroPackResult b = voro_pack(shell, psd, 7, opt);
+  ASSERT_EQ(a.fragments.size(), b.fragments.size());
+  for (std::size_t i = 0; i < a.fragments.size(); ++i) {
+    EXPECT_EQ(a.fragments[i].r, b.fragments[i].r);
+    EXPECT_EQ(norm(a.fragments[i].x - b.fragments[i].x), 0.0);
+  }
+  const VoroPackResult c = voro_pack(shell, psd, 8, opt);
+  EXPECT_TRUE(c.fragments.size() != a.fragments.size() || c.fragments[0].r != a.fragments[0].r);  // another seed
+}
+
+// Ellipsoid (a flat grain) trimmed to wholly inside fragments; a box STL trimmed by centre.
+TEST(VoroPack, EllipsoidWholeTrimAndMesh) {
+  using emdem::test::temp_file;
+  const Psd psd = read_psd_csv(kPsd);
+  VoroPackOptions opt;
+  opt.trim = VoroPackOptions::Trim::Whole;
+  const Shell el = Shell::ellipsoid({1.4e-3, 1.0e-3, 0.6e-3});
+  const VoroPackResult a = voro_pack(el, psd, 3, opt);
+  ASSERT_GT(a.fragments.size(), 50u);
+  for (const auto& f : a.fragments) EXPECT_GE(el.clearance(f.x), f.r * (1 - 1e-12));
+  expect_no_overlaps(a.fragments);
+  const Shell box = Shell::parse("stl:" + temp_file("pack_box2.stl", emdem::test::box_stl(0, 0.8)), 1e-3);
+  opt.trim = VoroPackOptions::Trim::Centre;
+  const VoroPackResult b = voro_pack(box, psd, 3, opt);
+  ASSERT_GT(b.fragments.size(), 50u);
+  for (const auto& f : b.fragments) EXPECT_TRUE(box.inside(f.x));
+  expect_no_overlaps(b.fragments);
+  EXPECT_GE(b.r2, 0.9);
+}
+
+// Every export format is written, and the emdem CSV and LAMMPS data file read back (by
+// emdem's own readers) to the same spheres.
+TEST(VoroPack, ExportsReadBack) {
+  const std::vector<Fragment> f{{{1e-4, -2e-4, 3e-5}, 5e-5}, {{-1e-4, 2e-4, 0}, 7e-5}};
+  const std::string out = ::testing::TempDir() + "/pack_export.csv";
+  for (const auto& fmt : cluster_formats()) write_cluster(cluster_file_for(out, fmt), fmt, f, 2650, "test");
+  const auto back = read_cluster_csv(out, 1.0);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_NEAR(back[1].r, 7e-5, 1e-14);
+  EXPECT_NEAR(back[0].x.y, -2e-4, 1e-13);
+  const auto lmp = read_lammps_data(cluster_file_for(out, "lammps"));
+  ASSERT_EQ(lmp.size(), 2u);
+  EXPECT_NEAR(lmp[0].radius, 5e-5, 1e-14);
+  EXPECT_NEAR(lmp[1].x.y, 2e-4, 1e-13);
+  const std::pair<std::string, std::string> expect[] = {
+      {"edem", "-0.0001,0.0002,0,7e-05"}, {"pfc3d", "radius 7e-05 position (-0.0001,0.0002,0)"},
+      {"yade", "((-0.0001, 0.0002, 0), 7e-05)"}, {"lammps-mol", "Diameters\n\n1 0.0001\n2 0.00014"}};
+  for (const auto& [fmt, text] : expect) {
+    std::ifstream in(cluster_file_for(out, fmt));
+    std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(all.find(text), std::string::npos) << fmt << ":\n" << all;
+  }
+  EXPECT_THROW(cluster_file_for(out, "abaqus"), Error);
 }

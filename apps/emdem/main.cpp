@@ -1,4 +1,5 @@
 // emdem command line: emdem run CASE.toml [--out DIR] [--threads N] | emdem run --restart CKPT
+//   | emdem check CASE | emdem network CASE|CKPT | emdem pack --shape S --psd F --out C
 #include <malloc.h>
 
 #include <cstdio>
@@ -9,6 +10,7 @@
 
 #include "emdem/core/error.hpp"
 #include "emdem/io/case.hpp"
+#include "emdem/scenario/pack.hpp"
 #include "emdem/scenario/runner.hpp"
 
 int main(int argc, char** argv) {
@@ -41,6 +43,30 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   netcmd->add_option("--solver", net_solver, "override the case's solver")->check(CLI::IsMember({"direct", "cg"}));
 
+  auto* packcmd = app.add_subcommand("pack", "Voro-Pack: fill a grain with fragments of a given size distribution");
+  emdem::PackArgs pk;
+  std::string pk_formats, pk_trim = "centre";
+  packcmd->add_option("--shape", pk.shape, "sphere:D, ellipsoid:A,B,C (full axis lengths, e.g. 1mm) or stl:FILE")->required();
+  packcmd->add_option("--psd", pk.psd, "CSV: size_um or size_mm, cumulative % passing by volume")->required();
+  packcmd->add_option("--seed", pk.seed, "random seed (same seed, same cluster)");
+  packcmd->add_option("--out", pk.out, "cluster CSV x,y,z,radius (m), relative to the shape's centre")->required();
+  packcmd->add_option("--format", pk_formats, "also write: edem, pfc3d, yade, lammps, lammps-mol (comma separated)");
+  packcmd->add_option("--stl-scale", pk.stl_scale, "multiply STL coordinates by this (0.001 for a mesh in mm)")
+      ->check(CLI::PositiveNumber);
+  packcmd->add_option("--trim", pk_trim, "keep fragments whose centre is inside (centre) or that lie wholly inside (whole)")
+      ->check(CLI::IsMember({"centre", "whole"}));
+  packcmd->add_option("--density", pk.opt.density, "solid fraction of the sampled fragments in the bounding box");
+  packcmd->add_option("--grow", pk.opt.grow_iterations, "Lloyd steps over which the weights grow to full size");
+  packcmd->add_option("--tolerance", pk.opt.tolerance, "stop when the mean centroid shift (eq. 3.5) / mean radius is below this");
+  packcmd->add_option("--max-iterations", pk.opt.max_iterations, "Lloyd steps at most");
+  bool pk_plain = false;
+  packcmd->add_flag("--plain-lloyd", pk_plain, "the thesis' scheme: weights (s r)^2 grown, no volume matching");
+  packcmd->add_option("--omega", pk.opt.over_relaxation, "over-relaxation of the Lloyd step (1: move to the centroid)");
+  packcmd->add_option("--weight-step", pk.opt.weight_relaxation, "fraction of the volume-matching weight correction per step");
+  packcmd->add_option("--threads", pk.opt.threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
+  packcmd->add_option("--material-density", pk.density_kg, "kg/m^3, for the masses in the LAMMPS files")
+      ->check(CLI::PositiveNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -55,6 +81,18 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*netcmd) return emdem::network_command(net_input, net_export, net_solver, net_repeat);
+    if (*packcmd) {
+      std::size_t at = 0;
+      while (!pk_formats.empty() && at <= pk_formats.size()) {
+        const auto comma = pk_formats.find(',', at);
+        pk.formats.push_back(pk_formats.substr(at, comma == std::string::npos ? std::string::npos : comma - at));
+        if (comma == std::string::npos) break;
+        at = comma + 1;
+      }
+      pk.opt.trim = pk_trim == "whole" ? emdem::VoroPackOptions::Trim::Whole : emdem::VoroPackOptions::Trim::Centre;
+      pk.opt.match_volumes = !pk_plain;
+      return emdem::pack_command(pk);
+    }
     emdem::RunOptions opt;
     opt.out_dir = out;
     opt.threads = threads;

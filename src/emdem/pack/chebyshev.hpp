@@ -1,7 +1,7 @@
 // Largest inscribed sphere (Chebyshev centre) of a convex polyhedron {x : n_i . x <= b_i}:
 // maximise r subject to n_i . x + r |n_i| <= b_i, a linear programme in (x, y, z, r), solved
-// exactly by enumerating the vertices of its feasible set (every 4 active constraints).
-// Voro-Pack step 4 (thesis ch. 3.6.2).
+// exactly by the simplex method (Bland's rule, so it terminates on degenerate cells) started
+// from a point known to lie inside. Voro-Pack step 4 (thesis ch. 3.6.2).
 #pragma once
 #include <vector>
 
@@ -16,9 +16,10 @@ struct HalfSpace {
 
 struct Sphere {
   Vec3 c;
-  double r = -1;  // < 0 when the set is empty or unbounded
+  double r = -1;  // < 0 when `inside` is not inside or the set is unbounded
 };
 
-Sphere chebyshev_centre(const std::vector<HalfSpace>& faces);
+// `inside` must satisfy every constraint (strictly, for a sphere of positive radius).
+Sphere chebyshev_centre(const std::vector<HalfSpace>& faces, const Vec3& inside);
 
 }  // namespace emdem

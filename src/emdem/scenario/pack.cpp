@@ -1,0 +1,53 @@
+#include "emdem/scenario/pack.hpp"
+
+#include <chrono>
+#include <cstdio>
+
+#include <fmt/format.h>
+
+#include "emdem/io/output.hpp"
+#include "emdem/pack/export.hpp"
+
+namespace emdem {
+
+int pack_command(const PackArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Shell shell = Shell::parse(a.shape, a.stl_scale);
+  const Psd psd = read_psd_csv(a.psd);
+  for (const auto& f : a.formats) cluster_file_for(a.out, f);  // unknown formats fail before the work
+  const VoroPackResult r = voro_pack(shell, psd, a.seed, a.opt);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const std::string what = fmt::format("{}, seed {}, {}", shell.description(), a.seed, a.psd);
+  write_cluster(a.out, "emdem", r.fragments, a.density_kg, what);
+  for (const auto& f : a.formats)
+    if (f != "emdem") write_cluster(cluster_file_for(a.out, f), f, r.fragments, a.density_kg, what);
+  std::string fsd = "size_um,target_percent_passing,produced_percent_passing\n";
+  for (std::size_t k = 0; k < psd.size.size(); ++k)
+    fsd += fmt::format("{:.6g},{:.4f},{:.4f}\n", psd.size[k] * 1e6, r.target[k], r.produced[k]);
+  const std::string stem = cluster_stem(a.out);
+  atomic_write(stem + "_fsd.csv", fsd);
+  std::string conv = "iteration,weight_scale,gamma_m,empty_cells,volume_error\n";
+  for (const auto& s : r.convergence)
+    conv += fmt::format("{},{:.6g},{:.6e},{},{:.6e}\n", s.iteration, s.weight_scale, s.gamma, s.empty_cells, s.volume_error);
+  atomic_write(stem + "_convergence.csv", conv);
+
+  double vol = 0;
+  for (const auto& f : r.fragments) vol += 4.0 / 3.0 * 3.141592653589793 * f.r * f.r * f.r;
+  fmt::print("emdem pack: {}\n", what);
+  fmt::print("{} fragments ({} generators in the box, {} swallowed), {} Lloyd steps, {}\n", r.fragments.size(),
+             r.sampled, r.empty_cells, r.convergence.size(),
+             r.converged ? "converged" : "NOT converged within --max-iterations (the cluster is written all the same)");
+  fmt::print("solid fraction of the grain {:.3f}, {:.2f} s\n", vol / shell.volume(), secs);
+  fmt::print("{:>10} {:>10} {:>10}\n", "size_um", "target_%", "emdem_%");
+  for (std::size_t k = 0; k < psd.size.size(); ++k)
+    fmt::print("{:>10.4g} {:>10.2f} {:>10.2f}\n", psd.size[k] * 1e6, r.target[k], r.produced[k]);
+  fmt::print("R^2 = {:.4f} (eq. 3.6), RMSE = {:.2f} % (eq. 3.7)\n", r.r2, r.rmse);
+  fmt::print("wrote {}", a.out);
+  for (const auto& f : a.formats)
+    if (f != "emdem") fmt::print(", {}", cluster_file_for(a.out, f));
+  fmt::print(", {}_fsd.csv, {}_convergence.csv\n", stem, stem);
+  return 0;
+}
+
+}  // namespace emdem
