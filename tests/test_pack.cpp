@@ -11,6 +11,18 @@
 
 using namespace emdem;
 
+namespace {
+// Appends the faces of the box |x_a| <= h, so a random cell is bounded.
+void add_box(std::vector<HalfSpace>& f, double h) {
+  for (int a = 0; a < 3; ++a) {
+    Vec3 n;
+    n[a] = 1;
+    f.push_back({n, h});
+    f.push_back({-n, h});
+  }
+}
+}  // namespace
+
 TEST(Chebyshev, CubeGivesHalfItsSide) {
   const double L = 2.0;
   std::vector<HalfSpace> cube;
@@ -36,13 +48,7 @@ TEST(Chebyshev, RandomCellsAgreeWithBruteForce) {
       const Vec3 n{std::sqrt(1 - z * z) * std::cos(ph), std::sqrt(1 - z * z) * std::sin(ph), z};
       f.push_back({n * rng.uniform(0.5, 2.0), rng.uniform(0.6, 1.4)});  // normals of any length
     }
-    // close it with a box so it is bounded
-    for (int a = 0; a < 3; ++a) {
-      Vec3 n;
-      n[a] = 1;
-      f.push_back({n, 1.5});
-      f.push_back({-n, 1.5});
-    }
+    add_box(f, 1.5);  // so it is bounded
     const Sphere s = chebyshev_centre(f, {0, 0, 0});
     ASSERT_GT(s.r, 0);
     const int g = 60;
@@ -114,12 +120,7 @@ TEST(Chebyshev, SimplexMatchesVertexEnumeration) {
       const Vec3 n{std::sqrt(1 - z * z) * std::cos(ph), std::sqrt(1 - z * z) * std::sin(ph), z};
       f.push_back({n, cell % 3 == 0 ? 1.0 : rng.uniform(0.3, 1.0)});  // every third: all tangent to a sphere
     }
-    for (int a = 0; a < 3; ++a) {
-      Vec3 n;
-      n[a] = 1;
-      f.push_back({n, 1.2});
-      f.push_back({-n, 1.2});
-    }
+    add_box(f, 1.2);
     const Sphere s = chebyshev_centre(f, {0, 0, 0});
     const Sphere e = chebyshev_by_enumeration(f);
     ASSERT_GT(e.r, 0);
@@ -128,12 +129,7 @@ TEST(Chebyshev, SimplexMatchesVertexEnumeration) {
   }
   // a point outside gives no sphere
   std::vector<HalfSpace> box;
-  for (int a = 0; a < 3; ++a) {
-    Vec3 n;
-    n[a] = 1;
-    box.push_back({n, 1});
-    box.push_back({-n, 1});
-  }
+  add_box(box, 1.0);
   EXPECT_LT(chebyshev_centre(box, {2, 0, 0}).r, 0);
 }
 

@@ -42,16 +42,9 @@ double winding_number(const Mesh& mesh, const Vec3& p) {
 }
 
 std::vector<Fragment> fill_mesh(const Mesh& mesh, double frag, const std::string& name) {
-  if (!mesh.closed())
-    throw Error(name, "the STL surface is not closed (some edge is not shared by exactly two triangles)",
-                "repair the mesh so it encloses a volume, e.g. with MeshLab's 'close holes'");
-  Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (const Triangle& t : mesh.tris)
-    for (const Vec3& v : {t.a, t.b, t.c})
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = std::min(lo[k], v[k]);
-        hi[k] = std::max(hi[k], v[k]);
-      }
+  mesh.require_closed(name);
+  Vec3 lo, hi;
+  mesh.bounds(lo, hi);
   const Vec3 centre = (lo + hi) * 0.5;
   const double r = 0.5 * frag;
   int n[3];

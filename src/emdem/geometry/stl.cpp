@@ -77,6 +77,23 @@ Mesh read_stl(const std::string& path) {
   return m;
 }
 
+void Mesh::require_closed(const std::string& name) const {
+  if (!closed())
+    throw Error(name, "the STL surface is not closed (some edge is not shared by exactly two triangles)",
+                "repair the mesh so it encloses a volume, e.g. with MeshLab's 'close holes'");
+}
+
+void Mesh::bounds(Vec3& lo, Vec3& hi) const {
+  lo = {1e300, 1e300, 1e300};
+  hi = {-1e300, -1e300, -1e300};
+  for (const Triangle& t : tris)
+    for (const Vec3& v : {t.a, t.b, t.c})
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], v[k]);
+        hi[k] = std::max(hi[k], v[k]);
+      }
+}
+
 bool Mesh::closed() const {
   using Key = std::tuple<double, double, double>;
   std::map<Key, int> vid;

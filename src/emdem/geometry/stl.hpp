@@ -15,6 +15,10 @@ struct Mesh {
   std::vector<Triangle> tris;
   // Every edge shared by exactly two triangles (with opposite orientation not required).
   bool closed() const;
+  // Throws Error(name, ...) with the repair to make when the mesh is not closed.
+  void require_closed(const std::string& name) const;
+  // Axis-aligned bounding box of the vertices.
+  void bounds(Vec3& lo, Vec3& hi) const;
 };
 
 // Reads an STL file (ASCII "solid ..." or binary); throws Error naming the file on failure.

@@ -79,16 +79,9 @@ Shell Shell::ellipsoid(const Vec3& axes) {
 }
 
 Shell Shell::mesh(Mesh m, const std::string& name) {
-  if (!m.closed())
-    throw Error(name, "the STL surface is not closed (some edge is not shared by exactly two triangles)",
-                "repair the mesh so it encloses a volume, e.g. with MeshLab's 'close holes'");
-  Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (const Triangle& t : m.tris)
-    for (const Vec3& v : {t.a, t.b, t.c})
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = std::min(lo[k], v[k]);
-        hi[k] = std::max(hi[k], v[k]);
-      }
+  m.require_closed(name);
+  Vec3 lo, hi;
+  m.bounds(lo, hi);
   const Vec3 c = (lo + hi) * 0.5;
   for (Triangle& t : m.tris) {
     t.a = t.a - c;
