@@ -195,6 +195,22 @@ TEST(Cli, PackWritesAClusterACaseCanUse) {
   const Result chk = run("check " + temp_file("pack_case.toml", replace(c, "dt_fraction = 0.1", "dt_fraction = 0.01")));
   ASSERT_EQ(chk.code, 0) << chk.out;
   EXPECT_NE(chk.out.find(std::to_string(n + 2) + " particles"), std::string::npos) << chk.out;  // + the two listed
+  // the face-sharing pairs as bonds: the CSV template with bonds_file, and the voropack
+  // template made inside the case (same shape, distribution and seed) give the same bonds
+  std::ifstream bf(dir / "grain_bonds.csv");
+  int nb = -1;  // not the header
+  while (std::getline(bf, line)) nb += !line.empty();
+  ASSERT_GT(nb, 3 * n);
+  const std::string with_pairs = replace(c, "\" }\nbond", "\", bonds_file = \"" + (dir / "grain_bonds.csv").string() + "\" }\nbond");
+  const Result chk2 = run("check " + temp_file("pack_case2.toml", replace(with_pairs, "dt_fraction = 0.1", "dt_fraction = 0.01")));
+  ASSERT_EQ(chk2.code, 0) << chk2.out;
+  EXPECT_NE(chk2.out.find(std::to_string(nb) + " bonds"), std::string::npos) << chk2.out;
+  const std::string vp = replace(c, "{ type = \"csv\", file = \"" + out + "\" }",
+                                 "{ type = \"voropack\", shape = \"sphere:0.8mm\", psd = \"" + psd + "\", seed = 3 }");
+  const Result chk3 = run("check " + temp_file("pack_case3.toml", replace(vp, "dt_fraction = 0.1", "dt_fraction = 0.01")));
+  ASSERT_EQ(chk3.code, 0) << chk3.out;
+  EXPECT_NE(chk3.out.find(std::to_string(n + 2) + " particles, " + std::to_string(nb) + " bonds"), std::string::npos)
+      << chk3.out;
 }
 
 TEST(Cli, PackRejectsBadInput) {
@@ -217,4 +233,20 @@ TEST(Cli, PackRejectsBadInput) {
     EXPECT_EQ(r.code, 2) << b.args << "\n" << r.out;
     EXPECT_NE(r.out.find(b.needle), std::string::npos) << b.args << "\n" << r.out;
   }
+  // in a case file: the error names the file and the key
+  expect_error("bad_voropack", std::string(kGood) + "[[clusters]]\nmaterial = \"glass\"\ntemplate = { type = \"voropack\", shape = "
+               "\"cube:1mm\", psd = \"" + psd + "\" }\nbond = { normal_stiffness = 1e13, tensile_strength = 1e8 }\n"
+               "positions = [[0, 0, \"5 mm\"]]\n", {"clusters[0].template.shape", "sphere:D"});
+}
+
+// Every shipped case reads and validates (a broken case or a renamed data file fails here).
+TEST(Cli, EveryShippedCaseChecks) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(EMDEM_SOURCE_DIR) / "cases")) {
+    if (e.path().extension() != ".toml") continue;
+    const Result r = run("check " + e.path().string());
+    EXPECT_EQ(r.code, 0) << e.path() << "\n" << r.out;
+    ++n;
+  }
+  EXPECT_GE(n, 11);
 }

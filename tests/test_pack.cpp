@@ -189,6 +189,7 @@ TEST(Psd, SampledDiametersFollowTheTarget) {
 #include <set>
 
 #include "emdem/bond/cluster.hpp"
+#include "emdem/core/union_find.hpp"
 #include "emdem/io/particle_files.hpp"
 #include "emdem/pack/export.hpp"
 #include "emdem/pack/laguerre.hpp"
@@ -332,6 +333,31 @@ TEST(VoroPack, SphereFollowsTheDistribution) {
   }
   const VoroPackResult c = voro_pack(shell, psd, 8, opt);
   EXPECT_TRUE(c.fragments.size() != a.fragments.size() || c.fragments[0].r != a.fragments[0].r);  // another seed
+  EXPECT_EQ(a.neighbours, b.neighbours);
+
+  // Face-sharing pairs (the bonds of a bonded-cell grain): unique, ordered, never overlapping
+  // spheres, never further apart than the two largest fragments could span (a pair across
+  // the periodic boundary would be a box length apart), and they hold the sphere in one piece
+  // with a Voronoi-like coordination.
+  double rmax = 0;
+  for (const auto& f : a.fragments) rmax = std::max(rmax, f.r);
+  std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
+  UnionFind uf(a.fragments.size());
+  for (const auto& [i, j] : a.neighbours) {
+    ASSERT_LT(i, j);
+    ASSERT_LT(j, a.fragments.size());
+    EXPECT_TRUE(seen.insert({i, j}).second);
+    const double d = norm(a.fragments[i].x - a.fragments[j].x);
+    EXPECT_GE(d, (a.fragments[i].r + a.fragments[j].r) * (1 - 1e-9));
+    EXPECT_LE(d, 4 * rmax);
+    uf.unite(i, j);
+  }
+  std::set<std::uint32_t> roots;
+  for (std::uint32_t i = 0; i < a.fragments.size(); ++i) roots.insert(uf.find(i));
+  EXPECT_EQ(roots.size(), 1u);
+  const double coordination = 2.0 * a.neighbours.size() / a.fragments.size();
+  EXPECT_GT(coordination, 6.0);
+  EXPECT_LT(coordination, 16.0);
 }
 
 // Ellipsoid (a flat grain) trimmed to wholly inside fragments; a box STL trimmed by centre.

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Platen force and bond breakage against platen displacement for the grain-crush cases.
-Run scripts/run.sh grain_crush and scripts/run.sh grain_crush_weak first, then
+Run scripts/run.sh grain_crush, grain_crush_weak and grain_crush_fsd first, then
     /usr/bin/python3 tools/plot_grain_crush.py [OUT_DIR] [DOCS_DIR]"""
 import csv
 import os
@@ -15,7 +15,8 @@ DOCS = sys.argv[2] if len(sys.argv) > 2 else "docs/bonds"
 os.makedirs(DOCS, exist_ok=True)
 fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
 for case, colour, label in (("grain_crush", "tab:blue", "thesis bonds (sigma_max 1e8 Pa)"),
-                            ("grain_crush_weak", "tab:red", "weak bonds (sigma_max 2e5 Pa)")):
+                            ("grain_crush_weak", "tab:red", "weak bonds (sigma_max 2e5 Pa)"),
+                            ("grain_crush_fsd", "tab:green", "weak bonds, Voro-Pack fragments 50-500 um")):
     path = os.path.join(OUT, case, "series.csv")
     if not os.path.exists(path):
         print(f"skip {case}: no {path}")
@@ -38,6 +39,6 @@ ax1.legend()
 ax2.set_xlabel("platen displacement (mm)")
 ax2.set_ylabel("broken bonds (%)")
 ax2.grid(alpha=0.3)
-fig.suptitle("1 mm silica grain, 0.1 mm fragments, crushed between steel platens at 0.05 m/s")
+fig.suptitle("1 mm silica grain (0.1 mm lattice or Voro-Pack fragments) crushed between steel platens at 0.05 m/s")
 fig.tight_layout()
 fig.savefig(os.path.join(DOCS, "grain_crush.png"), dpi=120)

@@ -38,7 +38,14 @@ double Bonds::stored_energy() const {
 }
 
 void form_cluster_bonds(const Particles& p, std::size_t first, std::size_t count, std::uint16_t param_index,
-                        const BondParams& bp, Bonds& bonds) {
+                        const BondParams& bp, Bonds& bonds, const FragmentPairs* pairs) {
+  if (pairs) {
+    for (const auto& [a, b] : *pairs) {
+      const std::size_t i = first + a, j = first + b;
+      bonds.add(p.id[i], p.id[j], bp.lambda * std::min(p.r[i], p.r[j]), param_index);
+    }
+    return;
+  }
   for (std::size_t i = first; i < first + count; ++i)
     for (std::size_t j = i + 1; j < first + count; ++j) {
       const double reach = bp.contact_factor * (p.r[i] + p.r[j]);

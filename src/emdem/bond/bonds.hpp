@@ -7,6 +7,7 @@
 // Bonds act in parallel with the Hertz-Mindlin contact of the two fragments.
 #pragma once
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "emdem/core/particles.hpp"
@@ -42,9 +43,12 @@ struct Bonds {
 };
 
 // Bonds between fragments of the same cluster whose spheres, scaled by the contact factor,
-// overlap. `first` is the slot of the cluster's first fragment, `count` its fragments.
+// overlap. `first` is the slot of the cluster's first fragment, `count` its fragments. With
+// `pairs` (fragment indices within the cluster, e.g. Voro-Pack cells sharing a face) exactly
+// those are bonded instead, touching or not.
+using FragmentPairs = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
 void form_cluster_bonds(const Particles& p, std::size_t first, std::size_t count, std::uint16_t param_index,
-                        const BondParams& bp, Bonds& bonds);
+                        const BondParams& bp, Bonds& bonds, const FragmentPairs* pairs = nullptr);
 
 // Per-slot lookup of bonds, rebuilt when slots change: for slot k the bonds where it is the
 // a end (sign +1) or the b end (sign -1).

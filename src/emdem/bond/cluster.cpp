@@ -1,7 +1,10 @@
 #include "emdem/bond/cluster.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include "emdem/core/error.hpp"
 #include "emdem/io/particle_files.hpp"
@@ -72,6 +75,29 @@ std::vector<Fragment> fill_mesh(const Mesh& mesh, double frag, const std::string
 std::vector<Fragment> read_cluster_csv(const std::string& path, double scale) {
   std::vector<Fragment> out;
   for (const auto& rec : read_particle_csv(path, scale)) out.push_back({rec.x, rec.radius});
+  return out;
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> read_fragment_pairs_csv(const std::string& path, std::size_t count) {
+  std::ifstream f(path);
+  if (!f) throw Error(path, "cannot open the bond pairs file", "check the path (relative to the case file)");
+  std::string line;
+  std::getline(f, line);
+  if (line.rfind("i,j", 0) != 0) throw Error(path + ":1", "header must be i,j", "write the pairs as emdem pack does (OUT_bonds.csv)");
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  int ln = 1;
+  while (std::getline(f, line)) {
+    ++ln;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    long long a = -1, b = -1;
+    char comma = 0;
+    std::istringstream ss(line);
+    ss >> a >> comma >> b;
+    if (!ss || comma != ',' || a < 0 || b < 0 || a == b || static_cast<std::size_t>(std::max(a, b)) >= count)
+      throw Error(path + ":" + std::to_string(ln), "expected two different fragment rows below " + std::to_string(count),
+                  "give 0-based rows of the cluster file, e.g. 3,17");
+    out.emplace_back(static_cast<std::uint32_t>(std::min(a, b)), static_cast<std::uint32_t>(std::max(a, b)));
+  }
   return out;
 }
 

@@ -16,6 +16,7 @@
 #include "emdem/domain/insertion.hpp"
 #include "emdem/io/particle_files.hpp"
 #include "emdem/io/section.hpp"
+#include "emdem/pack/voropack.hpp"
 
 namespace emdem {
 
@@ -250,9 +251,32 @@ void read_clusters(const Section& top, const std::string& path, World& w, Rng& r
   for (const Section& s : top.tables("clusters")) {
     const int mat = material_of(s, "material", w.materials);
     Section t = s.sub("template");
-    const std::string type = t.choice("type", {"sphere", "ellipsoid", "stl", "csv"});
+    const std::string type = t.choice("type", {"sphere", "ellipsoid", "stl", "csv", "voropack"});
     std::vector<Fragment> frags;
-    if (type == "stl") {
+    FragmentPairs pairs;
+    bool explicit_pairs = false;
+    if (type == "voropack") {
+      // a Voro-Pack cluster made here, exactly as `emdem pack` makes it (docs/pack.md)
+      std::string shape = t.str("shape");
+      if (shape.rfind("stl:", 0) == 0) shape = "stl:" + resolve(path, shape.substr(4));
+      const std::string psd_file = resolve(path, t.str("psd"));
+      VoroPackOptions opt;
+      opt.trim = t.choice("trim", {"centre", "whole"}, "centre") == "whole" ? VoroPackOptions::Trim::Whole
+                                                                         : VoroPackOptions::Trim::Centre;
+      opt.density = t.number("density", opt.density);
+      const long long seed = t.integer("seed", 1);
+      const double scale = t.number("scale", 1.0);
+      require(scale > 0, t, "scale", "must be positive", "e.g. 0.001 for an STL in mm");
+      explicit_pairs = t.choice("bonds", {"cells", "distance"}, "cells") == "cells";
+      try {
+        VoroPackResult vp = voro_pack(Shell::parse(shape, scale), read_psd_csv(psd_file), static_cast<std::uint64_t>(seed), opt);
+        frags = std::move(vp.fragments);
+        pairs = std::move(vp.neighbours);
+      } catch (const Error& e) {
+        throw Error(t.where("shape"), e.what());
+      }
+      if (frags.empty()) throw t.error("shape", "the Voro-Pack cluster has no fragments", "use a larger shape or smaller fragments");
+    } else if (type == "stl") {
       const std::string file = resolve(path, t.str("file"));
       const Mesh mesh = read_mesh(t, file, Vec3{});
       try {
@@ -262,6 +286,10 @@ void read_clusters(const Section& top, const std::string& path, World& w, Rng& r
       }
     } else if (type == "csv") {
       frags = read_cluster_csv(resolve(path, t.str("file")), t.quantity("length_unit", dims::length, 1.0));
+      if (t.has("bonds_file")) {
+        pairs = read_fragment_pairs_csv(resolve(path, t.str("bonds_file")), frags.size());
+        explicit_pairs = true;
+      }
     } else {
       const Vec3 axes = type == "sphere" ? Vec3{1, 1, 1} * positive(t, "diameter", dims::length)
                                          : t.vec3("axes", dims::length);
@@ -307,7 +335,7 @@ void read_clusters(const Section& top, const std::string& path, World& w, Rng& r
       const std::size_t first = w.p.size();
       for (const Fragment& f : frags)
         w.p.add(next_id++, c + rot(f.x), f.r, w.materials[mat].density, mat, vel, {}, next_cluster);
-      form_cluster_bonds(w.p, first, frags.size(), pi, bp, w.bonds);
+      form_cluster_bonds(w.p, first, frags.size(), pi, bp, w.bonds, explicit_pairs ? &pairs : nullptr);
       ++next_cluster;
     }
   }

@@ -68,6 +68,7 @@ std::vector<LaguerreCell> laguerre_cells(const Vec3& lo, const Vec3& hi, const s
           if (dot(nrm, nrm) == 0) continue;  // degenerate face voro++ reports as zero
           const Vec3 v{verts[3 * v0], verts[3 * v0 + 1], verts[3 * v0 + 2]};
           cell.faces.push_back({nrm, dot(nrm, origin + v)});
+          cell.neighbours.push_back(nb[f]);
         }
       } while (loop.inc());
   }

@@ -14,6 +14,7 @@ struct LaguerreCell {
   double volume = 0;
   Vec3 centroid;        // absolute; may lie outside the box (near a periodic face)
   std::vector<HalfSpace> faces;  // absolute planes, only when asked for
+  std::vector<int> neighbours;   // generator across each face (with faces), images included
   // dV_i / dw_i for the weights w = r^2: sum over faces of area / (2 |p_j - p_i|), the
   // neighbour p_j taken as the nearest periodic image.
   double dv_dw = 0;

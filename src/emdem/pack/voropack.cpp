@@ -128,10 +128,25 @@ VoroPackResult voro_pack(const Shell& shell, const Psd& psd, std::uint64_t seed,
     kept[i] = {sp.c, sp.r};
     keep[i] = 1;
   }
+  std::vector<std::uint32_t> index(n, UINT32_MAX);
   for (std::size_t i = 0; i < n; ++i) {
     if (!cells[i].exists) ++res.empty_cells;
-    if (keep[i]) res.fragments.push_back(kept[i]);
+    if (!keep[i]) continue;
+    index[i] = static_cast<std::uint32_t>(res.fragments.size());
+    res.fragments.push_back(kept[i]);
   }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (index[i] == UINT32_MAX) continue;
+    for (int j : cells[i].neighbours) {
+      const auto ju = static_cast<std::size_t>(j);
+      if (j < 0 || ju <= i || index[ju] == UINT32_MAX) continue;
+      bool wraps = false;  // the shared face is that of a periodic image
+      for (int k = 0; k < 3; ++k) wraps = wraps || std::fabs(x[ju][k] - x[i][k]) > 0.5 * L[k];
+      if (!wraps) res.neighbours.emplace_back(index[i], index[ju]);
+    }
+  }
+  std::sort(res.neighbours.begin(), res.neighbours.end());
+  res.neighbours.erase(std::unique(res.neighbours.begin(), res.neighbours.end()), res.neighbours.end());
   std::vector<double> dd;
   for (const auto& f : res.fragments) dd.push_back(2 * f.r);
   res.target = psd.passing;

@@ -22,6 +22,9 @@ int pack_command(const PackArgs& a) {
   write_cluster(a.out, "emdem", r.fragments, a.density_kg, what);
   for (const auto& f : a.formats)
     if (f != "emdem") write_cluster(cluster_file_for(a.out, f), f, r.fragments, a.density_kg, what);
+  std::string bonds = "i,j\n";
+  for (const auto& [i, j] : r.neighbours) bonds += fmt::format("{},{}\n", i, j);
+  atomic_write(cluster_stem(a.out) + "_bonds.csv", bonds);
   std::string fsd = "size_um,target_percent_passing,produced_percent_passing\n";
   for (std::size_t k = 0; k < psd.size.size(); ++k)
     fsd += fmt::format("{:.6g},{:.4f},{:.4f}\n", psd.size[k] * 1e6, r.target[k], r.produced[k]);
@@ -38,7 +41,9 @@ int pack_command(const PackArgs& a) {
   fmt::print("{} fragments ({} generators in the box, {} swallowed), {} Lloyd steps, {}\n", r.fragments.size(),
              r.sampled, r.empty_cells, r.convergence.size(),
              r.converged ? "converged" : "NOT converged within --max-iterations (the cluster is written all the same)");
-  fmt::print("solid fraction of the grain {:.3f}, {:.2f} s\n", vol / shell.volume(), secs);
+  fmt::print("solid fraction of the grain {:.3f}, {} face-sharing pairs ({:.2f} per fragment), {:.2f} s\n",
+             vol / shell.volume(), r.neighbours.size(),
+             r.fragments.empty() ? 0.0 : 2.0 * r.neighbours.size() / r.fragments.size(), secs);
   fmt::print("{:>10} {:>10} {:>10}\n", "size_um", "target_%", "emdem_%");
   for (std::size_t k = 0; k < psd.size.size(); ++k)
     fmt::print("{:>10.4g} {:>10.2f} {:>10.2f}\n", psd.size[k] * 1e6, r.target[k], r.produced[k]);
@@ -46,7 +51,7 @@ int pack_command(const PackArgs& a) {
   fmt::print("wrote {}", a.out);
   for (const auto& f : a.formats)
     if (f != "emdem") fmt::print(", {}", cluster_file_for(a.out, f));
-  fmt::print(", {}_fsd.csv, {}_convergence.csv\n", stem, stem);
+  fmt::print(", {}_bonds.csv, {}_fsd.csv, {}_convergence.csv\n", stem, stem, stem);
   return 0;
 }
 

@@ -18,7 +18,7 @@ struct PackArgs {
   VoroPackOptions opt;
 };
 
-// Writes OUT (x,y,z,radius), OUT_fsd.csv (size, target and produced % passing),
+// Writes OUT (x,y,z,radius), OUT_bonds.csv (i,j: fragments whose cells share a face), OUT_fsd.csv (size, target and produced % passing),
 // OUT_convergence.csv (gamma per Lloyd step) and one file per format. Returns the exit code.
 int pack_command(const PackArgs& a);
 
