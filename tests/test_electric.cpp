@@ -170,6 +170,27 @@ TEST(Network, FloatingClusterAndOpenCircuit) {
   EXPECT_EQ(o.current, 0.0);
 }
 
+// A dead-end particle (touching only the chain's middle particle, from the side) carries no
+// current; its branch holds only round-off. Kirchhoff's law holds at every free node to
+// round-off relative to the current through the network, and the dead end changes nothing.
+TEST(Network, DeadEndCarriesNoCurrentAndKirchhoffHolds) {
+  std::string mats = "[[particles]]\nsource = \"list\"\nmaterial = \"metal\"\nradius = 1e-3";
+  std::string c = chain_case(5, mats);
+  const std::string mid = fmt_num(1e-3 + 2 * 1.998e-3);
+  c = c.replace(c.find("positions = ["), 13, "positions = [[" + mid + ", 1.998e-3, 0], ");
+  Sim s(c);
+  Network net(s.c->electric);
+  const NetworkResult r = net.solve(s.w(), *s.s);
+  ASSERT_FALSE(r.open);
+  EXPECT_EQ(r.active, 6u);
+  EXPECT_LT(r.kirchhoff_error, 1e-12);
+  std::size_t side = 0;
+  for (std::size_t i = 0; i < s.p().size(); ++i)
+    if (s.p().x[i].y > 1e-3) side = i;
+  EXPECT_LT(r.particle_current[side], 1e-9 * r.current);
+  EXPECT_EQ(r.electroactive[side], 0);
+}
+
 TEST(Network, ImposedCurrentScalesPotentials) {
   std::string mats = "[[particles]]\nsource = \"list\"\nmaterial = \"metal\"\nradius = 1e-3";
   Sim s(chain_case(5, mats));

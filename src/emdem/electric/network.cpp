@@ -255,8 +255,11 @@ NetworkResult Network::solve(const World& w, const Stepper& st) {
   res.resistance = static_cast<double>(1.0L / power);
   res.current_in = i_source * 1.0;
   res.current_out = i_sink * 1.0;
+  // worst current imbalance at a free node, as a fraction of the current through the network
+  // (per node |sum I| / sum |I| would flag dead-end particles, whose only branch carries
+  // round-off)
   for (std::size_t i = 0; i < n; ++i)
-    if (unknown[i] >= 0 && through[i] > 0) res.kirchhoff_error = std::max(res.kirchhoff_error, std::fabs(net[i]) / through[i]);
+    if (unknown[i] >= 0) res.kirchhoff_error = std::max(res.kirchhoff_error, std::fabs(net[i]) / std::fabs(i_source));
 
   // scale the unit solution to the imposed condition
   const double s = s_.mode == ElectricSettings::Mode::Voltage ? s_.value : s_.value * res.resistance;

@@ -52,7 +52,7 @@ struct NetworkResult {
   std::vector<double> particle_current;  // per slot: half the sum of |branch currents|, A
   std::vector<std::uint8_t> electroactive;  // per slot
   std::vector<Branch> branches;
-  double kirchhoff_error = 0;  // max over nodes |sum I| / sum |I|
+  double kirchhoff_error = 0;  // max over free nodes |sum I| / current through the network
   double residual = 0;         // max-norm residual of the scaled system / max-norm of its rhs
   double current_in = 0, current_out = 0;  // A through the source and the sink electrode (diagnostic)
   int iterations = 0;          // CG
