@@ -183,7 +183,7 @@ TEST(Cli, PackWritesAClusterACaseCanUse) {
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("R^2 = "), std::string::npos) << r.out;
   for (const char* f : {"grain.csv", "grain_edem.csv", "grain_pfc3d.p3dat", "grain_yade.py", "grain.data", "grain.mol",
-                        "grain_fsd.csv", "grain_convergence.csv"})
+                        "grain_fsd.csv", "grain_convergence.csv", "grain.vtp", "grain_bonds.vtp"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   std::ifstream in(out);
   std::string line;

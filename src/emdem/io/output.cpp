@@ -177,7 +177,8 @@ std::string pvd(const std::vector<std::pair<double, std::string>>& items) {
   return s;
 }
 
-// A set of line segments (point pairs) with one value per segment and per named array.
+}  // namespace
+
 std::string lines_vtp(const std::vector<Vec3>& ends, const std::vector<std::pair<const char*, std::vector<double>>>& cells) {
   const std::size_t nl = ends.size() / 2;
   std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
@@ -202,7 +203,37 @@ std::string lines_vtp(const std::vector<Vec3>& ends, const std::vector<std::pair
   return s;
 }
 
+namespace {
+
+// The <Verts> section of n points, one vertex cell each.
+void verts_section(std::string& s, std::size_t n) {
+  s += "      <Verts>\n";
+  std::string c, o;
+  for (std::size_t i = 0; i < n; ++i) {
+    c += fmt::format("{} ", i);
+    o += fmt::format("{} ", i + 1);
+  }
+  data_array(s, "connectivity", 1, c, "Int64");
+  data_array(s, "offsets", 1, o, "Int64");
+  s += "      </Verts>\n";
+}
+
 }  // namespace
+
+std::string spheres_vtp(const std::vector<Vec3>& x, const std::vector<double>& radius) {
+  std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+                  "  <PolyData>\n";
+  s += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\">\n      <Points>\n", x.size(), x.size());
+  data_array(s, "Points", 3, vec_values(x));
+  s += "      </Points>\n      <PointData Scalars=\"radius\">\n";
+  std::string v;
+  for (double r : radius) v += fmt::format("{:.9g} ", r);
+  data_array(s, "radius", 1, v);
+  s += "      </PointData>\n";
+  verts_section(s, x.size());
+  s += "    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  return s;
+}
 
 void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* net) {
   const Particles& p = w.p;
@@ -241,17 +272,9 @@ void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* n
     for (auto x : net->electroactive) v += fmt::format("{} ", static_cast<int>(x));
     data_array(s, "electroactive", 1, v, "UInt8");
   }
-  s += "      </PointData>\n      <Verts>\n";
-  {
-    std::string c, o;
-    for (std::size_t i = 0; i < n; ++i) {
-      c += fmt::format("{} ", i);
-      o += fmt::format("{} ", i + 1);
-    }
-    data_array(s, "connectivity", 1, c, "Int64");
-    data_array(s, "offsets", 1, o, "Int64");
-  }
-  s += "      </Verts>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  s += "      </PointData>\n";
+  verts_section(s, n);
+  s += "    </Piece>\n  </PolyData>\n</VTKFile>\n";
   const std::string pname = fmt::format("particles_{:09d}.vtp", index);
   atomic_write((fs::path(dir_) / pname).string(), s);
 

@@ -13,6 +13,11 @@ namespace emdem {
 // Writes `content` to path via a temporary file and rename(): readers never see half a file.
 void atomic_write(const std::string& path, const std::string& content);
 
+// VTK XML PolyData text: spheres as points with a radius array (Glyph them in ParaView), and
+// line segments (consecutive point pairs) with one value per segment and per named array.
+std::string spheres_vtp(const std::vector<Vec3>& x, const std::vector<double>& radius);
+std::string lines_vtp(const std::vector<Vec3>& ends, const std::vector<std::pair<const char*, std::vector<double>>>& cells);
+
 // series.csv: one row per output, appended with a single write per row so a killed run keeps
 // every complete row. Columns are named with their units.
 class SeriesWriter {

@@ -25,6 +25,21 @@ int pack_command(const PackArgs& a) {
   std::string bonds = "i,j\n";
   for (const auto& [i, j] : r.neighbours) bonds += fmt::format("{},{}\n", i, j);
   atomic_write(cluster_stem(a.out) + "_bonds.csv", bonds);
+  {  // for ParaView: the fragments (Glyph by radius) and the face-sharing pairs as lines
+    std::vector<Vec3> x, ends;
+    std::vector<double> rad, gap;
+    for (const auto& f : r.fragments) {
+      x.push_back(f.x);
+      rad.push_back(f.r);
+    }
+    for (const auto& [i, j] : r.neighbours) {
+      ends.push_back(r.fragments[i].x);
+      ends.push_back(r.fragments[j].x);
+      gap.push_back(norm(r.fragments[i].x - r.fragments[j].x) - r.fragments[i].r - r.fragments[j].r);
+    }
+    atomic_write(cluster_stem(a.out) + ".vtp", spheres_vtp(x, rad));
+    atomic_write(cluster_stem(a.out) + "_bonds.vtp", lines_vtp(ends, {{"gap_m", gap}}));
+  }
   std::string fsd = "size_um,target_percent_passing,produced_percent_passing\n";
   for (std::size_t k = 0; k < psd.size.size(); ++k)
     fsd += fmt::format("{:.6g},{:.4f},{:.4f}\n", psd.size[k] * 1e6, r.target[k], r.produced[k]);
@@ -51,7 +66,7 @@ int pack_command(const PackArgs& a) {
   fmt::print("wrote {}", a.out);
   for (const auto& f : a.formats)
     if (f != "emdem") fmt::print(", {}", cluster_file_for(a.out, f));
-  fmt::print(", {}_bonds.csv, {}_fsd.csv, {}_convergence.csv\n", stem, stem, stem);
+  fmt::print(", {}_bonds.csv, {}_fsd.csv, {}_convergence.csv, {}.vtp, {}_bonds.vtp\n", stem, stem, stem, stem, stem);
   return 0;
 }
 
