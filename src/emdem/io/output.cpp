@@ -112,6 +112,17 @@ std::string vec_values(const std::vector<Vec3>& v) {
   return s;
 }
 
+// Start of a PolyData piece: the header, the Piece element with its cell count (`cells` is
+// e.g. "NumberOfVerts=\"12\"") and the points.
+std::string polydata_begin(const std::vector<Vec3>& points, const std::string& cells) {
+  std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+                  "  <PolyData>\n";
+  s += fmt::format("    <Piece NumberOfPoints=\"{}\" {}>\n      <Points>\n", points.size(), cells);
+  data_array(s, "Points", 3, vec_values(points));
+  s += "      </Points>\n";
+  return s;
+}
+
 // Triangulated surface of each wall in its current pose, for display.
 void wall_surface(const Wall& w, const Domain& d, std::vector<Vec3>& pts, std::vector<std::array<int, 3>>& tris) {
   const double size = norm(d.length());
@@ -181,11 +192,8 @@ std::string pvd(const std::vector<std::pair<double, std::string>>& items) {
 
 std::string lines_vtp(const std::vector<Vec3>& ends, const std::vector<std::pair<const char*, std::vector<double>>>& cells) {
   const std::size_t nl = ends.size() / 2;
-  std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-                  "  <PolyData>\n";
-  s += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfLines=\"{}\">\n      <Points>\n", 2 * nl, nl);
-  data_array(s, "Points", 3, vec_values(ends));
-  s += fmt::format("      </Points>\n      <CellData Scalars=\"{}\">\n", cells.empty() ? "" : cells[0].first);
+  std::string s = polydata_begin(ends, fmt::format("NumberOfLines=\"{}\"", nl));
+  s += fmt::format("      <CellData Scalars=\"{}\">\n", cells.empty() ? "" : cells[0].first);
   for (const auto& [name, values] : cells) {
     std::string v;
     for (double x : values) v += fmt::format("{:.9g} ", x);
@@ -221,11 +229,8 @@ void verts_section(std::string& s, std::size_t n) {
 }  // namespace
 
 std::string spheres_vtp(const std::vector<Vec3>& x, const std::vector<double>& radius) {
-  std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-                  "  <PolyData>\n";
-  s += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\">\n      <Points>\n", x.size(), x.size());
-  data_array(s, "Points", 3, vec_values(x));
-  s += "      </Points>\n      <PointData Scalars=\"radius\">\n";
+  std::string s = polydata_begin(x, fmt::format("NumberOfVerts=\"{}\"", x.size()));
+  s += "      <PointData Scalars=\"radius\">\n";
   std::string v;
   for (double r : radius) v += fmt::format("{:.9g} ", r);
   data_array(s, "radius", 1, v);
@@ -238,12 +243,8 @@ std::string spheres_vtp(const std::vector<Vec3>& x, const std::vector<double>& r
 void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* net) {
   const Particles& p = w.p;
   const std::size_t n = p.size();
-  std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-                  "  <PolyData>\n";
-  s += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\">\n", n, n);
-  s += "      <Points>\n";
-  data_array(s, "Points", 3, vec_values(p.x));
-  s += "      </Points>\n      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
+  std::string s = polydata_begin(p.x, fmt::format("NumberOfVerts=\"{}\"", n));
+  s += "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
   {
     std::string v;
     for (double r : p.r) v += fmt::format("{:.9g} ", r);
@@ -287,11 +288,8 @@ void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* n
     owner.resize(tris.size(), static_cast<int>(k));
     (void)before;
   }
-  std::string ws = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-                   "  <PolyData>\n";
-  ws += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfPolys=\"{}\">\n      <Points>\n", pts.size(), tris.size());
-  data_array(ws, "Points", 3, vec_values(pts));
-  ws += "      </Points>\n      <CellData Scalars=\"wall\">\n";
+  std::string ws = polydata_begin(pts, fmt::format("NumberOfPolys=\"{}\"", tris.size()));
+  ws += "      <CellData Scalars=\"wall\">\n";
   {
     std::string v;
     for (int o : owner) v += fmt::format("{} ", o);
