@@ -66,7 +66,13 @@ double ellipsoid_distance(const Vec3& e, const Vec3& p) {
   return norm(x - y);
 }
 
-Shell Shell::sphere(double d) { return ellipsoid({d, d, d}); }
+Shell Shell::sphere(double d) {
+  Shell s = ellipsoid({d, d, d});
+  std::ostringstream o;
+  o << "sphere " << d * 1e3 << " mm";
+  s.what_ = o.str();
+  return s;
+}
 
 Shell Shell::ellipsoid(const Vec3& axes) {
   Shell s;
