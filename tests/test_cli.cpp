@@ -227,6 +227,7 @@ TEST(Cli, PackRejectsBadInput) {
        "not closed"},
       {"--shape sphere:1mm --psd " + psd + " --format abaqus", "unknown format"},
       {"--shape sphere:1mm --psd " + psd + " --density 1.5", "--density"},
+      {"--shape sphere:1mm --psd " + temp_file("tiny.csv", "size_um,p\n0.1,50\n0.2,100\n"), "--max-generators"},
   };
   for (const auto& b : bad) {
     const Result r = run("pack " + b.args + " --out " + out);

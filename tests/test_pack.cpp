@@ -179,6 +179,7 @@ TEST(Psd, SampledDiametersFollowTheTarget) {
   const auto produced = passing_of(d, psd.size);
   EXPECT_GE(r_squared(produced, psd.passing), 0.99);
   EXPECT_EQ(d, sample_diameters(psd, V, rng2));
+  EXPECT_NEAR(expected_count(psd, V), static_cast<double>(d.size()), 0.1 * d.size());  // the estimate, without drawing
   std::printf("%zu fragments, R^2 = %.4f, RMSE = %.2f %%\n", d.size(), r_squared(produced, psd.passing),
               rmse(produced, psd.passing));
 }

@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
   packcmd->add_flag("--plain-lloyd", pk_plain, "the thesis' scheme: weights (s r)^2 grown, no volume matching");
   packcmd->add_option("--omega", pk.opt.over_relaxation, "over-relaxation of the Lloyd step (1: move to the centroid)");
   packcmd->add_option("--weight-step", pk.opt.weight_relaxation, "fraction of the volume-matching weight correction per step");
+  packcmd->add_option("--max-generators", pk.opt.max_generators, "refuse distributions needing more fragments in the box");
   packcmd->add_option("--threads", pk.opt.threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
   packcmd->add_option("--material-density", pk.density_kg, "kg/m^3, for the masses in the LAMMPS files")
       ->check(CLI::PositiveNumber);

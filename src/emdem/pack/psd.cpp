@@ -66,6 +66,18 @@ std::vector<double> sample_diameters(const Psd& psd, double volume, Rng& rng) {
   return d;
 }
 
+double expected_count(const Psd& psd, double volume) {
+  const double pi6 = 3.14159265358979323846 / 6.0;
+  double n = 0;
+  for (std::size_t k = 0; k < psd.size.size(); ++k) {
+    const double lo = k == 0 ? 0.5 * psd.size[0] : psd.size[k - 1], hi = psd.size[k];
+    const double share = (psd.passing[k] - (k == 0 ? 0.0 : psd.passing[k - 1])) / 100.0 * volume;
+    const double mean_x3 = (hi * hi * hi * hi - lo * lo * lo * lo) / (4 * (hi - lo));  // x uniform in the bin
+    n += share / (pi6 * mean_x3);
+  }
+  return n;
+}
+
 std::vector<double> passing_of(const std::vector<double>& d, const std::vector<double>& at) {
   double total = 0;
   for (double x : d) total += x * x * x;

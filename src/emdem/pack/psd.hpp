@@ -19,6 +19,9 @@ Psd read_psd_csv(const std::string& path);
 // filled with spheres of diameters uniform in the bin until it holds its volume share
 // (P_k - P_{k-1}) / 100 of the total (the first bin starts at half the first size). Largest first.
 std::vector<double> sample_diameters(const Psd& psd, double volume, Rng& rng);
+// The number of spheres sample_diameters is expected to draw for `volume` (bin by bin, share /
+// mean sphere volume of the bin), computed without drawing them.
+double expected_count(const Psd& psd, double volume);
 // Cumulative % passing by volume of the spheres (diameters in m) at each size of `at`.
 std::vector<double> passing_of(const std::vector<double>& diameters, const std::vector<double>& at);
 // R^2 = 1 - sum (X - Y)^2 / sum (mean(Y) - Y)^2 and RMSE = sqrt(mean (X - Y)^2), X predicted.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include <fmt/format.h>
 #include <omp.h>
 
 #include "emdem/core/error.hpp"
@@ -29,6 +30,11 @@ VoroPackResult voro_pack(const Shell& shell, const Psd& psd, std::uint64_t seed,
   const Vec3 lo = shell.lo(), hi = shell.hi(), L = hi - lo;
   Rng rng(seed);
   // 1. sizes
+  const double expected = expected_count(psd, opt.density * L.x * L.y * L.z);
+  if (expected > static_cast<double>(opt.max_generators))
+    throw Error("--psd", fmt::format("the bounding box would hold about {:.3g} fragments, more than --max-generators = {}",
+                                     expected, opt.max_generators),
+                "check the size unit of the PSD (size_um or size_mm) or raise --max-generators");
   const std::vector<double> d = sample_diameters(psd, opt.density * L.x * L.y * L.z, rng);
   const std::size_t n = d.size();
   if (n < 2) throw Error("--psd", "the grain holds fewer than two fragments of this distribution",

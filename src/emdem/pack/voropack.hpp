@@ -30,6 +30,7 @@ struct VoroPackOptions {
   double over_relaxation = 1.8;   // Lloyd step x += omega (centroid - x), over-relaxed
   enum class Trim { Centre, Whole } trim = Trim::Centre;
   int threads = 0;           // 0: all cores
+  std::size_t max_generators = 2000000;  // refuse a distribution that would need more (about 0.8 ms each)
 };
 
 struct VoroPackStep {
