@@ -251,3 +251,41 @@ TEST(Cli, EveryShippedCaseChecks) {
   }
   EXPECT_GE(n, 11);
 }
+
+// The LAMMPS exports read by LAMMPS itself (when Debian's lmp is installed, as bench/peers.sh
+// installs it): the data file and the molecule file give the cluster's atom count and mass.
+TEST(Cli, PackLammpsFilesReadByLammps) {
+  if (!fs::exists("/usr/bin/lmp")) GTEST_SKIP() << "LAMMPS (lmp) not installed";
+  const fs::path dir = fs::temp_directory_path() / "emdem_tests" / "pack_lmp";
+  fs::create_directories(dir);
+  const std::string psd = std::string(EMDEM_SOURCE_DIR) + "/cases/pack/lognormal_50_500um.csv";
+  const Result r = run("pack --shape sphere:0.6mm --psd " + psd + " --out " + (dir / "g.csv").string() +
+                       " --format lammps,lammps-mol --threads 1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  double mass = 0;
+  int n = 0;
+  {
+    std::ifstream in(dir / "g.csv");
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      const double rad = std::stod(line.substr(line.rfind(',') + 1));
+      mass += 2650 * 4.0 / 3.0 * 3.141592653589793 * rad * rad * rad;
+      ++n;
+    }
+  }
+  const std::string in = temp_file("pack_lmp.in", "units si\natom_style sphere\nboundary f f f\nread_data " + (dir / "g.data").string() +
+                                                      "\nmolecule grain " + (dir / "g.mol").string() +
+                                                      "\nprint \"ATOMS $(atoms) MASS $(mass(all):%.9e)\"\n");
+  FILE* p = popen(("cd " + dir.string() + " && /usr/bin/lmp -in " + in + " -log none 2>&1").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t k = fread(buf, 1, sizeof buf, p)) out.append(buf, k);
+  ASSERT_EQ(pclose(p), 0) << out;
+  const auto at = out.find("ATOMS ");
+  ASSERT_NE(at, std::string::npos) << out;
+  EXPECT_EQ(std::stoi(out.substr(at + 6)), n);
+  EXPECT_NEAR(std::stod(out.substr(out.find("MASS ", at) + 5)) / mass, 1.0, 1e-6);
+  EXPECT_NE(out.find(std::to_string(n) + " atoms with max type 1"), std::string::npos) << out;  // the molecule file
+}
