@@ -22,6 +22,9 @@ void Stepper::balance_work() {
 }
 
 void Stepper::reset_pair_results() {
+  touching_.resize(pairs.size());
+  touching_i_.resize(pairs.size());
+  touching_j_.resize(pairs.size());
   pf.assign(pairs.size(), Vec3{});
   pti.assign(pairs.size(), Vec3{});
   ptj.assign(pairs.size(), Vec3{});
@@ -249,9 +252,8 @@ void Stepper::wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t) {
 
 namespace {
 
-// Hertz-Mindlin force of the listed pairs [k0, k1), flat over the pairs and free of branches,
-// so the compiler vectorises it (gathers for the particle data); a pair that does not touch
-// gets delta = 0 and zero output.
+// Hertz-Mindlin force of the touching pairs touching[q0, q1), flat over them and free of
+// branches, so the compiler vectorises it (gathers for the particle and pair data).
 struct PairKernelArgs {
   const Vec3 *x, *v, *w;
   const double *r, *m;
@@ -262,20 +264,27 @@ struct PairKernelArgs {
   int nm;
   Vec3 *f_out, *ti_out, *tj_out;
   double* fn_out;
+  std::uint32_t *touching, *touch_i, *touch_j;
 };
 
 // Every array a restrict-qualified parameter: GCC only then trusts that the gathers of
 // particle data do not alias the stores of results.
-template <bool Periodic>
+// Compact: over touching[q0, q1) with their particles pi[q], pj[q]; otherwise over the listed
+// pairs k = q themselves. Outputs (spring, force, torques, elastic normal force) go to block
+// buffers at q - q0; the caller copies them to the pairs: stores through the pair index would
+// stop the vectoriser.
+template <bool Periodic, bool Compact>
 void pair_range(const Vec3* __restrict x, const Vec3* __restrict v, const Vec3* __restrict w,
                 const double* __restrict r, const double* __restrict m, const int* __restrict mat,
-                const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj, Vec3* __restrict spring,
-                const PairParams* __restrict table, int nm, Vec3* __restrict f_out, Vec3* __restrict ti_out,
-                Vec3* __restrict tj_out, double* __restrict fn_out, const Domain& dom, double dt, std::size_t k0,
-                std::size_t k1) {
+                const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj, const Vec3* __restrict spring_in,
+                const PairParams* __restrict table, int nm, Vec3* __restrict spring, Vec3* __restrict f_out,
+                Vec3* __restrict ti_out, Vec3* __restrict tj_out, double* __restrict fn_out,
+                const std::uint32_t* __restrict touching, const Domain& dom, double dt, std::size_t q0, std::size_t q1) {
 #pragma GCC ivdep
-  for (std::size_t k = k0; k < k1; ++k) {
-    const std::uint32_t i = pi[k], j = pj[k];
+  for (std::size_t q = q0; q < q1; ++q) {
+    const std::size_t k = Compact ? touching[q] : q;
+    const std::uint32_t i = pi[q], j = pj[q];
+    const std::size_t o = q - q0;
     Vec3 dx = x[i] - x[j];
     if constexpr (Periodic) dx = dom.min_image(dx);
     const double d2 = norm2(dx);
@@ -291,26 +300,89 @@ void pair_range(const Vec3* __restrict x, const Vec3* __restrict v, const Vec3* 
     g.r_star = ri * rj * (mi + mj) * d * inv;
     g.m_star = mi * mj * rs * d * inv;
     g.v_rel = (v[i] + cross(w[i], g.n * (-g.arm_i))) - (v[j] + cross(w[j], g.n * g.arm_j));
-    Vec3 s{spring[k].x, spring[k].y, spring[k].z};
+    Vec3 s{spring_in[k].x, spring_in[k].y, spring_in[k].z};
     const ContactOut out = hertz_mindlin(table[mat[i] * nm + mat[j]], g, dt, s);
     // component stores: aggregate copies stop GCC's vectoriser
-    spring[k].x = s.x; spring[k].y = s.y; spring[k].z = s.z;
-    f_out[k].x = out.force.x; f_out[k].y = out.force.y; f_out[k].z = out.force.z;
-    ti_out[k].x = out.torque_i.x; ti_out[k].y = out.torque_i.y; ti_out[k].z = out.torque_i.z;
-    tj_out[k].x = out.torque_j.x; tj_out[k].y = out.torque_j.y; tj_out[k].z = out.torque_j.z;
-    fn_out[k] = out.fn_elastic;
+    spring[o].x = s.x; spring[o].y = s.y; spring[o].z = s.z;
+    f_out[o].x = out.force.x; f_out[o].y = out.force.y; f_out[o].z = out.force.z;
+    ti_out[o].x = out.torque_i.x; ti_out[o].y = out.torque_i.y; ti_out[o].z = out.torque_i.z;
+    tj_out[o].x = out.torque_j.x; tj_out[o].y = out.torque_j.y; tj_out[o].z = out.torque_j.z;
+    fn_out[o] = out.fn_elastic;
   }
 }
 
+// The listed pairs [k0, k1) that touch, in order, written to touching[k0...]; returns their
+// count. A pair that does not touch gets zero spring and zero output here (it has separated,
+// or has not met yet), so the force kernel runs over touching pairs only.
 template <bool Periodic>
-void pair_kernel(const PairKernelArgs& a, const Domain& dom, double dt, std::size_t np) {
-#pragma omp parallel
+std::size_t select_touching(const Vec3* __restrict x, const double* __restrict r, const std::uint32_t* __restrict pi,
+                            const std::uint32_t* __restrict pj, Vec3* __restrict spring, Vec3* __restrict f_out,
+                            Vec3* __restrict ti_out, Vec3* __restrict tj_out, double* __restrict fn_out,
+                            std::uint32_t* __restrict touching, std::uint32_t* __restrict ti,
+                            std::uint32_t* __restrict tj, const Domain& dom, std::size_t k0, std::size_t k1) {
+  std::size_t c = k0;
+  for (std::size_t k = k0; k < k1; ++k) {
+    const std::uint32_t i = pi[k], j = pj[k];
+    Vec3 dx = x[i] - x[j];
+    if constexpr (Periodic) dx = dom.min_image(dx);
+    const double rs = r[i] + r[j];
+    const bool t = norm2(dx) < rs * rs;
+    touching[c] = static_cast<std::uint32_t>(k);
+    ti[c] = i;
+    tj[c] = j;
+    c += t;
+    if (!t) {
+      spring[k] = Vec3{};
+      f_out[k] = Vec3{};
+      ti_out[k] = Vec3{};
+      tj_out[k] = Vec3{};
+      fn_out[k] = 0;
+    }
+  }
+  return c;
+}
+
+// Per thread block of the listed pairs: when few of them touched at the last evaluation
+// (a pour, a sparse bed) the touching ones are selected first and only they go through the
+// force kernel; otherwise the kernel runs over all listed pairs (those that do not touch get
+// delta = 0 and zero output). Both give the same numbers. Returns the pairs that touch.
+template <bool Periodic>
+std::size_t pair_kernel(const PairKernelArgs& a, const Domain& dom, double dt, std::size_t np, bool compact) {
+  std::size_t touching_total = 0;
+#pragma omp parallel reduction(+ : touching_total)
   {
     // equal static blocks: results do not depend on the split (each pair is independent)
     const std::size_t nt = omp_get_num_threads(), t = omp_get_thread_num();
-    pair_range<Periodic>(a.x, a.v, a.w, a.r, a.m, a.mat, a.pi, a.pj, a.spring, a.table, a.nm, a.f_out, a.ti_out,
-                         a.tj_out, a.fn_out, dom, dt, np * t / nt, np * (t + 1) / nt);
+    const std::size_t k0 = np * t / nt, k1 = np * (t + 1) / nt;
+    const std::size_t end = compact ? select_touching<Periodic>(a.x, a.r, a.pi, a.pj, a.spring, a.f_out, a.ti_out,
+                                                                a.tj_out, a.fn_out, a.touching, a.touch_i, a.touch_j,
+                                                                dom, k0, k1)
+                                    : k1;
+    constexpr std::size_t B = 256;  // pairs per block: the buffers stay in L1/L2
+    Vec3 sb[B], fb[B], tib[B], tjb[B];
+    double fnb[B];
+    std::size_t touching = 0;
+    for (std::size_t b0 = k0; b0 < end; b0 += B) {
+      const std::size_t b1 = std::min(end, b0 + B);
+      if (compact)
+        pair_range<Periodic, true>(a.x, a.v, a.w, a.r, a.m, a.mat, a.touch_i, a.touch_j, a.spring, a.table, a.nm, sb,
+                                   fb, tib, tjb, fnb, a.touching, dom, dt, b0, b1);
+      else
+        pair_range<Periodic, false>(a.x, a.v, a.w, a.r, a.m, a.mat, a.pi, a.pj, a.spring, a.table, a.nm, sb, fb, tib,
+                                    tjb, fnb, nullptr, dom, dt, b0, b1);
+      for (std::size_t q = b0; q < b1; ++q) {
+        const std::size_t k = compact ? a.touching[q] : q;
+        a.spring[k] = sb[q - b0];
+        a.f_out[k] = fb[q - b0];
+        a.ti_out[k] = tib[q - b0];
+        a.tj_out[k] = tjb[q - b0];
+        a.fn_out[k] = fnb[q - b0];
+        touching += fnb[q - b0] > 0;
+      }
+    }
+    touching_total += touching;
   }
+  return touching_total;
 }
 
 }  // namespace
@@ -322,11 +394,13 @@ void Stepper::compute_forces(double kick) {
   const MaterialTable& mt = w_.materials;
   const PairKernelArgs args{p.x.data(), p.v.data(), p.w.data(), p.r.data(), p.m.data(), p.mat.data(),
                             pairs.i.data(), pairs.j.data(), pairs.spring.data(), &mt.pair(0, 0), mt.size(),
-                            pf.data(), pti.data(), ptj.data(), pfn.data()};
-  if (w_.domain.any_periodic())
-    pair_kernel<true>(args, w_.domain, dt, pairs.size());
-  else
-    pair_kernel<false>(args, w_.domain, dt, pairs.size());
+                            pf.data(), pti.data(), ptj.data(), pfn.data(), touching_.data(),
+                            touching_i_.data(), touching_j_.data()};
+  // selecting the touching pairs first pays when fewer than about a quarter touch (measured:
+  // a pour's early steps 1.4x faster; a dense bed at 40-60 % is faster without it)
+  const bool compact = touching_last_ < pairs.size() / 4;
+  touching_last_ = w_.domain.any_periodic() ? pair_kernel<true>(args, w_.domain, dt, pairs.size(), compact)
+                                            : pair_kernel<false>(args, w_.domain, dt, pairs.size(), compact);
   if (mt.any_rolling()) {
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < pairs.size(); ++k) {

@@ -61,13 +61,16 @@ class Stepper {
   void wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t);
   void compute_extent();
   void balance_work();
-  void reset_pair_results();  // per-pair force records sized to the pair list, zeroed  // prefix sums of per-particle gather work, for thread ranges  // farthest domain corner from any wall axis (rotation travel)
+  void reset_pair_results();  // per-pair force records sized to the pair list, zeroed
   World& w_;
   CellGrid grid_;
-  double extent_ = 0;
+  double extent_ = 0;  // farthest domain corner from any wall axis (rotation travel)
   std::int64_t rebuilds_ = 0;
   std::size_t lost_ = 0;
-  std::vector<std::uint64_t> work_;
+  std::vector<std::uint64_t> work_;  // prefix sums of per-particle gather work, for thread ranges
+  // per step: the listed pairs that touch (pair index, particles), compacted per thread block
+  std::vector<std::uint32_t> touching_, touching_i_, touching_j_;
+  std::size_t touching_last_ = 0;  // pairs that touched at the last force evaluation
 };
 
 }  // namespace emdem
