@@ -1,5 +1,7 @@
 #include "emdem/neighbor/neighbor_list.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -134,35 +136,49 @@ void CellGrid::neighbours(int c, std::vector<int>& out) const {
 
 void build_pairs(const CellGrid& grid, const Particles& p, const Domain& d, double skin, PairList& out) {
   const std::size_t n = p.size();
-  std::vector<std::vector<std::uint32_t>> rows(n);
   const bool per = d.any_periodic();
+  out.row.assign(n + 1, 0);
+  // one buffer per thread for its contiguous block of particles (a static schedule), joined
+  // after the count: no allocation per particle
+  const int maxt = omp_get_max_threads();
+  std::vector<std::vector<std::uint32_t>> bufs(static_cast<std::size_t>(maxt));
+  std::vector<std::size_t> first(static_cast<std::size_t>(maxt), n);
 #pragma omp parallel
   {
     // over particles (not cells): empty cells cost nothing and threads get equal particle counts
+    auto& buf = bufs[static_cast<std::size_t>(omp_get_thread_num())];
+    std::size_t& mine = first[static_cast<std::size_t>(omp_get_thread_num())];
     std::vector<int> nb;
     int last = -1;
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
+      if (mine == n) mine = i;
       const int c = grid.cell_of(p.x[i]);
       if (c != last) {
         grid.neighbours(c, nb);
+        // particles are sorted by cell: visiting the cells by their first particle lists each
+        // row's partners in increasing order
+        std::sort(nb.begin(), nb.end(), [&](int a, int b) { return grid.start(a) < grid.start(b); });
         last = c;
       }
-      auto& row = rows[i];
+      const std::size_t before = buf.size();
       for (int c2 : nb)
         for (std::uint32_t j = std::max<std::uint32_t>(grid.start(c2), static_cast<std::uint32_t>(i) + 1); j < grid.end(c2); ++j) {
           Vec3 dx = p.x[i] - p.x[j];
           if (per) dx = d.min_image(dx);
           const double cut = p.r[i] + p.r[j] + skin;
-          if (norm2(dx) < cut * cut) row.push_back(j);
+          if (norm2(dx) < cut * cut) buf.push_back(j);
         }
-      std::sort(row.begin(), row.end());
+      out.row[i + 1] = static_cast<std::uint32_t>(buf.size() - before);
     }
   }
-  out.row.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) out.row[i + 1] = out.row[i] + static_cast<std::uint32_t>(rows[i].size());
+  for (std::size_t i = 0; i < n; ++i) out.row[i + 1] += out.row[i];
   out.j.resize(out.row[n]);
-  for (std::size_t i = 0; i < n; ++i) std::copy(rows[i].begin(), rows[i].end(), out.j.begin() + out.row[i]);
+#pragma omp parallel for schedule(static, 1)
+  for (int t = 0; t < maxt; ++t)
+    if (first[static_cast<std::size_t>(t)] < n)
+      std::copy(bufs[static_cast<std::size_t>(t)].begin(), bufs[static_cast<std::size_t>(t)].end(),
+                out.j.begin() + out.row[first[static_cast<std::size_t>(t)]]);
   out.spring.assign(out.j.size(), Vec3{});
   out.build_transpose(n);
 }
