@@ -289,3 +289,25 @@ TEST(Cli, PackLammpsFilesReadByLammps) {
   EXPECT_NEAR(std::stod(out.substr(out.find("MASS ", at) + 5)) / mass, 1.0, 1e-6);
   EXPECT_NE(out.find(std::to_string(n) + " atoms with max type 1"), std::string::npos) << out;  // the molecule file
 }
+
+// final_csv: the end state as a particle CSV that another case reads back as it stands.
+TEST(Cli, FinalCsvStartsAnotherCase) {
+  const fs::path dir = fs::temp_directory_path() / "emdem_tests" / "final_csv";
+  const std::string c = std::string(kGood) + "[output]\nfinal_csv = true\n";
+  const Result r = run("run " + temp_file("final_csv.toml", c) + " --quiet --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string csv = (dir / "particles_final.csv").string();
+  ASSERT_TRUE(fs::exists(csv));
+  std::ifstream in(csv);
+  std::string head, first;
+  std::getline(in, head);
+  std::getline(in, first);
+  EXPECT_EQ(head, "x,y,z,radius,material");
+  EXPECT_NE(first.find(",0.001,glass"), std::string::npos) << first;
+  EXPECT_NEAR(std::stod(first), -1.01e-3, 1e-12);  // at rest 0.02 mm apart: where they started
+  const std::string again = replace(std::string(kGood), "source = \"list\"\nmaterial = \"glass\"\nradius = \"1 mm\"\npositions = [[\"-1.01 mm\", 0, 0], [\"1.01 mm\", 0, 0]]\n",
+                                    "source = \"csv\"\nfile = \"" + csv + "\"\n");
+  const Result chk = run("check " + temp_file("from_final.toml", again));
+  ASSERT_EQ(chk.code, 0) << chk.out;
+  EXPECT_NE(chk.out.find("2 particles"), std::string::npos) << chk.out;
+}

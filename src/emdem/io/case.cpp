@@ -577,6 +577,7 @@ Case parse_case(const std::string& text, const std::string& path) {
   c.output.series_every = every(out, "series_interval", dtt, total / 200);
   c.output.vtk_every = every(out, "vtk_interval", dtt, total / 20);
   c.output.checkpoint_every = every(out, "checkpoint_interval", dtt, total / 4);
+  c.output.final_csv = out.boolean("final_csv", false);
   out.finish();
   top.finish();
   return c;

@@ -14,6 +14,7 @@ struct OutputSettings {
   std::int64_t series_every = 0;     // steps between series rows
   std::int64_t vtk_every = 0;        // 0 = no snapshots
   std::int64_t checkpoint_every = 0; // 0 = only at the end
+  bool final_csv = false;            // particles_final.csv at the end (x,y,z,radius,material)
 };
 
 struct Case {

@@ -228,6 +228,15 @@ void verts_section(std::string& s, std::size_t n) {
 
 }  // namespace
 
+void write_particles_csv(const std::string& path, const World& w) {
+  std::string s = "x,y,z,radius,material\n";
+  s.reserve(w.p.size() * 64);
+  for (std::size_t i = 0; i < w.p.size(); ++i)
+    s += fmt::format("{:.12g},{:.12g},{:.12g},{:.12g},{}\n", w.p.x[i].x, w.p.x[i].y, w.p.x[i].z, w.p.r[i],
+                     w.materials[w.p.mat[i]].name);
+  atomic_write(path, s);
+}
+
 std::string spheres_vtp(const std::vector<Vec3>& x, const std::vector<double>& radius) {
   std::string s = polydata_begin(x, fmt::format("NumberOfVerts=\"{}\"", x.size()));
   s += "      <PointData Scalars=\"radius\">\n";

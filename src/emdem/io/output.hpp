@@ -13,6 +13,10 @@ namespace emdem {
 // Writes `content` to path via a temporary file and rename(): readers never see half a file.
 void atomic_write(const std::string& path, const std::string& content);
 
+// The particles as CSV x,y,z,radius,material (m; material names), readable by [[particles]]
+// source = "csv": a settled packing reused as the start of another case.
+void write_particles_csv(const std::string& path, const World& w);
+
 // VTK XML PolyData text: spheres as points with a radius array (Glyph them in ParaView), and
 // line segments (consecutive point pairs) with one value per segment and per named array.
 std::string spheres_vtp(const std::vector<Vec3>& x, const std::vector<double>& radius);

@@ -87,6 +87,7 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
     prog.update(st, w.time);
   }
   if (w.step == first) checkpoint();
+  if (c.output.final_csv) write_particles_csv((fs::path(dir) / "particles_final.csv").string(), w);
   prog.update(w.step, w.time, true);
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   sum.steps = w.step - first;
