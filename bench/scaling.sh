@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Cost per particle-step against bed size: static settled beds of about 5k, 20k, 80k, 320k and
-# 1M spheres (tiles of bench/data/bed_settled.data side by side; a corner for 5k), same physics
-# as bench/cases/bed_static.toml, 2 threads, STEPS steps each; also peak memory per particle
-# of emdem and of LIGGGHTS (1 rank) on the 20k bed. Usage: bench/scaling.sh [STEPS]
+# 1M spheres, same physics as bench/cases/bed_static.toml, 2 threads, STEPS steps each; also
+# peak memory per particle of emdem and of LIGGGHTS (1 rank) on the 20k bed.
+# BEDS=emdem (default): the 5k, 20k and 80k beds are built by emdem's own insertion and
+# settling (bench/build_bed.sh, cached in $BED_CACHE, about 7 min the first time), 320k and 1M
+# are 4 and 12 tiles of the 80k one. BEDS=tiles: tiles of bench/data/bed_settled.data.
+# Usage: bench/scaling.sh [STEPS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 steps=${1:-1000}
@@ -11,8 +14,24 @@ scripts/build.sh >/dev/null
 tmp=$(mktemp -d)
 echo "| spheres | particle-steps/s (2 threads) | ns per particle-step | peak RSS (MB) | bytes per particle |"
 echo "|---|---|---|---|---|"
+beds=${BEDS:-emdem}
+cache=${BED_CACHE:-/tmp/emdem_beds}
+mkdir -p "$cache"
 for n in 5000 20160 80640 322560 1008000; do
-  got=$(/usr/bin/python3 bench/make_tiled_bed.py "$n" "$tmp/bed.csv")
+  if [ "$beds" = emdem ]; then
+    base=$n
+    [ "$n" -gt 80640 ] && base=80640
+    [ -f "$cache/bed_$base.csv" ] || bench/build_bed.sh "$base" "$cache/bed_$base.csv" 2 2>/dev/null
+    if [ "$n" = "$base" ]; then
+      cp "$cache/bed_$base.csv" "$tmp/bed.csv"
+      got=$(($(wc -l < "$tmp/bed.csv") - 1))
+    else
+      side=$(awk -v n="$base" 'BEGIN{printf "%.9g", 0.06 * sqrt(n / 20160.0)}')
+      got=$(/usr/bin/python3 bench/make_tiled_bed.py "$((n / 80640 * 80640))" "$tmp/bed.csv" "$cache/bed_$base.csv" "$side")
+    fi
+  else
+    got=$(/usr/bin/python3 bench/make_tiled_bed.py "$n" "$tmp/bed.csv")
+  fi
   # extents of the tiled bed
   read -r xmax ymax < <(awk -F, 'NR>1 {if ($1>x) x=$1; if ($2>y) y=$2} END {printf "%.4f %.4f\n", x+0.0011, y+0.0011}' "$tmp/bed.csv")
   sed -e "s/^steps = 10000/steps = $steps/" \
