@@ -13,7 +13,14 @@ out=$2
 threads=${3:-2}
 scripts/build.sh >/dev/null 2>&1
 side=$(awk -v n="$n" 'BEGIN{printf "%.6g", 60 * sqrt(n / 20160.0)}')
+inner=$(awk -v s="$side" 'BEGIN{print s - 1}')
 d=$(mktemp -d)
+walls=""
+for w in "x0|[0, 0, 0]|[1, 0, 0]" "x1|[\"$side mm\", 0, 0]|[-1, 0, 0]" "y0|[0, 0, 0]|[0, 1, 0]" \
+         "y1|[0, \"$side mm\", 0]|[0, -1, 0]" "z0|[0, 0, 0]|[0, 0, 1]"; do
+  IFS='|' read -r name point normal <<< "$w"
+  walls+=$'[[walls]]\n'"name = \"$name\""$'\ntype = "plane"\nmaterial = "bead"\n'"point = $point"$'\n'"normal = $normal"$'\n\n'
+done
 cat > "$d/build_bed.toml" <<TOML
 [simulation]
 name = "build_bed_$n"
@@ -42,45 +49,11 @@ friction = 0.5
 source = "insert"
 count = $n
 material = "bead"
-region = { type = "box", min = ["1 mm", "1 mm", "1 mm"], max = ["$(awk -v s="$side" 'BEGIN{print s - 1}') mm", "$(awk -v s="$side" 'BEGIN{print s - 1}') mm", "141 mm"] }
+region = { type = "box", min = ["1 mm", "1 mm", "1 mm"], max = ["$inner mm", "$inner mm", "141 mm"] }
 max_attempts = 20000
 diameter = { type = "fixed", value = "2 mm" }
 
-[[walls]]
-name = "x0"
-type = "plane"
-material = "bead"
-point = [0, 0, 0]
-normal = [1, 0, 0]
-
-[[walls]]
-name = "x1"
-type = "plane"
-material = "bead"
-point = ["$side mm", 0, 0]
-normal = [-1, 0, 0]
-
-[[walls]]
-name = "y0"
-type = "plane"
-material = "bead"
-point = [0, 0, 0]
-normal = [0, 1, 0]
-
-[[walls]]
-name = "y1"
-type = "plane"
-material = "bead"
-point = [0, "$side mm", 0]
-normal = [0, -1, 0]
-
-[[walls]]
-name = "z0"
-type = "plane"
-material = "bead"
-point = [0, 0, 0]
-normal = [0, 0, 1]
-
+$walls
 [output]
 vtk_interval = 0
 checkpoint_interval = "1 s"

@@ -45,12 +45,13 @@ int main(int argc, char** argv) {
 
   auto* packcmd = app.add_subcommand("pack", "Voro-Pack: fill a grain with fragments of a given size distribution");
   emdem::PackArgs pk;
-  std::string pk_formats, pk_trim = "centre";
+  std::string pk_trim = "centre";
   packcmd->add_option("--shape", pk.shape, "sphere:D, ellipsoid:A,B,C (full axis lengths, e.g. 1mm) or stl:FILE")->required();
   packcmd->add_option("--psd", pk.psd, "CSV: size_um or size_mm, cumulative % passing by volume")->required();
   packcmd->add_option("--seed", pk.seed, "random seed (same seed, same cluster)");
   packcmd->add_option("--out", pk.out, "cluster CSV x,y,z,radius (m), relative to the shape's centre")->required();
-  packcmd->add_option("--format", pk_formats, "also write: edem, pfc3d, yade, lammps, lammps-mol (comma separated)");
+  packcmd->add_option("--format", pk.formats, "also write: edem, pfc3d, yade, lammps, lammps-mol (comma separated)")
+      ->delimiter(',');
   packcmd->add_option("--stl-scale", pk.stl_scale, "multiply STL coordinates by this (0.001 for a mesh in mm)")
       ->check(CLI::PositiveNumber);
   packcmd->add_option("--trim", pk_trim, "keep fragments whose centre is inside (centre) or that lie wholly inside (whole)")
@@ -83,13 +84,6 @@ int main(int argc, char** argv) {
     }
     if (*netcmd) return emdem::network_command(net_input, net_export, net_solver, net_repeat);
     if (*packcmd) {
-      std::size_t at = 0;
-      while (!pk_formats.empty() && at <= pk_formats.size()) {
-        const auto comma = pk_formats.find(',', at);
-        pk.formats.push_back(pk_formats.substr(at, comma == std::string::npos ? std::string::npos : comma - at));
-        if (comma == std::string::npos) break;
-        at = comma + 1;
-      }
       pk.opt.trim = pk_trim == "whole" ? emdem::VoroPackOptions::Trim::Whole : emdem::VoroPackOptions::Trim::Centre;
       pk.opt.match_volumes = !pk_plain;
       return emdem::pack_command(pk);

@@ -94,6 +94,14 @@ void Mesh::bounds(Vec3& lo, Vec3& hi) const {
       }
 }
 
+void Mesh::transform(double scale, const Vec3& shift) {
+  for (Triangle& t : tris) {
+    t.a = t.a * scale + shift;
+    t.b = t.b * scale + shift;
+    t.c = t.c * scale + shift;
+  }
+}
+
 bool Mesh::closed() const {
   using Key = std::tuple<double, double, double>;
   std::map<Key, int> vid;

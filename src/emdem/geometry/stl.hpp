@@ -19,6 +19,8 @@ struct Mesh {
   void require_closed(const std::string& name) const;
   // Axis-aligned bounding box of the vertices.
   void bounds(Vec3& lo, Vec3& hi) const;
+  // Every vertex v becomes v * scale + shift (0.001 for an STL in mm; recentring).
+  void transform(double scale, const Vec3& shift);
 };
 
 // Reads an STL file (ASCII "solid ..." or binary); throws Error naming the file on failure.

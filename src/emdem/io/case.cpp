@@ -236,11 +236,7 @@ Mesh read_mesh(const Section& s, const std::string& file, const Vec3& shift) {
   } catch (const Error& e) {
     throw Error(s.where("file"), e.what());
   }
-  for (Triangle& tr : mesh.tris) {
-    tr.a = tr.a * scale + shift;
-    tr.b = tr.b * scale + shift;
-    tr.c = tr.c * scale + shift;
-  }
+  mesh.transform(scale, shift);
   return mesh;
 }
 

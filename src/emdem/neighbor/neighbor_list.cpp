@@ -130,7 +130,8 @@ void CellGrid::neighbours(int c, std::vector<int>& out) const {
         }
         if (ok) out.push_back((n[2] * nc_[1] + n[1]) * nc_[0] + n[0]);
       }
-  std::sort(out.begin(), out.end());
+  // in Morton rank, the order of the cells' particle ranges after bin()
+  std::sort(out.begin(), out.end(), [&](int a, int b) { return rank_[a] < rank_[b]; });
   out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 
@@ -155,10 +156,7 @@ void build_pairs(const CellGrid& grid, const Particles& p, const Domain& d, doub
       if (mine == n) mine = i;
       const int c = grid.cell_of(p.x[i]);
       if (c != last) {
-        grid.neighbours(c, nb);
-        // particles are sorted by cell: visiting the cells by their first particle lists each
-        // row's partners in increasing order
-        std::sort(nb.begin(), nb.end(), [&](int a, int b) { return grid.start(a) < grid.start(b); });
+        grid.neighbours(c, nb);  // in particle order: each row's partners come out increasing
         last = c;
       }
       const std::size_t before = buf.size();

@@ -88,12 +88,7 @@ Shell Shell::mesh(Mesh m, const std::string& name) {
   m.require_closed(name);
   Vec3 lo, hi;
   m.bounds(lo, hi);
-  const Vec3 c = (lo + hi) * 0.5;
-  for (Triangle& t : m.tris) {
-    t.a = t.a - c;
-    t.b = t.b - c;
-    t.c = t.c - c;
-  }
+  m.transform(1.0, (lo + hi) * -0.5);
   Shell s;
   s.kind_ = Kind::Mesh;
   s.half_ = (hi - lo) * 0.5;
@@ -124,11 +119,7 @@ Shell Shell::parse(const std::string& spec, double stl_scale) {
   if (kind == "stl") {
     if (arg.empty()) throw Error(where, "no file given", "write stl:grain.stl");
     Mesh m = read_stl(arg);
-    for (Triangle& t : m.tris) {
-      t.a = t.a * stl_scale;
-      t.b = t.b * stl_scale;
-      t.c = t.c * stl_scale;
-    }
+    m.transform(stl_scale, Vec3{});
     return mesh(std::move(m), arg);
   }
   throw Error(where, "unknown shape '" + kind + "'", "use sphere:D, ellipsoid:A,B,C or stl:FILE");

@@ -19,12 +19,13 @@ int pack_command(const PackArgs& a) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const std::string what = fmt::format("{}, seed {}, {}", shell.description(), a.seed, a.psd);
+  const std::string stem = cluster_stem(a.out);
   write_cluster(a.out, "emdem", r.fragments, a.density_kg, what);
   for (const auto& f : a.formats)
     if (f != "emdem") write_cluster(cluster_file_for(a.out, f), f, r.fragments, a.density_kg, what);
   std::string bonds = "i,j\n";
   for (const auto& [i, j] : r.neighbours) bonds += fmt::format("{},{}\n", i, j);
-  atomic_write(cluster_stem(a.out) + "_bonds.csv", bonds);
+  atomic_write(stem + "_bonds.csv", bonds);
   {  // for ParaView: the fragments (Glyph by radius) and the face-sharing pairs as lines
     std::vector<Vec3> x, ends;
     std::vector<double> rad, gap;
@@ -37,13 +38,12 @@ int pack_command(const PackArgs& a) {
       ends.push_back(r.fragments[j].x);
       gap.push_back(norm(r.fragments[i].x - r.fragments[j].x) - r.fragments[i].r - r.fragments[j].r);
     }
-    atomic_write(cluster_stem(a.out) + ".vtp", spheres_vtp(x, rad));
-    atomic_write(cluster_stem(a.out) + "_bonds.vtp", lines_vtp(ends, {{"gap_m", gap}}));
+    atomic_write(stem + ".vtp", spheres_vtp(x, rad));
+    atomic_write(stem + "_bonds.vtp", lines_vtp(ends, {{"gap_m", gap}}));
   }
   std::string fsd = "size_um,target_percent_passing,produced_percent_passing\n";
   for (std::size_t k = 0; k < psd.size.size(); ++k)
     fsd += fmt::format("{:.6g},{:.4f},{:.4f}\n", psd.size[k] * 1e6, r.target[k], r.produced[k]);
-  const std::string stem = cluster_stem(a.out);
   atomic_write(stem + "_fsd.csv", fsd);
   std::string conv = "iteration,weight_scale,gamma_m,empty_cells,volume_error\n";
   for (const auto& s : r.convergence)
