@@ -155,6 +155,9 @@ TEST(Psd, ReadsUnitsAndSeparatorsAndRejectsBadFiles) {
   EXPECT_DOUBLE_EQ(b.size[0], 1e-4);
   EXPECT_THROW(read_psd_csv(temp_file("psd_bad.csv", "size,passing\n1,2\n")), Error);    // no unit
   EXPECT_THROW(read_psd_csv(temp_file("psd_dec.csv", "size_um,p\n100,50\n50,60\n")), Error);  // not sorted
+  EXPECT_THROW(read_psd_csv(temp_file("psd_junk.csv", "size_um,p\n50,10\n100abc,100\n")), Error);  // not a number
+  const Psd c = read_psd_csv(temp_file("psd_ws.tsv", "size_um\tp\n 50 \t 10\n100\t100\r\n"));  // spaces, CRLF
+  EXPECT_DOUBLE_EQ(c.size[1], 100e-6);
 }
 
 // Step 1: a lognormal-like distribution over one decade (50-500 um), sampled to the volume of

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
-#include <sstream>
 
 #include "emdem/core/error.hpp"
+#include "emdem/io/csv.hpp"
 #include "emdem/io/particle_files.hpp"
 
 namespace emdem {
@@ -89,12 +89,12 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> read_fragment_pairs_csv(con
   while (std::getline(f, line)) {
     ++ln;
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
-    long long a = -1, b = -1;
-    char comma = 0;
-    std::istringstream ss(line);
-    ss >> a >> comma >> b;
-    if (!ss || comma != ',' || a < 0 || b < 0 || a == b || static_cast<std::size_t>(std::max(a, b)) >= count)
-      throw Error(path + ":" + std::to_string(ln), "expected two different fragment rows below " + std::to_string(count),
+    const std::string where = path + ":" + std::to_string(ln);
+    const auto c = split_fields(line);
+    const double x = c.size() == 2 ? parse_number(c[0], where) : -1, y = c.size() == 2 ? parse_number(c[1], where) : -1;
+    const long long a = static_cast<long long>(x), b = static_cast<long long>(y);
+    if (a != x || b != y || a < 0 || b < 0 || a == b || static_cast<std::size_t>(std::max(a, b)) >= count)
+      throw Error(where, "expected two different fragment rows below " + std::to_string(count),
                   "give 0-based rows of the cluster file, e.g. 3,17");
     out.emplace_back(static_cast<std::uint32_t>(std::min(a, b)), static_cast<std::uint32_t>(std::max(a, b)));
   }

@@ -5,40 +5,17 @@
 #include <sstream>
 
 #include "emdem/core/error.hpp"
+#include "emdem/io/csv.hpp"
 
 namespace emdem {
 
-namespace {
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) {
-    cell.erase(0, cell.find_first_not_of(" \t\r"));
-    cell.erase(cell.find_last_not_of(" \t\r") + 1);
-    out.push_back(cell);
-  }
-  return out;
-}
-double to_double(const std::string& s, const std::string& where) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(s, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (used == 0 || used != s.size()) throw Error(where, "'" + s + "' is not a number", "fix the value");
-  return v;
-}
-}  // namespace
 
 std::vector<ParticleRecord> read_particle_csv(const std::string& path, double scale) {
   std::ifstream f(path);
   if (!f) throw Error(path, "cannot open particle CSV", "check the path (relative to the case file)");
   std::string line;
   if (!std::getline(f, line)) throw Error(path + ":1", "empty file", "write a header x,y,z,radius[,material]");
-  const auto head = split_csv(line);
+  const auto head = split_fields(line);
   auto col = [&](const std::string& name) {
     auto it = std::find(head.begin(), head.end(), name);
     return it == head.end() ? -1 : static_cast<int>(it - head.begin());
@@ -52,14 +29,14 @@ std::vector<ParticleRecord> read_particle_csv(const std::string& path, double sc
   while (std::getline(f, line)) {
     ++ln;
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
-    const auto c = split_csv(line);
+    const auto c = split_fields(line);
     const std::string where = path + ":" + std::to_string(ln);
     if (static_cast<int>(c.size()) < static_cast<int>(head.size()))
       throw Error(where, "has " + std::to_string(c.size()) + " columns, the header has " + std::to_string(head.size()),
                   "give every row all columns");
     ParticleRecord r;
-    r.x = {to_double(c[cx], where) * scale, to_double(c[cy], where) * scale, to_double(c[cz], where) * scale};
-    r.radius = to_double(c[cr], where) * scale;
+    r.x = {parse_number(c[cx], where) * scale, parse_number(c[cy], where) * scale, parse_number(c[cz], where) * scale};
+    r.radius = parse_number(c[cr], where) * scale;
     if (!(r.radius > 0)) throw Error(where, "radius must be positive", "fix the radius");
     if (cm >= 0) r.material = c[cm];
     out.push_back(r);

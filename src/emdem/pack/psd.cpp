@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <sstream>
 
 #include "emdem/core/error.hpp"
+#include "emdem/io/csv.hpp"
 
 namespace emdem {
 
@@ -26,15 +26,10 @@ Psd read_psd_csv(const std::string& path) {
   while (std::getline(f, line)) {
     ++ln;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    std::stringstream ss(line);
-    std::string a, b;
-    std::getline(ss, a, sep);
-    std::getline(ss, b, sep);
-    char* e1 = nullptr;
-    char* e2 = nullptr;
-    const double s = std::strtod(a.c_str(), &e1), q = std::strtod(b.c_str(), &e2);
     const std::string where = path + ":" + std::to_string(ln);
-    if (e1 == a.c_str() || e2 == b.c_str()) throw Error(where, "expected two numbers", "write size,percent");
+    const auto c = split_fields(line, sep);
+    if (c.size() < 2) throw Error(where, "expected two numbers", "write size,percent");
+    const double s = parse_number(c[0], where), q = parse_number(c[1], where);
     if (!(s > 0)) throw Error(where, "size must be positive", "fix the size");
     if (q < 0 || q > 100) throw Error(where, "percent passing must be in [0, 100]", "fix the percentage");
     if (!p.size.empty() && (s * unit <= p.size.back() || q < p.passing.back()))
