@@ -5,6 +5,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "emdem/io/case.hpp"
 #include "emdem/solver/stepper.hpp"
 
@@ -16,8 +18,10 @@ inline Case make_case(const std::string& toml, const std::string& name = "test.t
   return parse_case(toml, (dir / name).string());
 }
 
+// A file in a folder of this test process's own: ctest runs tests side by side, and two of
+// them writing the same name (with different contents) raced.
 inline std::string temp_file(const std::string& name, const std::string& content) {
-  const auto dir = std::filesystem::temp_directory_path() / "emdem_tests";
+  const auto dir = std::filesystem::temp_directory_path() / ("emdem_tests_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto p = dir / name;
   std::ofstream(p) << content;

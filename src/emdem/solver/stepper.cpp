@@ -12,13 +12,71 @@ namespace emdem {
 
 void Stepper::balance_work() {
   const std::size_t n = w_.p.size();
-  work_.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t c = 2 + (pairs.row[i + 1] - pairs.row[i]) + (pairs.in_row[i + 1] - pairs.in_row[i]) +
-                      8 * (wc.row[i + 1] - wc.row[i]);
-    if (bond_index.row.size() == n + 1) c += bond_index.row[i + 1] - bond_index.row[i];
-    work_[i + 1] = work_[i] + c;
+  std::vector<std::uint64_t> work(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    work[i + 1] = work[i] + 2 + (pairs.row[i + 1] - pairs.row[i]) + 8 * (wc.row[i + 1] - wc.row[i]);
+  // chunks of equal work, their count a function of n alone (never of the thread count), so
+  // that the order in which forces are summed, and so every result, is the same for any
+  // number of threads
+  const std::size_t chunks = std::clamp<std::size_t>(n / kChunkMin, 1, kChunks);
+  chunk_.assign(chunks + 1, 0);
+  for (std::size_t c = 1; c < chunks; ++c)
+    chunk_[c] = static_cast<std::uint32_t>(std::lower_bound(work.begin(), work.end(), work[n] * c / chunks) -
+                                           work.begin());
+  chunk_[chunks] = static_cast<std::uint32_t>(n);
+  // pairs whose j lies in a later chunk than i: their j side is added after every chunk is done
+  std::vector<std::uint32_t> end_of(n);
+  for (std::size_t c = 0; c < chunks; ++c)
+    for (std::uint32_t i = chunk_[c]; i < chunk_[c + 1]; ++i) end_of[i] = chunk_[c + 1];
+  cross_row_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = pairs.row[i]; k < pairs.row[i + 1]; ++k)
+      if (pairs.j[k] >= end_of[i]) ++cross_row_[pairs.j[k] + 1];
+  for (std::size_t i = 0; i < n; ++i) cross_row_[i + 1] += cross_row_[i];
+  cross_pair_.resize(cross_row_[n]);
+  std::vector<std::uint32_t> fill(cross_row_.begin(), cross_row_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = pairs.row[i]; k < pairs.row[i + 1]; ++k)
+      if (pairs.j[k] >= end_of[i]) cross_pair_[fill[pairs.j[k]]++] = k;
+}
+
+std::pair<std::size_t, std::size_t> Stepper::owned(std::size_t t, std::size_t nt) const {
+  const std::size_t n = w_.p.size();
+  if (chunk_.empty() || chunk_.back() != n) return {n * t / nt, n * (t + 1) / nt};
+  if (split_.size() == nt + 1) return {chunk_[split_[t]], chunk_[split_[t + 1]]};
+  const std::size_t k = chunk_.size() - 1;
+  return {chunk_[k * t / nt], chunk_[k * (t + 1) / nt]};
+}
+
+void Stepper::balance_threads(std::size_t nt) {
+  const std::size_t chunks = chunk_.size() - 1;
+  if (split_.size() != nt + 1 || split_.back() != chunks) {
+    split_.resize(nt + 1);
+    for (std::size_t t = 0; t <= nt; ++t) split_[t] = chunks * t / nt;
+    thread_time_.assign(nt, 0.0);
+    timed_steps_ = 0;
+    return;
   }
+  if (++timed_steps_ < 16) return;
+  // chunks per second of each thread over the last evaluations; move each boundary halfway to
+  // where equal finishing times would put it (cores of a shared machine differ in speed, and
+  // chunks in cost)
+  std::vector<double> speed(nt);
+  double total = 0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    speed[t] = (split_[t + 1] - split_[t] + 0.5) / std::max(thread_time_[t], 1e-9);
+    total += speed[t];
+  }
+  double at = 0;
+  for (std::size_t t = 1; t < nt; ++t) {
+    at += chunks * speed[t - 1] / total;
+    const double moved = 0.5 * (split_[t] + at);
+    const std::size_t lo = split_[t - 1] + (chunks >= nt ? 1 : 0);
+    split_[t] = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(moved)), lo, chunks);
+  }
+  for (std::size_t t = 1; t < nt; ++t) split_[t] = std::max(split_[t], split_[t - 1]);
+  thread_time_.assign(nt, 0.0);
+  timed_steps_ = 0;
 }
 
 void Stepper::reset_pair_results() {
@@ -26,7 +84,6 @@ void Stepper::reset_pair_results() {
   touching_i_.resize(pairs.size());
   touching_j_.resize(pairs.size());
   pf.assign(pairs.size(), Vec3{});
-  pti.assign(pairs.size(), Vec3{});
   ptj.assign(pairs.size(), Vec3{});
   pfn.assign(pairs.size(), 0.0);
 }
@@ -252,21 +309,8 @@ void Stepper::wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t) {
 
 namespace {
 
-// Hertz-Mindlin force of the touching pairs touching[q0, q1), flat over them and free of
-// branches, so the compiler vectorises it (gathers for the particle and pair data).
-struct PairKernelArgs {
-  const Vec3 *x, *v, *w;
-  const double *r, *m;
-  const int* mat;
-  const std::uint32_t *pi, *pj;
-  Vec3* spring;
-  const PairParams* table;
-  int nm;
-  Vec3 *f_out, *ti_out, *tj_out;
-  double* fn_out;
-  std::uint32_t *touching, *touch_i, *touch_j;
-};
-
+// Hertz-Mindlin force of a range of pairs, flat over them and free of branches, so the
+// compiler vectorises it (gathers for the particle and pair data).
 // Every array a restrict-qualified parameter: GCC only then trusts that the gathers of
 // particle data do not alias the stores of results.
 // Compact: over touching[q0, q1) with their particles pi[q], pj[q]; otherwise over the listed
@@ -317,7 +361,7 @@ void pair_range(const Vec3* __restrict x, const Vec3* __restrict v, const Vec3* 
 template <bool Periodic>
 std::size_t select_touching(const Vec3* __restrict x, const double* __restrict r, const std::uint32_t* __restrict pi,
                             const std::uint32_t* __restrict pj, Vec3* __restrict spring, Vec3* __restrict f_out,
-                            Vec3* __restrict ti_out, Vec3* __restrict tj_out, double* __restrict fn_out,
+                            Vec3* __restrict tj_out, double* __restrict fn_out,
                             std::uint32_t* __restrict touching, std::uint32_t* __restrict ti,
                             std::uint32_t* __restrict tj, const Domain& dom, std::size_t k0, std::size_t k1) {
   std::size_t c = k0;
@@ -334,7 +378,6 @@ std::size_t select_touching(const Vec3* __restrict x, const double* __restrict r
     if (!t) {
       spring[k] = Vec3{};
       f_out[k] = Vec3{};
-      ti_out[k] = Vec3{};
       tj_out[k] = Vec3{};
       fn_out[k] = 0;
     }
@@ -342,139 +385,160 @@ std::size_t select_touching(const Vec3* __restrict x, const double* __restrict r
   return c;
 }
 
-// Per thread block of the listed pairs: when few of them touched at the last evaluation
-// (a pour, a sparse bed) the touching ones are selected first and only they go through the
-// force kernel; otherwise the kernel runs over all listed pairs (those that do not touch get
-// delta = 0 and zero output). Both give the same numbers. Returns the pairs that touch.
-template <bool Periodic>
-std::size_t pair_kernel(const PairKernelArgs& a, const Domain& dom, double dt, std::size_t np, bool compact) {
-  std::size_t touching_total = 0;
-#pragma omp parallel reduction(+ : touching_total)
-  {
-    // equal static blocks: results do not depend on the split (each pair is independent)
-    const std::size_t nt = omp_get_num_threads(), t = omp_get_thread_num();
-    const std::size_t k0 = np * t / nt, k1 = np * (t + 1) / nt;
-    const std::size_t end = compact ? select_touching<Periodic>(a.x, a.r, a.pi, a.pj, a.spring, a.f_out, a.ti_out,
-                                                                a.tj_out, a.fn_out, a.touching, a.touch_i, a.touch_j,
-                                                                dom, k0, k1)
-                                    : k1;
-    constexpr std::size_t B = 256;  // pairs per block: the buffers stay in L1/L2
-    Vec3 sb[B], fb[B], tib[B], tjb[B];
-    double fnb[B];
-    std::size_t touching = 0;
-    for (std::size_t b0 = k0; b0 < end; b0 += B) {
-      const std::size_t b1 = std::min(end, b0 + B);
-      if (compact)
-        pair_range<Periodic, true>(a.x, a.v, a.w, a.r, a.m, a.mat, a.touch_i, a.touch_j, a.spring, a.table, a.nm, sb,
-                                   fb, tib, tjb, fnb, a.touching, dom, dt, b0, b1);
-      else
-        pair_range<Periodic, false>(a.x, a.v, a.w, a.r, a.m, a.mat, a.pi, a.pj, a.spring, a.table, a.nm, sb, fb, tib,
-                                    tjb, fnb, nullptr, dom, dt, b0, b1);
-      for (std::size_t q = b0; q < b1; ++q) {
-        const std::size_t k = compact ? a.touching[q] : q;
-        a.spring[k] = sb[q - b0];
-        a.f_out[k] = fb[q - b0];
-        a.ti_out[k] = tib[q - b0];
-        a.tj_out[k] = tjb[q - b0];
-        a.fn_out[k] = fnb[q - b0];
-        touching += fnb[q - b0] > 0;
-      }
-    }
-    touching_total += touching;
-  }
-  return touching_total;
+// Rolling-friction torques of a touching pair, added to the pair's torques on i and j.
+inline void add_rolling(const World& w, std::uint32_t i, std::uint32_t j, double fn, Vec3& ti, Vec3& tj) {
+  const Particles& p = w.p;
+  const PairParams& pp = w.materials.pair(p.mat[i], p.mat[j]);
+  if (pp.rolling == RollingModel::None) return;
+  const Vec3 dx = w.domain.min_image(p.x[i] - p.x[j]);
+  const double d = norm(dx), delta = p.r[i] + p.r[j] - d;
+  ContactGeom g;
+  g.arm_i = p.r[i] - 0.5 * delta;
+  g.arm_j = p.r[j] - 0.5 * delta;
+  g.r_star = p.r[i] * p.r[j] / (p.r[i] + p.r[j]);
+  g.w_i = p.w[i];
+  g.w_j = p.w[j];
+  rolling_cdt(pp, fn, g, true, ti, tj);
 }
 
 }  // namespace
+
+// One chunk of particles [p0, p1) and the pairs listed in their rows. Forces start from
+// gravity; each pair adds to i and, when j is in this chunk too, to j, in pair order, so a
+// chunk is summed the same way whichever thread takes it. A pair whose j lies in a later chunk
+// leaves its j side in pf/ptj for the finishing pass. When few of the pairs touched at the
+// last evaluation (a pour, a sparse bed) the touching ones are selected first and only they go
+// through the force kernel; otherwise it runs over all listed pairs (those that do not touch
+// get delta = 0 and zero output). Both give the same numbers. Returns the pairs that touch.
+template <bool Periodic>
+std::size_t Stepper::chunk_forces(std::size_t c, bool compact) {
+  Particles& p = w_.p;
+  const MaterialTable& mt = w_.materials;
+  const std::uint32_t p0 = chunk_[c], p1 = chunk_[c + 1];
+  const std::size_t k0 = pairs.row[p0], k1 = pairs.row[p1];
+  Vec3* f = p.f.data();
+  Vec3* t = p.t.data();
+  for (std::uint32_t i = p0; i < p1; ++i) {
+    f[i] = w_.gravity * p.m[i];
+    t[i] = Vec3{};
+  }
+  const std::uint32_t* pi = pairs.i.data();
+  const std::uint32_t* pj = pairs.j.data();
+  std::size_t end = k1;
+  if (compact) {
+    end = select_touching<Periodic>(p.x.data(), p.r.data(), pi, pj, pairs.spring.data(), pf.data(), ptj.data(),
+                                    pfn.data(), touching_.data(), touching_i_.data(), touching_j_.data(), w_.domain,
+                                    k0, k1);
+    pi = touching_i_.data();
+    pj = touching_j_.data();
+  }
+  const bool rolling = mt.any_rolling();
+  constexpr std::size_t B = 256;  // pairs per block: the buffers stay in L1
+  Vec3 sb[B], fb[B], tib[B], tjb[B];
+  double fnb[B];
+  std::size_t touching = 0;
+  for (std::size_t b0 = k0; b0 < end; b0 += B) {
+    const std::size_t b1 = std::min(end, b0 + B);
+    if (compact)
+      pair_range<Periodic, true>(p.x.data(), p.v.data(), p.w.data(), p.r.data(), p.m.data(), p.mat.data(), pi, pj,
+                                 pairs.spring.data(), &mt.pair(0, 0), mt.size(), sb, fb, tib, tjb, fnb,
+                                 touching_.data(), w_.domain, w_.dt, b0, b1);
+    else
+      pair_range<Periodic, false>(p.x.data(), p.v.data(), p.w.data(), p.r.data(), p.m.data(), p.mat.data(), pi, pj,
+                                  pairs.spring.data(), &mt.pair(0, 0), mt.size(), sb, fb, tib, tjb, fnb, nullptr,
+                                  w_.domain, w_.dt, b0, b1);
+    for (std::size_t q = b0; q < b1; ++q) {
+      const std::size_t o = q - b0;
+      const std::size_t k = compact ? touching_[q] : q;
+      const std::uint32_t i = pi[q], j = pj[q];
+      pairs.spring[k] = sb[o];
+      pfn[k] = fnb[o];
+      touching += fnb[o] > 0;
+      Vec3 ti = tib[o], tj = tjb[o];
+      if (rolling && fnb[o] > 0) add_rolling(w_, i, j, fnb[o], ti, tj);
+      f[i] += fb[o];
+      t[i] += ti;
+      if (j < p1) {
+        f[j] -= fb[o];
+        t[j] += tj;
+      } else {
+        pf[k] = fb[o];
+        ptj[k] = tj;
+      }
+    }
+  }
+  for (std::uint32_t i = p0; i < p1; ++i)
+    if (wc.row[i] != wc.row[i + 1]) wall_forces_of(i, f[i], t[i]);
+  return touching;
+}
 
 void Stepper::compute_forces(double kick) {
   Particles& p = w_.p;
   const std::size_t n = p.size();
   const double dt = w_.dt;
-  const MaterialTable& mt = w_.materials;
-  const PairKernelArgs args{p.x.data(), p.v.data(), p.w.data(), p.r.data(), p.m.data(), p.mat.data(),
-                            pairs.i.data(), pairs.j.data(), pairs.spring.data(), &mt.pair(0, 0), mt.size(),
-                            pf.data(), pti.data(), ptj.data(), pfn.data(), touching_.data(),
-                            touching_i_.data(), touching_j_.data()};
-  // selecting the touching pairs first pays when fewer than about a quarter touch (measured:
-  // a pour's early steps 1.4x faster; a dense bed at 40-60 % is faster without it)
-  const bool compact = touching_last_ < pairs.size() / 4;
-  touching_last_ = w_.domain.any_periodic() ? pair_kernel<true>(args, w_.domain, dt, pairs.size(), compact)
-                                            : pair_kernel<false>(args, w_.domain, dt, pairs.size(), compact);
-  if (mt.any_rolling()) {
-#pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-      if (pfn[k] <= 0) continue;
-      const std::uint32_t i = pairs.i[k], j = pairs.j[k];
-      const PairParams& pp = mt.pair(p.mat[i], p.mat[j]);
-      if (pp.rolling == RollingModel::None) continue;
-      Vec3 dx = w_.domain.min_image(p.x[i] - p.x[j]);
-      const double d = norm(dx), delta = p.r[i] + p.r[j] - d;
-      ContactGeom g;
-      g.arm_i = p.r[i] - 0.5 * delta;
-      g.arm_j = p.r[j] - 0.5 * delta;
-      g.r_star = p.r[i] * p.r[j] / (p.r[i] + p.r[j]);
-      g.w_i = p.w[i];
-      g.w_j = p.w[j];
-      rolling_cdt(pp, pfn[k], g, true, pti[k], ptj[k]);
-    }
-  }
-
+  if (chunk_.empty() || chunk_.back() != n) balance_work();
   const bool bonded = w_.bonds.size() > 0;
   if (bonded)
     bonds_broken_last_step = update_bonds(w_.bonds, bond_index, p, w_.domain, dt, bond_f, bond_ta, bond_tb);
-  const Vec3 gravity = w_.gravity;
+  // selecting the touching pairs first pays when fewer than about a quarter touch (measured:
+  // a pour's early steps 1.4x faster; a dense bed at 40-60 % is faster without it)
+  const bool compact = touching_last_ < pairs.size() / 4;
+  const bool periodic = w_.domain.any_periodic();
+  const std::size_t chunks = chunk_.size() - 1;
   const double alpha = w_.local_damping;
-  if (work_.size() != n + 1) balance_work();
-#pragma omp parallel
+  std::size_t touching = 0;
+  const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
+  balance_threads(nt);
+#pragma omp parallel num_threads(nt) reduction(+ : touching)
   {
-    // contiguous ranges of equal work (contacts, wall entries, bonds), not of equal particle
-    // count: a settled pile and the particles still falling above it cost very differently
-    const std::size_t nt = omp_get_num_threads(), th = omp_get_thread_num();
-    const std::uint64_t total = work_[n];
-    const std::size_t i0 = std::lower_bound(work_.begin(), work_.end(), total * th / nt) - work_.begin();
-    const std::size_t i1 = th + 1 == nt ? n : std::lower_bound(work_.begin(), work_.end(), total * (th + 1) / nt) - work_.begin();
-  for (std::size_t i = i0; i < std::min(i1, n); ++i) {
-    Vec3 f = gravity * p.m[i];
-    Vec3 t;
-    for (std::uint32_t k = pairs.row[i]; k < pairs.row[i + 1]; ++k) {
-      f += pf[k];
-      t += pti[k];
-    }
-    for (std::uint32_t q = pairs.in_row[i]; q < pairs.in_row[i + 1]; ++q) {
-      const std::uint32_t k = pairs.in_pair[q];
-      f -= pf[k];
-      t += ptj[k];
-    }
-    if (wc.row[i] != wc.row[i + 1]) wall_forces_of(static_cast<std::uint32_t>(i), f, t);
-    if (bonded)
-      for (std::uint32_t q = bond_index.row[i]; q < bond_index.row[i + 1]; ++q) {
-        const std::int32_t e = bond_index.entry[q];
-        const std::size_t k = static_cast<std::size_t>(std::abs(e) - 1);
-        if (e > 0) {
-          f += bond_f[k];
-          t += bond_ta[k];
-        } else {
-          f -= bond_f[k];
-          t += bond_tb[k];
+    // each thread takes a contiguous run of chunks, the particles it also integrates in
+    // step(): their data stay in that core's cache (a chunk taken by whichever thread is free
+    // made two threads 1.4x slower than one here). The runs follow the measured speed of the
+    // threads; who sums a chunk never changes the result.
+    const std::size_t th = omp_get_thread_num();
+    const double t0 = omp_get_wtime();
+    for (std::size_t c = split_[th]; c < split_[th + 1]; ++c)
+      touching += periodic ? chunk_forces<true>(c, compact) : chunk_forces<false>(c, compact);
+    thread_time_[th] += omp_get_wtime() - t0;
+#pragma omp barrier
+    // every chunk's own sums and its pairs' j sides for later chunks are complete
+    const auto [i0, i1] = owned(th, nt);
+    for (std::size_t i = i0; i < i1; ++i) {
+      Vec3 f = p.f[i], t = p.t[i];
+      for (std::uint32_t q = cross_row_[i]; q < cross_row_[i + 1]; ++q) {
+        const std::uint32_t k = cross_pair_[q];
+        f -= pf[k];
+        t += ptj[k];
+      }
+      if (bonded)
+        for (std::uint32_t q = bond_index.row[i]; q < bond_index.row[i + 1]; ++q) {
+          const std::int32_t e = bond_index.entry[q];
+          const std::size_t k = static_cast<std::size_t>(std::abs(e) - 1);
+          if (e > 0) {
+            f += bond_f[k];
+            t += bond_ta[k];
+          } else {
+            f -= bond_f[k];
+            t += bond_tb[k];
+          }
+        }
+      if (alpha > 0) {
+        for (int a = 0; a < 3; ++a) {
+          const double sv = p.v[i][a] > 0 ? 1.0 : (p.v[i][a] < 0 ? -1.0 : 0.0);
+          f[a] -= alpha * std::fabs(f[a]) * sv;
+          const double sw = p.w[i][a] > 0 ? 1.0 : (p.w[i][a] < 0 ? -1.0 : 0.0);
+          t[a] -= alpha * std::fabs(t[a]) * sw;
         }
       }
-    if (alpha > 0) {
-      for (int a = 0; a < 3; ++a) {
-        const double sv = p.v[i][a] > 0 ? 1.0 : (p.v[i][a] < 0 ? -1.0 : 0.0);
-        f[a] -= alpha * std::fabs(f[a]) * sv;
-        const double sw = p.w[i][a] > 0 ? 1.0 : (p.w[i][a] < 0 ? -1.0 : 0.0);
-        t[a] -= alpha * std::fabs(t[a]) * sw;
+      p.f[i] = f;
+      p.t[i] = t;
+      if (kick > 0) {  // second half of velocity Verlet, fused to save a pass over the particles
+        p.v[i] += f * (kick * p.inv_m[i]);
+        p.w[i] += t * (kick * p.inv_i[i]);
       }
     }
-    p.f[i] = f;
-    p.t[i] = t;
-    if (kick > 0) {  // second half of velocity Verlet, fused to save a pass over the particles
-      p.v[i] += f * (kick * p.inv_m[i]);
-      p.w[i] += t * (kick * p.inv_i[i]);
-    }
   }
-  }
+  touching_last_ = touching;
 
   for (Wall& wall : w_.walls) {
     wall.force = Vec3{};
@@ -494,12 +558,15 @@ void Stepper::step() {
   const double dt = w_.dt, h = 0.5 * dt;
   // first half kick and drift, with the largest displacement since the last rebuild
   double m2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : m2)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.v[i] += p.f[i] * (h * p.inv_m[i]);
-    p.w[i] += p.t[i] * (h * p.inv_i[i]);
-    p.x[i] += p.v[i] * dt;
-    m2 = std::max(m2, norm2(p.x[i] - x_ref[i]));
+#pragma omp parallel reduction(max : m2)
+  {
+    const auto [i0, i1] = owned(omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t i = i0; i < i1; ++i) {
+      p.v[i] += p.f[i] * (h * p.inv_m[i]);
+      p.w[i] += p.t[i] * (h * p.inv_i[i]);
+      p.x[i] += p.v[i] * dt;
+      m2 = std::max(m2, norm2(p.x[i] - x_ref[i]));
+    }
   }
   for (Wall& wall : w_.walls) {
     wall.advance(dt);

@@ -1,8 +1,10 @@
 // Velocity-Verlet stepper: neighbour update -> contact forces -> wall forces -> integrate ->
-// servo controllers. Forces are computed per pair into contiguous arrays and gathered per
-// particle, so results are identical for any thread count.
+// servo controllers. Particles are split into chunks of equal work whose count depends on the
+// particle count alone; each chunk sums its own pairs in pair order, and the pairs that reach
+// into a later chunk are added afterwards, so results are identical for any thread count.
 #pragma once
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "emdem/neighbor/neighbor_list.hpp"
@@ -46,8 +48,9 @@ class Stepper {
   WallContacts wc;
   std::vector<Vec3> x_ref;
   double wall_travel = 0;
-  // Per-pair results of the last force evaluation.
-  std::vector<Vec3> pf, pti, ptj;
+  // Per-pair results of the last force evaluation: elastic normal force of every pair (0 when
+  // not touching); force on i and torque on j only for pairs whose j is in a later chunk.
+  std::vector<Vec3> pf, ptj;
   std::vector<double> pfn;
   // Bonds: slot lookup (rebuilt with the neighbour list) and per-bond results.
   BondIndex bond_index;
@@ -60,14 +63,25 @@ class Stepper {
   void build_wall_contacts(const std::vector<std::uint32_t>& perm, std::size_t old_n);
   void wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t);
   void compute_extent();
-  void balance_work();
+  void balance_work();  // chunk ranges and the cross-chunk pair lists
+  // particles of thread t of nt: the chunks it sums, also the ones it integrates
+  std::pair<std::size_t, std::size_t> owned(std::size_t t, std::size_t nt) const;
+  static constexpr std::size_t kChunks = 32, kChunkMin = 512;
+  void balance_threads(std::size_t nt);  // runs of chunks per thread, from measured speed
+  template <bool Periodic>
+  std::size_t chunk_forces(std::size_t c, bool compact);
   void reset_pair_results();  // per-pair force records sized to the pair list, zeroed
   World& w_;
   CellGrid grid_;
   double extent_ = 0;  // farthest domain corner from any wall axis (rotation travel)
   std::int64_t rebuilds_ = 0;
   std::size_t lost_ = 0;
-  std::vector<std::uint64_t> work_;  // prefix sums of per-particle gather work, for thread ranges
+  std::vector<std::uint32_t> chunk_;  // chunk c holds particles [chunk_[c], chunk_[c + 1])
+  // per particle j: the pairs (i in an earlier chunk, j), in pair order (CSR)
+  std::vector<std::uint32_t> cross_row_, cross_pair_;
+  std::vector<std::size_t> split_;   // thread t sums chunks [split_[t], split_[t + 1])
+  std::vector<double> thread_time_;  // seconds each thread spent on its chunks since the last balance
+  int timed_steps_ = 0;
   // per step: the listed pairs that touch (pair index, particles), compacted per thread block
   std::vector<std::uint32_t> touching_, touching_i_, touching_j_;
   std::size_t touching_last_ = 0;  // pairs that touched at the last force evaluation
