@@ -24,6 +24,9 @@ void Stepper::balance_work() {
     chunk_[c] = static_cast<std::uint32_t>(std::lower_bound(work.begin(), work.end(), work[n] * c / chunks) -
                                            work.begin());
   chunk_[chunks] = static_cast<std::uint32_t>(n);
+  // after a rebuild the chunks cover about the same places: their last touching counts stay
+  // a good guess (only the choice of kernel path depends on it, never a result)
+  if (chunk_touching_.size() != chunks) chunk_touching_.assign(chunks, 0);
   // pairs whose j lies in a later chunk than i: their j side is added after every chunk is done
   std::vector<std::uint32_t> end_of(n);
   for (std::size_t c = 0; c < chunks; ++c)
@@ -409,13 +412,17 @@ inline void add_rolling(const World& w, std::uint32_t i, std::uint32_t j, double
 // leaves its j side in pf/ptj for the finishing pass. When few of the pairs touched at the
 // last evaluation (a pour, a sparse bed) the touching ones are selected first and only they go
 // through the force kernel; otherwise it runs over all listed pairs (those that do not touch
-// get delta = 0 and zero output). Both give the same numbers. Returns the pairs that touch.
+// get delta = 0 and zero output). Both give the same numbers.
 template <bool Periodic>
-std::size_t Stepper::chunk_forces(std::size_t c, bool compact) {
+void Stepper::chunk_forces(std::size_t c) {
   Particles& p = w_.p;
   const MaterialTable& mt = w_.materials;
   const std::uint32_t p0 = chunk_[c], p1 = chunk_[c + 1];
   const std::size_t k0 = pairs.row[p0], k1 = pairs.row[p1];
+  // selecting the touching pairs first pays when fewer than about half of them touched at the
+  // last evaluation (measured: the pour 1.2x faster than with a quarter; a dense bed with 63 %
+  // touching 1.1x slower with selection)
+  const bool compact = 2 * chunk_touching_[c] < k1 - k0;
   Vec3* f = p.f.data();
   Vec3* t = p.t.data();
   for (std::uint32_t i = p0; i < p1; ++i) {
@@ -469,7 +476,7 @@ std::size_t Stepper::chunk_forces(std::size_t c, bool compact) {
   }
   for (std::uint32_t i = p0; i < p1; ++i)
     if (wc.row[i] != wc.row[i + 1]) wall_forces_of(i, f[i], t[i]);
-  return touching;
+  chunk_touching_[c] = touching;
 }
 
 void Stepper::compute_forces(double kick) {
@@ -480,16 +487,11 @@ void Stepper::compute_forces(double kick) {
   const bool bonded = w_.bonds.size() > 0;
   if (bonded)
     bonds_broken_last_step = update_bonds(w_.bonds, bond_index, p, w_.domain, dt, bond_f, bond_ta, bond_tb);
-  // selecting the touching pairs first pays when fewer than about a quarter touch (measured:
-  // a pour's early steps 1.4x faster; a dense bed at 40-60 % is faster without it)
-  const bool compact = touching_last_ < pairs.size() / 4;
   const bool periodic = w_.domain.any_periodic();
-  const std::size_t chunks = chunk_.size() - 1;
   const double alpha = w_.local_damping;
-  std::size_t touching = 0;
   const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
   balance_threads(nt);
-#pragma omp parallel num_threads(nt) reduction(+ : touching)
+#pragma omp parallel num_threads(nt)
   {
     // each thread takes a contiguous run of chunks, the particles it also integrates in
     // step(): their data stay in that core's cache (a chunk taken by whichever thread is free
@@ -498,7 +500,7 @@ void Stepper::compute_forces(double kick) {
     const std::size_t th = omp_get_thread_num();
     const double t0 = omp_get_wtime();
     for (std::size_t c = split_[th]; c < split_[th + 1]; ++c)
-      touching += periodic ? chunk_forces<true>(c, compact) : chunk_forces<false>(c, compact);
+      periodic ? chunk_forces<true>(c) : chunk_forces<false>(c);
     thread_time_[th] += omp_get_wtime() - t0;
 #pragma omp barrier
     // every chunk's own sums and its pairs' j sides for later chunks are complete
@@ -538,7 +540,6 @@ void Stepper::compute_forces(double kick) {
       }
     }
   }
-  touching_last_ = touching;
 
   for (Wall& wall : w_.walls) {
     wall.force = Vec3{};
@@ -554,7 +555,6 @@ void Stepper::compute_forces(double kick) {
 
 void Stepper::step() {
   Particles& p = w_.p;
-  const std::size_t n = p.size();
   const double dt = w_.dt, h = 0.5 * dt;
   // first half kick and drift, with the largest displacement since the last rebuild
   double m2 = 0;

@@ -69,7 +69,7 @@ class Stepper {
   static constexpr std::size_t kChunks = 32, kChunkMin = 512;
   void balance_threads(std::size_t nt);  // runs of chunks per thread, from measured speed
   template <bool Periodic>
-  std::size_t chunk_forces(std::size_t c, bool compact);
+  void chunk_forces(std::size_t c);  // forces of chunk c, its touching count kept
   void reset_pair_results();  // per-pair force records sized to the pair list, zeroed
   World& w_;
   CellGrid grid_;
@@ -84,7 +84,7 @@ class Stepper {
   int timed_steps_ = 0;
   // per step: the listed pairs that touch (pair index, particles), compacted per thread block
   std::vector<std::uint32_t> touching_, touching_i_, touching_j_;
-  std::size_t touching_last_ = 0;  // pairs that touched at the last force evaluation
+  std::vector<std::size_t> chunk_touching_;  // per chunk: pairs that touched at the last evaluation
 };
 
 }  // namespace emdem
