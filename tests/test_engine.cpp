@@ -50,17 +50,17 @@ std::string periodic_gas(int n_side, double L, std::uint64_t seed) {
 }
 
 // Small poured bed with walls, a servo lid and rolling friction: exercises every code path.
-std::string poured_bed(int count) {
-  return std::string("[simulation]\nsteps = 1\ndt_fraction = 0.2\nseed = 3\nskin = 1e-4\n[domain]\nmin = [0, 0, 0]\nmax = [0.01, 0.01, 0.03]\n") +
+std::string poured_bed(int count, const std::string& width = "0.01") {
+  return std::string("[simulation]\nsteps = 1\ndt_fraction = 0.2\nseed = 3\nskin = 1e-4\n[domain]\nmin = [0, 0, 0]\nmax = [") + width + ", " + width + ", 0.03]\n" +
          kMat +
          "[[particles]]\nsource = \"insert\"\ncount = " + std::to_string(count) +
-         "\nmaterial = \"m\"\nregion = { type = \"box\", min = [0, 0, 0], max = [0.01, 0.01, 0.02] }\n"
+         "\nmaterial = \"m\"\nregion = { type = \"box\", min = [0, 0, 0], max = [" + width + ", " + width + ", 0.02] }\n"
          "diameter = { type = \"uniform\", min = \"0.8 mm\", max = \"1.2 mm\" }\nvelocity = [0.1, 0, -0.2]\n"
          "[[walls]]\nname = \"floor\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\n"
          "[[walls]]\nname = \"x0\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0, 0]\nnormal = [1, 0, 0]\n"
-         "[[walls]]\nname = \"x1\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0.01, 0, 0]\nnormal = [-1, 0, 0]\n"
+         "[[walls]]\nname = \"x1\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [" + width + ", 0, 0]\nnormal = [-1, 0, 0]\n"
          "[[walls]]\nname = \"y0\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0, 0]\nnormal = [0, 1, 0]\n"
-         "[[walls]]\nname = \"y1\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0.01, 0]\nnormal = [0, -1, 0]\n"
+         "[[walls]]\nname = \"y1\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, " + width + ", 0]\nnormal = [0, -1, 0]\n"
          "[[walls]]\nname = \"lid\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0, 0.025]\nnormal = [0, 0, -1]\n"
          "motion = { type = \"servo\", target_force = \"0.01 N\", gain = 0.05, max_speed = \"0.2 m/s\" }\n";
 }
@@ -135,6 +135,25 @@ TEST(Engine, ThreadCountDoesNotChangeResults) {
   omp_set_num_threads(saved);
   EXPECT_GT(a.s->pair_contacts(), 50u);
   EXPECT_EQ(state_by_id(a), state_by_id(b));  // bit-identical: forces are gathered in a fixed order
+}
+
+// 3,000 particles: five force chunks, pairs reaching across chunks, sparse chunks (touching
+// pairs selected first) and dense ones, and uneven thread runs with three threads.
+TEST(Engine, ThreadCountDoesNotChangeResultsAcrossChunks) {
+  const int saved = omp_get_max_threads();
+  std::vector<std::vector<double>> states;
+  std::size_t contacts = 0;
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    Sim s(poured_bed(3000, "0.02"));
+    s.step(3000);
+    contacts = s.s->pair_contacts();
+    states.push_back(state_by_id(s));
+  }
+  omp_set_num_threads(saved);
+  EXPECT_GT(contacts, 1000u);
+  EXPECT_EQ(states[0], states[1]);
+  EXPECT_EQ(states[0], states[2]);
 }
 
 TEST(Engine, RestartIsBitIdentical) {

@@ -128,11 +128,11 @@ void CellGrid::neighbours(int c, std::vector<int>& out) const {
             n[a] = (n[a] + nc_[a]) % nc_[a];
           }
         }
-        if (ok) out.push_back((n[2] * nc_[1] + n[1]) * nc_[0] + n[0]);
+        if (!ok) continue;
+        const int nb = (n[2] * nc_[1] + n[1]) * nc_[0] + n[0];
+        // the particles of a cell of lower Morton rank all come before those of c
+        if (rank_[nb] >= rank_[c]) out.push_back(nb);
       }
-  // in Morton rank, the order of the cells' particle ranges after bin()
-  std::sort(out.begin(), out.end(), [&](int a, int b) { return rank_[a] < rank_[b]; });
-  out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 
 void build_pairs(const CellGrid& grid, const Particles& p, const Domain& d, double skin, PairList& out) {
@@ -156,7 +156,7 @@ void build_pairs(const CellGrid& grid, const Particles& p, const Domain& d, doub
       if (mine == n) mine = i;
       const int c = grid.cell_of(p.x[i]);
       if (c != last) {
-        grid.neighbours(c, nb);  // in particle order: each row's partners come out increasing
+        grid.neighbours(c, nb);
         last = c;
       }
       const std::size_t before = buf.size();
@@ -167,6 +167,7 @@ void build_pairs(const CellGrid& grid, const Particles& p, const Domain& d, doub
           const double cut = p.r[i] + p.r[j] + skin;
           if (norm2(dx) < cut * cut) buf.push_back(j);
         }
+      std::sort(buf.begin() + before, buf.end());  // rows increasing in j (a few entries)
       out.row[i + 1] = static_cast<std::uint32_t>(buf.size() - before);
     }
   }

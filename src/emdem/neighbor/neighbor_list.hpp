@@ -33,8 +33,8 @@ class CellGrid {
   // After the particles are in sorted order: fill cell ranges.
   void bin(const std::vector<Vec3>& x);
   int cell_of(const Vec3& x) const;
-  // Unique neighbour cells (including c itself) of cell c, in Morton rank: the order of their
-  // particle ranges once bin() has run.
+  // Unique neighbour cells (including c itself) of cell c whose Morton rank is not below c's:
+  // once bin() has run, the cells that can hold a particle after one of c's, in no order.
   void neighbours(int c, std::vector<int>& out) const;
   std::uint32_t start(int c) const { return start_[c]; }
   std::uint32_t end(int c) const { return end_[c]; }

@@ -43,45 +43,6 @@ void Stepper::balance_work() {
       if (pairs.j[k] >= end_of[i]) cross_pair_[fill[pairs.j[k]]++] = k;
 }
 
-std::pair<std::size_t, std::size_t> Stepper::owned(std::size_t t, std::size_t nt) const {
-  const std::size_t n = w_.p.size();
-  if (chunk_.empty() || chunk_.back() != n) return {n * t / nt, n * (t + 1) / nt};
-  if (split_.size() == nt + 1) return {chunk_[split_[t]], chunk_[split_[t + 1]]};
-  const std::size_t k = chunk_.size() - 1;
-  return {chunk_[k * t / nt], chunk_[k * (t + 1) / nt]};
-}
-
-void Stepper::balance_threads(std::size_t nt) {
-  const std::size_t chunks = chunk_.size() - 1;
-  if (split_.size() != nt + 1 || split_.back() != chunks) {
-    split_.resize(nt + 1);
-    for (std::size_t t = 0; t <= nt; ++t) split_[t] = chunks * t / nt;
-    thread_time_.assign(nt, 0.0);
-    timed_steps_ = 0;
-    return;
-  }
-  if (++timed_steps_ < 16) return;
-  // chunks per second of each thread over the last evaluations; move each boundary halfway to
-  // where equal finishing times would put it (cores of a shared machine differ in speed, and
-  // chunks in cost)
-  std::vector<double> speed(nt);
-  double total = 0;
-  for (std::size_t t = 0; t < nt; ++t) {
-    speed[t] = (split_[t + 1] - split_[t] + 0.5) / std::max(thread_time_[t], 1e-9);
-    total += speed[t];
-  }
-  double at = 0;
-  for (std::size_t t = 1; t < nt; ++t) {
-    at += chunks * speed[t - 1] / total;
-    const double moved = 0.5 * (split_[t] + at);
-    const std::size_t lo = split_[t - 1] + (chunks >= nt ? 1 : 0);
-    split_[t] = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(moved)), lo, chunks);
-  }
-  for (std::size_t t = 1; t < nt; ++t) split_[t] = std::max(split_[t], split_[t - 1]);
-  thread_time_.assign(nt, 0.0);
-  timed_steps_ = 0;
-}
-
 void Stepper::reset_pair_results() {
   touching_.resize(pairs.size());
   touching_i_.resize(pairs.size());
@@ -490,7 +451,8 @@ void Stepper::compute_forces(double kick) {
   const bool periodic = w_.domain.any_periodic();
   const double alpha = w_.local_damping;
   const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
-  balance_threads(nt);
+  chunk_split_.prepare(chunk_.size() - 1, nt);
+  particle_split_.prepare(n, nt);
 #pragma omp parallel num_threads(nt)
   {
     // each thread takes a contiguous run of chunks, the particles it also integrates in
@@ -499,13 +461,14 @@ void Stepper::compute_forces(double kick) {
     // threads; who sums a chunk never changes the result.
     const std::size_t th = omp_get_thread_num();
     const double t0 = omp_get_wtime();
-    for (std::size_t c = split_[th]; c < split_[th + 1]; ++c)
+    for (std::size_t c = chunk_split_.begin(th); c < chunk_split_.end(th); ++c)
       periodic ? chunk_forces<true>(c) : chunk_forces<false>(c);
-    thread_time_[th] += omp_get_wtime() - t0;
+    const double t1 = omp_get_wtime();
+    chunk_split_.add(th, t1 - t0);
 #pragma omp barrier
-    // every chunk's own sums and its pairs' j sides for later chunks are complete
-    const auto [i0, i1] = owned(th, nt);
-    for (std::size_t i = i0; i < i1; ++i) {
+    // every chunk's own sums and its pairs' j sides for later chunks are complete; particle
+    // ranges apart from the chunks' (equal in work, not in particles: a pour's falling part)
+    for (std::size_t i = particle_split_.begin(th); i < particle_split_.end(th); ++i) {
       Vec3 f = p.f[i], t = p.t[i];
       for (std::uint32_t q = cross_row_[i]; q < cross_row_[i + 1]; ++q) {
         const std::uint32_t k = cross_pair_[q];
@@ -539,6 +502,7 @@ void Stepper::compute_forces(double kick) {
         p.w[i] += t * (kick * p.inv_i[i]);
       }
     }
+    particle_split_.add(th, omp_get_wtime() - t1);
   }
 
   for (Wall& wall : w_.walls) {
@@ -558,15 +522,19 @@ void Stepper::step() {
   const double dt = w_.dt, h = 0.5 * dt;
   // first half kick and drift, with the largest displacement since the last rebuild
   double m2 = 0;
-#pragma omp parallel reduction(max : m2)
+  const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
+  particle_split_.prepare(p.size(), nt);
+#pragma omp parallel num_threads(nt) reduction(max : m2)
   {
-    const auto [i0, i1] = owned(omp_get_thread_num(), omp_get_num_threads());
-    for (std::size_t i = i0; i < i1; ++i) {
+    const std::size_t th = omp_get_thread_num();
+    const double t0 = omp_get_wtime();
+    for (std::size_t i = particle_split_.begin(th); i < particle_split_.end(th); ++i) {
       p.v[i] += p.f[i] * (h * p.inv_m[i]);
       p.w[i] += p.t[i] * (h * p.inv_i[i]);
       p.x[i] += p.v[i] * dt;
       m2 = std::max(m2, norm2(p.x[i] - x_ref[i]));
     }
+    particle_split_.add(th, omp_get_wtime() - t0);
   }
   for (Wall& wall : w_.walls) {
     wall.advance(dt);

@@ -4,10 +4,10 @@
 // into a later chunk are added afterwards, so results are identical for any thread count.
 #pragma once
 #include <cstdint>
-#include <utility>
 #include <vector>
 
 #include "emdem/neighbor/neighbor_list.hpp"
+#include "emdem/solver/thread_split.hpp"
 #include "emdem/solver/world.hpp"
 
 namespace emdem {
@@ -64,10 +64,7 @@ class Stepper {
   void wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t);
   void compute_extent();
   void balance_work();  // chunk ranges and the cross-chunk pair lists
-  // particles of thread t of nt: the chunks it sums, also the ones it integrates
-  std::pair<std::size_t, std::size_t> owned(std::size_t t, std::size_t nt) const;
   static constexpr std::size_t kChunks = 32, kChunkMin = 512;
-  void balance_threads(std::size_t nt);  // runs of chunks per thread, from measured speed
   template <bool Periodic>
   void chunk_forces(std::size_t c);  // forces of chunk c, its touching count kept
   void reset_pair_results();  // per-pair force records sized to the pair list, zeroed
@@ -79,9 +76,8 @@ class Stepper {
   std::vector<std::uint32_t> chunk_;  // chunk c holds particles [chunk_[c], chunk_[c + 1])
   // per particle j: the pairs (i in an earlier chunk, j), in pair order (CSR)
   std::vector<std::uint32_t> cross_row_, cross_pair_;
-  std::vector<std::size_t> split_;   // thread t sums chunks [split_[t], split_[t + 1])
-  std::vector<double> thread_time_;  // seconds each thread spent on its chunks since the last balance
-  int timed_steps_ = 0;
+  // which thread takes which chunks and which particles (integration, finishing pass)
+  ThreadSplit chunk_split_, particle_split_;
   // per step: the listed pairs that touch (pair index, particles), compacted per thread block
   std::vector<std::uint32_t> touching_, touching_i_, touching_j_;
   std::vector<std::size_t> chunk_touching_;  // per chunk: pairs that touched at the last evaluation
