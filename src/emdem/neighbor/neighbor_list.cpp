@@ -10,13 +10,7 @@
 
 namespace emdem {
 
-void PairList::build_transpose(std::size_t n) {
-  in_row.assign(n + 1, 0);
-  for (std::uint32_t jj : j) ++in_row[jj + 1];
-  for (std::size_t k = 0; k < n; ++k) in_row[k + 1] += in_row[k];
-  in_pair.resize(j.size());
-  std::vector<std::uint32_t> fill(in_row.begin(), in_row.end() - 1);
-  for (std::uint32_t pr = 0; pr < j.size(); ++pr) in_pair[fill[j[pr]]++] = pr;
+void PairList::fill_first(std::size_t n) {
   i.resize(j.size());
   for (std::size_t a = 0; a < n; ++a)
     for (std::uint32_t k = row[a]; k < row[a + 1]; ++k) i[k] = static_cast<std::uint32_t>(a);
@@ -179,7 +173,7 @@ void build_pairs(const CellGrid& grid, const Particles& p, const Domain& d, doub
       std::copy(bufs[static_cast<std::size_t>(t)].begin(), bufs[static_cast<std::size_t>(t)].end(),
                 out.j.begin() + out.row[first[static_cast<std::size_t>(t)]]);
   out.spring.assign(out.j.size(), Vec3{});
-  out.build_transpose(n);
+  out.fill_first(n);
 }
 
 void transfer_history(const PairList& old, const std::vector<std::uint32_t>& perm, std::size_t old_n,

@@ -1,8 +1,7 @@
 // Cell-grid neighbour search with a Verlet skin. Particles are sorted by cell at every
 // rebuild (neighbours near in memory); the half pair list is stored row by row (pairs (i, j)
-// with j > i) with its transpose, so forces can be gathered per particle without atomics and
-// the result does not depend on the thread count. Tangential history lives in the list and
-// is carried across rebuilds.
+// with j > i, partners increasing), so the stepper can sum forces in pair order without
+// atomics. Tangential history lives in the list and is carried across rebuilds.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -16,10 +15,9 @@ struct PairList {
   std::vector<std::uint32_t> row{0};  // size n+1: pairs of i are [row[i], row[i+1])
   std::vector<std::uint32_t> j;       // partner slot, j > i
   std::vector<Vec3> spring;           // tangential displacement of i relative to j
-  std::vector<std::uint32_t> in_row{0}, in_pair;  // transpose: pairs where slot k is the j side
   std::vector<std::uint32_t> i;       // first slot of each pair (derived from row)
   std::size_t size() const { return j.size(); }
-  void build_transpose(std::size_t n);  // fills in_row, in_pair and i
+  void fill_first(std::size_t n);  // fills i from row
 };
 
 class CellGrid {

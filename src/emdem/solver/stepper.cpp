@@ -105,7 +105,7 @@ void Stepper::rebuild() {
 }
 
 void Stepper::restore_derived() {
-  pairs.build_transpose(w_.p.size());
+  pairs.fill_first(w_.p.size());
   if (w_.bonds.size()) bond_index.build(w_.bonds, w_.p);
   balance_work();
   reset_pair_results();
