@@ -278,15 +278,23 @@ namespace {
 // Every array a restrict-qualified parameter: GCC only then trusts that the gathers of
 // particle data do not alias the stores of results.
 // Compact: over touching[q0, q1) with their particles pi[q], pj[q]; otherwise over the listed
-// pairs k = q themselves. Outputs (spring, force, torques, elastic normal force) go to block
-// buffers at q - q0; the caller copies them to the pairs: stores through the pair index would
-// stop the vectoriser.
+// pairs k = q themselves. Outputs (spring, force, torques, elastic normal force) go to a block
+// at q - q0, one array per component (plain vector stores, no interleaving); the caller adds
+// them to the particles: stores through the pair index would stop the vectoriser.
+constexpr std::size_t kBlock = 256;  // pairs per block: the block stays in L1
+struct PairBlock {
+  double sx[kBlock], sy[kBlock], sz[kBlock];      // tangential spring
+  double fx[kBlock], fy[kBlock], fz[kBlock];      // force on i
+  double tix[kBlock], tiy[kBlock], tiz[kBlock];   // torque on i
+  double tjx[kBlock], tjy[kBlock], tjz[kBlock];   // torque on j
+  double fn[kBlock];                              // elastic normal force
+};
+
 template <bool Periodic, bool Compact>
 void pair_range(const Vec3* __restrict x, const Vec3* __restrict v, const Vec3* __restrict w,
                 const double* __restrict r, const double* __restrict m, const int* __restrict mat,
                 const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj, const Vec3* __restrict spring_in,
-                const PairParams* __restrict table, int nm, Vec3* __restrict spring, Vec3* __restrict f_out,
-                Vec3* __restrict ti_out, Vec3* __restrict tj_out, double* __restrict fn_out,
+                const PairParams* __restrict table, int nm, PairBlock* __restrict out_b,
                 const std::uint32_t* __restrict touching, const Domain& dom, double dt, std::size_t q0, std::size_t q1) {
 #pragma GCC ivdep
   for (std::size_t q = q0; q < q1; ++q) {
@@ -310,12 +318,11 @@ void pair_range(const Vec3* __restrict x, const Vec3* __restrict v, const Vec3* 
     g.v_rel = (v[i] + cross(w[i], g.n * (-g.arm_i))) - (v[j] + cross(w[j], g.n * g.arm_j));
     Vec3 s{spring_in[k].x, spring_in[k].y, spring_in[k].z};
     const ContactOut out = hertz_mindlin(table[mat[i] * nm + mat[j]], g, dt, s);
-    // component stores: aggregate copies stop GCC's vectoriser
-    spring[o].x = s.x; spring[o].y = s.y; spring[o].z = s.z;
-    f_out[o].x = out.force.x; f_out[o].y = out.force.y; f_out[o].z = out.force.z;
-    ti_out[o].x = out.torque_i.x; ti_out[o].y = out.torque_i.y; ti_out[o].z = out.torque_i.z;
-    tj_out[o].x = out.torque_j.x; tj_out[o].y = out.torque_j.y; tj_out[o].z = out.torque_j.z;
-    fn_out[o] = out.fn_elastic;
+    out_b->sx[o] = s.x; out_b->sy[o] = s.y; out_b->sz[o] = s.z;
+    out_b->fx[o] = out.force.x; out_b->fy[o] = out.force.y; out_b->fz[o] = out.force.z;
+    out_b->tix[o] = out.torque_i.x; out_b->tiy[o] = out.torque_i.y; out_b->tiz[o] = out.torque_i.z;
+    out_b->tjx[o] = out.torque_j.x; out_b->tjy[o] = out.torque_j.y; out_b->tjz[o] = out.torque_j.z;
+    out_b->fn[o] = out.fn_elastic;
   }
 }
 
@@ -401,36 +408,36 @@ void Stepper::chunk_forces(std::size_t c) {
     pj = touching_j_.data();
   }
   const bool rolling = mt.any_rolling();
-  constexpr std::size_t B = 256;  // pairs per block: the buffers stay in L1
-  Vec3 sb[B], fb[B], tib[B], tjb[B];
-  double fnb[B];
+  PairBlock blk;
   std::size_t touching = 0;
-  for (std::size_t b0 = k0; b0 < end; b0 += B) {
-    const std::size_t b1 = std::min(end, b0 + B);
+  for (std::size_t b0 = k0; b0 < end; b0 += kBlock) {
+    const std::size_t b1 = std::min(end, b0 + kBlock);
     if (compact)
       pair_range<Periodic, true>(p.x.data(), p.v.data(), p.w.data(), p.r.data(), p.m.data(), p.mat.data(), pi, pj,
-                                 pairs.spring.data(), &mt.pair(0, 0), mt.size(), sb, fb, tib, tjb, fnb,
-                                 touching_.data(), w_.domain, w_.dt, b0, b1);
+                                 pairs.spring.data(), &mt.pair(0, 0), mt.size(), &blk, touching_.data(), w_.domain,
+                                 w_.dt, b0, b1);
     else
       pair_range<Periodic, false>(p.x.data(), p.v.data(), p.w.data(), p.r.data(), p.m.data(), p.mat.data(), pi, pj,
-                                  pairs.spring.data(), &mt.pair(0, 0), mt.size(), sb, fb, tib, tjb, fnb, nullptr,
-                                  w_.domain, w_.dt, b0, b1);
+                                  pairs.spring.data(), &mt.pair(0, 0), mt.size(), &blk, nullptr, w_.domain, w_.dt,
+                                  b0, b1);
     for (std::size_t q = b0; q < b1; ++q) {
       const std::size_t o = q - b0;
       const std::size_t k = compact ? touching_[q] : q;
       const std::uint32_t i = pi[q], j = pj[q];
-      pairs.spring[k] = sb[o];
-      pfn[k] = fnb[o];
-      touching += fnb[o] > 0;
-      Vec3 ti = tib[o], tj = tjb[o];
-      if (rolling && fnb[o] > 0) add_rolling(w_, i, j, fnb[o], ti, tj);
-      f[i] += fb[o];
+      pairs.spring[k] = Vec3{blk.sx[o], blk.sy[o], blk.sz[o]};
+      const double fn = blk.fn[o];
+      pfn[k] = fn;
+      touching += fn > 0;
+      const Vec3 fk{blk.fx[o], blk.fy[o], blk.fz[o]};
+      Vec3 ti{blk.tix[o], blk.tiy[o], blk.tiz[o]}, tj{blk.tjx[o], blk.tjy[o], blk.tjz[o]};
+      if (rolling && fn > 0) add_rolling(w_, i, j, fn, ti, tj);
+      f[i] += fk;
       t[i] += ti;
       if (j < p1) {
-        f[j] -= fb[o];
+        f[j] -= fk;
         t[j] += tj;
       } else {
-        pf[k] = fb[o];
+        pf[k] = fk;
         ptj[k] = tj;
       }
     }
