@@ -10,7 +10,7 @@
 
 namespace emdem {
 
-void Stepper::balance_work() {
+void Stepper::build_chunks() {
   const std::size_t n = w_.p.size();
   std::vector<std::uint64_t> work(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i)
@@ -97,7 +97,7 @@ void Stepper::rebuild() {
   build_wall_contacts(perm, old_n);
 
   if (w_.bonds.size()) bond_index.build(w_.bonds, p);
-  balance_work();
+  build_chunks();
   x_ref = p.x;
   wall_travel = 0;
   reset_pair_results();
@@ -107,7 +107,7 @@ void Stepper::rebuild() {
 void Stepper::restore_derived() {
   pairs.fill_first(w_.p.size());
   if (w_.bonds.size()) bond_index.build(w_.bonds, w_.p);
-  balance_work();
+  build_chunks();
   reset_pair_results();
   wc.force.assign(wc.size(), Vec3{});
   wc.point.assign(wc.size(), Vec3{});
@@ -451,7 +451,7 @@ void Stepper::compute_forces(double kick) {
   Particles& p = w_.p;
   const std::size_t n = p.size();
   const double dt = w_.dt;
-  if (chunk_.empty() || chunk_.back() != n) balance_work();
+  if (chunk_.empty() || chunk_.back() != n) build_chunks();
   const bool bonded = w_.bonds.size() > 0;
   if (bonded)
     bonds_broken_last_step = update_bonds(w_.bonds, bond_index, p, w_.domain, dt, bond_f, bond_ta, bond_tb);

@@ -63,7 +63,7 @@ class Stepper {
   void build_wall_contacts(const std::vector<std::uint32_t>& perm, std::size_t old_n);
   void wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t);
   void compute_extent();
-  void balance_work();  // chunk ranges and the cross-chunk pair lists
+  void build_chunks();  // chunk ranges (equal work) and the cross-chunk pair lists
   static constexpr std::size_t kChunks = 32, kChunkMin = 512;
   template <bool Periodic>
   void chunk_forces(std::size_t c);  // forces of chunk c, its touching count kept
@@ -78,7 +78,7 @@ class Stepper {
   std::vector<std::uint32_t> cross_row_, cross_pair_;
   // which thread takes which chunks and which particles (integration, finishing pass)
   ThreadSplit chunk_split_, particle_split_;
-  // per step: the listed pairs that touch (pair index, particles), compacted per thread block
+  // per step: the listed pairs that touch (pair index, particles), compacted per chunk
   std::vector<std::uint32_t> touching_, touching_i_, touching_j_;
   std::vector<std::size_t> chunk_touching_;  // per chunk: pairs that touched at the last evaluation
 };
