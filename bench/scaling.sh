@@ -4,7 +4,9 @@
 # peak memory per particle of emdem and of LIGGGHTS (1 rank) on the 20k bed.
 # BEDS=emdem (default): the 5k, 20k and 80k beds are built by emdem's own insertion and
 # settling (bench/build_bed.sh, cached in $BED_CACHE, about 7 min the first time), 320k and 1M
-# are 4 and 12 tiles of the 80k one. BEDS=tiles: tiles of bench/data/bed_settled.data.
+# are 4 and 12 tiles of the 80k one unless $BED_CACHE already holds a bed of that size built
+# directly (bench/build_bed.sh 322560 $BED_CACHE/bed_322560.csv: about 15 min on 2 cores; 1M
+# about 45 min). BEDS=tiles: tiles of bench/data/bed_settled.data.
 # Usage: bench/scaling.sh [STEPS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,7 +22,7 @@ mkdir -p "$cache"
 for n in 5000 20160 80640 322560 1008000; do
   if [ "$beds" = emdem ]; then
     base=$n
-    [ "$n" -gt 80640 ] && base=80640
+    [ "$n" -gt 80640 ] && [ ! -f "$cache/bed_$n.csv" ] && base=80640
     [ -f "$cache/bed_$base.csv" ] || bench/build_bed.sh "$base" "$cache/bed_$base.csv" 2 2>/dev/null
     if [ "$n" = "$base" ]; then
       cp "$cache/bed_$base.csv" "$tmp/bed.csv"
