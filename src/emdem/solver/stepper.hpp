@@ -64,7 +64,7 @@ class Stepper {
   void wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t);
   void compute_extent();
   void build_chunks();  // chunk ranges (equal work) and the cross-chunk pair lists
-  static constexpr std::size_t kChunks = 32, kChunkMin = 512;
+  static constexpr std::size_t kChunks = 64, kChunkMin = 512;
   template <bool Periodic>
   void chunk_forces(std::size_t c);  // forces of chunk c, its touching count kept
   void reset_pair_results();  // per-pair force records sized to the pair list, zeroed
