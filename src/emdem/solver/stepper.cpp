@@ -326,15 +326,17 @@ void pair_range(const Vec3* __restrict x, const Vec3* __restrict v, const Vec3* 
   }
 }
 
-// The listed pairs [k0, k1) that touch, in order, written to touching[k0...]; returns their
-// count. A pair that does not touch gets zero spring and zero output here (it has separated,
-// or has not met yet), so the force kernel runs over touching pairs only.
+// The listed pairs [k0, k1) (rows of the particles before p1) that touch, in order, written to
+// touching[k0...]; returns their end. A pair that does not touch gets zero spring and elastic
+// force here (it has separated, or has not met yet), and zero j-side record when j >= p1, so
+// the force kernel runs over touching pairs only.
 template <bool Periodic>
 std::size_t select_touching(const Vec3* __restrict x, const double* __restrict r, const std::uint32_t* __restrict pi,
                             const std::uint32_t* __restrict pj, Vec3* __restrict spring, Vec3* __restrict f_out,
                             Vec3* __restrict tj_out, double* __restrict fn_out,
                             std::uint32_t* __restrict touching, std::uint32_t* __restrict ti,
-                            std::uint32_t* __restrict tj, const Domain& dom, std::size_t k0, std::size_t k1) {
+                            std::uint32_t* __restrict tj, const Domain& dom, std::size_t k0, std::size_t k1,
+                            std::uint32_t p1) {
   std::size_t c = k0;
   for (std::size_t k = k0; k < k1; ++k) {
     const std::uint32_t i = pi[k], j = pj[k];
@@ -348,9 +350,11 @@ std::size_t select_touching(const Vec3* __restrict x, const double* __restrict r
     c += t;
     if (!t) {
       spring[k] = Vec3{};
-      f_out[k] = Vec3{};
-      tj_out[k] = Vec3{};
       fn_out[k] = 0;
+      if (j >= p1) {
+        f_out[k] = Vec3{};
+        tj_out[k] = Vec3{};
+      }
     }
   }
   return c;
@@ -403,7 +407,7 @@ void Stepper::chunk_forces(std::size_t c) {
   if (compact) {
     end = select_touching<Periodic>(p.x.data(), p.r.data(), pi, pj, pairs.spring.data(), pf.data(), ptj.data(),
                                     pfn.data(), touching_.data(), touching_i_.data(), touching_j_.data(), w_.domain,
-                                    k0, k1);
+                                    k0, k1, p1);
     pi = touching_i_.data();
     pj = touching_j_.data();
   }

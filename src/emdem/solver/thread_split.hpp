@@ -24,18 +24,20 @@ class ThreadSplit {
       return;
     }
     if (++calls_ < 16) return;
-    std::vector<double> speed(nt);
+    // speeds (units per second) in place of the times: no allocation on the stepping path
     double total = 0;
     for (std::size_t t = 0; t < nt; ++t) {
-      speed[t] = (static_cast<double>(at_[t + 1] - at_[t]) + 0.5) / std::max(time_[t], 1e-9);
-      total += speed[t];
+      time_[t] = (static_cast<double>(at_[t + 1] - at_[t]) + 0.5) / std::max(time_[t], 1e-9);
+      total += time_[t];
     }
+    // every thread keeps at least one unit when there are enough
+    const std::size_t keep = units >= nt ? 1 : 0;
     double to = 0;
     for (std::size_t t = 1; t < nt; ++t) {
-      to += static_cast<double>(units) * speed[t - 1] / total;
+      to += static_cast<double>(units) * time_[t - 1] / total;
       const double moved = 0.5 * (static_cast<double>(at_[t]) + to);
-      const std::size_t lo = at_[t - 1] + (units >= nt ? 1 : 0);
-      at_[t] = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(moved)), lo, units);
+      at_[t] = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(moved)), at_[t - 1] + keep,
+                                       units - keep * (nt - t));
     }
     time_.assign(nt, 0.0);
     calls_ = 0;
