@@ -15,6 +15,8 @@ scripts/build.sh >/dev/null 2>&1
 side=$(awk -v n="$n" 'BEGIN{printf "%.6g", 60 * sqrt(n / 20160.0)}')
 inner=$(awk -v s="$side" 'BEGIN{print s - 1}')
 d=$(mktemp -d)
+# the bench bed's material and interaction blocks, from its own case file (one source)
+physics=$(sed -n '/^\[\[materials\]\]/,/^friction/p' bench/cases/bed_static.toml)
 walls=""
 for w in "x0|[0, 0, 0]|[1, 0, 0]" "x1|[\"$side mm\", 0, 0]|[-1, 0, 0]" "y0|[0, 0, 0]|[0, 1, 0]" \
          "y1|[0, \"$side mm\", 0]|[0, -1, 0]" "z0|[0, 0, 0]|[0, 0, 1]"; do
@@ -34,16 +36,7 @@ local_damping = 0.3
 min = [0, 0, 0]
 max = ["$side mm", "$side mm", "150 mm"]
 
-[[materials]]
-name = "bead"
-youngs_modulus = "1e8 Pa"
-poisson_ratio = 0.3
-density = "2500 kg/m^3"
-
-[[interactions]]
-materials = ["bead", "bead"]
-restitution = 0.5
-friction = 0.5
+$physics
 
 [[particles]]
 source = "insert"
