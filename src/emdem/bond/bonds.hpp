@@ -7,9 +7,9 @@
 // Bonds act in parallel with the Hertz-Mindlin contact of the two fragments.
 #pragma once
 #include <cstdint>
-#include <utility>
 #include <vector>
 
+#include "emdem/bond/cluster.hpp"
 #include "emdem/core/particles.hpp"
 #include "emdem/domain/domain.hpp"
 
@@ -46,7 +46,6 @@ struct Bonds {
 // overlap. `first` is the slot of the cluster's first fragment, `count` its fragments. With
 // `pairs` (fragment indices within the cluster, e.g. Voro-Pack cells sharing a face) exactly
 // those are bonded instead, touching or not.
-using FragmentPairs = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
 void form_cluster_bonds(const Particles& p, std::size_t first, std::size_t count, std::uint16_t param_index,
                         const BondParams& bp, Bonds& bonds, const FragmentPairs* pairs = nullptr);
 

@@ -78,13 +78,13 @@ std::vector<Fragment> read_cluster_csv(const std::string& path, double scale) {
   return out;
 }
 
-std::vector<std::pair<std::uint32_t, std::uint32_t>> read_fragment_pairs_csv(const std::string& path, std::size_t count) {
+FragmentPairs read_fragment_pairs_csv(const std::string& path, std::size_t count) {
   std::ifstream f(path);
   if (!f) throw Error(path, "cannot open the bond pairs file", "check the path (relative to the case file)");
   std::string line;
   std::getline(f, line);
   if (line.rfind("i,j", 0) != 0) throw Error(path + ":1", "header must be i,j", "write the pairs as emdem pack does (OUT_bonds.csv)");
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  FragmentPairs out;
   int ln = 1;
   while (std::getline(f, line)) {
     ++ln;

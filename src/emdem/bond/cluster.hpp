@@ -28,9 +28,12 @@ std::vector<Fragment> fill_mesh(const Mesh& mesh, double frag, const std::string
 double winding_number(const Mesh& mesh, const Vec3& p);
 // Fragments from a CSV file x,y,z,radius (relative to the cluster centre), lengths scaled.
 std::vector<Fragment> read_cluster_csv(const std::string& path, double length_scale);
+// Pairs of fragments of one cluster by their index in it (i < j), e.g. Voro-Pack cells that
+// share a face.
+using FragmentPairs = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
 // Bond pairs from a CSV file i,j (0-based rows of the cluster file; emdem pack's OUT_bonds.csv),
 // each checked against the fragment count.
-std::vector<std::pair<std::uint32_t, std::uint32_t>> read_fragment_pairs_csv(const std::string& path, std::size_t count);
+FragmentPairs read_fragment_pairs_csv(const std::string& path, std::size_t count);
 // Radius of the sphere about the centre that holds every fragment.
 double bounding_radius(const std::vector<Fragment>& t);
 // Uniformly random rotation (a unit quaternion, Shoemake) applied to v.

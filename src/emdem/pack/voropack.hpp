@@ -45,7 +45,7 @@ struct VoroPackResult {
   std::vector<Fragment> fragments;   // centres relative to the shell's centre
   // Pairs of fragments (indices, first < second) whose cells share a face, not across the
   // periodic boundary: the bonds of a bonded-cell grain.
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> neighbours;
+  FragmentPairs neighbours;
   std::vector<VoroPackStep> convergence;
   bool converged = false;
   std::size_t sampled = 0;           // generators in the box
