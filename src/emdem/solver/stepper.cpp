@@ -36,19 +36,23 @@ void Stepper::build_chunks() {
     for (std::uint32_t k = pairs.row[i]; k < pairs.row[i + 1]; ++k)
       if (pairs.j[k] >= end_of[i]) ++cross_row_[pairs.j[k] + 1];
   for (std::size_t i = 0; i < n; ++i) cross_row_[i + 1] += cross_row_[i];
-  cross_pair_.resize(cross_row_[n]);
+  // each cross pair's j side goes to its slot in j order, read in sequence by the finishing pass
+  cross_slot_.assign(pairs.size(), 0);
   std::vector<std::uint32_t> fill(cross_row_.begin(), cross_row_.end() - 1);
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t k = pairs.row[i]; k < pairs.row[i + 1]; ++k)
-      if (pairs.j[k] >= end_of[i]) cross_pair_[fill[pairs.j[k]]++] = k;
+      if (pairs.j[k] >= end_of[i]) cross_slot_[k] = fill[pairs.j[k]]++;
+  cross_side_.assign(cross_row_[n], CrossSide{});
+  // the data one force evaluation walks through (particles about 180 B, listed pairs 44 B)
+  // against half of a 32 MB last-level cache: below it, prefetching j only cost instructions
+  // (5k and 20k beds 1.05-1.1x slower with it, 80k and 320k faster)
+  prefetch_j_ = n * 180 + pairs.size() * 44 > (16u << 20);
 }
 
 void Stepper::reset_pair_results() {
   touching_.resize(pairs.size());
   touching_i_.resize(pairs.size());
   touching_j_.resize(pairs.size());
-  pf.assign(pairs.size(), Vec3{});
-  ptj.assign(pairs.size(), Vec3{});
   pfn.assign(pairs.size(), 0.0);
 }
 
@@ -332,8 +336,9 @@ void pair_range(const Vec3* __restrict x, const Vec3* __restrict v, const Vec3* 
 // the force kernel runs over touching pairs only.
 template <bool Periodic>
 std::size_t select_touching(const Vec3* __restrict x, const double* __restrict r, const std::uint32_t* __restrict pi,
-                            const std::uint32_t* __restrict pj, Vec3* __restrict spring, Vec3* __restrict f_out,
-                            Vec3* __restrict tj_out, double* __restrict fn_out,
+                            const std::uint32_t* __restrict pj, Vec3* __restrict spring,
+                            const std::uint32_t* __restrict cross_slot, CrossSide* __restrict cross_side,
+                            double* __restrict fn_out,
                             std::uint32_t* __restrict touching, std::uint32_t* __restrict ti,
                             std::uint32_t* __restrict tj, const Domain& dom, std::size_t k0, std::size_t k1,
                             std::uint32_t p1) {
@@ -351,10 +356,7 @@ std::size_t select_touching(const Vec3* __restrict x, const double* __restrict r
     if (!t) {
       spring[k] = Vec3{};
       fn_out[k] = 0;
-      if (j >= p1) {
-        f_out[k] = Vec3{};
-        tj_out[k] = Vec3{};
-      }
+      if (j >= p1) cross_side[cross_slot[k]] = CrossSide{};
     }
   }
   return c;
@@ -381,7 +383,7 @@ inline void add_rolling(const World& w, std::uint32_t i, std::uint32_t j, double
 // One chunk of particles [p0, p1) and the pairs listed in their rows. Forces start from
 // gravity; each pair adds to i and, when j is in this chunk too, to j, in pair order, so a
 // chunk is summed the same way whichever thread takes it. A pair whose j lies in a later chunk
-// leaves its j side in pf/ptj for the finishing pass. When few of the pairs touched at the
+// leaves its j side in cross_side_ for the finishing pass. When few of the pairs touched at the
 // last evaluation (a pour, a sparse bed) the touching ones are selected first and only they go
 // through the force kernel; otherwise it runs over all listed pairs (those that do not touch
 // get delta = 0 and zero output). Both give the same numbers.
@@ -405,8 +407,8 @@ void Stepper::chunk_forces(std::size_t c) {
   const std::uint32_t* pj = pairs.j.data();
   std::size_t end = k1;
   if (compact) {
-    end = select_touching<Periodic>(p.x.data(), p.r.data(), pi, pj, pairs.spring.data(), pf.data(), ptj.data(),
-                                    pfn.data(), touching_.data(), touching_i_.data(), touching_j_.data(), w_.domain,
+    end = select_touching<Periodic>(p.x.data(), p.r.data(), pi, pj, pairs.spring.data(), cross_slot_.data(),
+                                    cross_side_.data(), pfn.data(), touching_.data(), touching_i_.data(), touching_j_.data(), w_.domain,
                                     k0, k1, p1);
     pi = touching_i_.data();
     pj = touching_j_.data();
@@ -416,6 +418,25 @@ void Stepper::chunk_forces(std::size_t c) {
   std::size_t touching = 0;
   for (std::size_t b0 = k0; b0 < end; b0 += kBlock) {
     const std::size_t b1 = std::min(end, b0 + kBlock);
+    // beyond the last-level cache the j particles of the next block are fetched while this
+    // one is computed: j runs ahead of the particles in order, and each first visit of a j
+    // waited for memory (bench/RESULTS.md, run 10)
+    if (prefetch_j_)
+      for (std::size_t q = b1, e1 = std::min(end, b1 + kBlock); q < e1; ++q) {
+        const std::uint32_t j = pj[q];
+        __builtin_prefetch(&p.x[j]);
+        __builtin_prefetch(&p.v[j]);
+        __builtin_prefetch(&p.w[j]);
+        __builtin_prefetch(&p.r[j]);
+        __builtin_prefetch(&p.m[j]);
+        __builtin_prefetch(&p.mat[j]);
+        if (j < p1) {
+          __builtin_prefetch(&f[j], 1);
+          __builtin_prefetch(&t[j], 1);
+        } else {
+          __builtin_prefetch(&cross_side_[cross_slot_[compact ? touching_[q] : q]], 1);
+        }
+      }
     if (compact)
       pair_range<Periodic, true>(p.x.data(), p.v.data(), p.w.data(), p.r.data(), p.m.data(), p.mat.data(), pi, pj,
                                  pairs.spring.data(), &mt.pair(0, 0), mt.size(), &blk, touching_.data(), w_.domain,
@@ -441,8 +462,7 @@ void Stepper::chunk_forces(std::size_t c) {
         f[j] -= fk;
         t[j] += tj;
       } else {
-        pf[k] = fk;
-        ptj[k] = tj;
+        cross_side_[cross_slot_[k]] = CrossSide{fk, tj};
       }
     }
   }
@@ -482,9 +502,8 @@ void Stepper::compute_forces(double kick) {
     for (std::size_t i = particle_split_.begin(th); i < particle_split_.end(th); ++i) {
       Vec3 f = p.f[i], t = p.t[i];
       for (std::uint32_t q = cross_row_[i]; q < cross_row_[i + 1]; ++q) {
-        const std::uint32_t k = cross_pair_[q];
-        f -= pf[k];
-        t += ptj[k];
+        f -= cross_side_[q].f;
+        t += cross_side_[q].tj;
       }
       if (bonded)
         for (std::uint32_t q = bond_index.row[i]; q < bond_index.row[i + 1]; ++q) {

@@ -25,6 +25,10 @@ struct WallContacts {
   std::size_t size() const { return wall.size(); }
 };
 
+struct CrossSide {
+  Vec3 f, tj;
+};
+
 class Stepper {
  public:
   explicit Stepper(World& w) : w_(w) {}
@@ -48,9 +52,7 @@ class Stepper {
   WallContacts wc;
   std::vector<Vec3> x_ref;
   double wall_travel = 0;
-  // Per-pair results of the last force evaluation: elastic normal force of every pair (0 when
-  // not touching); force on i and torque on j only for pairs whose j is in a later chunk.
-  std::vector<Vec3> pf, ptj;
+  // Elastic normal force of every listed pair at the last force evaluation (0 when not touching).
   std::vector<double> pfn;
   // Bonds: slot lookup (rebuilt with the neighbour list) and per-bond results.
   BondIndex bond_index;
@@ -67,15 +69,18 @@ class Stepper {
   static constexpr std::size_t kChunks = 64, kChunkMin = 512;
   template <bool Periodic>
   void chunk_forces(std::size_t c);  // forces of chunk c, its touching count kept
-  void reset_pair_results();  // per-pair force records sized to the pair list, zeroed
+  void reset_pair_results();  // per-pair records (touching selection, normal force) sized to the pair list
   World& w_;
   CellGrid grid_;
   double extent_ = 0;  // farthest domain corner from any wall axis (rotation travel)
   std::int64_t rebuilds_ = 0;
   std::size_t lost_ = 0;
   std::vector<std::uint32_t> chunk_;  // chunk c holds particles [chunk_[c], chunk_[c + 1])
-  // per particle j: the pairs (i in an earlier chunk, j), in pair order (CSR)
-  std::vector<std::uint32_t> cross_row_, cross_pair_;
+  // pairs (i in an earlier chunk, j): their j sides (force on i, torque on j) of the last
+  // evaluation grouped by j (CSR cross_row_, in pair order), and each listed pair's slot there
+  std::vector<std::uint32_t> cross_row_, cross_slot_;
+  std::vector<CrossSide> cross_side_;
+  bool prefetch_j_ = false;  // the force pass prefetches j particles (data beyond the caches)
   // which thread takes which chunks and which particles (integration, finishing pass)
   ThreadSplit chunk_split_, particle_split_;
   // per step: the listed pairs that touch (pair index, particles), compacted per chunk
