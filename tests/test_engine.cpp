@@ -11,6 +11,7 @@
 #include "emdem/core/rng.hpp"
 #include "emdem/io/output.hpp"
 #include "emdem/io/particle_files.hpp"
+#include "emdem/neighbor/neighbor_list.hpp"
 #include "helpers_sim.hpp"
 
 using namespace emdem;
@@ -122,6 +123,49 @@ TEST(Periodic, ContactAcrossTheBoundary) {
   EXPECT_EQ(s.s->pair_contacts(), 1u);
   const std::size_t a = s.slot(1);
   EXPECT_GT(s.p().f[a].x, 0);  // pushed in +x, away from its image neighbour at x = -0.00095
+}
+
+// The cell-grid half list holds exactly the pairs closer than r_i + r_j + skin that an
+// all-pairs search finds (minimum image on periodic axes), each once with j > i and rows
+// increasing: random polydisperse spheres in a box of 6 x 7 x 8 cells (inner cells, faces,
+// edges, corners), with no, one and two periodic axes.
+TEST(Neighbours, HalfListMatchesAllPairs) {
+  for (int case_ = 0; case_ < 3; ++case_) {
+    Domain d;
+    d.lo = {0, 0, 0};
+    d.hi = {0.06, 0.07, 0.08};
+    d.periodic = {case_ >= 1, case_ >= 2, false};
+    Rng rng(40 + case_);
+    Particles p;
+    const std::size_t n = 3000;
+    double rmax = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double r = 0.002 + 0.002 * rng.uniform();
+      rmax = std::max(rmax, r);
+      p.add(static_cast<std::int64_t>(k), {d.hi.x * rng.uniform(), d.hi.y * rng.uniform(), d.hi.z * rng.uniform()}, r,
+            2500, 0);
+    }
+    const double skin = 0.001;
+    CellGrid grid;
+    grid.setup(d, 2 * rmax + skin, n);
+    p.permute(grid.sort_order(p.x));
+    grid.bin(p.x);
+    PairList list;
+    build_pairs(grid, p, d, skin, list);
+    std::size_t expected = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      std::vector<std::uint32_t> want;
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const double cut = p.r[i] + p.r[j] + skin;
+        if (norm2(d.min_image(p.x[i] - p.x[j])) < cut * cut) want.push_back(static_cast<std::uint32_t>(j));
+      }
+      const std::vector<std::uint32_t> got(list.j.begin() + list.row[i], list.j.begin() + list.row[i + 1]);
+      ASSERT_EQ(got, want) << "row " << i << ", periodic axes " << case_;
+      expected += want.size();
+    }
+    EXPECT_EQ(list.size(), expected);
+    EXPECT_GT(expected, 3 * n);  // dense enough that every kind of cell holds pairs
+  }
 }
 
 TEST(Engine, ThreadCountDoesNotChangeResults) {

@@ -63,15 +63,23 @@ void CellGrid::setup(const Domain& d, double cell, std::size_t n_particles) {
   }
   start_.assign(nc, 0);
   end_.assign(nc, 0);
+  int k = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) stencil_[k++] = (dz * nc_[1] + dy) * nc_[0] + dx;
 }
 
-int CellGrid::cell_of(const Vec3& x) const {
-  int c[3];
+int CellGrid::cell_of(const Vec3& x, int c[3]) const {
   for (int a = 0; a < 3; ++a) {
     c[a] = static_cast<int>(std::floor((x[a] - dom_.lo[a]) * inv_[a]));
     c[a] = std::clamp(c[a], 0, nc_[a] - 1);
   }
   return (c[2] * nc_[1] + c[1]) * nc_[0] + c[0];
+}
+
+int CellGrid::cell_of(const Vec3& x) const {
+  int c[3];
+  return cell_of(x, c);
 }
 
 std::vector<std::uint32_t> CellGrid::sort_order(const std::vector<Vec3>& x) const {
@@ -99,10 +107,15 @@ void CellGrid::bin(const std::vector<Vec3>& x) {
   }
 }
 
-void CellGrid::neighbours(int c, std::vector<int>& out) const {
+void CellGrid::neighbours(int c, const int cc[3], std::vector<int>& out) const {
   out.clear();
-  const int cx = c % nc_[0], cy = (c / nc_[0]) % nc_[1], cz = c / (nc_[0] * nc_[1]);
-  const int cc[3] = {cx, cy, cz};
+  // the particles of a cell of lower Morton rank all come before those of c
+  const std::uint32_t own = rank_[c];
+  if (cc[0] > 0 && cc[1] > 0 && cc[2] > 0 && cc[0] < nc_[0] - 1 && cc[1] < nc_[1] - 1 && cc[2] < nc_[2] - 1) {
+    for (int k = 0; k < 27; ++k)  // inner cell: its 27 cells are distinct and need no wrap
+      if (rank_[c + stencil_[k]] >= own) out.push_back(c + stencil_[k]);
+    return;
+  }
   int lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
     lo[a] = -1; hi[a] = 1;
@@ -124,8 +137,7 @@ void CellGrid::neighbours(int c, std::vector<int>& out) const {
         }
         if (!ok) continue;
         const int nb = (n[2] * nc_[1] + n[1]) * nc_[0] + n[0];
-        // the particles of a cell of lower Morton rank all come before those of c
-        if (rank_[nb] >= rank_[c]) out.push_back(nb);
+        if (rank_[nb] >= own) out.push_back(nb);
       }
 }
 
@@ -133,45 +145,45 @@ void build_pairs(const CellGrid& grid, const Particles& p, const Domain& d, doub
   const std::size_t n = p.size();
   const bool per = d.any_periodic();
   out.row.assign(n + 1, 0);
-  // one buffer per thread for its contiguous block of particles (a static schedule), joined
-  // after the count: no allocation per particle
-  const int maxt = omp_get_max_threads();
-  std::vector<std::vector<std::uint32_t>> bufs(static_cast<std::size_t>(maxt));
-  std::vector<std::size_t> first(static_cast<std::size_t>(maxt), n);
+  // blocks of particles handed to whichever thread is free, each into its own buffer, joined
+  // after the count: a pour's settled part has many times the pairs per particle of its
+  // falling part, and equal particle counts per thread left one thread waiting
+  constexpr std::size_t kBlock = 256;
+  const std::size_t nb_blocks = (n + kBlock - 1) / kBlock;
+  std::vector<std::vector<std::uint32_t>> bufs(nb_blocks);
 #pragma omp parallel
   {
-    // over particles (not cells): empty cells cost nothing and threads get equal particle counts
-    auto& buf = bufs[static_cast<std::size_t>(omp_get_thread_num())];
-    std::size_t& mine = first[static_cast<std::size_t>(omp_get_thread_num())];
     std::vector<int> nb;
-    int last = -1;
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (mine == n) mine = i;
-      const int c = grid.cell_of(p.x[i]);
-      if (c != last) {
-        grid.neighbours(c, nb);
-        last = c;
-      }
-      const std::size_t before = buf.size();
-      for (int c2 : nb)
-        for (std::uint32_t j = std::max<std::uint32_t>(grid.start(c2), static_cast<std::uint32_t>(i) + 1); j < grid.end(c2); ++j) {
-          Vec3 dx = p.x[i] - p.x[j];
-          if (per) dx = d.min_image(dx);
-          const double cut = p.r[i] + p.r[j] + skin;
-          if (norm2(dx) < cut * cut) buf.push_back(j);
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t b = 0; b < nb_blocks; ++b) {
+      auto& buf = bufs[b];
+      buf.reserve(8 * kBlock);
+      int last = -1;
+      for (std::size_t i = b * kBlock, e = std::min(n, i + kBlock); i < e; ++i) {
+        int cc[3];
+        const int c = grid.cell_of(p.x[i], cc);
+        if (c != last) {
+          grid.neighbours(c, cc, nb);
+          last = c;
         }
-      std::sort(buf.begin() + before, buf.end());  // rows increasing in j (a few entries)
-      out.row[i + 1] = static_cast<std::uint32_t>(buf.size() - before);
+        const std::size_t before = buf.size();
+        for (int c2 : nb)
+          for (std::uint32_t j = std::max<std::uint32_t>(grid.start(c2), static_cast<std::uint32_t>(i) + 1); j < grid.end(c2); ++j) {
+            Vec3 dx = p.x[i] - p.x[j];
+            if (per) dx = d.min_image(dx);
+            const double cut = p.r[i] + p.r[j] + skin;
+            if (norm2(dx) < cut * cut) buf.push_back(j);
+          }
+        std::sort(buf.begin() + before, buf.end());  // rows increasing in j (a few entries)
+        out.row[i + 1] = static_cast<std::uint32_t>(buf.size() - before);
+      }
     }
   }
   for (std::size_t i = 0; i < n; ++i) out.row[i + 1] += out.row[i];
   out.j.resize(out.row[n]);
-#pragma omp parallel for schedule(static, 1)
-  for (int t = 0; t < maxt; ++t)
-    if (first[static_cast<std::size_t>(t)] < n)
-      std::copy(bufs[static_cast<std::size_t>(t)].begin(), bufs[static_cast<std::size_t>(t)].end(),
-                out.j.begin() + out.row[first[static_cast<std::size_t>(t)]]);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < nb_blocks; ++b)
+    std::copy(bufs[b].begin(), bufs[b].end(), out.j.begin() + out.row[b * kBlock]);
   out.spring.assign(out.j.size(), Vec3{});
   out.fill_first(n);
 }

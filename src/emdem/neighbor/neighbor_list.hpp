@@ -31,9 +31,11 @@ class CellGrid {
   // After the particles are in sorted order: fill cell ranges.
   void bin(const std::vector<Vec3>& x);
   int cell_of(const Vec3& x) const;
-  // Unique neighbour cells (including c itself) of cell c whose Morton rank is not below c's:
-  // once bin() has run, the cells that can hold a particle after one of c's, in no order.
-  void neighbours(int c, std::vector<int>& out) const;
+  int cell_of(const Vec3& x, int cc[3]) const;  // also gives the cell's coordinates
+  // Unique neighbour cells (including c itself) of cell c, at coordinates cc, whose Morton
+  // rank is not below c's: once bin() has run, the cells that can hold a particle after one
+  // of c's, in no order.
+  void neighbours(int c, const int cc[3], std::vector<int>& out) const;
   std::uint32_t start(int c) const { return start_[c]; }
   std::uint32_t end(int c) const { return end_[c]; }
   int count() const { return nc_[0] * nc_[1] * nc_[2]; }
@@ -44,6 +46,7 @@ class CellGrid {
   double inv_[3] = {1, 1, 1};
   std::vector<std::uint32_t> start_, end_;
   std::vector<std::uint32_t> rank_, order_;  // cell -> Morton rank, rank -> cell
+  int stencil_[27] = {};                     // index offsets of the 27 cells around an inner cell
 };
 
 // Builds the half list of all pairs closer than r_i + r_j + skin (minimum image on periodic
