@@ -21,17 +21,21 @@ namespace emdem {
 
 namespace fs = std::filesystem;
 
-void atomic_write(const std::string& path, const std::string& content) {
+void atomic_write(const std::string& path, const std::function<void(std::ostream&)>& fill) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f) throw Error(path, "cannot write output file", "check that the output directory is writable");
-    f.write(content.data(), static_cast<std::streamsize>(content.size()));
+    fill(f);
     f.flush();
     if (!f) throw Error(path, "write failed", "check free disk space");
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
     throw Error(path, std::string("cannot rename temporary file: ") + std::strerror(errno), "check permissions");
+}
+
+void atomic_write(const std::string& path, const std::string& content) {
+  atomic_write(path, [&](std::ostream& f) { f.write(content.data(), static_cast<std::streamsize>(content.size())); });
 }
 
 // ---------------------------------------------------------------------------------- series
@@ -391,20 +395,23 @@ namespace {
 // Bump the last character whenever the checkpoint layout changes: an older file is then refused.
 constexpr char kMagic[8] = {'E', 'M', 'D', 'E', 'M', 'C', 'K', '2'};
 
+// Writes straight to the file: building the whole checkpoint in memory first took 2.4-3.2 s
+// for a million spheres (288 MB), against 0.4 s for the write itself.
 struct Out {
-  std::string buf;
+  std::ostream& f;
+  void bytes(const void* p, std::size_t n) { f.write(static_cast<const char*>(p), static_cast<std::streamsize>(n)); }
   template <class T>
   void put(const T& v) {
-    buf.append(reinterpret_cast<const char*>(&v), sizeof(T));
+    bytes(&v, sizeof(T));
   }
   void put(const std::string& s) {
     put<std::uint64_t>(s.size());
-    buf += s;
+    bytes(s.data(), s.size());
   }
   template <class T>
   void put(const std::vector<T>& v) {
     put<std::uint64_t>(v.size());
-    buf.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    bytes(v.data(), v.size() * sizeof(T));
   }
 };
 
@@ -472,13 +479,14 @@ void state(S& io, Case& c, Stepper& s) {
 }  // namespace
 
 void write_checkpoint(const std::string& path, const Case& c, const Stepper& s) {
-  Out o;
-  o.buf.append(kMagic, 8);
-  o.put(c.path);
-  o.put(c.text);
-  auto put = [&](const auto& v) { o.put(v); };
-  state(put, const_cast<Case&>(c), const_cast<Stepper&>(s));
-  atomic_write(path, o.buf);
+  atomic_write(path, [&](std::ostream& f) {
+    Out o{f};
+    o.bytes(kMagic, 8);
+    o.put(c.path);
+    o.put(c.text);
+    auto put = [&](const auto& v) { o.put(v); };
+    state(put, const_cast<Case&>(c), const_cast<Stepper&>(s));
+  });
 }
 
 Case read_checkpoint_case(const std::string& path) {

@@ -2,6 +2,8 @@
 // walls) with ParaView .pvd collections, and binary checkpoints that restart a run exactly.
 #pragma once
 #include <cstdint>
+#include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -12,6 +14,8 @@ namespace emdem {
 
 // Writes `content` to path via a temporary file and rename(): readers never see half a file.
 void atomic_write(const std::string& path, const std::string& content);
+// Same, with the content written by `fill` into the temporary file (no copy in memory).
+void atomic_write(const std::string& path, const std::function<void(std::ostream&)>& fill);
 
 // The particles as CSV x,y,z,radius,material (m; material names), readable by [[particles]]
 // source = "csv": a settled packing reused as the start of another case.
