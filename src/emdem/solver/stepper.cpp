@@ -475,7 +475,6 @@ void Stepper::compute_forces(double kick) {
   Particles& p = w_.p;
   const std::size_t n = p.size();
   const double dt = w_.dt;
-  if (chunk_.empty() || chunk_.back() != n) build_chunks();
   const bool bonded = w_.bonds.size() > 0;
   if (bonded)
     bonds_broken_last_step = update_bonds(w_.bonds, bond_index, p, w_.domain, dt, bond_f, bond_ta, bond_tb);

@@ -38,6 +38,7 @@ class Stepper {
   // Neighbour rebuild now (also used after restoring a checkpoint without a stored list).
   void rebuild();
   // Forces and torques on every particle and wall; with kick > 0 also v += kick f/m (and w).
+  // Needs the neighbour data of setup(), rebuild() or restore_derived() (chunks included).
   void compute_forces(double kick = 0);
 
   std::size_t pair_contacts() const;   // touching particle pairs
