@@ -200,6 +200,26 @@ TEST(Engine, ThreadCountDoesNotChangeResultsAcrossChunks) {
   EXPECT_EQ(states[0], states[2]);
 }
 
+// The force kernel runs over the pairs selected with a margin, kept for several steps: a pair
+// left out must never come into contact before the next selection. Margins from tiny (a new
+// selection nearly every step) to wider than the skin (every listed pair, the kernel over all
+// of them) give the same bits.
+TEST(Engine, SelectionMarginDoesNotChangeResults) {
+  std::vector<std::vector<double>> states;
+  std::vector<std::size_t> contacts;
+  for (double fraction : {0.1, 1e-3, 1e9}) {
+    Sim s(poured_bed(3000, "0.02"));
+    s.s->set_selection_margin(fraction);
+    s.step(3000);
+    contacts.push_back(s.s->pair_contacts());
+    states.push_back(state_by_id(s));
+  }
+  EXPECT_GT(contacts[0], 1000u);
+  EXPECT_EQ(contacts[0], contacts[2]);
+  EXPECT_EQ(states[0], states[2]);
+  EXPECT_EQ(states[1], states[2]);
+}
+
 TEST(Engine, RestartIsBitIdentical) {
   Sim full(poured_bed(300));
   full.step(3000);

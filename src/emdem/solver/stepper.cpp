@@ -24,9 +24,8 @@ void Stepper::build_chunks() {
     chunk_[c] = static_cast<std::uint32_t>(std::lower_bound(work.begin(), work.end(), work[n] * c / chunks) -
                                            work.begin());
   chunk_[chunks] = static_cast<std::uint32_t>(n);
-  // after a rebuild the chunks cover about the same places: their last touching counts stay
-  // a good guess (only the choice of kernel path depends on it, never a result)
-  if (chunk_touching_.size() != chunks) chunk_touching_.assign(chunks, 0);
+  chunk_selected_.assign(chunks, 0);
+  select_ = true;  // a new pair list: no selection of it yet
   // pairs whose j lies in a later chunk than i: their j side is added after every chunk is done
   std::vector<std::uint32_t> end_of(n);
   for (std::size_t c = 0; c < chunks; ++c)
@@ -330,10 +329,11 @@ void pair_range(const Vec3* __restrict x, const Vec3* __restrict v, const Vec3* 
   }
 }
 
-// The listed pairs [k0, k1) (rows of the particles before p1) that touch, in order, written to
-// touching[k0...]; returns their end. A pair that does not touch gets zero spring and elastic
-// force here (it has separated, or has not met yet), and zero j-side record when j >= p1, so
-// the force kernel runs over touching pairs only.
+// The listed pairs [k0, k1) (rows of the particles before p1) closer than `margin` (gap between
+// the surfaces), in order, written to touching[k0...]; returns their end. A pair left out does
+// not touch: it gets zero spring and elastic force here (it has separated, or has not met yet),
+// and zero j-side record when j >= p1, and keeps them until the next selection, so the force
+// kernel runs over the selected pairs only.
 template <bool Periodic>
 std::size_t select_touching(const Vec3* __restrict x, const double* __restrict r, const std::uint32_t* __restrict pi,
                             const std::uint32_t* __restrict pj, Vec3* __restrict spring,
@@ -341,13 +341,13 @@ std::size_t select_touching(const Vec3* __restrict x, const double* __restrict r
                             double* __restrict fn_out,
                             std::uint32_t* __restrict touching, std::uint32_t* __restrict ti,
                             std::uint32_t* __restrict tj, const Domain& dom, std::size_t k0, std::size_t k1,
-                            std::uint32_t p1) {
+                            std::uint32_t p1, double margin) {
   std::size_t c = k0;
   for (std::size_t k = k0; k < k1; ++k) {
     const std::uint32_t i = pi[k], j = pj[k];
     Vec3 dx = x[i] - x[j];
     if constexpr (Periodic) dx = dom.min_image(dx);
-    const double rs = r[i] + r[j];
+    const double rs = r[i] + r[j] + margin;
     const bool t = norm2(dx) < rs * rs;
     touching[c] = static_cast<std::uint32_t>(k);
     ti[c] = i;
@@ -383,20 +383,16 @@ inline void add_rolling(const World& w, std::uint32_t i, std::uint32_t j, double
 // One chunk of particles [p0, p1) and the pairs listed in their rows. Forces start from
 // gravity; each pair adds to i and, when j is in this chunk too, to j, in pair order, so a
 // chunk is summed the same way whichever thread takes it. A pair whose j lies in a later chunk
-// leaves its j side in cross_side_ for the finishing pass. When few of the pairs touched at the
-// last evaluation (a pour, a sparse bed) the touching ones are selected first and only they go
-// through the force kernel; otherwise it runs over all listed pairs (those that do not touch
-// get delta = 0 and zero output). Both give the same numbers.
+// leaves its j side in cross_side_ for the finishing pass. The pairs that may touch before the
+// next selection (closer than the selection margin) are selected when select_ is set, and only
+// they go through the force kernel; when nearly all are selected it runs over all listed pairs
+// instead (those that do not touch get delta = 0 and zero output). Both give the same numbers.
 template <bool Periodic>
 void Stepper::chunk_forces(std::size_t c) {
   Particles& p = w_.p;
   const MaterialTable& mt = w_.materials;
   const std::uint32_t p0 = chunk_[c], p1 = chunk_[c + 1];
   const std::size_t k0 = pairs.row[p0], k1 = pairs.row[p1];
-  // selecting the touching pairs first pays when fewer than about half of them touched at the
-  // last evaluation (measured: the pour 1.2x faster than with a quarter; a dense bed with 63 %
-  // touching 1.1x slower with selection)
-  const bool compact = 2 * chunk_touching_[c] < k1 - k0;
   Vec3* f = p.f.data();
   Vec3* t = p.t.data();
   for (std::uint32_t i = p0; i < p1; ++i) {
@@ -405,17 +401,23 @@ void Stepper::chunk_forces(std::size_t c) {
   }
   const std::uint32_t* pi = pairs.i.data();
   const std::uint32_t* pj = pairs.j.data();
+  if (select_) {
+    chunk_selected_[c] = select_touching<Periodic>(p.x.data(), p.r.data(), pi, pj, pairs.spring.data(),
+                                                   cross_slot_.data(), cross_side_.data(), pfn.data(), touching_.data(),
+                                                   touching_i_.data(), touching_j_.data(), w_.domain, k0, k1, p1,
+                                                   select_margin());
+  }
+  // the selected pairs, unless nearly all are selected: then all listed ones in place (the
+  // kernel reads the pair data in sequence, not through the selection)
+  const bool compact = 10 * (chunk_selected_[c] - k0) < 9 * (k1 - k0);
   std::size_t end = k1;
   if (compact) {
-    end = select_touching<Periodic>(p.x.data(), p.r.data(), pi, pj, pairs.spring.data(), cross_slot_.data(),
-                                    cross_side_.data(), pfn.data(), touching_.data(), touching_i_.data(), touching_j_.data(), w_.domain,
-                                    k0, k1, p1);
+    end = chunk_selected_[c];
     pi = touching_i_.data();
     pj = touching_j_.data();
   }
   const bool rolling = mt.any_rolling();
   PairBlock blk;
-  std::size_t touching = 0;
   for (std::size_t b0 = k0; b0 < end; b0 += kBlock) {
     const std::size_t b1 = std::min(end, b0 + kBlock);
     // beyond the last-level cache the j particles of the next block are fetched while this
@@ -452,7 +454,6 @@ void Stepper::chunk_forces(std::size_t c) {
       pairs.spring[k] = Vec3{blk.sx[o], blk.sy[o], blk.sz[o]};
       const double fn = blk.fn[o];
       pfn[k] = fn;
-      touching += fn > 0;
       const Vec3 fk{blk.fx[o], blk.fy[o], blk.fz[o]};
       Vec3 ti{blk.tix[o], blk.tiy[o], blk.tiz[o]}, tj{blk.tjx[o], blk.tjy[o], blk.tjz[o]};
       if (rolling && fn > 0) add_rolling(w_, i, j, fn, ti, tj);
@@ -468,11 +469,14 @@ void Stepper::chunk_forces(std::size_t c) {
   }
   for (std::uint32_t i = p0; i < p1; ++i)
     if (wc.row[i] != wc.row[i + 1]) wall_forces_of(i, f[i], t[i]);
-  chunk_touching_[c] = touching;
 }
 
-void Stepper::compute_forces(double kick) {
+void Stepper::compute_forces(double kick) { evaluate(kick, true); }
+
+void Stepper::evaluate(double kick, bool select) {
   Particles& p = w_.p;
+  select_ = select || select_;
+  if (select_) select_travel_ = 0;
   const std::size_t n = p.size();
   const double dt = w_.dt;
   const bool bonded = w_.bonds.size() > 0;
@@ -533,6 +537,7 @@ void Stepper::compute_forces(double kick) {
     }
     particle_split_.add(th, omp_get_wtime() - t1);
   }
+  select_ = false;
 
   for (Wall& wall : w_.walls) {
     wall.force = Vec3{};
@@ -549,11 +554,12 @@ void Stepper::compute_forces(double kick) {
 void Stepper::step() {
   Particles& p = w_.p;
   const double dt = w_.dt, h = 0.5 * dt;
-  // first half kick and drift, with the largest displacement since the last rebuild
-  double m2 = 0;
+  // first half kick and drift, with the largest displacement since the last rebuild and the
+  // largest speed of the drift
+  double m2 = 0, v2 = 0;
   const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
   particle_split_.prepare(p.size(), nt);
-#pragma omp parallel num_threads(nt) reduction(max : m2)
+#pragma omp parallel num_threads(nt) reduction(max : m2, v2)
   {
     const std::size_t th = omp_get_thread_num();
     const double t0 = omp_get_wtime();
@@ -562,6 +568,7 @@ void Stepper::step() {
       p.w[i] += p.t[i] * (h * p.inv_i[i]);
       p.x[i] += p.v[i] * dt;
       m2 = std::max(m2, norm2(p.x[i] - x_ref[i]));
+      v2 = std::max(v2, norm2(p.v[i]));
     }
     particle_split_.add(th, omp_get_wtime() - t0);
   }
@@ -573,8 +580,11 @@ void Stepper::step() {
   ++w_.step;
   // a pair can close by twice the largest displacement; a wall contact by displacement + wall travel
   const double disp = std::sqrt(m2);
+  // no particle moved farther than the sum of the steps' largest drifts since the selection: a
+  // pair left out (gap above the margin) cannot touch while twice that stays below the margin
+  select_travel_ += std::sqrt(v2) * dt;
   if (2 * disp > w_.skin || disp + wall_travel > w_.skin) rebuild();
-  compute_forces(h);
+  evaluate(h, 2 * select_travel_ >= select_margin());
   for (Wall& wall : w_.walls) {
     if (!wall.motion.servo) continue;
     const Vec3 d = wall.motion.servo_direction;

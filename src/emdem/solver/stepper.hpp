@@ -46,6 +46,12 @@ class Stepper {
   double kinetic_energy() const;       // translational + rotational, J
   double translational_energy() const; // sum of m v^2 / 2, J
   std::int64_t rebuild_count() const { return rebuilds_; }
+  // Pairs whose surfaces are closer than this fraction of the skin are selected for the force
+  // kernel, anew whenever the particles may have closed half of it. Only speed depends on it.
+  void set_selection_margin(double fraction_of_skin) {
+    select_fraction_ = fraction_of_skin;
+    select_ = true;
+  }
   std::size_t lost_particles() const { return lost_; }
 
   // State carried by checkpoints.
@@ -69,7 +75,7 @@ class Stepper {
   void build_chunks();  // chunk ranges (equal work) and the cross-chunk pair lists
   static constexpr std::size_t kChunks = 64, kChunkMin = 512;
   template <bool Periodic>
-  void chunk_forces(std::size_t c);  // forces of chunk c, its touching count kept
+  void chunk_forces(std::size_t c);  // forces of chunk c (and its selection when select_)
   void reset_pair_results();  // per-pair records (touching selection, normal force) sized to the pair list
   World& w_;
   CellGrid grid_;
@@ -84,9 +90,17 @@ class Stepper {
   bool prefetch_j_ = false;  // the force pass prefetches j particles (data beyond the caches)
   // which thread takes which chunks and which particles (integration, finishing pass)
   ThreadSplit chunk_split_, particle_split_;
-  // per step: the listed pairs that touch (pair index, particles), compacted per chunk
+  // the listed pairs selected as possibly touching (pair index, particles), compacted per chunk
+  // (chunk c's from pairs.row[chunk_[c]] to chunk_selected_[c]); kept from one selection to the
+  // next, made when select_ is set: after a rebuild or restore, by compute_forces(), and when the
+  // particles may have drifted by half the margin since the last one
   std::vector<std::uint32_t> touching_, touching_i_, touching_j_;
-  std::vector<std::size_t> chunk_touching_;  // per chunk: pairs that touched at the last evaluation
+  std::vector<std::size_t> chunk_selected_;
+  bool select_ = true;
+  double select_travel_ = 0;  // bound on any particle's travel since the last selection, m
+  double select_fraction_ = 0.1;  // margin, as a fraction of the skin (measured: 0.02-0.1 alike, 0.25 1.04x and 0.5 1.3x slower on the pour)
+  double select_margin() const { return select_fraction_ * w_.skin; }
+  void evaluate(double kick, bool select);  // compute_forces, selecting anew or not
 };
 
 }  // namespace emdem
