@@ -384,11 +384,11 @@ inline void add_rolling(const World& w, std::uint32_t i, std::uint32_t j, double
 // gravity; each pair adds to i and, when j is in this chunk too, to j, in pair order, so a
 // chunk is summed the same way whichever thread takes it. A pair whose j lies in a later chunk
 // leaves its j side in cross_side_ for the finishing pass. The pairs that may touch before the
-// next selection (closer than the selection margin) are selected when select_ is set, and only
+// next selection (closer than the selection margin) are selected when `select` is set, and only
 // they go through the force kernel; when nearly all are selected it runs over all listed pairs
 // instead (those that do not touch get delta = 0 and zero output). Both give the same numbers.
 template <bool Periodic>
-void Stepper::chunk_forces(std::size_t c) {
+void Stepper::chunk_forces(std::size_t c, bool select) {
   Particles& p = w_.p;
   const MaterialTable& mt = w_.materials;
   const std::uint32_t p0 = chunk_[c], p1 = chunk_[c + 1];
@@ -401,7 +401,7 @@ void Stepper::chunk_forces(std::size_t c) {
   }
   const std::uint32_t* pi = pairs.i.data();
   const std::uint32_t* pj = pairs.j.data();
-  if (select_) {
+  if (select) {
     chunk_selected_[c] = select_touching<Periodic>(p.x.data(), p.r.data(), pi, pj, pairs.spring.data(),
                                                    cross_slot_.data(), cross_side_.data(), pfn.data(), touching_.data(),
                                                    touching_i_.data(), touching_j_.data(), w_.domain, k0, k1, p1,
@@ -473,72 +473,82 @@ void Stepper::chunk_forces(std::size_t c) {
 
 void Stepper::compute_forces(double kick) { evaluate(kick, true); }
 
-void Stepper::evaluate(double kick, bool select) {
-  Particles& p = w_.p;
-  select_ = select || select_;
-  if (select_) select_travel_ = 0;
-  const std::size_t n = p.size();
-  const double dt = w_.dt;
-  const bool bonded = w_.bonds.size() > 0;
-  if (bonded)
-    bonds_broken_last_step = update_bonds(w_.bonds, bond_index, p, w_.domain, dt, bond_f, bond_ta, bond_tb);
+// Thread th's chunks: each thread takes a contiguous run of chunks, the particles it also
+// integrates: their data stay in that core's cache (a chunk taken by whichever thread is free
+// made two threads 1.4x slower than one here). The runs follow the measured speed of the
+// threads; who sums a chunk never changes the result.
+void Stepper::chunk_pass(std::size_t th, bool select) {
+  const double t0 = omp_get_wtime();
   const bool periodic = w_.domain.any_periodic();
+  for (std::size_t c = chunk_split_.begin(th); c < chunk_split_.end(th); ++c)
+    periodic ? chunk_forces<true>(c, select) : chunk_forces<false>(c, select);
+  chunk_split_.add(th, omp_get_wtime() - t0);
+}
+
+// Thread th's particles once every chunk is done: the j sides of cross-chunk pairs, bonds,
+// local damping, and with kick > 0 the second half kick of velocity Verlet (fused to save a
+// pass). Particle ranges apart from the chunks' (equal in work, not in particles: a pour's
+// falling part).
+void Stepper::finish_pass(std::size_t th, double kick) {
+  const double t0 = omp_get_wtime();
+  Particles& p = w_.p;
+  const bool bonded = w_.bonds.size() > 0;
   const double alpha = w_.local_damping;
-  const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
-  chunk_split_.prepare(chunk_.size() - 1, nt);
-  particle_split_.prepare(n, nt);
-#pragma omp parallel num_threads(nt)
-  {
-    // each thread takes a contiguous run of chunks, the particles it also integrates in
-    // step(): their data stay in that core's cache (a chunk taken by whichever thread is free
-    // made two threads 1.4x slower than one here). The runs follow the measured speed of the
-    // threads; who sums a chunk never changes the result.
-    const std::size_t th = omp_get_thread_num();
-    const double t0 = omp_get_wtime();
-    for (std::size_t c = chunk_split_.begin(th); c < chunk_split_.end(th); ++c)
-      periodic ? chunk_forces<true>(c) : chunk_forces<false>(c);
-    const double t1 = omp_get_wtime();
-    chunk_split_.add(th, t1 - t0);
-#pragma omp barrier
-    // every chunk's own sums and its pairs' j sides for later chunks are complete; particle
-    // ranges apart from the chunks' (equal in work, not in particles: a pour's falling part)
-    for (std::size_t i = particle_split_.begin(th); i < particle_split_.end(th); ++i) {
-      Vec3 f = p.f[i], t = p.t[i];
-      for (std::uint32_t q = cross_row_[i]; q < cross_row_[i + 1]; ++q) {
-        f -= cross_side_[q].f;
-        t += cross_side_[q].tj;
-      }
-      if (bonded)
-        for (std::uint32_t q = bond_index.row[i]; q < bond_index.row[i + 1]; ++q) {
-          const std::int32_t e = bond_index.entry[q];
-          const std::size_t k = static_cast<std::size_t>(std::abs(e) - 1);
-          if (e > 0) {
-            f += bond_f[k];
-            t += bond_ta[k];
-          } else {
-            f -= bond_f[k];
-            t += bond_tb[k];
-          }
-        }
-      if (alpha > 0) {
-        for (int a = 0; a < 3; ++a) {
-          const double sv = p.v[i][a] > 0 ? 1.0 : (p.v[i][a] < 0 ? -1.0 : 0.0);
-          f[a] -= alpha * std::fabs(f[a]) * sv;
-          const double sw = p.w[i][a] > 0 ? 1.0 : (p.w[i][a] < 0 ? -1.0 : 0.0);
-          t[a] -= alpha * std::fabs(t[a]) * sw;
+  for (std::size_t i = particle_split_.begin(th); i < particle_split_.end(th); ++i) {
+    Vec3 f = p.f[i], t = p.t[i];
+    for (std::uint32_t q = cross_row_[i]; q < cross_row_[i + 1]; ++q) {
+      f -= cross_side_[q].f;
+      t += cross_side_[q].tj;
+    }
+    if (bonded)
+      for (std::uint32_t q = bond_index.row[i]; q < bond_index.row[i + 1]; ++q) {
+        const std::int32_t e = bond_index.entry[q];
+        const std::size_t k = static_cast<std::size_t>(std::abs(e) - 1);
+        if (e > 0) {
+          f += bond_f[k];
+          t += bond_ta[k];
+        } else {
+          f -= bond_f[k];
+          t += bond_tb[k];
         }
       }
-      p.f[i] = f;
-      p.t[i] = t;
-      if (kick > 0) {  // second half of velocity Verlet, fused to save a pass over the particles
-        p.v[i] += f * (kick * p.inv_m[i]);
-        p.w[i] += t * (kick * p.inv_i[i]);
+    if (alpha > 0) {
+      for (int a = 0; a < 3; ++a) {
+        const double sv = p.v[i][a] > 0 ? 1.0 : (p.v[i][a] < 0 ? -1.0 : 0.0);
+        f[a] -= alpha * std::fabs(f[a]) * sv;
+        const double sw = p.w[i][a] > 0 ? 1.0 : (p.w[i][a] < 0 ? -1.0 : 0.0);
+        t[a] -= alpha * std::fabs(t[a]) * sw;
       }
     }
-    particle_split_.add(th, omp_get_wtime() - t1);
+    p.f[i] = f;
+    p.t[i] = t;
+    if (kick > 0) {
+      p.v[i] += f * (kick * p.inv_m[i]);
+      p.w[i] += t * (kick * p.inv_i[i]);
+    }
   }
-  select_ = false;
+  particle_split_.add(th, omp_get_wtime() - t0);
+}
 
+// Thread th's first half kick and drift; the largest displacement since the last rebuild and
+// the largest speed of the drift go to its slot of drift_max_.
+void Stepper::drift_pass(std::size_t th) {
+  const double t0 = omp_get_wtime();
+  Particles& p = w_.p;
+  const double dt = w_.dt, h = 0.5 * dt;
+  double m2 = 0, v2 = 0;
+  for (std::size_t i = particle_split_.begin(th); i < particle_split_.end(th); ++i) {
+    p.v[i] += p.f[i] * (h * p.inv_m[i]);
+    p.w[i] += p.t[i] * (h * p.inv_i[i]);
+    p.x[i] += p.v[i] * dt;
+    m2 = std::max(m2, norm2(p.x[i] - x_ref[i]));
+    v2 = std::max(v2, norm2(p.v[i]));
+  }
+  drift_max_[th] = {m2, v2};
+  particle_split_.add(th, omp_get_wtime() - t0);
+}
+
+void Stepper::wall_loads() {
   for (Wall& wall : w_.walls) {
     wall.force = Vec3{};
     wall.torque = Vec3{};
@@ -551,40 +561,84 @@ void Stepper::evaluate(double kick, bool select) {
   }
 }
 
-void Stepper::step() {
-  Particles& p = w_.p;
-  const double dt = w_.dt, h = 0.5 * dt;
-  // first half kick and drift, with the largest displacement since the last rebuild and the
-  // largest speed of the drift
-  double m2 = 0, v2 = 0;
-  const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
-  particle_split_.prepare(p.size(), nt);
-#pragma omp parallel num_threads(nt) reduction(max : m2, v2)
+void Stepper::evaluate(double kick, bool select) {
+  select_ = select || select_;
+  if (select_) select_travel_ = 0;
+  if (w_.bonds.size())
+    bonds_broken_last_step =
+        update_bonds(w_.bonds, bond_index, w_.p, w_.domain, w_.dt, bond_f, bond_ta, bond_tb);
+  const int nt = omp_get_max_threads();
+  chunk_split_.prepare(chunk_.size() - 1, nt);
+  particle_split_.prepare(w_.p.size(), nt);
+#pragma omp parallel num_threads(nt)
   {
     const std::size_t th = omp_get_thread_num();
-    const double t0 = omp_get_wtime();
-    for (std::size_t i = particle_split_.begin(th); i < particle_split_.end(th); ++i) {
-      p.v[i] += p.f[i] * (h * p.inv_m[i]);
-      p.w[i] += p.t[i] * (h * p.inv_i[i]);
-      p.x[i] += p.v[i] * dt;
-      m2 = std::max(m2, norm2(p.x[i] - x_ref[i]));
-      v2 = std::max(v2, norm2(p.v[i]));
-    }
-    particle_split_.add(th, omp_get_wtime() - t0);
+    chunk_pass(th, select_);
+    barrier_.wait(omp_get_num_threads());
+    finish_pass(th, kick);
   }
+  select_ = false;
+  wall_loads();
+}
+
+void Stepper::step() {
+  const double dt = w_.dt, h = 0.5 * dt;
+  // the walls move first (nothing in the drift depends on them)
   for (Wall& wall : w_.walls) {
     wall.advance(dt);
     wall_travel += (norm(wall.vel) + std::fabs(wall.motion.angular_velocity) * extent_) * dt;
   }
   w_.time += dt;
   ++w_.step;
-  // a pair can close by twice the largest displacement; a wall contact by displacement + wall travel
-  const double disp = std::sqrt(m2);
-  // no particle moved farther than the sum of the steps' largest drifts since the selection: a
-  // pair left out (gap above the margin) cannot touch while twice that stays below the margin
-  select_travel_ += std::sqrt(v2) * dt;
-  if (2 * disp > w_.skin || disp + wall_travel > w_.skin) rebuild();
-  evaluate(h, 2 * select_travel_ >= select_margin());
+  // Without bonds the whole step is one parallel region: drift, then (when no rebuild is due)
+  // forces and the second half kick, which saves a region (3-4 us here) per step. Every thread
+  // takes the same decisions from the drift's maxima.
+  const bool fused = w_.bonds.size() == 0;
+  const int nt = omp_get_max_threads();
+  particle_split_.prepare(w_.p.size(), nt);
+  if (fused) chunk_split_.prepare(chunk_.size() - 1, nt);
+  drift_max_.resize(nt);
+  bool rebuild_due = false, select = false;
+  double travel = 0;
+#pragma omp parallel num_threads(nt)
+  {
+    const std::size_t th = omp_get_thread_num();
+    const int team = omp_get_num_threads();
+    drift_pass(th);
+    barrier_.wait(team);
+    double m2 = 0, v2 = 0;
+    for (int t = 0; t < team; ++t) {
+      m2 = std::max(m2, drift_max_[t].m2);
+      v2 = std::max(v2, drift_max_[t].v2);
+    }
+    // a pair can close by twice the largest displacement; a wall contact by displacement +
+    // wall travel. No particle moved farther than the sum of the steps' largest drifts since
+    // the selection: a pair left out (gap above the margin) cannot touch while twice that
+    // stays below the margin.
+    const double disp = std::sqrt(m2);
+    const bool rebuild_now = 2 * disp > w_.skin || disp + wall_travel > w_.skin;
+    const double travel_now = select_travel_ + std::sqrt(v2) * dt;
+    const bool select_now = select_ || 2 * travel_now >= select_margin();
+    if (th == 0) {
+      rebuild_due = rebuild_now;
+      travel = travel_now;
+      select = select_now;
+    }
+    if (fused && !rebuild_now) {
+      chunk_pass(th, select_now);
+      barrier_.wait(team);
+      finish_pass(th, h);
+    }
+  }
+  select_travel_ = travel;
+  if (!fused || rebuild_due) {
+    if (rebuild_due) rebuild();
+    evaluate(h, select);
+  } else {
+    if (select) select_travel_ = 0;
+    select_ = false;
+    wall_loads();
+  }
   for (Wall& wall : w_.walls) {
     if (!wall.motion.servo) continue;
     const Vec3 d = wall.motion.servo_direction;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "emdem/neighbor/neighbor_list.hpp"
+#include "emdem/solver/spin_barrier.hpp"
 #include "emdem/solver/thread_split.hpp"
 #include "emdem/solver/world.hpp"
 
@@ -75,7 +76,12 @@ class Stepper {
   void build_chunks();  // chunk ranges (equal work) and the cross-chunk pair lists
   static constexpr std::size_t kChunks = 64, kChunkMin = 512;
   template <bool Periodic>
-  void chunk_forces(std::size_t c);  // forces of chunk c (and its selection when select_)
+  void chunk_forces(std::size_t c, bool select);  // forces of chunk c (selecting its pairs first)
+  // a thread's part of the passes of a step (th: thread number in the team)
+  void drift_pass(std::size_t th);
+  void chunk_pass(std::size_t th, bool select);
+  void finish_pass(std::size_t th, double kick);
+  void wall_loads();  // wall forces and torques from the wall contacts' results
   void reset_pair_results();  // per-pair records (touching selection, normal force) sized to the pair list
   World& w_;
   CellGrid grid_;
@@ -90,6 +96,11 @@ class Stepper {
   bool prefetch_j_ = false;  // the force pass prefetches j particles (data beyond the caches)
   // which thread takes which chunks and which particles (integration, finishing pass)
   ThreadSplit chunk_split_, particle_split_;
+  SpinBarrier barrier_;
+  struct alignas(64) DriftMax {  // per thread, a cache line each
+    double m2, v2;
+  };
+  std::vector<DriftMax> drift_max_;
   // the listed pairs selected as possibly touching (pair index, particles), compacted per chunk
   // (chunk c's from pairs.row[chunk_[c]] to chunk_selected_[c]); kept from one selection to the
   // next, made when select_ is set: after a rebuild or restore, by compute_forces(), and when the
