@@ -220,6 +220,28 @@ TEST(Engine, SelectionMarginDoesNotChangeResults) {
   EXPECT_EQ(states[1], states[2]);
 }
 
+// steps(n) runs a whole batch in one parallel region, each finishing pass fused with the next
+// step's drift, the master thread moving the walls and servos in between, and leaves it for a
+// rebuild: the same bits as n single steps, at one and at two threads.
+TEST(Engine, BatchedStepsEqualSingleSteps) {
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Sim one(poured_bed(300));
+    one.step(3000);
+    Sim batch(poured_bed(300));
+    batch.s->steps(1234);
+    batch.s->steps(1766);
+    EXPECT_EQ(batch.w().step, 3000);
+    EXPECT_GT(batch.s->rebuild_count(), 3);
+    EXPECT_EQ(state_by_id(batch), state_by_id(one)) << threads << " threads";
+    EXPECT_EQ(batch.w().walls[5].disp, one.w().walls[5].disp);  // servo lid
+    EXPECT_EQ(batch.w().walls[0].force, one.w().walls[0].force);  // floor load
+    EXPECT_EQ(batch.s->pair_contacts(), one.s->pair_contacts());
+  }
+  omp_set_num_threads(saved);
+}
+
 TEST(Engine, RestartIsBitIdentical) {
   Sim full(poured_bed(300));
   full.step(3000);

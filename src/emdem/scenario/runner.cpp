@@ -75,8 +75,17 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
     sum.last_checkpoint = (fs::path(dir) / fmt::format("checkpoint_{:09d}.bin", w.step)).string();
     write_checkpoint(sum.last_checkpoint, c, s);
   };
+  // the steps up to the next output (or at most kBatch) go to the stepper in one call
+  constexpr std::int64_t kBatch = 1000;
+  auto next_stop = [&](std::int64_t st) {
+    std::int64_t next = std::min(c.steps, st + kBatch);
+    for (std::int64_t every : {c.output.series_every, c.output.vtk_every, c.output.checkpoint_every,
+                               c.electric.enabled ? c.electric.every : std::int64_t{0}})
+      if (every > 0) next = std::min(next, (st / every + 1) * every);
+    return next;
+  };
   while (w.step < c.steps) {
-    s.step();
+    s.steps(next_stop(w.step) - w.step);
     const auto st = w.step;
     const bool row = st % c.output.series_every == 0 || st == c.steps;
     const bool snap = c.output.vtk_every > 0 && (st % c.output.vtk_every == 0 || st == c.steps);

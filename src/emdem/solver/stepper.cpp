@@ -487,11 +487,14 @@ void Stepper::chunk_pass(std::size_t th, bool select) {
 
 // Thread th's particles once every chunk is done: the j sides of cross-chunk pairs, bonds,
 // local damping, and with kick > 0 the second half kick of velocity Verlet (fused to save a
-// pass). Particle ranges apart from the chunks' (equal in work, not in particles: a pour's
-// falling part).
-void Stepper::finish_pass(std::size_t th, double kick) {
+// pass); with `drift` also the next step's first half kick and drift (maxima as drift_pass),
+// the same operations in the same order as in two passes. Particle ranges apart from the
+// chunks' (equal in work, not in particles: a pour's falling part).
+void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
   const double t0 = omp_get_wtime();
   Particles& p = w_.p;
+  const double dt = w_.dt, h = 0.5 * dt;
+  double m2 = 0, v2 = 0;
   const bool bonded = w_.bonds.size() > 0;
   const double alpha = w_.local_damping;
   for (std::size_t i = particle_split_.begin(th); i < particle_split_.end(th); ++i) {
@@ -526,7 +529,15 @@ void Stepper::finish_pass(std::size_t th, double kick) {
       p.v[i] += f * (kick * p.inv_m[i]);
       p.w[i] += t * (kick * p.inv_i[i]);
     }
+    if (drift) {
+      p.v[i] += f * (h * p.inv_m[i]);
+      p.w[i] += t * (h * p.inv_i[i]);
+      p.x[i] += p.v[i] * dt;
+      m2 = std::max(m2, norm2(p.x[i] - x_ref[i]));
+      v2 = std::max(v2, norm2(p.v[i]));
+    }
   }
+  if (drift) drift_max_[th] = {m2, v2};
   particle_split_.add(th, omp_get_wtime() - t0);
 }
 
@@ -575,70 +586,23 @@ void Stepper::evaluate(double kick, bool select) {
     const std::size_t th = omp_get_thread_num();
     chunk_pass(th, select_);
     barrier_.wait(omp_get_num_threads());
-    finish_pass(th, kick);
+    finish_pass(th, kick, false);
   }
   select_ = false;
   wall_loads();
 }
 
-void Stepper::step() {
-  const double dt = w_.dt, h = 0.5 * dt;
-  // the walls move first (nothing in the drift depends on them)
+void Stepper::advance_walls() {
+  const double dt = w_.dt;
   for (Wall& wall : w_.walls) {
     wall.advance(dt);
     wall_travel += (norm(wall.vel) + std::fabs(wall.motion.angular_velocity) * extent_) * dt;
   }
   w_.time += dt;
   ++w_.step;
-  // Without bonds the whole step is one parallel region: drift, then (when no rebuild is due)
-  // forces and the second half kick, which saves a region (3-4 us here) per step. Every thread
-  // takes the same decisions from the drift's maxima.
-  const bool fused = w_.bonds.size() == 0;
-  const int nt = omp_get_max_threads();
-  particle_split_.prepare(w_.p.size(), nt);
-  if (fused) chunk_split_.prepare(chunk_.size() - 1, nt);
-  drift_max_.resize(nt);
-  bool rebuild_due = false, select = false;
-  double travel = 0;
-#pragma omp parallel num_threads(nt)
-  {
-    const std::size_t th = omp_get_thread_num();
-    const int team = omp_get_num_threads();
-    drift_pass(th);
-    barrier_.wait(team);
-    double m2 = 0, v2 = 0;
-    for (int t = 0; t < team; ++t) {
-      m2 = std::max(m2, drift_max_[t].m2);
-      v2 = std::max(v2, drift_max_[t].v2);
-    }
-    // a pair can close by twice the largest displacement; a wall contact by displacement +
-    // wall travel. No particle moved farther than the sum of the steps' largest drifts since
-    // the selection: a pair left out (gap above the margin) cannot touch while twice that
-    // stays below the margin.
-    const double disp = std::sqrt(m2);
-    const bool rebuild_now = 2 * disp > w_.skin || disp + wall_travel > w_.skin;
-    const double travel_now = select_travel_ + std::sqrt(v2) * dt;
-    const bool select_now = select_ || 2 * travel_now >= select_margin();
-    if (th == 0) {
-      rebuild_due = rebuild_now;
-      travel = travel_now;
-      select = select_now;
-    }
-    if (fused && !rebuild_now) {
-      chunk_pass(th, select_now);
-      barrier_.wait(team);
-      finish_pass(th, h);
-    }
-  }
-  select_travel_ = travel;
-  if (!fused || rebuild_due) {
-    if (rebuild_due) rebuild();
-    evaluate(h, select);
-  } else {
-    if (select) select_travel_ = 0;
-    select_ = false;
-    wall_loads();
-  }
+}
+
+void Stepper::servo() {
   for (Wall& wall : w_.walls) {
     if (!wall.motion.servo) continue;
     const Vec3 d = wall.motion.servo_direction;
@@ -648,6 +612,108 @@ void Stepper::step() {
     if (wall.servo_load <= 0 && wall.motion.approach_speed > 0) s = wall.motion.approach_speed;  // closing in
     wall.vel = wall.motion.velocity + d * s;
   }
+}
+
+void Stepper::step() { steps(1); }
+
+void Stepper::steps(std::int64_t n) {
+  if (w_.bonds.size()) {  // bonds are updated serially between the passes: one step at a time
+    for (std::int64_t k = 0; k < n; ++k) {
+      advance_walls();
+      const int nt = omp_get_max_threads();
+      particle_split_.prepare(w_.p.size(), nt);
+      drift_max_.resize(nt);
+#pragma omp parallel num_threads(nt)
+      drift_pass(omp_get_thread_num());
+      double m2 = 0, v2 = 0;
+      for (const DriftMax& d : drift_max_) {
+        m2 = std::max(m2, d.m2);
+        v2 = std::max(v2, d.v2);
+      }
+      const double disp = std::sqrt(m2);
+      select_travel_ += std::sqrt(v2) * w_.dt;
+      if (2 * disp > w_.skin || disp + wall_travel > w_.skin) rebuild();
+      evaluate(0.5 * w_.dt, 2 * select_travel_ >= select_margin());
+      servo();
+    }
+    return;
+  }
+  while (n > 0) n -= segment(n);
+}
+
+// Up to n steps in one parallel region: drift, then per step the decisions (rebuild, new
+// selection), the chunks, and the finishing pass fused with the next step's drift; the master
+// thread sums the wall loads, runs the servos and moves the walls while the others finish.
+// Every thread takes the same decisions from the drift's maxima. Ends early when a rebuild is
+// due (it runs serially); returns the steps done.
+std::int64_t Stepper::segment(std::int64_t n) {
+  const double dt = w_.dt, h = 0.5 * dt;
+  advance_walls();
+  const int nt = omp_get_max_threads();
+  particle_split_.prepare(w_.p.size(), nt);
+  chunk_split_.prepare(chunk_.size() - 1, nt);
+  drift_max_.resize(nt);
+  std::int64_t done = 0;
+  bool rebuild_due = false, select_due = false;
+  double travel_out = 0;
+#pragma omp parallel num_threads(nt)
+  {
+    const std::size_t th = omp_get_thread_num();
+    const int team = omp_get_num_threads();
+    drift_pass(th);
+    double travel = select_travel_;
+    bool pending = select_;
+    for (std::int64_t k = 0;; ++k) {
+      barrier_.wait(team);
+      double m2 = 0, v2 = 0;
+      for (int t = 0; t < team; ++t) {
+        m2 = std::max(m2, drift_max_[t].m2);
+        v2 = std::max(v2, drift_max_[t].v2);
+      }
+      // a pair can close by twice the largest displacement; a wall contact by displacement +
+      // wall travel. No particle moved farther than the sum of the steps' largest drifts
+      // since the selection: a pair left out (gap above the margin) cannot touch while twice
+      // that stays below the margin.
+      const double disp = std::sqrt(m2);
+      travel += std::sqrt(v2) * dt;
+      const bool select = pending || 2 * travel >= select_margin();
+      if (2 * disp > w_.skin || disp + wall_travel > w_.skin) {
+        if (th == 0) {
+          rebuild_due = true;
+          select_due = select;
+          travel_out = travel;
+          done = k;
+        }
+        break;
+      }
+      if (select) travel = 0;
+      pending = false;
+      chunk_pass(th, select);
+      if (th == 0) particle_split_.prepare(w_.p.size(), team);  // nobody uses it until the barrier
+      barrier_.wait(team);
+      const bool last = k + 1 == n;
+      finish_pass(th, h, !last);
+      if (th == 0) {
+        wall_loads();
+        servo();
+        if (!last) {
+          advance_walls();
+          chunk_split_.prepare(chunk_.size() - 1, team);  // nobody uses it until the barrier
+        } else {
+          done = n;
+          travel_out = travel;
+        }
+      }
+      if (last) break;
+    }
+  }
+  select_travel_ = travel_out;
+  if (!rebuild_due || done > 0) select_ = false;  // a chunk pass selected, if it was pending
+  if (!rebuild_due) return done;
+  rebuild();
+  evaluate(h, select_due);
+  servo();
+  return done + 1;
 }
 
 std::size_t Stepper::pair_contacts() const {

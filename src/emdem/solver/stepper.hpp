@@ -36,6 +36,9 @@ class Stepper {
   // Builds neighbour data and computes the initial forces. Call once before step().
   void setup();
   void step();
+  // n steps, the same as n calls of step() (the runner calls it between outputs): without
+  // bonds, each step's finishing pass also drifts the particles for the next one.
+  void steps(std::int64_t n);
   // Neighbour rebuild now (also used after restoring a checkpoint without a stored list).
   void rebuild();
   // Forces and torques on every particle and wall; with kick > 0 also v += kick f/m (and w).
@@ -80,7 +83,10 @@ class Stepper {
   // a thread's part of the passes of a step (th: thread number in the team)
   void drift_pass(std::size_t th);
   void chunk_pass(std::size_t th, bool select);
-  void finish_pass(std::size_t th, double kick);
+  void finish_pass(std::size_t th, double kick, bool drift);
+  std::int64_t segment(std::int64_t n);  // up to n steps in one parallel region
+  void advance_walls();  // the walls' rigid motion over one step, the clock
+  void servo();          // servo walls' velocities from their loads
   void wall_loads();  // wall forces and torques from the wall contacts' results
   void reset_pair_results();  // per-pair records (touching selection, normal force) sized to the pair list
   World& w_;
