@@ -7,10 +7,12 @@
 # are 4 and 12 tiles of the 80k one unless $BED_CACHE already holds a bed of that size built
 # directly (bench/build_bed.sh 322560 $BED_CACHE/bed_322560.csv: about 15 min on 2 cores; 1M
 # about 45 min). BEDS=tiles: tiles of bench/data/bed_settled.data.
+# REPEAT=k (default 1): each bed runs k times and the fastest counts.
 # Usage: bench/scaling.sh [STEPS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 steps=${1:-1000}
+repeat=${REPEAT:-1}
 scripts/bootstrap.sh liggghts openmpi-bin
 scripts/build.sh >/dev/null
 tmp=$(mktemp -d)
@@ -44,8 +46,12 @@ for n in 5000 20160 80640 322560 1008000; do
       -e "s|point = \[\"60 mm\", 0, 0\]|point = [$xmax, 0, 0]|" \
       -e "s|point = \[0, \"60 mm\", 0\]|point = [0, $ymax, 0]|" \
       bench/cases/bed_static.toml > "$tmp/bed.toml"
-  /usr/bin/time -f "%M" -o "$tmp/rss" build/emdem run "$tmp/bed.toml" --threads 2 --quiet --out "$tmp/out" > "$tmp/log"
-  secs=$(sed -n 's/^done: [0-9]* steps in \([0-9.]*\) s.*/\1/p' "$tmp/log")
+  secs=""
+  for _ in $(seq "$repeat"); do  # the fastest of REPEAT runs (this VM's speed moves by minutes)
+    /usr/bin/time -f "%M" -o "$tmp/rss" build/emdem run "$tmp/bed.toml" --threads 2 --quiet --out "$tmp/out" > "$tmp/log"
+    t=$(sed -n 's/^done: [0-9]* steps in \([0-9.]*\) s.*/\1/p' "$tmp/log")
+    secs=$(awk -v a="$secs" -v b="$t" 'BEGIN{print (a == "" || b < a) ? b : a}')
+  done
   rss=$(cat "$tmp/rss")
   awk -v n="$got" -v s="$steps" -v t="$secs" -v r="$rss" 'BEGIN{printf "| %d | %.3g | %.1f | %.0f | %.0f |\n", n, n*s/t, t*1e9/(n*s), r/1024, r*1024/n}'
 done
