@@ -3,10 +3,13 @@
 # ranks) on the static-bed and pour problems of bench/README.md, in one go on this machine.
 # Prints particle-steps per second, the ratios, and the physics check (contacts, kinetic
 # energy) as a Markdown table; also writes it to bench/last_run.md.
+# REPEAT=k (default 1): every code runs each configuration k times and its fastest run counts
+# (the same for all codes; this VM's speed moves from minute to minute).
 # Usage: bench/peers.sh [static|pour|all]   (default all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 which=${1:-all}
+repeat=${REPEAT:-1}
 scripts/bootstrap.sh liggghts lammps openmpi-bin
 scripts/build.sh >/dev/null
 N=20160
@@ -36,18 +39,27 @@ peer_run() {  # code(liggghts|lmp) dir data nsteps ranks -> "rate contacts ke"
 
 report="bench/last_run.md"
 {
-  echo "### $(date -u +%Y-%m-%d) on $(nproc) cores ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs))"
+  echo "### $(date -u +%Y-%m-%d) on $(nproc) cores ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)), fastest of $repeat run(s) per code"
   echo
   echo "| problem | code | workers | particle-steps/s | emdem ratio | pp contacts at end | translational KE at end (J) |"
   echo "|---|---|---|---|---|---|---|"
 } > "$report"
 
+best_of() {  # command... -> its "rate contacts ke" line with the highest rate of REPEAT runs
+  local best="" line
+  for _ in $(seq "$repeat"); do
+    line=$("$@")
+    best=$(printf '%s\n%s\n' "$best" "$line" | awk 'NF == 3' | sort -g -k1,1 | tail -n1)
+  done
+  echo "$best"
+}
+
 bench_problem() {  # name case data steps
   local name=$1 kase=$2 data=$3 steps=$4
   for w in 1 2; do
-    read -r er ec ek < <(emdem_run "$kase" "$w")
-    read -r lr lc lk < <(peer_run liggghts liggghts "$data" "$steps" "$w")
-    read -r ar ac ak < <(peer_run lmp lammps "$data" "$steps" "$w")
+    read -r er ec ek < <(best_of emdem_run "$kase" "$w")
+    read -r lr lc lk < <(best_of peer_run liggghts liggghts "$data" "$steps" "$w")
+    read -r ar ac ak < <(best_of peer_run lmp lammps "$data" "$steps" "$w")
     {
       echo "| $name | emdem | $w threads | $er | — | $ec | $ek |"
       echo "| $name | LIGGGHTS 3.8 | $w ranks | $lr | $(awk -v a="$er" -v b="$lr" 'BEGIN{printf "%.2f", a/b}') | $lc | $lk |"
