@@ -1,5 +1,7 @@
 #include "emdem/bond/bonds.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -93,15 +95,11 @@ inline Vec3 in_plane(const Vec3& v, const Vec3& n) {
 }
 }  // namespace
 
-std::size_t update_bonds(Bonds& bonds, const BondIndex& idx, const Particles& p, const Domain& dom, double dt,
-                         std::vector<Vec3>& force_a, std::vector<Vec3>& torque_a, std::vector<Vec3>& torque_b) {
-  const std::size_t nb = bonds.size();
-  force_a.resize(nb);
-  torque_a.resize(nb);
-  torque_b.resize(nb);
+std::size_t update_bond_range(Bonds& bonds, const BondIndex& idx, const Particles& p, const Domain& dom, double dt,
+                              std::vector<Vec3>& force_a, std::vector<Vec3>& torque_a, std::vector<Vec3>& torque_b,
+                              std::size_t k0, std::size_t k1) {
   std::size_t newly_broken = 0;
-#pragma omp parallel for schedule(static) reduction(+ : newly_broken)
-  for (std::size_t k = 0; k < nb; ++k) {
+  for (std::size_t k = k0; k < k1; ++k) {
     force_a[k] = torque_a[k] = torque_b[k] = Vec3{};
     if (bonds.broken[k]) continue;
     const std::uint32_t i = idx.slot_a[k], j = idx.slot_b[k];
@@ -143,6 +141,22 @@ std::size_t update_bonds(Bonds& bonds, const BondIndex& idx, const Particles& p,
     const Vec3 nxf = cross(n, bonds.ft[k]);
     torque_a[k] = n * bonds.mn[k] + bonds.mt[k] + nxf * arm_i;
     torque_b[k] = -(n * bonds.mn[k]) - bonds.mt[k] + nxf * arm_j;
+  }
+  return newly_broken;
+}
+
+std::size_t update_bonds(Bonds& bonds, const BondIndex& idx, const Particles& p, const Domain& dom, double dt,
+                         std::vector<Vec3>& force_a, std::vector<Vec3>& torque_a, std::vector<Vec3>& torque_b) {
+  const std::size_t nb = bonds.size();
+  force_a.resize(nb);
+  torque_a.resize(nb);
+  torque_b.resize(nb);
+  std::size_t newly_broken = 0;
+#pragma omp parallel reduction(+ : newly_broken)
+  {
+    const std::size_t th = omp_get_thread_num(), nt = omp_get_num_threads();
+    newly_broken += update_bond_range(bonds, idx, p, dom, dt, force_a, torque_a, torque_b, nb * th / nt,
+                                      nb * (th + 1) / nt);
   }
   return newly_broken;
 }

@@ -63,6 +63,11 @@ struct BondIndex {
 // (on the a end; torque on b end separately). Returns the number of bonds broken this step.
 std::size_t update_bonds(Bonds& bonds, const BondIndex& idx, const Particles& p, const Domain& dom, double dt,
                          std::vector<Vec3>& force_a, std::vector<Vec3>& torque_a, std::vector<Vec3>& torque_b);
+// The same for bonds [k0, k1) only, for a thread inside a parallel region (the result arrays
+// already hold one entry per bond); each bond's update depends on that bond alone.
+std::size_t update_bond_range(Bonds& bonds, const BondIndex& idx, const Particles& p, const Domain& dom, double dt,
+                              std::vector<Vec3>& force_a, std::vector<Vec3>& torque_a, std::vector<Vec3>& torque_b,
+                              std::size_t k0, std::size_t k1);
 
 // Pieces of the clustered particles held together by intact bonds (a fragment alone counts).
 std::size_t count_fragments(const Bonds& bonds, const BondIndex& idx, const Particles& p);

@@ -493,7 +493,6 @@ void Stepper::chunk_pass(std::size_t th, bool select) {
 void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
   const double t0 = omp_get_wtime();
   Particles& p = w_.p;
-  const double dt = w_.dt, h = 0.5 * dt;
   double m2 = 0, v2 = 0;
   const bool bonded = w_.bonds.size() > 0;
   const double alpha = w_.local_damping;
@@ -529,32 +528,30 @@ void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
       p.v[i] += f * (kick * p.inv_m[i]);
       p.w[i] += t * (kick * p.inv_i[i]);
     }
-    if (drift) {
-      p.v[i] += f * (h * p.inv_m[i]);
-      p.w[i] += t * (h * p.inv_i[i]);
-      p.x[i] += p.v[i] * dt;
-      m2 = std::max(m2, norm2(p.x[i] - x_ref[i]));
-      v2 = std::max(v2, norm2(p.v[i]));
-    }
+    if (drift) drift_one(i, f, t, m2, v2);
   }
   if (drift) drift_max_[th] = {m2, v2};
   particle_split_.add(th, omp_get_wtime() - t0);
 }
 
-// Thread th's first half kick and drift; the largest displacement since the last rebuild and
-// the largest speed of the drift go to its slot of drift_max_.
-void Stepper::drift_pass(std::size_t th) {
-  const double t0 = omp_get_wtime();
+// First half kick and drift of particle i under force f and torque t; its displacement since
+// the last rebuild and its speed raise the maxima m2, v2 (squared).
+inline void Stepper::drift_one(std::size_t i, const Vec3& f, const Vec3& t, double& m2, double& v2) {
   Particles& p = w_.p;
   const double dt = w_.dt, h = 0.5 * dt;
+  p.v[i] += f * (h * p.inv_m[i]);
+  p.w[i] += t * (h * p.inv_i[i]);
+  p.x[i] += p.v[i] * dt;
+  m2 = std::max(m2, norm2(p.x[i] - x_ref[i]));
+  v2 = std::max(v2, norm2(p.v[i]));
+}
+
+// Thread th's first half kick and drift; the maxima go to its slot of drift_max_.
+void Stepper::drift_pass(std::size_t th) {
+  const double t0 = omp_get_wtime();
   double m2 = 0, v2 = 0;
-  for (std::size_t i = particle_split_.begin(th); i < particle_split_.end(th); ++i) {
-    p.v[i] += p.f[i] * (h * p.inv_m[i]);
-    p.w[i] += p.t[i] * (h * p.inv_i[i]);
-    p.x[i] += p.v[i] * dt;
-    m2 = std::max(m2, norm2(p.x[i] - x_ref[i]));
-    v2 = std::max(v2, norm2(p.v[i]));
-  }
+  for (std::size_t i = particle_split_.begin(th); i < particle_split_.end(th); ++i)
+    drift_one(i, w_.p.f[i], w_.p.t[i], m2, v2);
   drift_max_[th] = {m2, v2};
   particle_split_.add(th, omp_get_wtime() - t0);
 }
@@ -576,8 +573,7 @@ void Stepper::evaluate(double kick, bool select) {
   select_ = select || select_;
   if (select_) select_travel_ = 0;
   if (w_.bonds.size())
-    bonds_broken_last_step =
-        update_bonds(w_.bonds, bond_index, w_.p, w_.domain, w_.dt, bond_f, bond_ta, bond_tb);
+    update_bonds(w_.bonds, bond_index, w_.p, w_.domain, w_.dt, bond_f, bond_ta, bond_tb);
   const int nt = omp_get_max_threads();
   chunk_split_.prepare(chunk_.size() - 1, nt);
   particle_split_.prepare(w_.p.size(), nt);
@@ -617,33 +613,13 @@ void Stepper::servo() {
 void Stepper::step() { steps(1); }
 
 void Stepper::steps(std::int64_t n) {
-  if (w_.bonds.size()) {  // bonds are updated serially between the passes: one step at a time
-    for (std::int64_t k = 0; k < n; ++k) {
-      advance_walls();
-      const int nt = omp_get_max_threads();
-      particle_split_.prepare(w_.p.size(), nt);
-      drift_max_.resize(nt);
-#pragma omp parallel num_threads(nt)
-      drift_pass(omp_get_thread_num());
-      double m2 = 0, v2 = 0;
-      for (const DriftMax& d : drift_max_) {
-        m2 = std::max(m2, d.m2);
-        v2 = std::max(v2, d.v2);
-      }
-      const double disp = std::sqrt(m2);
-      select_travel_ += std::sqrt(v2) * w_.dt;
-      if (2 * disp > w_.skin || disp + wall_travel > w_.skin) rebuild();
-      evaluate(0.5 * w_.dt, 2 * select_travel_ >= select_margin());
-      servo();
-    }
-    return;
-  }
   while (n > 0) n -= segment(n);
 }
 
 // Up to n steps in one parallel region: drift, then per step the decisions (rebuild, new
-// selection), the chunks, and the finishing pass fused with the next step's drift; the master
-// thread sums the wall loads, runs the servos and moves the walls while the others finish.
+// selection), each thread's share of the bonds and its chunks, and the finishing pass fused
+// with the next step's drift; the master thread sums the wall loads, runs the servos and moves
+// the walls while the others finish.
 // Every thread takes the same decisions from the drift's maxima. Ends early when a rebuild is
 // due (it runs serially); returns the steps done.
 std::int64_t Stepper::segment(std::int64_t n) {
@@ -653,6 +629,10 @@ std::int64_t Stepper::segment(std::int64_t n) {
   particle_split_.prepare(w_.p.size(), nt);
   chunk_split_.prepare(chunk_.size() - 1, nt);
   drift_max_.resize(nt);
+  const std::size_t nb = w_.bonds.size();
+  bond_f.resize(nb);
+  bond_ta.resize(nb);
+  bond_tb.resize(nb);
   std::int64_t done = 0;
   bool rebuild_due = false, select_due = false;
   double travel_out = 0;
@@ -688,6 +668,11 @@ std::int64_t Stepper::segment(std::int64_t n) {
       }
       if (select) travel = 0;
       pending = false;
+      // a bond's update reads the drifted particles and no contact data; the finishing pass
+      // after the barrier adds the bond forces
+      if (nb)
+        update_bond_range(w_.bonds, bond_index, w_.p, w_.domain, dt, bond_f, bond_ta, bond_tb, nb * th / team,
+                          nb * (th + 1) / team);
       chunk_pass(th, select);
       if (th == 0) particle_split_.prepare(w_.p.size(), team);  // nobody uses it until the barrier
       barrier_.wait(team);

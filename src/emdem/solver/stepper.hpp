@@ -36,8 +36,8 @@ class Stepper {
   // Builds neighbour data and computes the initial forces. Call once before step().
   void setup();
   void step();
-  // n steps, the same as n calls of step() (the runner calls it between outputs): without
-  // bonds, each step's finishing pass also drifts the particles for the next one.
+  // n steps, the same as n calls of step() (the runner calls it between outputs): each step's
+  // finishing pass also drifts the particles for the next one.
   void steps(std::int64_t n);
   // Neighbour rebuild now (also used after restoring a checkpoint without a stored list).
   void rebuild();
@@ -68,7 +68,6 @@ class Stepper {
   // Bonds: slot lookup (rebuilt with the neighbour list) and per-bond results.
   BondIndex bond_index;
   std::vector<Vec3> bond_f, bond_ta, bond_tb;
-  std::size_t bonds_broken_last_step = 0;
   // After restoring `pairs`, `wc`, `x_ref` from a checkpoint: rebuild the derived indexes.
   void restore_derived();
 
@@ -81,6 +80,7 @@ class Stepper {
   template <bool Periodic>
   void chunk_forces(std::size_t c, bool select);  // forces of chunk c (selecting its pairs first)
   // a thread's part of the passes of a step (th: thread number in the team)
+  void drift_one(std::size_t i, const Vec3& f, const Vec3& t, double& m2, double& v2);
   void drift_pass(std::size_t th);
   void chunk_pass(std::size_t th, bool select);
   void finish_pass(std::size_t th, double kick, bool drift);
@@ -104,7 +104,7 @@ class Stepper {
   ThreadSplit chunk_split_, particle_split_;
   SpinBarrier barrier_;
   struct alignas(64) DriftMax {  // per thread, a cache line each
-    double m2, v2;
+    double m2, v2;  // largest squared displacement since the rebuild, squared speed
   };
   std::vector<DriftMax> drift_max_;
   // the listed pairs selected as possibly touching (pair index, particles), compacted per chunk
