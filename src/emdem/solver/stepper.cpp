@@ -335,7 +335,7 @@ void pair_range(const Vec3* __restrict x, const Vec3* __restrict v, const Vec3* 
 // and zero j-side record when j >= p1, and keeps them until the next selection, so the force
 // kernel runs over the selected pairs only.
 template <bool Periodic>
-std::size_t select_touching(const Vec3* __restrict x, const double* __restrict r, const std::uint32_t* __restrict pi,
+std::size_t select_near(const Vec3* __restrict x, const double* __restrict r, const std::uint32_t* __restrict pi,
                             const std::uint32_t* __restrict pj, Vec3* __restrict spring,
                             const std::uint32_t* __restrict cross_slot, CrossSide* __restrict cross_side,
                             double* __restrict fn_out,
@@ -402,7 +402,7 @@ void Stepper::chunk_forces(std::size_t c, bool select) {
   const std::uint32_t* pi = pairs.i.data();
   const std::uint32_t* pj = pairs.j.data();
   if (select) {
-    chunk_selected_[c] = select_touching<Periodic>(p.x.data(), p.r.data(), pi, pj, pairs.spring.data(),
+    chunk_selected_[c] = select_near<Periodic>(p.x.data(), p.r.data(), pi, pj, pairs.spring.data(),
                                                    cross_slot_.data(), cross_side_.data(), pfn.data(), touching_.data(),
                                                    touching_i_.data(), touching_j_.data(), w_.domain, k0, k1, p1,
                                                    select_margin());

@@ -26,6 +26,7 @@ struct WallContacts {
   std::size_t size() const { return wall.size(); }
 };
 
+// A cross-chunk pair's j side: the pair's force on i (j gets minus it) and its torque on j.
 struct CrossSide {
   Vec3 f, tj;
 };
