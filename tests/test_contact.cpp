@@ -2,8 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <vector>
 
+#include "emdem/contact/hertz_mindlin.hpp"
+#include "emdem/core/rng.hpp"
+#include "emdem/solver/pair_kernel.hpp"
 #include "helpers_sim.hpp"
 
 using namespace emdem;
@@ -212,4 +217,118 @@ TEST(ObliqueImpact, StickingRegime) {
     EXPECT_GT(vt - r.vt, 0) << psi;
     EXPECT_LT(std::fabs(r.vt - r.wR), vt) << psi;
   }
+}
+
+// --- the pair kernel's stages (src/emdem/solver/pair_kernel.hpp) ---------------------------
+
+namespace {
+
+// Random particles (3 materials) and a block of random pairs between them.
+struct KernelData {
+  std::vector<Vec3> x, v, w, spring;
+  std::vector<double> r, m;
+  std::vector<int> mat;
+  std::vector<std::uint32_t> pi, pj;
+  KernelData(std::size_t particles, std::size_t pairs, std::uint64_t seed) {
+    Rng rng(seed);
+    auto vec = [&](double s) { return Vec3{rng.uniform(-s, s), rng.uniform(-s, s), rng.uniform(-s, s)}; };
+    for (std::size_t i = 0; i < particles; ++i) {
+      x.push_back(vec(2e-3));
+      v.push_back(vec(0.5));
+      w.push_back(vec(300));
+      r.push_back(rng.uniform(0.5e-3, 1.5e-3));
+      m.push_back(kRho * 4.0 / 3.0 * std::numbers::pi * std::pow(r.back(), 3));
+      mat.push_back(static_cast<int>(rng.next() % 3));
+    }
+    for (std::size_t k = 0; k < pairs; ++k) {
+      const auto i = static_cast<std::uint32_t>(rng.next() % particles);
+      auto j = static_cast<std::uint32_t>(rng.next() % particles);
+      if (j == i) j = (j + 1) % particles;
+      pi.push_back(i);
+      pj.push_back(j);
+      spring.push_back(vec(1e-6));
+    }
+  }
+  PairSource source(bool with_spring) const {
+    return {x.data(), v.data(), w.data(), with_spring ? spring.data() : nullptr, r.data(), m.data(), mat.data(), 3,
+            pi.data(), pj.data()};
+  }
+};
+
+}  // namespace
+
+// The transposing AVX-512 gather and the portable one write the same block, bit for bit, for a
+// block that is not a multiple of eight pairs, with and without the springs.
+TEST(PairKernel, VectorisedGatherEqualsPortable) {
+  if (!gather_pairs_vectorised()) GTEST_SKIP() << "this build has only the portable gather";
+  const KernelData d(97, 300, 7);
+  for (bool with_spring : {true, false})
+    for (std::size_t q0 : {std::size_t{0}, std::size_t{13}, std::size_t{300 - 125}}) {
+      const std::size_t n = std::min<std::size_t>(kPairBlock, 300 - q0) - (q0 == 13 ? 3 : 0);
+      auto a = std::make_unique<PairInputs>(), b = std::make_unique<PairInputs>();
+      gather_pairs(d.source(with_spring), q0, n, *a);
+      gather_pairs_portable(d.source(with_spring), q0, n, *b);
+      for (int f = 0; f < PairInputs::kCount; ++f) {
+        if (!with_spring && f >= PairInputs::SX && f <= PairInputs::SZ) continue;
+        for (std::size_t o = 0; o < n; ++o) ASSERT_EQ(a->a[f][o], b->a[f][o]) << "quantity " << f << " pair " << o;
+      }
+      for (std::size_t o = 0; o < n; ++o) ASSERT_EQ(a->pp[o], b->pp[o]) << "pair " << o;
+      // the portable gather against the particle data themselves
+      for (std::size_t o = 0; o < n; ++o) {
+        const std::uint32_t i = d.pi[q0 + o], j = d.pj[q0 + o];
+        ASSERT_EQ(b->a[PairInputs::DY][o], d.x[i].y - d.x[j].y);
+        ASSERT_EQ(b->a[PairInputs::WJZ][o], d.w[j].z);
+        ASSERT_EQ(b->a[PairInputs::MJ][o], d.m[j]);
+        ASSERT_EQ(b->pp[o], static_cast<std::uint32_t>(d.mat[i] * 3 + d.mat[j]));
+        if (with_spring) ASSERT_EQ(b->a[PairInputs::SX][o], d.spring[q0 + o].x);
+      }
+    }
+}
+
+// The block kernel against the contact law evaluated pair by pair from its own geometry
+// (unit normal, overlap, effective radius and mass, contact-point velocity): forces, torques,
+// springs and elastic normal forces agree to rounding, touching or not.
+TEST(PairKernel, BlockMatchesContactLaw) {
+  Sim sim(sim_block(0.1, 0) + material_block(5e6, 0.3, 0.6, 0.4, 0.0) + two_spheres(0.1));
+  const PairParams& pp = sim.w().materials.pair(0, 0);
+  std::vector<PairParams> table(9, pp);  // three materials with the same constants
+  const KernelData d(40, kPairBlock, 11);
+  auto in = std::make_unique<PairInputs>();
+  auto out = std::make_unique<PairOutputs>();
+  gather_pairs(d.source(true), 0, kPairBlock, *in);
+  double* const s_out[3] = {out->a[PairOutputs::SX], out->a[PairOutputs::SY], out->a[PairOutputs::SZ]};
+  const double* const s_in[3] = {in->a[PairInputs::SX], in->a[PairInputs::SY], in->a[PairInputs::SZ]};
+  const double dt = 1e-7;
+  compute_pairs<false>(*in, s_in, table.data(), sim.w().domain, dt, kPairBlock, *out, s_out);
+  int touching = 0;
+  auto near = [](double a, double b, double scale) { return std::fabs(a - b) <= 1e-12 * scale; };
+  for (std::size_t o = 0; o < kPairBlock; ++o) {
+    const std::uint32_t i = d.pi[o], j = d.pj[o];
+    const Vec3 dx = d.x[i] - d.x[j];
+    const double dist = norm(dx), rs = d.r[i] + d.r[j];
+    ContactGeom g;
+    g.n = dx / dist;
+    g.delta = dist < rs ? rs - dist : 0.0;
+    g.r_star = d.r[i] * d.r[j] / rs;
+    g.m_star = d.m[i] * d.m[j] / (d.m[i] + d.m[j]);
+    g.arm_i = d.r[i] - 0.5 * g.delta;
+    g.arm_j = d.r[j] - 0.5 * g.delta;
+    g.v_rel = (d.v[i] + cross(d.w[i], g.n * -g.arm_i)) - (d.v[j] + cross(d.w[j], g.n * g.arm_j));
+    Vec3 s = d.spring[o];
+    const ContactOut want = hertz_mindlin(pp, g, dt, s);
+    touching += g.delta > 0;
+    const double fs = norm(want.force) + 1e-30, ts = norm(want.torque_i) + norm(want.torque_j) + 1e-30;
+    using O = PairOutputs;
+    EXPECT_TRUE(near(out->a[O::FX][o], want.force.x, fs) && near(out->a[O::FY][o], want.force.y, fs) &&
+                near(out->a[O::FZ][o], want.force.z, fs))
+        << "pair " << o;
+    EXPECT_TRUE(near(out->a[O::TIX][o], want.torque_i.x, ts) && near(out->a[O::TJZ][o], want.torque_j.z, ts))
+        << "pair " << o;
+    EXPECT_TRUE(near(out->a[O::FN][o], want.fn_elastic, std::fabs(want.fn_elastic) + 1e-30)) << "pair " << o;
+    const double ss = norm(s) + 1e-30;
+    EXPECT_TRUE(near(out->a[O::SX][o], s.x, ss) && near(out->a[O::SY][o], s.y, ss) && near(out->a[O::SZ][o], s.z, ss))
+        << "pair " << o;
+  }
+  EXPECT_GT(touching, 10);  // the block holds touching and separated pairs
+  EXPECT_LT(touching, static_cast<int>(kPairBlock) - 10);
 }

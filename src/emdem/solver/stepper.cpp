@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include "emdem/contact/hertz_mindlin.hpp"
+#include "emdem/solver/pair_kernel.hpp"
 
 namespace emdem {
 
@@ -25,6 +26,7 @@ void Stepper::build_chunks() {
                                            work.begin());
   chunk_[chunks] = static_cast<std::uint32_t>(n);
   chunk_selected_.assign(chunks, 0);
+  spring_live_.assign(chunks, 0);
   select_ = true;  // a new pair list: no selection of it yet
   // pairs whose j lies in a later chunk than i: their j side is added after every chunk is done
   std::vector<std::uint32_t> end_of(n);
@@ -52,6 +54,7 @@ void Stepper::reset_pair_results() {
   touching_.resize(pairs.size());
   touching_i_.resize(pairs.size());
   touching_j_.resize(pairs.size());
+  for (auto& a : sel_spring_) a.resize(pairs.size());
   pfn.assign(pairs.size(), 0.0);
 }
 
@@ -276,59 +279,6 @@ void Stepper::wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t) {
 
 namespace {
 
-// Hertz-Mindlin force of a range of pairs, flat over them and free of branches, so the
-// compiler vectorises it (gathers for the particle and pair data).
-// Every array a restrict-qualified parameter: GCC only then trusts that the gathers of
-// particle data do not alias the stores of results.
-// Compact: over touching[q0, q1) with their particles pi[q], pj[q]; otherwise over the listed
-// pairs k = q themselves. Outputs (spring, force, torques, elastic normal force) go to a block
-// at q - q0, one array per component (plain vector stores, no interleaving); the caller adds
-// them to the particles: stores through the pair index would stop the vectoriser.
-constexpr std::size_t kBlock = 256;  // pairs per block: the block stays in L1
-struct PairBlock {
-  double sx[kBlock], sy[kBlock], sz[kBlock];      // tangential spring
-  double fx[kBlock], fy[kBlock], fz[kBlock];      // force on i
-  double tix[kBlock], tiy[kBlock], tiz[kBlock];   // torque on i
-  double tjx[kBlock], tjy[kBlock], tjz[kBlock];   // torque on j
-  double fn[kBlock];                              // elastic normal force
-};
-
-template <bool Periodic, bool Compact>
-void pair_range(const Vec3* __restrict x, const Vec3* __restrict v, const Vec3* __restrict w,
-                const double* __restrict r, const double* __restrict m, const int* __restrict mat,
-                const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj, const Vec3* __restrict spring_in,
-                const PairParams* __restrict table, int nm, PairBlock* __restrict out_b,
-                const std::uint32_t* __restrict touching, const Domain& dom, double dt, std::size_t q0, std::size_t q1) {
-#pragma GCC ivdep
-  for (std::size_t q = q0; q < q1; ++q) {
-    const std::size_t k = Compact ? touching[q] : q;
-    const std::uint32_t i = pi[q], j = pj[q];
-    const std::size_t o = q - q0;
-    Vec3 dx = x[i] - x[j];
-    if constexpr (Periodic) dx = dom.min_image(dx);
-    const double d2 = norm2(dx);
-    const double ri = r[i], rj = r[j], rs = ri + rj;
-    const double mi = m[i], mj = m[j];
-    const double d = std::sqrt(d2) + 1e-300;
-    const double inv = 1.0 / (d * rs * (mi + mj));  // one division for 1/d, R* and m*
-    ContactGeom g;
-    g.n = dx * (rs * (mi + mj) * inv);
-    g.delta = d2 < rs * rs ? rs - d : 0.0;
-    g.arm_i = ri - 0.5 * g.delta;
-    g.arm_j = rj - 0.5 * g.delta;
-    g.r_star = ri * rj * (mi + mj) * d * inv;
-    g.m_star = mi * mj * rs * d * inv;
-    g.v_rel = (v[i] + cross(w[i], g.n * (-g.arm_i))) - (v[j] + cross(w[j], g.n * g.arm_j));
-    Vec3 s{spring_in[k].x, spring_in[k].y, spring_in[k].z};
-    const ContactOut out = hertz_mindlin(table[mat[i] * nm + mat[j]], g, dt, s);
-    out_b->sx[o] = s.x; out_b->sy[o] = s.y; out_b->sz[o] = s.z;
-    out_b->fx[o] = out.force.x; out_b->fy[o] = out.force.y; out_b->fz[o] = out.force.z;
-    out_b->tix[o] = out.torque_i.x; out_b->tiy[o] = out.torque_i.y; out_b->tiz[o] = out.torque_i.z;
-    out_b->tjx[o] = out.torque_j.x; out_b->tjy[o] = out.torque_j.y; out_b->tjz[o] = out.torque_j.z;
-    out_b->fn[o] = out.fn_elastic;
-  }
-}
-
 // The listed pairs [k0, k1) (rows of the particles before p1) closer than `margin` (gap between
 // the surfaces), in order, written to touching[k0...]; returns their end. A pair left out does
 // not touch: it gets zero spring and elastic force here (it has separated, or has not met yet),
@@ -388,7 +338,7 @@ inline void add_rolling(const World& w, std::uint32_t i, std::uint32_t j, double
 // they go through the force kernel; when nearly all are selected it runs over all listed pairs
 // instead (those that do not touch get delta = 0 and zero output). Both give the same numbers.
 template <bool Periodic>
-void Stepper::chunk_forces(std::size_t c, bool select) {
+void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
   Particles& p = w_.p;
   const MaterialTable& mt = w_.materials;
   const std::uint32_t p0 = chunk_[c], p1 = chunk_[c + 1];
@@ -402,6 +352,8 @@ void Stepper::chunk_forces(std::size_t c, bool select) {
   const std::uint32_t* pi = pairs.i.data();
   const std::uint32_t* pj = pairs.j.data();
   if (select) {
+    if (spring_live_[c]) put_back_springs(c);
+    spring_live_[c] = 0;
     chunk_selected_[c] = select_near<Periodic>(p.x.data(), p.r.data(), pi, pj, pairs.spring.data(),
                                                    cross_slot_.data(), cross_side_.data(), pfn.data(), touching_.data(),
                                                    touching_i_.data(), touching_j_.data(), w_.domain, k0, k1, p1,
@@ -415,16 +367,30 @@ void Stepper::chunk_forces(std::size_t c, bool select) {
     end = chunk_selected_[c];
     pi = touching_i_.data();
     pj = touching_j_.data();
+    if (!spring_live_[c]) {  // the selected pairs' springs into arrays of their own, in selection order
+      for (std::size_t q = k0; q < end; ++q) {
+        const Vec3& sp = pairs.spring[touching_[q]];
+        sel_spring_[0][q] = sp.x;
+        sel_spring_[1][q] = sp.y;
+        sel_spring_[2][q] = sp.z;
+      }
+      spring_live_[c] = 1;
+    }
   }
   const bool rolling = mt.any_rolling();
-  PairBlock blk;
-  for (std::size_t b0 = k0; b0 < end; b0 += kBlock) {
-    const std::size_t b1 = std::min(end, b0 + kBlock);
+  const PairSource src{p.x.data(), p.v.data(), p.w.data(), compact ? nullptr : pairs.spring.data(), p.r.data(),
+                       p.m.data(), p.mat.data(), mt.size(), pi, pj};
+  PairInputs in;
+  PairOutputs out;
+  using O = PairOutputs;
+  using I = PairInputs;
+  for (std::size_t b0 = k0; b0 < end; b0 += kPairBlock) {
+    const std::size_t b1 = std::min(end, b0 + kPairBlock);
     // beyond the last-level cache the j particles of the next block are fetched while this
     // one is computed: j runs ahead of the particles in order, and each first visit of a j
     // waited for memory (bench/RESULTS.md, run 10)
     if (prefetch_j_)
-      for (std::size_t q = b1, e1 = std::min(end, b1 + kBlock); q < e1; ++q) {
+      for (std::size_t q = b1, e1 = std::min(end, b1 + kPairBlock); q < e1; ++q) {
         const std::uint32_t j = pj[q];
         __builtin_prefetch(&p.x[j]);
         __builtin_prefetch(&p.v[j]);
@@ -439,23 +405,25 @@ void Stepper::chunk_forces(std::size_t c, bool select) {
           __builtin_prefetch(&cross_side_[cross_slot_[compact ? touching_[q] : q]], 1);
         }
       }
-    if (compact)
-      pair_range<Periodic, true>(p.x.data(), p.v.data(), p.w.data(), p.r.data(), p.m.data(), p.mat.data(), pi, pj,
-                                 pairs.spring.data(), &mt.pair(0, 0), mt.size(), &blk, touching_.data(), w_.domain,
-                                 w_.dt, b0, b1);
-    else
-      pair_range<Periodic, false>(p.x.data(), p.v.data(), p.w.data(), p.r.data(), p.m.data(), p.mat.data(), pi, pj,
-                                  pairs.spring.data(), &mt.pair(0, 0), mt.size(), &blk, nullptr, w_.domain, w_.dt,
-                                  b0, b1);
+    gather_pairs(src, b0, b1 - b0, in);
+    if (compact) {  // springs read and written in place
+      double* const sp[3] = {&sel_spring_[0][b0], &sel_spring_[1][b0], &sel_spring_[2][b0]};
+      compute_pairs<Periodic>(in, sp, &mt.pair(0, 0), w_.domain, w_.dt, b1 - b0, out, sp);
+    } else {
+      const double* const sp_in[3] = {in.a[I::SX], in.a[I::SY], in.a[I::SZ]};
+      double* const sp_out[3] = {out.a[O::SX], out.a[O::SY], out.a[O::SZ]};
+      compute_pairs<Periodic>(in, sp_in, &mt.pair(0, 0), w_.domain, w_.dt, b1 - b0, out, sp_out);
+    }
     for (std::size_t q = b0; q < b1; ++q) {
       const std::size_t o = q - b0;
       const std::size_t k = compact ? touching_[q] : q;
       const std::uint32_t i = pi[q], j = pj[q];
-      pairs.spring[k] = Vec3{blk.sx[o], blk.sy[o], blk.sz[o]};
-      const double fn = blk.fn[o];
-      pfn[k] = fn;
-      const Vec3 fk{blk.fx[o], blk.fy[o], blk.fz[o]};
-      Vec3 ti{blk.tix[o], blk.tiy[o], blk.tiz[o]}, tj{blk.tjx[o], blk.tjy[o], blk.tjz[o]};
+      if (!compact) pairs.spring[k] = Vec3{out.a[O::SX][o], out.a[O::SY][o], out.a[O::SZ][o]};
+      const double fn = out.a[O::FN][o];
+      if (record) pfn[k] = fn;
+      const Vec3 fk{out.a[O::FX][o], out.a[O::FY][o], out.a[O::FZ][o]};
+      Vec3 ti{out.a[O::TIX][o], out.a[O::TIY][o], out.a[O::TIZ][o]};
+      Vec3 tj{out.a[O::TJX][o], out.a[O::TJY][o], out.a[O::TJZ][o]};
       if (rolling && fn > 0) add_rolling(w_, i, j, fn, ti, tj);
       f[i] += fk;
       t[i] += ti;
@@ -471,17 +439,28 @@ void Stepper::chunk_forces(std::size_t c, bool select) {
     if (wc.row[i] != wc.row[i + 1]) wall_forces_of(i, f[i], t[i]);
 }
 
+// Chunk c's selected springs from their own arrays back to the pair list.
+void Stepper::put_back_springs(std::size_t c) {
+  for (std::size_t q = pairs.row[chunk_[c]]; q < chunk_selected_[c]; ++q)
+    pairs.spring[touching_[q]] = Vec3{sel_spring_[0][q], sel_spring_[1][q], sel_spring_[2][q]};
+}
+
+void Stepper::sync_springs() {
+  for (std::size_t c = 0; c + 1 < chunk_.size(); ++c)
+    if (spring_live_[c]) put_back_springs(c);
+}
+
 void Stepper::compute_forces(double kick) { evaluate(kick, true); }
 
 // Thread th's chunks: each thread takes a contiguous run of chunks, the particles it also
 // integrates: their data stay in that core's cache (a chunk taken by whichever thread is free
 // made two threads 1.4x slower than one here). The runs follow the measured speed of the
 // threads; who sums a chunk never changes the result.
-void Stepper::chunk_pass(std::size_t th, bool select) {
+void Stepper::chunk_pass(std::size_t th, bool select, bool record) {
   const double t0 = omp_get_wtime();
   const bool periodic = w_.domain.any_periodic();
   for (std::size_t c = chunk_split_.begin(th); c < chunk_split_.end(th); ++c)
-    periodic ? chunk_forces<true>(c, select) : chunk_forces<false>(c, select);
+    periodic ? chunk_forces<true>(c, select, record) : chunk_forces<false>(c, select, record);
   chunk_split_.add(th, omp_get_wtime() - t0);
 }
 
@@ -522,8 +501,10 @@ void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
         t[a] -= alpha * std::fabs(t[a]) * sw;
       }
     }
-    p.f[i] = f;
-    p.t[i] = t;
+    if (!drift) {  // fused with the drift, the next chunk pass overwrites them unread
+      p.f[i] = f;
+      p.t[i] = t;
+    }
     if (kick > 0) {
       p.v[i] += f * (kick * p.inv_m[i]);
       p.w[i] += t * (kick * p.inv_i[i]);
@@ -580,11 +561,12 @@ void Stepper::evaluate(double kick, bool select) {
 #pragma omp parallel num_threads(nt)
   {
     const std::size_t th = omp_get_thread_num();
-    chunk_pass(th, select_);
+    chunk_pass(th, select_, true);
     barrier_.wait(omp_get_num_threads());
     finish_pass(th, kick, false);
   }
   select_ = false;
+  sync_springs();
   wall_loads();
 }
 
@@ -673,10 +655,10 @@ std::int64_t Stepper::segment(std::int64_t n) {
       if (nb)
         update_bond_range(w_.bonds, bond_index, w_.p, w_.domain, dt, bond_f, bond_ta, bond_tb, nb * th / team,
                           nb * (th + 1) / team);
-      chunk_pass(th, select);
+      const bool last = k + 1 == n;
+      chunk_pass(th, select, last);
       if (th == 0) particle_split_.prepare(w_.p.size(), team);  // nobody uses it until the barrier
       barrier_.wait(team);
-      const bool last = k + 1 == n;
       finish_pass(th, h, !last);
       if (th == 0) {
         wall_loads();
@@ -694,6 +676,7 @@ std::int64_t Stepper::segment(std::int64_t n) {
   }
   select_travel_ = travel_out;
   if (!rebuild_due || done > 0) select_ = false;  // a chunk pass selected, if it was pending
+  sync_springs();
   if (!rebuild_due) return done;
   rebuild();
   evaluate(h, select_due);

@@ -3,6 +3,7 @@
 // particle count alone; each chunk sums its own pairs in pair order, and the pairs that reach
 // into a later chunk are added afterwards, so results are identical for any thread count.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -79,11 +80,11 @@ class Stepper {
   void build_chunks();  // chunk ranges (equal work) and the cross-chunk pair lists
   static constexpr std::size_t kChunks = 64, kChunkMin = 512;
   template <bool Periodic>
-  void chunk_forces(std::size_t c, bool select);  // forces of chunk c (selecting its pairs first)
+  void chunk_forces(std::size_t c, bool select, bool record);  // forces of chunk c (selecting its pairs first; record: pfn)
   // a thread's part of the passes of a step (th: thread number in the team)
   void drift_one(std::size_t i, const Vec3& f, const Vec3& t, double& m2, double& v2);
   void drift_pass(std::size_t th);
-  void chunk_pass(std::size_t th, bool select);
+  void chunk_pass(std::size_t th, bool select, bool record);
   void finish_pass(std::size_t th, double kick, bool drift);
   std::int64_t segment(std::int64_t n);  // up to n steps in one parallel region
   void advance_walls();  // the walls' rigid motion over one step, the clock
@@ -114,6 +115,14 @@ class Stepper {
   // particles may have drifted by half the margin since the last one
   std::vector<std::uint32_t> touching_, touching_i_, touching_j_;
   std::vector<std::size_t> chunk_selected_;
+  // the springs of a compacted selection live in sel_spring_ (x, y, z; at the selection's slots)
+  // while the chunk's spring_live_ is set: the kernel reads and writes them there in sequence.
+  // pairs.spring gets them back at every new selection of the chunk and at the end of every
+  // steps() and force evaluation (checkpoints and rebuilds read it)
+  std::array<std::vector<double>, 3> sel_spring_;
+  std::vector<char> spring_live_;
+  void put_back_springs(std::size_t c);
+  void sync_springs();
   bool select_ = true;
   double select_travel_ = 0;  // bound on any particle's travel since the last selection, m
   double select_fraction_ = 0.1;  // margin, as a fraction of the skin (measured: 0.02-0.1 alike, 0.25 1.04x and 0.5 1.3x slower on the pour)

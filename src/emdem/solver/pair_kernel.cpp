@@ -1,0 +1,166 @@
+#include "emdem/solver/pair_kernel.hpp"
+
+#include <cmath>
+
+#include "emdem/contact/hertz_mindlin.hpp"
+
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#define EMDEM_GATHER_AVX512 1
+#include <immintrin.h>
+#else
+#define EMDEM_GATHER_AVX512 0
+#endif
+
+namespace emdem {
+
+using In = PairInputs;
+
+namespace {
+// block slots [o0, o1) from pairs q0 + o
+void gather_scalar(const PairSource& s, std::size_t q0, std::size_t o0, std::size_t o1, PairInputs& in) {
+  for (std::size_t o = o0; o < o1; ++o) {
+    const std::size_t q = q0 + o;
+    const std::uint32_t i = s.pi[q], j = s.pj[q];
+    const Vec3 d = s.x[i] - s.x[j];
+    const Vec3 vals[6] = {d, s.v[i], s.v[j], s.w[i], s.w[j], s.spring ? s.spring[q] : Vec3{}};
+    for (int f = 0; f < (s.spring ? 6 : 5); ++f) {
+      in.a[In::DX + 3 * f][o] = vals[f].x;
+      in.a[In::DX + 3 * f + 1][o] = vals[f].y;
+      in.a[In::DX + 3 * f + 2][o] = vals[f].z;
+    }
+    in.a[In::RI][o] = s.r[i];
+    in.a[In::RJ][o] = s.r[j];
+    in.a[In::MI][o] = s.m[i];
+    in.a[In::MJ][o] = s.m[j];
+    in.pp[o] = static_cast<std::uint32_t>(s.mat[i] * s.materials + s.mat[j]);
+  }
+}
+}  // namespace
+
+void gather_pairs_portable(const PairSource& s, std::size_t q0, std::size_t n, PairInputs& in) {
+  gather_scalar(s, q0, 0, n, in);
+}
+
+#if EMDEM_GATHER_AVX512
+namespace {
+
+// Rows row(0..7) of a Vec3 array as vectors of their x, y and z: each row a 3-element masked
+// load (nothing read beyond the Vec3), two rows to a register, then two rounds of two-source
+// permutes.
+template <class Row>
+inline void rows3(Row row, __m512d& X, __m512d& Y, __m512d& Z) {
+  const __m512d a01 = _mm512_insertf64x4(_mm512_zextpd256_pd512(row(0)), row(1), 1);
+  const __m512d a23 = _mm512_insertf64x4(_mm512_zextpd256_pd512(row(2)), row(3), 1);
+  const __m512d a45 = _mm512_insertf64x4(_mm512_zextpd256_pd512(row(4)), row(5), 1);
+  const __m512d a67 = _mm512_insertf64x4(_mm512_zextpd256_pd512(row(6)), row(7), 1);
+  // a01 = x0 y0 z0 . x1 y1 z1 . (and so on): first x0..x3 y0..y3 and z0..z3 of four rows
+  const __m512i xy = _mm512_set_epi64(13, 9, 5, 1, 12, 8, 4, 0);
+  const __m512i zz = _mm512_set_epi64(14, 10, 6, 2, 14, 10, 6, 2);
+  const __m512d b0 = _mm512_permutex2var_pd(a01, xy, a23), b1 = _mm512_permutex2var_pd(a45, xy, a67);
+  const __m512d c0 = _mm512_permutex2var_pd(a01, zz, a23), c1 = _mm512_permutex2var_pd(a45, zz, a67);
+  const __m512i lo = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0), hi = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
+  X = _mm512_permutex2var_pd(b0, lo, b1);
+  Y = _mm512_permutex2var_pd(b0, hi, b1);
+  Z = _mm512_permutex2var_pd(c0, lo, c1);
+}
+
+inline __m256d load3(const Vec3& v) { return _mm256_maskz_loadu_pd(0x7, &v.x); }
+
+template <class Row>
+inline void put3(Row row, PairInputs& in, int field, std::size_t o) {
+  __m512d X, Y, Z;
+  rows3(row, X, Y, Z);
+  _mm512_store_pd(&in.a[field][o], X);
+  _mm512_store_pd(&in.a[field + 1][o], Y);
+  _mm512_store_pd(&in.a[field + 2][o], Z);
+}
+
+}  // namespace
+
+void gather_pairs(const PairSource& s, std::size_t q0, std::size_t n, PairInputs& in) {
+  const std::size_t n8 = n & ~std::size_t{7};
+  for (std::size_t o = 0; o < n8; o += 8) {
+    const std::uint32_t* pi = s.pi + q0 + o;
+    const std::uint32_t* pj = s.pj + q0 + o;
+    __m512d xi, yi, zi, xj, yj, zj;
+    rows3([&](int u) { return load3(s.x[pi[u]]); }, xi, yi, zi);
+    rows3([&](int u) { return load3(s.x[pj[u]]); }, xj, yj, zj);
+    _mm512_store_pd(&in.a[In::DX][o], _mm512_sub_pd(xi, xj));
+    _mm512_store_pd(&in.a[In::DY][o], _mm512_sub_pd(yi, yj));
+    _mm512_store_pd(&in.a[In::DZ][o], _mm512_sub_pd(zi, zj));
+    put3([&](int u) { return load3(s.v[pi[u]]); }, in, In::VIX, o);
+    put3([&](int u) { return load3(s.v[pj[u]]); }, in, In::VJX, o);
+    put3([&](int u) { return load3(s.w[pi[u]]); }, in, In::WIX, o);
+    put3([&](int u) { return load3(s.w[pj[u]]); }, in, In::WJX, o);
+    if (s.spring) {
+      const Vec3* sp = s.spring + q0 + o;
+      put3([&](int u) { return load3(sp[u]); }, in, In::SX, o);
+    }
+    // per-particle scalars: element loads (hardware gathers measured slower here)
+    auto col = [&](const double* a, const std::uint32_t* ix) {
+      return _mm512_set_pd(a[ix[7]], a[ix[6]], a[ix[5]], a[ix[4]], a[ix[3]], a[ix[2]], a[ix[1]], a[ix[0]]);
+    };
+    _mm512_store_pd(&in.a[In::RI][o], col(s.r, pi));
+    _mm512_store_pd(&in.a[In::RJ][o], col(s.r, pj));
+    _mm512_store_pd(&in.a[In::MI][o], col(s.m, pi));
+    _mm512_store_pd(&in.a[In::MJ][o], col(s.m, pj));
+    for (int u = 0; u < 8; ++u) in.pp[o + u] = static_cast<std::uint32_t>(s.mat[pi[u]] * s.materials + s.mat[pj[u]]);
+  }
+  gather_scalar(s, q0, n8, n, in);  // the last few pairs
+}
+bool gather_pairs_vectorised() { return true; }
+#else
+void gather_pairs(const PairSource& s, std::size_t q0, std::size_t n, PairInputs& in) {
+  gather_pairs_portable(s, q0, n, in);
+}
+bool gather_pairs_vectorised() { return false; }
+#endif
+
+// Flat over the block and free of branches; every array is read and written in sequence
+// except the pair parameters (gathered through pp).
+template <bool Periodic>
+void compute_pairs(const PairInputs& in_ref, const double* const spring_in[3], const PairParams* __restrict table,
+                   const Domain& dom, double dt, std::size_t n, PairOutputs& out_ref, double* const spring_out[3]) {
+  const PairInputs* __restrict in = &in_ref;
+  PairOutputs* __restrict out = &out_ref;
+  // the springs are read and written at the same o only, so in and out may be the same arrays
+  const double *sxi = spring_in[0], *syi = spring_in[1], *szi = spring_in[2];
+  double *sxo = spring_out[0], *syo = spring_out[1], *szo = spring_out[2];
+  using Out = PairOutputs;
+#pragma GCC ivdep
+  for (std::size_t o = 0; o < n; ++o) {
+    Vec3 dx{in->a[In::DX][o], in->a[In::DY][o], in->a[In::DZ][o]};
+    if constexpr (Periodic) dx = dom.min_image(dx);
+    const double d2 = norm2(dx);
+    const double ri = in->a[In::RI][o], rj = in->a[In::RJ][o], rs = ri + rj;
+    const double mi = in->a[In::MI][o], mj = in->a[In::MJ][o];
+    const double d = std::sqrt(d2) + 1e-300;
+    const double inv = 1.0 / (d * rs * (mi + mj));  // one division for 1/d, R* and m*
+    const Vec3 vi{in->a[In::VIX][o], in->a[In::VIY][o], in->a[In::VIZ][o]};
+    const Vec3 vj{in->a[In::VJX][o], in->a[In::VJY][o], in->a[In::VJZ][o]};
+    const Vec3 wi{in->a[In::WIX][o], in->a[In::WIY][o], in->a[In::WIZ][o]};
+    const Vec3 wj{in->a[In::WJX][o], in->a[In::WJY][o], in->a[In::WJZ][o]};
+    ContactGeom g;
+    g.n = dx * (rs * (mi + mj) * inv);
+    g.delta = d2 < rs * rs ? rs - d : 0.0;
+    g.arm_i = ri - 0.5 * g.delta;
+    g.arm_j = rj - 0.5 * g.delta;
+    g.r_star = ri * rj * (mi + mj) * d * inv;
+    g.m_star = mi * mj * rs * d * inv;
+    g.v_rel = (vi + cross(wi, g.n * (-g.arm_i))) - (vj + cross(wj, g.n * g.arm_j));
+    Vec3 s{sxi[o], syi[o], szi[o]};
+    const ContactOut r = hertz_mindlin(table[in->pp[o]], g, dt, s);
+    sxo[o] = s.x; syo[o] = s.y; szo[o] = s.z;
+    out->a[Out::FX][o] = r.force.x; out->a[Out::FY][o] = r.force.y; out->a[Out::FZ][o] = r.force.z;
+    out->a[Out::TIX][o] = r.torque_i.x; out->a[Out::TIY][o] = r.torque_i.y; out->a[Out::TIZ][o] = r.torque_i.z;
+    out->a[Out::TJX][o] = r.torque_j.x; out->a[Out::TJY][o] = r.torque_j.y; out->a[Out::TJZ][o] = r.torque_j.z;
+    out->a[Out::FN][o] = r.fn_elastic;
+  }
+}
+
+template void compute_pairs<false>(const PairInputs&, const double* const[3], const PairParams*, const Domain&,
+                                   double, std::size_t, PairOutputs&, double* const[3]);
+template void compute_pairs<true>(const PairInputs&, const double* const[3], const PairParams*, const Domain&,
+                                  double, std::size_t, PairOutputs&, double* const[3]);
+
+}  // namespace emdem

@@ -1,0 +1,62 @@
+// The pair force kernel, in stages over blocks of listed pairs: the gather copies each pair's
+// particle and history data into one array per quantity, the compute stage evaluates
+// Hertz-Mindlin over those arrays (branch-free, plain vector loads and stores, vectorised by
+// the compiler), and the stepper adds the results to the particles.
+// The gather has a portable scalar form and, where the compiler targets AVX-512, a
+// transposing one (eight 3-element loads and a few permutes for eight pairs' Vec3, where the
+// compiler's own code for the fused loop spent more than half its instructions on element
+// inserts). Both write the same arrays, bit for bit, so the results do not depend on which runs.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+
+#include "emdem/core/materials.hpp"
+#include "emdem/core/vec3.hpp"
+#include "emdem/domain/domain.hpp"
+
+namespace emdem {
+
+constexpr std::size_t kPairBlock = 128;          // pairs per block: inputs and outputs stay in L1/L2
+constexpr std::size_t kPairLane = kPairBlock + 8;  // array stride: a cache line more than a block, so
+                                                   // the arrays do not fall into the same L1 sets
+
+// Stage inputs of one block, at o = q - q0.
+struct PairInputs {
+  enum : int { DX, DY, DZ, VIX, VIY, VIZ, VJX, VJY, VJZ, WIX, WIY, WIZ, WJX, WJY, WJZ, SX, SY, SZ, RI, RJ, MI, MJ, kCount };
+  alignas(64) double a[kCount][kPairLane];  // dx = x_i - x_j (before any periodic image), v, w, spring
+                                            // (when gathered), r, m
+  alignas(64) std::uint32_t pp[kPairLane];  // pair-parameter index mat_i * materials + mat_j
+};
+
+// Stage outputs of one block.
+struct PairOutputs {
+  enum : int { SX, SY, SZ, FX, FY, FZ, TIX, TIY, TIZ, TJX, TJY, TJZ, FN, kCount };
+  alignas(64) double a[kCount][kPairLane];  // new spring (when written here), force on i, torques on i and j,
+                                            // elastic normal force
+};
+
+// What the gather reads: particle arrays, the pairs' particles pi[q], pj[q] and their
+// tangential springs spring[q] (none gathered when null: the caller keeps them in arrays of
+// their own).
+struct PairSource {
+  const Vec3 *x, *v, *w, *spring;
+  const double *r, *m;
+  const int* mat;
+  int materials;
+  const std::uint32_t *pi, *pj;
+};
+
+// Pairs [q0, q0 + n), n <= kPairBlock, into `in`: the fastest form this build has, and the
+// portable one (the tests compare them).
+void gather_pairs(const PairSource& s, std::size_t q0, std::size_t n, PairInputs& in);
+void gather_pairs_portable(const PairSource& s, std::size_t q0, std::size_t n, PairInputs& in);
+bool gather_pairs_vectorised();  // whether gather_pairs uses the transposing form
+
+// Hertz-Mindlin (Tsuji damping, Mindlin no-slip, Coulomb) of the n pairs of a block. The springs
+// are read from spring_in[0..2][o] (x, y, z) and the new ones written to spring_out (which may be
+// the same arrays); the other results go to `out`.
+template <bool Periodic>
+void compute_pairs(const PairInputs& in, const double* const spring_in[3], const PairParams* table,
+                   const Domain& dom, double dt, std::size_t n, PairOutputs& out, double* const spring_out[3]);
+
+}  // namespace emdem
