@@ -105,6 +105,7 @@ void Stepper::rebuild() {
   if (w_.bonds.size()) bond_index.build(w_.bonds, p);
   build_chunks();
   x_ref = p.x;
+  disp_bound_ = 0;
   wall_travel = 0;
   reset_pair_results();
   ++rebuilds_;
@@ -115,6 +116,7 @@ void Stepper::restore_derived() {
   if (w_.bonds.size()) bond_index.build(w_.bonds, w_.p);
   build_chunks();
   reset_pair_results();
+  disp_bound_ = max_displacement();
   wc.force.assign(wc.size(), Vec3{});
   wc.point.assign(wc.size(), Vec3{});
   wc.fn.assign(wc.size(), 0.0);
@@ -472,7 +474,7 @@ void Stepper::chunk_pass(std::size_t th, bool select, bool record) {
 void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
   const double t0 = omp_get_wtime();
   Particles& p = w_.p;
-  double m2 = 0, v2 = 0;
+  double v2 = 0;
   const bool bonded = w_.bonds.size() > 0;
   const double alpha = w_.local_damping;
   for (std::size_t i = particle_split_.begin(th); i < particle_split_.end(th); ++i) {
@@ -509,32 +511,45 @@ void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
       p.v[i] += f * (kick * p.inv_m[i]);
       p.w[i] += t * (kick * p.inv_i[i]);
     }
-    if (drift) drift_one(i, f, t, m2, v2);
+    if (drift) drift_one(i, f, t, v2);
   }
-  if (drift) drift_max_[th] = {m2, v2};
+  if (drift) drift_max_[th].v2 = v2;
   particle_split_.add(th, omp_get_wtime() - t0);
 }
 
 // First half kick and drift of particle i under force f and torque t; its displacement since
-// the last rebuild and its speed raise the maxima m2, v2 (squared).
-inline void Stepper::drift_one(std::size_t i, const Vec3& f, const Vec3& t, double& m2, double& v2) {
+// its speed raises the maximum v2 (squared).
+inline void Stepper::drift_one(std::size_t i, const Vec3& f, const Vec3& t, double& v2) {
   Particles& p = w_.p;
   const double dt = w_.dt, h = 0.5 * dt;
   p.v[i] += f * (h * p.inv_m[i]);
   p.w[i] += t * (h * p.inv_i[i]);
   p.x[i] += p.v[i] * dt;
-  m2 = std::max(m2, norm2(p.x[i] - x_ref[i]));
   v2 = std::max(v2, norm2(p.v[i]));
 }
 
-// Thread th's first half kick and drift; the maxima go to its slot of drift_max_.
+// Thread th's first half kick and drift; the largest speed goes to its slot of drift_max_.
 void Stepper::drift_pass(std::size_t th) {
   const double t0 = omp_get_wtime();
-  double m2 = 0, v2 = 0;
+  double v2 = 0;
   for (std::size_t i = particle_split_.begin(th); i < particle_split_.end(th); ++i)
-    drift_one(i, w_.p.f[i], w_.p.t[i], m2, v2);
-  drift_max_[th] = {m2, v2};
+    drift_one(i, w_.p.f[i], w_.p.t[i], v2);
+  drift_max_[th].v2 = v2;
   particle_split_.add(th, omp_get_wtime() - t0);
+}
+
+// Thread th's largest squared displacement since the rebuild, into its slot of drift_max_.
+void Stepper::displacement_pass(std::size_t th) {
+  double m2 = 0;
+  for (std::size_t i = particle_split_.begin(th), e = particle_split_.end(th); i < e; ++i)
+    m2 = std::max(m2, norm2(w_.p.x[i] - x_ref[i]));
+  drift_max_[th].m2 = m2;
+}
+
+double Stepper::max_displacement() const {
+  double m2 = 0;
+  for (std::size_t i = 0; i < w_.p.size(); ++i) m2 = std::max(m2, norm2(w_.p.x[i] - x_ref[i]));
+  return std::sqrt(m2);
 }
 
 void Stepper::wall_loads() {
@@ -617,36 +632,43 @@ std::int64_t Stepper::segment(std::int64_t n) {
   bond_tb.resize(nb);
   std::int64_t done = 0;
   bool rebuild_due = false, select_due = false;
-  double travel_out = 0;
+  double travel_out = 0, bound_out = 0;
 #pragma omp parallel num_threads(nt)
   {
     const std::size_t th = omp_get_thread_num();
     const int team = omp_get_num_threads();
     drift_pass(th);
-    double travel = select_travel_;
+    double travel = select_travel_, bound = disp_bound_;
     bool pending = select_;
     for (std::int64_t k = 0;; ++k) {
       barrier_.wait(team);
-      double m2 = 0, v2 = 0;
-      for (int t = 0; t < team; ++t) {
-        m2 = std::max(m2, drift_max_[t].m2);
-        v2 = std::max(v2, drift_max_[t].v2);
-      }
-      // a pair can close by twice the largest displacement; a wall contact by displacement +
-      // wall travel. No particle moved farther than the sum of the steps' largest drifts
-      // since the selection: a pair left out (gap above the margin) cannot touch while twice
-      // that stays below the margin.
-      const double disp = std::sqrt(m2);
-      travel += std::sqrt(v2) * dt;
+      double v2 = 0;
+      for (int t = 0; t < team; ++t) v2 = std::max(v2, drift_max_[t].v2);
+      // No particle moved farther than the sum of the steps' largest drifts: since the
+      // selection (a pair left out, gap above the margin, cannot touch while twice that stays
+      // below the margin) and since the rebuild (a bound on the displacement).
+      const double drift = std::sqrt(v2) * dt;
+      travel += drift;
+      bound += drift;
       const bool select = pending || 2 * travel >= select_margin();
-      if (2 * disp > w_.skin || disp + wall_travel > w_.skin) {
-        if (th == 0) {
-          rebuild_due = true;
-          select_due = select;
-          travel_out = travel;
-          done = k;
+      // A pair can close by twice the largest displacement, a wall contact by displacement +
+      // wall travel: rebuild when either passes the skin. The displacement itself (a pass
+      // over x and x_ref) only when the bound comes within 0.1 % of that; it replaces the bound.
+      if (std::max(2 * bound, bound + wall_travel) >= 0.999 * w_.skin) {
+        displacement_pass(th);
+        barrier_.wait(team);
+        double m2 = 0;
+        for (int t = 0; t < team; ++t) m2 = std::max(m2, drift_max_[t].m2);
+        bound = std::sqrt(m2);
+        if (2 * bound > w_.skin || bound + wall_travel > w_.skin) {
+          if (th == 0) {
+            rebuild_due = true;
+            select_due = select;
+            travel_out = travel;
+            done = k;
+          }
+          break;
         }
-        break;
       }
       if (select) travel = 0;
       pending = false;
@@ -669,12 +691,14 @@ std::int64_t Stepper::segment(std::int64_t n) {
         } else {
           done = n;
           travel_out = travel;
+          bound_out = bound;
         }
       }
       if (last) break;
     }
   }
   select_travel_ = travel_out;
+  disp_bound_ = bound_out;  // 0 after a rebuild (below)
   if (!rebuild_due || done > 0) select_ = false;  // a chunk pass selected, if it was pending
   sync_springs();
   if (!rebuild_due) return done;

@@ -82,7 +82,9 @@ class Stepper {
   template <bool Periodic>
   void chunk_forces(std::size_t c, bool select, bool record);  // forces of chunk c (selecting its pairs first; record: pfn)
   // a thread's part of the passes of a step (th: thread number in the team)
-  void drift_one(std::size_t i, const Vec3& f, const Vec3& t, double& m2, double& v2);
+  void drift_one(std::size_t i, const Vec3& f, const Vec3& t, double& v2);
+  void displacement_pass(std::size_t th);
+  double max_displacement() const;  // since the rebuild (x_ref), m
   void drift_pass(std::size_t th);
   void chunk_pass(std::size_t th, bool select, bool record);
   void finish_pass(std::size_t th, double kick, bool drift);
@@ -106,9 +108,10 @@ class Stepper {
   ThreadSplit chunk_split_, particle_split_;
   SpinBarrier barrier_;
   struct alignas(64) DriftMax {  // per thread, a cache line each
-    double m2, v2;  // largest squared displacement since the rebuild, squared speed
+    double m2, v2;  // largest squared displacement since the rebuild (when asked for), squared speed
   };
   std::vector<DriftMax> drift_max_;
+  double disp_bound_ = 0;  // bound on any particle's displacement since the rebuild, m
   // the listed pairs selected as possibly touching (pair index, particles), compacted per chunk
   // (chunk c's from pairs.row[chunk_[c]] to chunk_selected_[c]); kept from one selection to the
   // next, made when select_ is set: after a rebuild or restore, by compute_forces(), and when the
