@@ -7,7 +7,8 @@
 # are 4 and 12 tiles of the 80k one unless $BED_CACHE already holds a bed of that size built
 # directly (bench/build_bed.sh 322560 $BED_CACHE/bed_322560.csv: about 15 min on 2 cores; 1M
 # about 45 min). BEDS=tiles: tiles of bench/data/bed_settled.data.
-# REPEAT=k (default 1): each bed runs k times and the fastest counts.
+# REPEAT=k (default 1): k rounds, each running every bed once; each bed's fastest run counts
+# (rounds rather than k runs in a row, so that every bed sees the same minutes of this VM).
 # Usage: bench/scaling.sh [STEPS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,39 +22,47 @@ echo "|---|---|---|---|---|"
 beds=${BEDS:-emdem}
 cache=${BED_CACHE:-/tmp/emdem_beds}
 mkdir -p "$cache"
-for n in 5000 20160 80640 322560 1008000; do
+sizes="5000 20160 80640 322560 1008000"
+for n in $sizes; do
   if [ "$beds" = emdem ]; then
     base=$n
     [ "$n" -gt 80640 ] && [ ! -f "$cache/bed_$n.csv" ] && base=80640
     [ -f "$cache/bed_$base.csv" ] || bench/build_bed.sh "$base" "$cache/bed_$base.csv" 2 2>/dev/null
     if [ "$n" = "$base" ]; then
-      cp "$cache/bed_$base.csv" "$tmp/bed.csv"
-      got=$(($(wc -l < "$tmp/bed.csv") - 1))
+      cp "$cache/bed_$base.csv" "$tmp/bed_$n.csv"
+      got=$(($(wc -l < "$tmp/bed_$n.csv") - 1))
     else
       side=$(awk -v n="$base" 'BEGIN{printf "%.9g", 0.06 * sqrt(n / 20160.0)}')
-      got=$(/usr/bin/python3 bench/make_tiled_bed.py "$((n / 80640 * 80640))" "$tmp/bed.csv" "$cache/bed_$base.csv" "$side")
+      got=$(/usr/bin/python3 bench/make_tiled_bed.py "$((n / 80640 * 80640))" "$tmp/bed_$n.csv" "$cache/bed_$base.csv" "$side")
     fi
   else
-    got=$(/usr/bin/python3 bench/make_tiled_bed.py "$n" "$tmp/bed.csv")
+    got=$(/usr/bin/python3 bench/make_tiled_bed.py "$n" "$tmp/bed_$n.csv")
   fi
+  echo "$got" > "$tmp/got_$n"
   # extents of the tiled bed
-  read -r xmax ymax < <(awk -F, 'NR>1 {if ($1>x) x=$1; if ($2>y) y=$2} END {printf "%.4f %.4f\n", x+0.0011, y+0.0011}' "$tmp/bed.csv")
+  read -r xmax ymax < <(awk -F, 'NR>1 {if ($1>x) x=$1; if ($2>y) y=$2} END {printf "%.4f %.4f\n", x+0.0011, y+0.0011}' "$tmp/bed_$n.csv")
   sed -e "s/^steps = 10000/steps = $steps/" \
       -e "s|max = \[\"60 mm\", \"60 mm\", \"100 mm\"\]|max = [$xmax, $ymax, 0.1]|" \
       -e "s|source = \"lammps\"|source = \"csv\"|" \
-      -e "s|file = \"../data/bed_settled.data\"|file = \"$tmp/bed.csv\"\nmaterial = \"bead\"|" \
+      -e "s|file = \"../data/bed_settled.data\"|file = \"$tmp/bed_$n.csv\"\nmaterial = \"bead\"|" \
       -e "/^materials = \[\"bead\"\]$/d" \
       -e "s|point = \[\"60 mm\", 0, 0\]|point = [$xmax, 0, 0]|" \
       -e "s|point = \[0, \"60 mm\", 0\]|point = [0, $ymax, 0]|" \
-      bench/cases/bed_static.toml > "$tmp/bed.toml"
-  secs=""
-  for _ in $(seq "$repeat"); do  # the fastest of REPEAT runs (this VM's speed moves by minutes)
-    /usr/bin/time -f "%M" -o "$tmp/rss" build/emdem run "$tmp/bed.toml" --threads 2 --quiet --out "$tmp/out" > "$tmp/log"
+      bench/cases/bed_static.toml > "$tmp/bed_$n.toml"
+done
+# REPEAT rounds over all beds; each bed keeps its fastest run (this VM's speed moves by minutes)
+for _ in $(seq "$repeat"); do
+  for n in $sizes; do
+    /usr/bin/time -f "%M" -o "$tmp/rss_$n" build/emdem run "$tmp/bed_$n.toml" --threads 2 --quiet --out "$tmp/out" > "$tmp/log"
     t=$(sed -n 's/^done: [0-9]* steps in \([0-9.]*\) s.*/\1/p' "$tmp/log")
-    secs=$(awk -v a="$secs" -v b="$t" 'BEGIN{print (a == "" || b < a) ? b : a}')
+    best=$(cat "$tmp/secs_$n" 2>/dev/null || true)
+    awk -v a="$best" -v b="$t" 'BEGIN{print (a == "" || b < a) ? b : a}' > "$tmp/secs_$n"
+    rm -rf "$tmp/out"
   done
-  rss=$(cat "$tmp/rss")
-  awk -v n="$got" -v s="$steps" -v t="$secs" -v r="$rss" 'BEGIN{printf "| %d | %.3g | %.1f | %.0f | %.0f |\n", n, n*s/t, t*1e9/(n*s), r/1024, r*1024/n}'
+done
+for n in $sizes; do
+  awk -v n="$(cat "$tmp/got_$n")" -v s="$steps" -v t="$(cat "$tmp/secs_$n")" -v r="$(cat "$tmp/rss_$n")" \
+    'BEGIN{printf "| %d | %.3g | %.1f | %.0f | %.0f |\n", n, n*s/t, t*1e9/(n*s), r/1024, r*1024/n}'
 done
 /usr/bin/time -f "%M" -o "$tmp/rss_l" bash -c "cd bench/peers/liggghts && liggghts -in in.bed -var data ../../data/bed_settled.data -var nsteps 100 -log none > /dev/null 2>&1"
 echo

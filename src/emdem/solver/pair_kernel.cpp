@@ -96,7 +96,7 @@ void gather_pairs(const PairSource& s, std::size_t q0, std::size_t n, PairInputs
       const Vec3* sp = s.spring + q0 + o;
       put3([&](int u) { return load3(sp[u]); }, in, In::SX, o);
     }
-    // per-particle scalars: element loads (hardware gathers measured slower here)
+    // per-particle scalars: element loads (vgatherdpd ran no faster here)
     auto col = [&](const double* a, const std::uint32_t* ix) {
       return _mm512_set_pd(a[ix[7]], a[ix[6]], a[ix[5]], a[ix[4]], a[ix[3]], a[ix[2]], a[ix[1]], a[ix[0]]);
     };
