@@ -242,6 +242,37 @@ TEST(Engine, BatchedStepsEqualSingleSteps) {
   omp_set_num_threads(saved);
 }
 
+// The rebuild criterion runs on a bound on the displacement since the rebuild and computes
+// the displacement itself only near the criterion: at every force evaluation no particle has
+// moved more than half the skin, nor the skin less the walls' travel, since the list was built;
+// the list then holds every touching pair (against an all-pairs count), and the bound does not
+// rebuild at every step.
+TEST(Engine, NeighbourListStaysValid) {
+  Sim s(poured_bed(3000, "0.02"));
+  const double skin = s.w().skin;
+  double closest = 0;  // largest 2 * displacement / skin seen
+  for (int k = 0; k < 3000; ++k) {
+    s.step();
+    double m2 = 0;
+    for (std::size_t i = 0; i < s.p().size(); ++i) m2 = std::max(m2, norm2(s.p().x[i] - s.s->x_ref[i]));
+    const double disp = std::sqrt(m2);
+    ASSERT_LE(2 * disp, skin) << "step " << k;
+    ASSERT_LE(disp + s.s->wall_travel, skin) << "step " << k;
+    closest = std::max(closest, 2 * disp / skin);
+    if (k % 100 == 99) {
+      std::size_t touching = 0;
+      for (std::size_t i = 0; i < s.p().size(); ++i)
+        for (std::size_t j = i + 1; j < s.p().size(); ++j)
+          touching += norm(s.w().domain.min_image(s.p().x[i] - s.p().x[j])) < s.p().r[i] + s.p().r[j];
+      ASSERT_EQ(s.s->pair_contacts(), touching) << "step " << k;
+    }
+  }
+  EXPECT_GT(s.s->pair_contacts(), 100u);
+  EXPECT_GT(s.s->rebuild_count(), 3);
+  EXPECT_LT(s.s->rebuild_count(), 300);
+  EXPECT_GT(closest, 0.9);  // rebuilds came near the criterion, not far ahead of it
+}
+
 TEST(Engine, RestartIsBitIdentical) {
   Sim full(poured_bed(300));
   full.step(3000);
