@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 
 #include <omp.h>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include "emdem/contact/hertz_mindlin.hpp"
 #include "emdem/solver/pair_kernel.hpp"
@@ -468,16 +472,19 @@ void Stepper::chunk_pass(std::size_t th, bool select, bool record) {
 
 // Thread th's particles once every chunk is done: the j sides of cross-chunk pairs, bonds,
 // local damping, and with kick > 0 the second half kick of velocity Verlet (fused to save a
-// pass); with `drift` also the next step's first half kick and drift (maxima as drift_pass),
-// the same operations in the same order as in two passes. Particle ranges apart from the
+// pass); with `drift` also the next step's first half kick and drift (largest speed as
+// drift_pass), the same operations in the same order as in two passes. Particle ranges apart from the
 // chunks' (equal in work, not in particles: a pour's falling part).
 void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
   const double t0 = omp_get_wtime();
   Particles& p = w_.p;
-  double v2 = 0;
   const bool bonded = w_.bonds.size() > 0;
   const double alpha = w_.local_damping;
-  for (std::size_t i = particle_split_.begin(th); i < particle_split_.end(th); ++i) {
+  const std::size_t i0 = particle_split_.begin(th), i1 = particle_split_.end(th);
+  // the forces completed in place (only the particles that have something to add), then the
+  // kicks and the drift in a loop of their own, with no inner loop and no branch
+  for (std::size_t i = i0; i < i1; ++i) {
+    if (cross_row_[i] == cross_row_[i + 1] && !bonded && alpha == 0) continue;
     Vec3 f = p.f[i], t = p.t[i];
     for (std::uint32_t q = cross_row_[i]; q < cross_row_[i + 1]; ++q) {
       f -= cross_side_[q].f;
@@ -503,37 +510,112 @@ void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
         t[a] -= alpha * std::fabs(t[a]) * sw;
       }
     }
-    if (!drift) {  // fused with the drift, the next chunk pass overwrites them unread
-      p.f[i] = f;
-      p.t[i] = t;
-    }
-    if (kick > 0) {
-      p.v[i] += f * (kick * p.inv_m[i]);
-      p.w[i] += t * (kick * p.inv_i[i]);
-    }
-    if (drift) drift_one(i, f, t, v2);
+    p.f[i] = f;
+    p.t[i] = t;
   }
+  double v2 = 0;
+  kick_drift(i0, i1, kick, drift, v2);
   if (drift) drift_max_[th].v2 = v2;
   particle_split_.add(th, omp_get_wtime() - t0);
 }
 
-// First half kick and drift of particle i under force f and torque t; its displacement since
-// its speed raises the maximum v2 (squared).
-inline void Stepper::drift_one(std::size_t i, const Vec3& f, const Vec3& t, double& v2) {
+// Particles [i0, i1) under their f and t: with kick > 0 the second half kick of velocity
+// Verlet, v += kick f / m (and w), then with `drift` the next step's first half kick and drift,
+// v += (dt/2) f / m, x += v dt; the largest squared speed after them raises v2.
+#if defined(__AVX512F__)
+namespace {
+// Eight particles at a time straight on the interleaved arrays (x, y, z of a particle side by
+// side: 24 doubles, three registers); each particle's 1/m and 1/I spread over its three lanes
+// by a permute; the tail through masked loads and stores. The same fused multiply-adds as the
+// portable loop below (the pour's history agrees to the last digit); GCC does not vectorise
+// that loop (three-way interleaved groups next to per-particle scalars, and a floating-point
+// maximum).
+template <bool Kick, bool Drift>
+double kick_drift_range(Particles& p, std::size_t i0, std::size_t i1, double kick, double dt, double vmax) {
+  const double h = 0.5 * dt;
+  double* x = &p.x[0].x;
+  double* v = &p.v[0].x;
+  double* w = &p.w[0].x;
+  const double* f = &p.f[0].x;
+  const double* t = &p.t[0].x;
+  const __m512i spread[3] = {_mm512_set_epi64(2, 2, 1, 1, 1, 0, 0, 0), _mm512_set_epi64(5, 4, 4, 4, 3, 3, 3, 2),
+                             _mm512_set_epi64(7, 7, 7, 6, 6, 6, 5, 5)};
+  const __m512d vdt = _mm512_set1_pd(dt), vk = _mm512_set1_pd(kick), vh = _mm512_set1_pd(h);
+  __m512d vm = _mm512_setzero_pd();
+  for (std::size_t i = i0; i < i1; i += 8) {
+    const std::size_t m = std::min<std::size_t>(8, i1 - i);
+    const __mmask8 pm = static_cast<__mmask8>((1u << m) - 1);
+    __mmask8 fm[3];
+    for (int c = 0; c < 3; ++c) {
+      const int lanes = std::clamp(static_cast<int>(3 * m) - 8 * c, 0, 8);
+      fm[c] = static_cast<__mmask8>((1u << lanes) - 1);
+    }
+    const __m512d im = _mm512_maskz_loadu_pd(pm, &p.inv_m[i]), ii = _mm512_maskz_loadu_pd(pm, &p.inv_i[i]);
+    const __m512d km = _mm512_mul_pd(vk, im), ki = _mm512_mul_pd(vk, ii);
+    const __m512d hm = _mm512_mul_pd(vh, im), hi = _mm512_mul_pd(vh, ii);
+    __m512d sq[3];
+    for (int c = 0; c < 3; ++c) {
+      const std::size_t o = 3 * i + 8 * c;
+      __m512d vv = _mm512_maskz_loadu_pd(fm[c], v + o), ww = _mm512_maskz_loadu_pd(fm[c], w + o);
+      const __m512d ff = _mm512_maskz_loadu_pd(fm[c], f + o), tt = _mm512_maskz_loadu_pd(fm[c], t + o);
+      if constexpr (Kick) {
+        vv = _mm512_fmadd_pd(ff, _mm512_permutexvar_pd(spread[c], km), vv);
+        ww = _mm512_fmadd_pd(tt, _mm512_permutexvar_pd(spread[c], ki), ww);
+      }
+      if constexpr (Drift) {
+        vv = _mm512_fmadd_pd(ff, _mm512_permutexvar_pd(spread[c], hm), vv);
+        ww = _mm512_fmadd_pd(tt, _mm512_permutexvar_pd(spread[c], hi), ww);
+        _mm512_mask_storeu_pd(x + o, fm[c], _mm512_fmadd_pd(vv, vdt, _mm512_maskz_loadu_pd(fm[c], x + o)));
+      }
+      _mm512_mask_storeu_pd(v + o, fm[c], vv);
+      _mm512_mask_storeu_pd(w + o, fm[c], ww);
+      sq[c] = _mm512_mul_pd(vv, vv);
+    }
+    if constexpr (Drift) {
+      // each particle's three squares into lanes of their own, then their sum
+      const __m512d x01 = _mm512_permutex2var_pd(sq[0], _mm512_set_epi64(0, 0, 15, 12, 9, 6, 3, 0), sq[1]);
+      const __m512d y01 = _mm512_permutex2var_pd(sq[0], _mm512_set_epi64(0, 0, 0, 13, 10, 7, 4, 1), sq[1]);
+      const __m512d z01 = _mm512_permutex2var_pd(sq[0], _mm512_set_epi64(0, 0, 0, 14, 11, 8, 5, 2), sq[1]);
+      const __m512d X = _mm512_permutex2var_pd(x01, _mm512_set_epi64(13, 10, 5, 4, 3, 2, 1, 0), sq[2]);
+      const __m512d Y = _mm512_permutex2var_pd(y01, _mm512_set_epi64(14, 11, 8, 4, 3, 2, 1, 0), sq[2]);
+      const __m512d Z = _mm512_permutex2var_pd(z01, _mm512_set_epi64(15, 12, 9, 4, 3, 2, 1, 0), sq[2]);
+      vm = _mm512_max_pd(vm, _mm512_add_pd(_mm512_add_pd(X, Y), Z));
+    }
+  }
+  return std::max(vmax, _mm512_reduce_max_pd(vm));
+}
+}  // namespace
+
+void Stepper::kick_drift(std::size_t i0, std::size_t i1, double kick, bool drift, double& v2) {
+  Particles& p = w_.p;
+  if (kick > 0 && drift) v2 = kick_drift_range<true, true>(p, i0, i1, kick, w_.dt, v2);
+  else if (kick > 0) v2 = kick_drift_range<true, false>(p, i0, i1, kick, w_.dt, v2);
+  else if (drift) v2 = kick_drift_range<false, true>(p, i0, i1, kick, w_.dt, v2);
+}
+#else
+void Stepper::kick_drift(std::size_t i0, std::size_t i1, double kick, bool drift, double& v2) {
   Particles& p = w_.p;
   const double dt = w_.dt, h = 0.5 * dt;
-  p.v[i] += f * (h * p.inv_m[i]);
-  p.w[i] += t * (h * p.inv_i[i]);
-  p.x[i] += p.v[i] * dt;
-  v2 = std::max(v2, norm2(p.v[i]));
+  for (std::size_t i = i0; i < i1; ++i) {
+    if (kick > 0) {
+      p.v[i] += p.f[i] * (kick * p.inv_m[i]);
+      p.w[i] += p.t[i] * (kick * p.inv_i[i]);
+    }
+    if (drift) {
+      p.v[i] += p.f[i] * (h * p.inv_m[i]);
+      p.w[i] += p.t[i] * (h * p.inv_i[i]);
+      p.x[i] += p.v[i] * dt;
+      v2 = std::max(v2, norm2(p.v[i]));
+    }
+  }
 }
+#endif
 
 // Thread th's first half kick and drift; the largest speed goes to its slot of drift_max_.
 void Stepper::drift_pass(std::size_t th) {
   const double t0 = omp_get_wtime();
   double v2 = 0;
-  for (std::size_t i = particle_split_.begin(th); i < particle_split_.end(th); ++i)
-    drift_one(i, w_.p.f[i], w_.p.t[i], v2);
+  kick_drift(particle_split_.begin(th), particle_split_.end(th), 0, true, v2);
   drift_max_[th].v2 = v2;
   particle_split_.add(th, omp_get_wtime() - t0);
 }

@@ -82,7 +82,7 @@ class Stepper {
   template <bool Periodic>
   void chunk_forces(std::size_t c, bool select, bool record);  // forces of chunk c (selecting its pairs first; record: pfn)
   // a thread's part of the passes of a step (th: thread number in the team)
-  void drift_one(std::size_t i, const Vec3& f, const Vec3& t, double& v2);
+  void kick_drift(std::size_t i0, std::size_t i1, double kick, bool drift, double& v2);
   void displacement_pass(std::size_t th);
   double max_displacement() const;  // since the rebuild (x_ref), m
   void drift_pass(std::size_t th);
