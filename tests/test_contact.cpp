@@ -280,7 +280,9 @@ TEST(PairKernel, VectorisedGatherEqualsPortable) {
         ASSERT_EQ(b->a[PairInputs::WJZ][o], d.w[j].z);
         ASSERT_EQ(b->a[PairInputs::MJ][o], d.m[j]);
         ASSERT_EQ(b->pp[o], static_cast<std::uint32_t>(d.mat[i] * 3 + d.mat[j]));
-        if (with_spring) ASSERT_EQ(b->a[PairInputs::SX][o], d.spring[q0 + o].x);
+        if (with_spring) {
+          ASSERT_EQ(b->a[PairInputs::SX][o], d.spring[q0 + o].x);
+        }
       }
     }
 }
