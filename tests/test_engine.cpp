@@ -273,6 +273,29 @@ TEST(Engine, NeighbourListStaysValid) {
   EXPECT_GT(closest, 0.9);  // rebuilds came near the criterion, not far ahead of it
 }
 
+// The paths chosen by the data size (beyond the cache: j prefetched, kicks and drift in the
+// finishing pass itself; within it: kicks and drift in a vectorised loop of their own) give
+// the same bits, at one and two threads.
+TEST(Engine, DataSizePathsGiveSameResults) {
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    std::vector<std::vector<double>> states;
+    for (int beyond : {0, 1}) {
+      Sim s(poured_bed(300));
+      s.s->set_beyond_cache(beyond);
+      s.s->rebuild();  // the forced path from the first step on
+      s.s->compute_forces();
+      s.s->steps(1500);
+      s.step(500);
+      states.push_back(state_by_id(s));
+      EXPECT_GT(s.s->pair_contacts(), 20u);
+    }
+    EXPECT_EQ(states[0], states[1]) << threads << " threads";
+  }
+  omp_set_num_threads(saved);
+}
+
 TEST(Engine, RestartIsBitIdentical) {
   Sim full(poured_bed(300));
   full.step(3000);

@@ -50,8 +50,9 @@ void Stepper::build_chunks() {
   cross_side_.assign(cross_row_[n], CrossSide{});
   // the data one force evaluation walks through (particles about 180 B, listed pairs 44 B)
   // against half of a 32 MB last-level cache: below it, prefetching j only cost instructions
-  // (5k and 20k beds 1.05-1.1x slower with it, 80k and 320k faster)
-  prefetch_j_ = n * 180 + pairs.size() * 44 > (16u << 20);
+  // (5k and 20k beds 1.05-1.1x slower with it, 80k and 320k faster), and the finishing pass
+  // in two loops (the second vectorised) is faster, above it slower
+  beyond_cache_ = force_beyond_cache_ >= 0 ? force_beyond_cache_ == 1 : n * 180 + pairs.size() * 44 > (16u << 20);
 }
 
 void Stepper::reset_pair_results() {
@@ -395,7 +396,7 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
     // beyond the last-level cache the j particles of the next block are fetched while this
     // one is computed: j runs ahead of the particles in order, and each first visit of a j
     // waited for memory (bench/RESULTS.md, run 10)
-    if (prefetch_j_)
+    if (beyond_cache_)
       for (std::size_t q = b1, e1 = std::min(end, b1 + kPairBlock); q < e1; ++q) {
         const std::uint32_t j = pj[q];
         __builtin_prefetch(&p.x[j]);
@@ -481,11 +482,8 @@ void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
   const bool bonded = w_.bonds.size() > 0;
   const double alpha = w_.local_damping;
   const std::size_t i0 = particle_split_.begin(th), i1 = particle_split_.end(th);
-  // the forces completed in place (only the particles that have something to add), then the
-  // kicks and the drift in a loop of their own, with no inner loop and no branch
-  for (std::size_t i = i0; i < i1; ++i) {
-    if (cross_row_[i] == cross_row_[i + 1] && !bonded && alpha == 0) continue;
-    Vec3 f = p.f[i], t = p.t[i];
+  // the forces of particle i completed: cross-chunk j sides, bonds, damping
+  auto complete = [&](std::size_t i, Vec3& f, Vec3& t) {
     for (std::uint32_t q = cross_row_[i]; q < cross_row_[i + 1]; ++q) {
       f -= cross_side_[q].f;
       t += cross_side_[q].tj;
@@ -510,11 +508,35 @@ void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
         t[a] -= alpha * std::fabs(t[a]) * sw;
       }
     }
-    p.f[i] = f;
-    p.t[i] = t;
-  }
+  };
   double v2 = 0;
-  kick_drift(i0, i1, kick, drift, v2);
+  if (beyond_cache_) {
+    // data beyond the cache: one pass, each particle completed, kicked and drifted in turn
+    // (two passes measured 1.05-1.1x slower on the 80k-1M beds); f and t stored only when the
+    // next chunk pass does not overwrite them unread
+    for (std::size_t i = i0; i < i1; ++i) {
+      Vec3 f = p.f[i], t = p.t[i];
+      complete(i, f, t);
+      if (!drift) {
+        p.f[i] = f;
+        p.t[i] = t;
+      }
+      kick_drift_one(i, f, t, kick, drift, v2);
+    }
+  } else {
+    // piece by piece: the forces completed in place (only the particles that have something
+    // to add), then the kicks and the drift in a loop of their own, with no inner loop and no
+    // branch (vectorised)
+    constexpr std::size_t kPiece = 256;  // a multiple of kick_drift's 8
+    for (std::size_t a0 = i0; a0 < i1; a0 += kPiece) {
+      const std::size_t a1 = std::min(i1, a0 + kPiece);
+      for (std::size_t i = a0; i < a1; ++i) {
+        if (cross_row_[i] == cross_row_[i + 1] && !bonded && alpha == 0) continue;
+        complete(i, p.f[i], p.t[i]);
+      }
+      kick_drift(a0, a1, kick, drift, v2);
+    }
+  }
   if (drift) drift_max_[th].v2 = v2;
   particle_split_.add(th, omp_get_wtime() - t0);
 }
@@ -588,28 +610,36 @@ double kick_drift_range(Particles& p, std::size_t i0, std::size_t i1, double kic
 
 void Stepper::kick_drift(std::size_t i0, std::size_t i1, double kick, bool drift, double& v2) {
   Particles& p = w_.p;
+  if (beyond_cache_) {  // measured 1.05-1.1x slower than the scalar loop on the 322k bed
+    for (std::size_t i = i0; i < i1; ++i) kick_drift_one(i, p.f[i], p.t[i], kick, drift, v2);
+    return;
+  }
   if (kick > 0 && drift) v2 = kick_drift_range<true, true>(p, i0, i1, kick, w_.dt, v2);
   else if (kick > 0) v2 = kick_drift_range<true, false>(p, i0, i1, kick, w_.dt, v2);
   else if (drift) v2 = kick_drift_range<false, true>(p, i0, i1, kick, w_.dt, v2);
 }
 #else
 void Stepper::kick_drift(std::size_t i0, std::size_t i1, double kick, bool drift, double& v2) {
-  Particles& p = w_.p;
-  const double dt = w_.dt, h = 0.5 * dt;
-  for (std::size_t i = i0; i < i1; ++i) {
-    if (kick > 0) {
-      p.v[i] += p.f[i] * (kick * p.inv_m[i]);
-      p.w[i] += p.t[i] * (kick * p.inv_i[i]);
-    }
-    if (drift) {
-      p.v[i] += p.f[i] * (h * p.inv_m[i]);
-      p.w[i] += p.t[i] * (h * p.inv_i[i]);
-      p.x[i] += p.v[i] * dt;
-      v2 = std::max(v2, norm2(p.v[i]));
-    }
-  }
+  for (std::size_t i = i0; i < i1; ++i) kick_drift_one(i, w_.p.f[i], w_.p.t[i], kick, drift, v2);
 }
 #endif
+
+// Particle i alone, under force f and torque t.
+inline void Stepper::kick_drift_one(std::size_t i, const Vec3& f, const Vec3& t, double kick, bool drift,
+                                    double& v2) {
+  Particles& p = w_.p;
+  const double dt = w_.dt, h = 0.5 * dt;
+  if (kick > 0) {
+    p.v[i] += f * (kick * p.inv_m[i]);
+    p.w[i] += t * (kick * p.inv_i[i]);
+  }
+  if (drift) {
+    p.v[i] += f * (h * p.inv_m[i]);
+    p.w[i] += t * (h * p.inv_i[i]);
+    p.x[i] += p.v[i] * dt;
+    v2 = std::max(v2, norm2(p.v[i]));
+  }
+}
 
 // Thread th's first half kick and drift; the largest speed goes to its slot of drift_max_.
 void Stepper::drift_pass(std::size_t th) {

@@ -58,6 +58,12 @@ class Stepper {
     select_fraction_ = fraction_of_skin;
     select_ = true;
   }
+  // Forces the code paths chosen by the data size (prefetching, one-pass finishing): 0 or 1,
+  // -1 back to the size. For tests and tuning; results do not depend on it.
+  void set_beyond_cache(int forced) {
+    force_beyond_cache_ = forced;
+    if (forced >= 0) beyond_cache_ = forced == 1;
+  }
   std::size_t lost_particles() const { return lost_; }
 
   // State carried by checkpoints.
@@ -83,6 +89,7 @@ class Stepper {
   void chunk_forces(std::size_t c, bool select, bool record);  // forces of chunk c (selecting its pairs first; record: pfn)
   // a thread's part of the passes of a step (th: thread number in the team)
   void kick_drift(std::size_t i0, std::size_t i1, double kick, bool drift, double& v2);
+  void kick_drift_one(std::size_t i, const Vec3& f, const Vec3& t, double kick, bool drift, double& v2);
   void displacement_pass(std::size_t th);
   double max_displacement() const;  // since the rebuild (x_ref), m
   void drift_pass(std::size_t th);
@@ -103,7 +110,10 @@ class Stepper {
   // evaluation grouped by j (CSR cross_row_, in pair order), and each listed pair's slot there
   std::vector<std::uint32_t> cross_row_, cross_slot_;
   std::vector<CrossSide> cross_side_;
-  bool prefetch_j_ = false;  // the force pass prefetches j particles (data beyond the caches)
+  // the data of a force evaluation exceed the cache: the force pass prefetches j particles and
+  // the finishing pass runs in one pass (set at every rebuild unless forced, see below)
+  bool beyond_cache_ = false;
+  int force_beyond_cache_ = -1;  // -1: by the data size; 0, 1: forced
   // which thread takes which chunks and which particles (integration, finishing pass)
   ThreadSplit chunk_split_, particle_split_;
   SpinBarrier barrier_;
