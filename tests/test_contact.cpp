@@ -249,42 +249,35 @@ struct KernelData {
       spring.push_back(vec(1e-6));
     }
   }
-  PairSource source(bool with_spring) const {
-    return {x.data(), v.data(), w.data(), with_spring ? spring.data() : nullptr, r.data(), m.data(), mat.data(), 3,
-            pi.data(), pj.data()};
+  PairSource source() const {
+    return {x.data(), v.data(), w.data(), r.data(), m.data(), mat.data(), 3, pi.data(), pj.data()};
   }
 };
 
 }  // namespace
 
 // The transposing AVX-512 gather and the portable one write the same block, bit for bit, for a
-// block that is not a multiple of eight pairs, with and without the springs.
+// block that is not a multiple of eight pairs.
 TEST(PairKernel, VectorisedGatherEqualsPortable) {
   if (!gather_pairs_vectorised()) GTEST_SKIP() << "this build has only the portable gather";
   const KernelData d(97, 300, 7);
-  for (bool with_spring : {true, false})
-    for (std::size_t q0 : {std::size_t{0}, std::size_t{13}, std::size_t{300 - 125}}) {
-      const std::size_t n = std::min<std::size_t>(kPairBlock, 300 - q0) - (q0 == 13 ? 3 : 0);
-      auto a = std::make_unique<PairInputs>(), b = std::make_unique<PairInputs>();
-      gather_pairs(d.source(with_spring), q0, n, *a);
-      gather_pairs_portable(d.source(with_spring), q0, n, *b);
-      for (int f = 0; f < PairInputs::kCount; ++f) {
-        if (!with_spring && f >= PairInputs::SX && f <= PairInputs::SZ) continue;
-        for (std::size_t o = 0; o < n; ++o) ASSERT_EQ(a->a[f][o], b->a[f][o]) << "quantity " << f << " pair " << o;
-      }
-      for (std::size_t o = 0; o < n; ++o) ASSERT_EQ(a->pp[o], b->pp[o]) << "pair " << o;
-      // the portable gather against the particle data themselves
-      for (std::size_t o = 0; o < n; ++o) {
-        const std::uint32_t i = d.pi[q0 + o], j = d.pj[q0 + o];
-        ASSERT_EQ(b->a[PairInputs::DY][o], d.x[i].y - d.x[j].y);
-        ASSERT_EQ(b->a[PairInputs::WJZ][o], d.w[j].z);
-        ASSERT_EQ(b->a[PairInputs::MJ][o], d.m[j]);
-        ASSERT_EQ(b->pp[o], static_cast<std::uint32_t>(d.mat[i] * 3 + d.mat[j]));
-        if (with_spring) {
-          ASSERT_EQ(b->a[PairInputs::SX][o], d.spring[q0 + o].x);
-        }
-      }
+  for (std::size_t q0 : {std::size_t{0}, std::size_t{13}, std::size_t{300 - 125}}) {
+    const std::size_t n = std::min<std::size_t>(kPairBlock, 300 - q0) - (q0 == 13 ? 3 : 0);
+    auto a = std::make_unique<PairInputs>(), b = std::make_unique<PairInputs>();
+    gather_pairs(d.source(), q0, n, *a);
+    gather_pairs_portable(d.source(), q0, n, *b);
+    for (int f = 0; f < PairInputs::kCount; ++f)
+      for (std::size_t o = 0; o < n; ++o) ASSERT_EQ(a->a[f][o], b->a[f][o]) << "quantity " << f << " pair " << o;
+    for (std::size_t o = 0; o < n; ++o) ASSERT_EQ(a->pp[o], b->pp[o]) << "pair " << o;
+    // the portable gather against the particle data themselves
+    for (std::size_t o = 0; o < n; ++o) {
+      const std::uint32_t i = d.pi[q0 + o], j = d.pj[q0 + o];
+      ASSERT_EQ(b->a[PairInputs::DY][o], d.x[i].y - d.x[j].y);
+      ASSERT_EQ(b->a[PairInputs::WJZ][o], d.w[j].z);
+      ASSERT_EQ(b->a[PairInputs::MJ][o], d.m[j]);
+      ASSERT_EQ(b->pp[o], static_cast<std::uint32_t>(d.mat[i] * 3 + d.mat[j]));
     }
+  }
 }
 
 // The block kernel against the contact law evaluated pair by pair from its own geometry
@@ -297,11 +290,16 @@ TEST(PairKernel, BlockMatchesContactLaw) {
   const KernelData d(40, kPairBlock, 11);
   auto in = std::make_unique<PairInputs>();
   auto out = std::make_unique<PairOutputs>();
-  gather_pairs(d.source(true), 0, kPairBlock, *in);
-  double* const s_out[3] = {out->a[PairOutputs::SX], out->a[PairOutputs::SY], out->a[PairOutputs::SZ]};
-  const double* const s_in[3] = {in->a[PairInputs::SX], in->a[PairInputs::SY], in->a[PairInputs::SZ]};
+  gather_pairs(d.source(), 0, kPairBlock, *in);
+  std::vector<double> sx, sy, sz;  // the springs, updated in place
+  for (const Vec3& s : d.spring) {
+    sx.push_back(s.x);
+    sy.push_back(s.y);
+    sz.push_back(s.z);
+  }
+  double* const springs[3] = {sx.data(), sy.data(), sz.data()};
   const double dt = 1e-7;
-  compute_pairs<false>(*in, s_in, table.data(), sim.w().domain, dt, kPairBlock, *out, s_out);
+  compute_pairs<false>(*in, springs, table.data(), sim.w().domain, dt, kPairBlock, *out);
   int touching = 0;
   auto near = [](double a, double b, double scale) { return std::fabs(a - b) <= 1e-12 * scale; };
   for (std::size_t o = 0; o < kPairBlock; ++o) {
@@ -328,7 +326,7 @@ TEST(PairKernel, BlockMatchesContactLaw) {
         << "pair " << o;
     EXPECT_TRUE(near(out->a[O::FN][o], want.fn_elastic, std::fabs(want.fn_elastic) + 1e-30)) << "pair " << o;
     const double ss = norm(s) + 1e-30;
-    EXPECT_TRUE(near(out->a[O::SX][o], s.x, ss) && near(out->a[O::SY][o], s.y, ss) && near(out->a[O::SZ][o], s.z, ss))
+    EXPECT_TRUE(near(sx[o], s.x, ss) && near(sy[o], s.y, ss) && near(sz[o], s.z, ss))
         << "pair " << o;
   }
   EXPECT_GT(touching, 10);  // the block holds touching and separated pairs

@@ -22,8 +22,8 @@ void gather_scalar(const PairSource& s, std::size_t q0, std::size_t o0, std::siz
     const std::size_t q = q0 + o;
     const std::uint32_t i = s.pi[q], j = s.pj[q];
     const Vec3 d = s.x[i] - s.x[j];
-    const Vec3 vals[6] = {d, s.v[i], s.v[j], s.w[i], s.w[j], s.spring ? s.spring[q] : Vec3{}};
-    for (int f = 0; f < (s.spring ? 6 : 5); ++f) {
+    const Vec3 vals[5] = {d, s.v[i], s.v[j], s.w[i], s.w[j]};
+    for (int f = 0; f < 5; ++f) {
       in.a[In::DX + 3 * f][o] = vals[f].x;
       in.a[In::DX + 3 * f + 1][o] = vals[f].y;
       in.a[In::DX + 3 * f + 2][o] = vals[f].z;
@@ -92,10 +92,6 @@ void gather_pairs(const PairSource& s, std::size_t q0, std::size_t n, PairInputs
     put3([&](int u) { return load3(s.v[pj[u]]); }, in, In::VJX, o);
     put3([&](int u) { return load3(s.w[pi[u]]); }, in, In::WIX, o);
     put3([&](int u) { return load3(s.w[pj[u]]); }, in, In::WJX, o);
-    if (s.spring) {
-      const Vec3* sp = s.spring + q0 + o;
-      put3([&](int u) { return load3(sp[u]); }, in, In::SX, o);
-    }
     // per-particle scalars: element loads (vgatherdpd ran no faster here)
     auto col = [&](const double* a, const std::uint32_t* ix) {
       return _mm512_set_pd(a[ix[7]], a[ix[6]], a[ix[5]], a[ix[4]], a[ix[3]], a[ix[2]], a[ix[1]], a[ix[0]]);
@@ -119,13 +115,13 @@ bool gather_pairs_vectorised() { return false; }
 // Flat over the block and free of branches; every array is read and written in sequence
 // except the pair parameters (gathered through pp).
 template <bool Periodic>
-void compute_pairs(const PairInputs& in_ref, const double* const spring_in[3], const PairParams* __restrict table,
-                   const Domain& dom, double dt, std::size_t n, PairOutputs& out_ref, double* const spring_out[3]) {
+void compute_pairs(const PairInputs& in_ref, double* const spring[3], const PairParams* __restrict table,
+                   const Domain& dom, double dt, std::size_t n, PairOutputs& out_ref) {
   const PairInputs* __restrict in = &in_ref;
   PairOutputs* __restrict out = &out_ref;
-  // the springs are read and written at the same o only, so in and out may be the same arrays
-  const double *sxi = spring_in[0], *syi = spring_in[1], *szi = spring_in[2];
-  double *sxo = spring_out[0], *syo = spring_out[1], *szo = spring_out[2];
+  double* __restrict sx = spring[0];
+  double* __restrict sy = spring[1];
+  double* __restrict sz = spring[2];
   using Out = PairOutputs;
 #pragma GCC ivdep
   for (std::size_t o = 0; o < n; ++o) {
@@ -148,9 +144,9 @@ void compute_pairs(const PairInputs& in_ref, const double* const spring_in[3], c
     g.r_star = ri * rj * (mi + mj) * d * inv;
     g.m_star = mi * mj * rs * d * inv;
     g.v_rel = (vi + cross(wi, g.n * (-g.arm_i))) - (vj + cross(wj, g.n * g.arm_j));
-    Vec3 s{sxi[o], syi[o], szi[o]};
+    Vec3 s{sx[o], sy[o], sz[o]};
     const ContactOut r = hertz_mindlin(table[in->pp[o]], g, dt, s);
-    sxo[o] = s.x; syo[o] = s.y; szo[o] = s.z;
+    sx[o] = s.x; sy[o] = s.y; sz[o] = s.z;
     out->a[Out::FX][o] = r.force.x; out->a[Out::FY][o] = r.force.y; out->a[Out::FZ][o] = r.force.z;
     out->a[Out::TIX][o] = r.torque_i.x; out->a[Out::TIY][o] = r.torque_i.y; out->a[Out::TIZ][o] = r.torque_i.z;
     out->a[Out::TJX][o] = r.torque_j.x; out->a[Out::TJY][o] = r.torque_j.y; out->a[Out::TJZ][o] = r.torque_j.z;
@@ -158,9 +154,9 @@ void compute_pairs(const PairInputs& in_ref, const double* const spring_in[3], c
   }
 }
 
-template void compute_pairs<false>(const PairInputs&, const double* const[3], const PairParams*, const Domain&,
-                                   double, std::size_t, PairOutputs&, double* const[3]);
-template void compute_pairs<true>(const PairInputs&, const double* const[3], const PairParams*, const Domain&,
-                                  double, std::size_t, PairOutputs&, double* const[3]);
+template void compute_pairs<false>(const PairInputs&, double* const[3], const PairParams*, const Domain&, double,
+                                   std::size_t, PairOutputs&);
+template void compute_pairs<true>(const PairInputs&, double* const[3], const PairParams*, const Domain&, double,
+                                  std::size_t, PairOutputs&);
 
 }  // namespace emdem

@@ -22,24 +22,22 @@ constexpr std::size_t kPairLane = kPairBlock + 8;  // array stride: a cache line
 
 // Stage inputs of one block, at o = q - q0.
 struct PairInputs {
-  enum : int { DX, DY, DZ, VIX, VIY, VIZ, VJX, VJY, VJZ, WIX, WIY, WIZ, WJX, WJY, WJZ, SX, SY, SZ, RI, RJ, MI, MJ, kCount };
-  alignas(64) double a[kCount][kPairLane];  // dx = x_i - x_j (before any periodic image), v, w, spring
-                                            // (when gathered), r, m
+  enum : int { DX, DY, DZ, VIX, VIY, VIZ, VJX, VJY, VJZ, WIX, WIY, WIZ, WJX, WJY, WJZ, RI, RJ, MI, MJ, kCount };
+  alignas(64) double a[kCount][kPairLane];  // dx = x_i - x_j (before any periodic image), v, w, r, m
   alignas(64) std::uint32_t pp[kPairLane];  // pair-parameter index mat_i * materials + mat_j
 };
 
 // Stage outputs of one block.
 struct PairOutputs {
-  enum : int { SX, SY, SZ, FX, FY, FZ, TIX, TIY, TIZ, TJX, TJY, TJZ, FN, kCount };
-  alignas(64) double a[kCount][kPairLane];  // new spring (when written here), force on i, torques on i and j,
-                                            // elastic normal force
+  enum : int { FX, FY, FZ, TIX, TIY, TIZ, TJX, TJY, TJZ, FN, kCount };
+  alignas(64) double a[kCount][kPairLane];  // force on i, torques on i and j, elastic normal force
 };
 
-// What the gather reads: particle arrays, the pairs' particles pi[q], pj[q] and their
-// tangential springs spring[q] (none gathered when null: the caller keeps them in arrays of
-// their own).
+// What the gather reads: particle arrays and the pairs' particles pi[q], pj[q]. (The pairs'
+// tangential springs are not gathered: the caller keeps them in arrays of their own, in the
+// kernel's order.)
 struct PairSource {
-  const Vec3 *x, *v, *w, *spring;
+  const Vec3 *x, *v, *w;
   const double *r, *m;
   const int* mat;
   int materials;
@@ -53,10 +51,9 @@ void gather_pairs_portable(const PairSource& s, std::size_t q0, std::size_t n, P
 bool gather_pairs_vectorised();  // whether gather_pairs uses the transposing form
 
 // Hertz-Mindlin (Tsuji damping, Mindlin no-slip, Coulomb) of the n pairs of a block. The springs
-// are read from spring_in[0..2][o] (x, y, z) and the new ones written to spring_out (which may be
-// the same arrays); the other results go to `out`.
+// spring[0..2][o] (x, y, z) are updated in place; the other results go to `out`.
 template <bool Periodic>
-void compute_pairs(const PairInputs& in, const double* const spring_in[3], const PairParams* table,
-                   const Domain& dom, double dt, std::size_t n, PairOutputs& out, double* const spring_out[3]);
+void compute_pairs(const PairInputs& in, double* const spring[3], const PairParams* table, const Domain& dom,
+                   double dt, std::size_t n, PairOutputs& out);
 
 }  // namespace emdem

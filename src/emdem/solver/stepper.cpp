@@ -368,29 +368,26 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
   }
   // the selected pairs, unless nearly all are selected: then all listed ones in place (the
   // kernel reads the pair data in sequence, not through the selection)
-  const bool compact = 10 * (chunk_selected_[c] - k0) < 9 * (k1 - k0);
-  std::size_t end = k1;
+  const bool compact = compacted(c);
+  const std::size_t end = compact ? chunk_selected_[c] : k1;
   if (compact) {
-    end = chunk_selected_[c];
     pi = touching_i_.data();
     pj = touching_j_.data();
-    if (!spring_live_[c]) {  // the selected pairs' springs into arrays of their own, in selection order
-      for (std::size_t q = k0; q < end; ++q) {
-        const Vec3& sp = pairs.spring[touching_[q]];
-        sel_spring_[0][q] = sp.x;
-        sel_spring_[1][q] = sp.y;
-        sel_spring_[2][q] = sp.z;
-      }
-      spring_live_[c] = 1;
+  }
+  if (!spring_live_[c]) {  // the springs into arrays of their own, in the kernel's order
+    for (std::size_t q = k0; q < end; ++q) {
+      const Vec3& sp = pairs.spring[compact ? touching_[q] : q];
+      sel_spring_[0][q] = sp.x;
+      sel_spring_[1][q] = sp.y;
+      sel_spring_[2][q] = sp.z;
     }
+    spring_live_[c] = 1;
   }
   const bool rolling = mt.any_rolling();
-  const PairSource src{p.x.data(), p.v.data(), p.w.data(), compact ? nullptr : pairs.spring.data(), p.r.data(),
-                       p.m.data(), p.mat.data(), mt.size(), pi, pj};
+  const PairSource src{p.x.data(), p.v.data(), p.w.data(), p.r.data(), p.m.data(), p.mat.data(), mt.size(), pi, pj};
   PairInputs in;
   PairOutputs out;
   using O = PairOutputs;
-  using I = PairInputs;
   for (std::size_t b0 = k0; b0 < end; b0 += kPairBlock) {
     const std::size_t b1 = std::min(end, b0 + kPairBlock);
     // beyond the last-level cache the j particles of the next block are fetched while this
@@ -413,19 +410,12 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
         }
       }
     gather_pairs(src, b0, b1 - b0, in);
-    if (compact) {  // springs read and written in place
-      double* const sp[3] = {&sel_spring_[0][b0], &sel_spring_[1][b0], &sel_spring_[2][b0]};
-      compute_pairs<Periodic>(in, sp, &mt.pair(0, 0), w_.domain, w_.dt, b1 - b0, out, sp);
-    } else {
-      const double* const sp_in[3] = {in.a[I::SX], in.a[I::SY], in.a[I::SZ]};
-      double* const sp_out[3] = {out.a[O::SX], out.a[O::SY], out.a[O::SZ]};
-      compute_pairs<Periodic>(in, sp_in, &mt.pair(0, 0), w_.domain, w_.dt, b1 - b0, out, sp_out);
-    }
+    double* const sp[3] = {&sel_spring_[0][b0], &sel_spring_[1][b0], &sel_spring_[2][b0]};
+    compute_pairs<Periodic>(in, sp, &mt.pair(0, 0), w_.domain, w_.dt, b1 - b0, out);
     for (std::size_t q = b0; q < b1; ++q) {
       const std::size_t o = q - b0;
       const std::size_t k = compact ? touching_[q] : q;
       const std::uint32_t i = pi[q], j = pj[q];
-      if (!compact) pairs.spring[k] = Vec3{out.a[O::SX][o], out.a[O::SY][o], out.a[O::SZ][o]};
       const double fn = out.a[O::FN][o];
       if (record) pfn[k] = fn;
       const Vec3 fk{out.a[O::FX][o], out.a[O::FY][o], out.a[O::FZ][o]};
@@ -446,10 +436,17 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
     if (wc.row[i] != wc.row[i + 1]) wall_forces_of(i, f[i], t[i]);
 }
 
-// Chunk c's selected springs from their own arrays back to the pair list.
+bool Stepper::compacted(std::size_t c) const {
+  const std::size_t k0 = pairs.row[chunk_[c]], k1 = pairs.row[chunk_[c + 1]];
+  return 10 * (chunk_selected_[c] - k0) < 9 * (k1 - k0);
+}
+
+// Chunk c's springs from their own arrays back to the pair list.
 void Stepper::put_back_springs(std::size_t c) {
-  for (std::size_t q = pairs.row[chunk_[c]]; q < chunk_selected_[c]; ++q)
-    pairs.spring[touching_[q]] = Vec3{sel_spring_[0][q], sel_spring_[1][q], sel_spring_[2][q]};
+  const bool compact = compacted(c);
+  const std::size_t k0 = pairs.row[chunk_[c]], end = compact ? chunk_selected_[c] : pairs.row[chunk_[c + 1]];
+  for (std::size_t q = k0; q < end; ++q)
+    pairs.spring[compact ? touching_[q] : q] = Vec3{sel_spring_[0][q], sel_spring_[1][q], sel_spring_[2][q]};
 }
 
 void Stepper::sync_springs() {

@@ -87,11 +87,12 @@ class Stepper {
   static constexpr std::size_t kChunks = 64, kChunkMin = 512;
   template <bool Periodic>
   void chunk_forces(std::size_t c, bool select, bool record);  // forces of chunk c (selecting its pairs first; record: pfn)
-  // a thread's part of the passes of a step (th: thread number in the team)
+  // kicks and drift of particles [i0, i1) (or of particle i under f, t); the largest squared speed raises v2
   void kick_drift(std::size_t i0, std::size_t i1, double kick, bool drift, double& v2);
   void kick_drift_one(std::size_t i, const Vec3& f, const Vec3& t, double kick, bool drift, double& v2);
-  void displacement_pass(std::size_t th);
   double max_displacement() const;  // since the rebuild (x_ref), m
+  // a thread's part of the passes of a step (th: thread number in the team)
+  void displacement_pass(std::size_t th);
   void drift_pass(std::size_t th);
   void chunk_pass(std::size_t th, bool select, bool record);
   void finish_pass(std::size_t th, double kick, bool drift);
@@ -128,8 +129,11 @@ class Stepper {
   // particles may have drifted by half the margin since the last one
   std::vector<std::uint32_t> touching_, touching_i_, touching_j_;
   std::vector<std::size_t> chunk_selected_;
-  // the springs of a compacted selection live in sel_spring_ (x, y, z; at the selection's slots)
-  // while the chunk's spring_live_ is set: the kernel reads and writes them there in sequence.
+  // chunk c's kernel runs over its compacted selection (else over all its listed pairs in place)
+  bool compacted(std::size_t c) const;
+  // the springs of the pairs a chunk's kernel runs over live in sel_spring_ (x, y, z; at the
+  // kernel's slots: selection order when compacted, the listed order otherwise) while the
+  // chunk's spring_live_ is set: the kernel reads and writes them there in sequence.
   // pairs.spring gets them back at every new selection of the chunk and at the end of every
   // steps() and force evaluation (checkpoints and rebuilds read it)
   std::array<std::vector<double>, 3> sel_spring_;
