@@ -521,18 +521,14 @@ void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
       kick_drift_one(i, f, t, kick, drift, v2);
     }
   } else {
-    // piece by piece: the forces completed in place (only the particles that have something
-    // to add), then the kicks and the drift in a loop of their own, with no inner loop and no
-    // branch (vectorised)
-    constexpr std::size_t kPiece = 256;  // a multiple of kick_drift's 8
-    for (std::size_t a0 = i0; a0 < i1; a0 += kPiece) {
-      const std::size_t a1 = std::min(i1, a0 + kPiece);
-      for (std::size_t i = a0; i < a1; ++i) {
-        if (cross_row_[i] == cross_row_[i + 1] && !bonded && alpha == 0) continue;
-        complete(i, p.f[i], p.t[i]);
-      }
-      kick_drift(a0, a1, kick, drift, v2);
+    // the forces completed in place (only the particles that have something to add), then the
+    // kicks and the drift in a loop of their own, with no inner loop and no branch (vectorised;
+    // taking the range in pieces of 256 particles measured no faster)
+    for (std::size_t i = i0; i < i1; ++i) {
+      if (cross_row_[i] == cross_row_[i + 1] && !bonded && alpha == 0) continue;
+      complete(i, p.f[i], p.t[i]);
     }
+    kick_drift(i0, i1, kick, drift, v2);
   }
   if (drift) drift_max_[th].v2 = v2;
   particle_split_.add(th, omp_get_wtime() - t0);
