@@ -121,7 +121,7 @@ void Stepper::restore_derived() {
   if (w_.bonds.size()) bond_index.build(w_.bonds, w_.p);
   build_chunks();
   reset_pair_results();
-  disp_bound_ = max_displacement();
+  disp_bound_ = std::sqrt(max_displacement2(0, w_.p.size()));
   wc.force.assign(wc.size(), Vec3{});
   wc.point.assign(wc.size(), Vec3{});
   wc.fn.assign(wc.size(), 0.0);
@@ -645,16 +645,13 @@ void Stepper::drift_pass(std::size_t th) {
 
 // Thread th's largest squared displacement since the rebuild, into its slot of drift_max_.
 void Stepper::displacement_pass(std::size_t th) {
-  double m2 = 0;
-  for (std::size_t i = particle_split_.begin(th), e = particle_split_.end(th); i < e; ++i)
-    m2 = std::max(m2, norm2(w_.p.x[i] - x_ref[i]));
-  drift_max_[th].m2 = m2;
+  drift_max_[th].m2 = max_displacement2(particle_split_.begin(th), particle_split_.end(th));
 }
 
-double Stepper::max_displacement() const {
+double Stepper::max_displacement2(std::size_t i0, std::size_t i1) const {
   double m2 = 0;
-  for (std::size_t i = 0; i < w_.p.size(); ++i) m2 = std::max(m2, norm2(w_.p.x[i] - x_ref[i]));
-  return std::sqrt(m2);
+  for (std::size_t i = i0; i < i1; ++i) m2 = std::max(m2, norm2(w_.p.x[i] - x_ref[i]));
+  return m2;
 }
 
 void Stepper::wall_loads() {

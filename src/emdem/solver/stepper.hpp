@@ -90,7 +90,7 @@ class Stepper {
   // kicks and drift of particles [i0, i1) (or of particle i under f, t); the largest squared speed raises v2
   void kick_drift(std::size_t i0, std::size_t i1, double kick, bool drift, double& v2);
   void kick_drift_one(std::size_t i, const Vec3& f, const Vec3& t, double kick, bool drift, double& v2);
-  double max_displacement() const;  // since the rebuild (x_ref), m
+  double max_displacement2(std::size_t i0, std::size_t i1) const;  // largest squared, since the rebuild (x_ref)
   // a thread's part of the passes of a step (th: thread number in the team)
   void displacement_pass(std::size_t th);
   void drift_pass(std::size_t th);
