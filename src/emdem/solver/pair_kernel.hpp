@@ -1,7 +1,8 @@
 // The pair force kernel, in stages over blocks of listed pairs: the gather copies each pair's
-// particle and history data into one array per quantity, the compute stage evaluates
-// Hertz-Mindlin over those arrays (branch-free, plain vector loads and stores, vectorised by
-// the compiler), and the stepper adds the results to the particles.
+// particle data into one array per quantity, the compute stage evaluates Hertz-Mindlin over
+// those arrays and the pairs' springs (kept by the stepper in arrays of their own, in the
+// kernel's order; branch-free, plain vector loads and stores, vectorised by the compiler), and
+// the stepper adds the results to the particles.
 // The gather has a portable scalar form and, where the compiler targets AVX-512, a
 // transposing one (eight 3-element loads and a few permutes for eight pairs' Vec3, where the
 // compiler's own code for the fused loop spent more than half its instructions on element
