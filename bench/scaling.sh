@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Cost per particle-step against bed size: static settled beds of about 5k, 20k, 80k, 320k and
-# 1M spheres, same physics as bench/cases/bed_static.toml, 2 threads, STEPS steps each; also
+# 1M spheres, same physics as bench/cases/bed_static.toml, 2 threads, STEPS steps each (beds
+# below 20k: as many particle-steps as the 20k bed); also
 # peak memory per particle of emdem and of LIGGGHTS (1 rank) on the 20k bed.
 # BEDS=emdem (default): the 5k, 20k and 80k beds are built by emdem's own insertion and
 # settling (bench/build_bed.sh, cached in $BED_CACHE, about 7 min the first time), 320k and 1M
@@ -17,8 +18,8 @@ repeat=${REPEAT:-1}
 scripts/bootstrap.sh liggghts openmpi-bin
 scripts/build.sh >/dev/null
 tmp=$(mktemp -d)
-echo "| spheres | particle-steps/s (2 threads) | ns per particle-step | peak RSS (MB) | bytes per particle |"
-echo "|---|---|---|---|---|"
+echo "| spheres | particle-steps/s (2 threads) | ns per particle-step | contacts per particle at end | peak RSS (MB) | bytes per particle |"
+echo "|---|---|---|---|---|---|"
 beds=${BEDS:-emdem}
 cache=${BED_CACHE:-/tmp/emdem_beds}
 mkdir -p "$cache"
@@ -39,9 +40,16 @@ for n in $sizes; do
     got=$(/usr/bin/python3 bench/make_tiled_bed.py "$n" "$tmp/bed_$n.csv")
   fi
   echo "$got" > "$tmp/got_$n"
-  # extents of the tiled bed
-  read -r xmax ymax < <(awk -F, 'NR>1 {if ($1>x) x=$1; if ($2>y) y=$2} END {printf "%.4f %.4f\n", x+0.0011, y+0.0011}' "$tmp/bed_$n.csv")
-  sed -e "s/^steps = 10000/steps = $steps/" \
+  # side walls where the bed settled: at its spheres' outer extent, max(x + r) and max(y + r).
+  # (Walls 0.1 mm farther out, as this script had them until session 7, let the beds slump
+  # while they were timed: in 500 steps the 5k bed lost a fifth of its contacts and the 80k
+  # bed a twentieth, so the small beds ran with fewer contacts per particle and looked cheaper.)
+  read -r xmax ymax < <(awk -F, 'NR>1 {if ($1+$4>x) x=$1+$4; if ($2+$4>y) y=$2+$4} END {printf "%.6f %.6f\n", x, y}' "$tmp/bed_$n.csv")
+  # beds below 20,160 spheres run proportionally more steps (as many particle-steps as the
+  # 20k bed), so that their time is not a few hundredths of a second
+  bed_steps=$(( n < 20160 ? steps * 20160 / n : steps ))
+  echo "$bed_steps" > "$tmp/steps_$n"
+  sed -e "s/^steps = 10000/steps = $bed_steps/" \
       -e "s|max = \[\"60 mm\", \"60 mm\", \"100 mm\"\]|max = [$xmax, $ymax, 0.1]|" \
       -e "s|source = \"lammps\"|source = \"csv\"|" \
       -e "s|file = \"../data/bed_settled.data\"|file = \"$tmp/bed_$n.csv\"\nmaterial = \"bead\"|" \
@@ -55,14 +63,16 @@ for _ in $(seq "$repeat"); do
   for n in $sizes; do
     /usr/bin/time -f "%M" -o "$tmp/rss_$n" build/emdem run "$tmp/bed_$n.toml" --threads 2 --quiet --out "$tmp/out" > "$tmp/log"
     t=$(sed -n 's/^done: [0-9]* steps in \([0-9.]*\) s.*/\1/p' "$tmp/log")
+    tail -n1 "$tmp/out/series.csv" | cut -d, -f6 > "$tmp/contacts_$n"  # particle-particle contacts at the end
     best=$(cat "$tmp/secs_$n" 2>/dev/null || true)
     awk -v a="$best" -v b="$t" 'BEGIN{print (a == "" || b < a) ? b : a}' > "$tmp/secs_$n"
     rm -rf "$tmp/out"
   done
 done
 for n in $sizes; do
-  awk -v n="$(cat "$tmp/got_$n")" -v s="$steps" -v t="$(cat "$tmp/secs_$n")" -v r="$(cat "$tmp/rss_$n")" \
-    'BEGIN{printf "| %d | %.3g | %.1f | %.0f | %.0f |\n", n, n*s/t, t*1e9/(n*s), r/1024, r*1024/n}'
+  awk -v n="$(cat "$tmp/got_$n")" -v s="$(cat "$tmp/steps_$n")" -v t="$(cat "$tmp/secs_$n")" -v r="$(cat "$tmp/rss_$n")" \
+    -v c="$(cat "$tmp/contacts_$n")" \
+    'BEGIN{printf "| %d | %.3g | %.1f | %.2f | %.0f | %.0f |\n", n, n*s/t, t*1e9/(n*s), c/n, r/1024, r*1024/n}'
 done
 /usr/bin/time -f "%M" -o "$tmp/rss_l" bash -c "cd bench/peers/liggghts && liggghts -in in.bed -var data ../../data/bed_settled.data -var nsteps 100 -log none > /dev/null 2>&1"
 echo
