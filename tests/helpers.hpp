@@ -34,6 +34,12 @@ inline std::string fmt_num(double v) {
   std::snprintf(b, sizeof b, "%.17g", v);
   return b;
 }
+// A TOML vector [x, y, z] of such numbers.
+inline std::string fmt_vec(double x, double y, double z) {
+  char b[96];
+  std::snprintf(b, sizeof b, "[%.17g, %.17g, %.17g]", x, y, z);
+  return b;
+}
 
 // Header of a case with one material and one interaction; append particles and walls.
 inline std::string base_case(double restitution, double friction, double rolling = 0.0, const std::string& extra_sim = "",

@@ -37,7 +37,7 @@ std::string two_spheres(double v) {
 }
 
 std::string sphere_on_floor(const Vec3& x, const Vec3& v, const Vec3& w) {
-  auto vec = [](const Vec3& a) { return "[" + fmt_num(a.x) + ", " + fmt_num(a.y) + ", " + fmt_num(a.z) + "]"; };
+  auto vec = [](const Vec3& a) { return fmt_vec(a.x, a.y, a.z); };
   return "[[particles]]\nsource = \"list\"\nmaterial = \"m\"\nradius = " + fmt_num(kR) + "\npositions = [" + vec(x) +
          "]\nvelocities = [" + vec(v) + "]\nangular_velocities = [" + vec(w) +
          "]\n[[walls]]\nname = \"floor\"\ntype = \"plane\"\nmaterial = \"m\"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\n";

@@ -75,7 +75,7 @@ namespace {
 // evaluation); materials alternate to build conductance contrast.
 std::string chain_case(int n, const std::string& mat_list, const std::string& extra = "") {
   std::string pos;
-  for (int k = 0; k < n; ++k) pos += "[" + fmt_num(1e-3 + k * 1.998e-3) + ", 0, 0],";
+  for (int k = 0; k < n; ++k) pos += fmt_vec(1e-3 + k * 1.998e-3, 0, 0) + ",";
   const double right = 1e-3 + (n - 1) * 1.998e-3 + 0.999e-3;
   return std::string("[simulation]\nsteps = 1\ndt_fraction = 0.01\ngravity = [0, 0, 0]\n[domain]\nmin = [-0.01, -0.01, -0.01]\nmax = [0.1, 0.01, 0.01]\n") +
          "[[materials]]\nname = \"metal\"\nyoungs_modulus = 2e11\npoisson_ratio = 0.3\ndensity = 7800\nresistivity = 1e-8\n"

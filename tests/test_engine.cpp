@@ -40,9 +40,10 @@ std::string periodic_gas(int n_side, double L, std::uint64_t seed) {
   for (int i = 0; i < n_side; ++i)
     for (int j = 0; j < n_side; ++j)
       for (int k = 0; k < n_side; ++k) {
-        pos += "[" + fmt_num((i + 0.5) * h + rng.uniform(-0.1, 0.1) * h) + ", " + fmt_num((j + 0.5) * h) + ", " +
-               fmt_num((k + 0.5) * h) + "],";
-        vel += "[" + fmt_num(rng.uniform(-1, 1.5)) + ", " + fmt_num(rng.uniform(-1, 1)) + ", " + fmt_num(rng.uniform(-1, 1)) + "],";
+        const double x = (i + 0.5) * h + rng.uniform(-0.1, 0.1) * h;
+        pos += fmt_vec(x, (j + 0.5) * h, (k + 0.5) * h) + ",";
+        const double vx = rng.uniform(-1, 1.5), vy = rng.uniform(-1, 1), vz = rng.uniform(-1, 1);
+        vel += fmt_vec(vx, vy, vz) + ",";
       }
   return "[simulation]\nsteps = 1\ndt_fraction = 0.1\ngravity = [0, 0, 0]\n[domain]\nmin = [0, 0, 0]\nmax = [" +
          fmt_num(L) + ", " + fmt_num(L) + ", " + fmt_num(L) + "]\nperiodic = [true, true, true]\n" + kMat +
