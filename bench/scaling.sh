@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Cost per particle-step against bed size: static settled beds of about 5k, 20k, 80k, 320k and
-# 1M spheres, same physics as bench/cases/bed_static.toml, 2 threads, STEPS steps each (beds
-# below 20k: as many particle-steps as the 20k bed); also
+# 1M spheres, same physics as bench/cases/bed_static.toml, 2 threads, STEPS steps for the 1M
+# bed and as many particle-steps for each of the others (default 200: about 10 s a run); also
 # peak memory per particle of emdem and of LIGGGHTS (1 rank) on the 20k bed.
 # BEDS=emdem (default): the 5k, 20k and 80k beds are built by emdem's own insertion and
 # settling (bench/build_bed.sh, cached in $BED_CACHE, about 7 min the first time), 320k and 1M
@@ -13,7 +13,7 @@
 # Usage: bench/scaling.sh [STEPS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-steps=${1:-1000}
+steps=${1:-200}
 repeat=${REPEAT:-1}
 scripts/bootstrap.sh liggghts openmpi-bin
 scripts/build.sh >/dev/null
@@ -45,9 +45,10 @@ for n in $sizes; do
   # while they were timed: in 500 steps the 5k bed lost a fifth of its contacts and the 80k
   # bed a twentieth, so the small beds ran with fewer contacts per particle and looked cheaper.)
   read -r xmax ymax < <(awk -F, 'NR>1 {if ($1+$4>x) x=$1+$4; if ($2+$4>y) y=$2+$4} END {printf "%.6f %.6f\n", x, y}' "$tmp/bed_$n.csv")
-  # beds below 20,160 spheres run proportionally more steps (as many particle-steps as the
-  # 20k bed), so that their time is not a few hundredths of a second
-  bed_steps=$(( n < 20160 ? steps * 20160 / n : steps ))
+  # every bed runs as many particle-steps as the largest one in STEPS steps, so every run takes
+  # about as long: this VM's speed swings by 10-30 % over minutes, and the fastest of k short
+  # runs (a 20k bed's 500 steps take 0.3 s, the 1M bed's 20 s) caught its fast spells more often
+  bed_steps=$(( steps * 1008000 / n ))
   echo "$bed_steps" > "$tmp/steps_$n"
   sed -e "s/^steps = 10000/steps = $bed_steps/" \
       -e "s|max = \[\"60 mm\", \"60 mm\", \"100 mm\"\]|max = [$xmax, $ymax, 0.1]|" \
