@@ -17,7 +17,10 @@ std::string Dim::str() const {
     if (e[i] == 0) continue;
     if (!s.empty()) s += " ";
     s += names[i];
-    if (e[i] != 1) s += "^" + std::to_string(e[i]);
+    if (e[i] != 1) {
+      s += '^';
+      s += std::to_string(e[i]);
+    }
   }
   return s.empty() ? "dimensionless" : s;
 }

@@ -42,6 +42,10 @@ void gather_pairs_portable(const PairSource& s, std::size_t q0, std::size_t n, P
 }
 
 #if EMDEM_GATHER_AVX512
+// GCC 12 warns of the unset upper lanes its own intrinsics headers leave (a false positive)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 namespace {
 
 // Rows row(0..7) of a Vec3 array as vectors of their x, y and z: each row a 3-element masked
@@ -105,6 +109,7 @@ void gather_pairs(const PairSource& s, std::size_t q0, std::size_t n, PairInputs
   gather_scalar(s, q0, n8, n, in);  // the last few pairs
 }
 bool gather_pairs_vectorised() { return true; }
+#pragma GCC diagnostic pop
 #else
 void gather_pairs(const PairSource& s, std::size_t q0, std::size_t n, PairInputs& in) {
   gather_pairs_portable(s, q0, n, in);
