@@ -6,8 +6,10 @@
 # BEDS=emdem (default): the 5k, 20k and 80k beds are built by emdem's own insertion and
 # settling (bench/build_bed.sh, cached in $BED_CACHE, about 7 min the first time), 320k and 1M
 # are 4 and 12 tiles of the 80k one unless $BED_CACHE already holds a bed of that size built
-# directly (bench/build_bed.sh 322560 $BED_CACHE/bed_322560.csv: about 15 min on 2 cores; 1M
-# about 45 min). BEDS=tiles: tiles of bench/data/bed_settled.data.
+# directly (bench/build_bed.sh 322560 $BED_CACHE/bed_322560.csv: about 15 min on 2 cores;
+# bench/build_bed.sh 1008000 $BED_CACHE/bed_1008000.csv: 51 min). Build them: tiled beds slump
+# at their seams while timed (the 12-tile 1M bed lost 8 % of its contacts in 400 steps, see
+# bench/RESULTS.md). BEDS=tiles: tiles of bench/data/bed_settled.data.
 # REPEAT=k (default 1): k rounds, each running every bed once; each bed's fastest run counts
 # (rounds rather than k runs in a row, so that every bed sees the same minutes of this VM).
 # Usage: bench/scaling.sh [STEPS]
