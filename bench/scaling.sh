@@ -26,6 +26,7 @@ beds=${BEDS:-emdem}
 cache=${BED_CACHE:-/tmp/emdem_beds}
 mkdir -p "$cache"
 sizes="5000 20160 80640 322560 1008000"
+largest=${sizes##* }
 for n in $sizes; do
   if [ "$beds" = emdem ]; then
     base=$n
@@ -50,7 +51,7 @@ for n in $sizes; do
   # every bed runs as many particle-steps as the largest one in STEPS steps, so every run takes
   # about as long: this VM's speed swings by 10-30 % over minutes, and the fastest of k short
   # runs (a 20k bed's 500 steps take 0.3 s, the 1M bed's 20 s) caught its fast spells more often
-  bed_steps=$(( steps * 1008000 / n ))
+  bed_steps=$(( steps * largest / n ))
   echo "$bed_steps" > "$tmp/steps_$n"
   sed -e "s/^steps = 10000/steps = $bed_steps/" \
       -e "s|max = \[\"60 mm\", \"60 mm\", \"100 mm\"\]|max = [$xmax, $ymax, 0.1]|" \

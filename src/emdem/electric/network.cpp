@@ -7,13 +7,11 @@
 #include <numeric>
 #include <unordered_map>
 
-// GCC 12 warns of the unset upper lanes in its own AVX-512 intrinsics, inlined into Eigen's
-// reductions (a false positive)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include "emdem/core/intrinsics.hpp"
+EMDEM_INTRINSICS_BEGIN  // Eigen's reductions inline them
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
-#pragma GCC diagnostic pop
+EMDEM_INTRINSICS_END
 #include <fmt/format.h>
 
 #include "emdem/core/error.hpp"

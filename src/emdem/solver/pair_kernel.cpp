@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "emdem/contact/hertz_mindlin.hpp"
+#include "emdem/core/intrinsics.hpp"
 
 #if defined(__AVX512F__) && defined(__AVX512VL__)
 #define EMDEM_GATHER_AVX512 1
@@ -42,10 +43,7 @@ void gather_pairs_portable(const PairSource& s, std::size_t q0, std::size_t n, P
 }
 
 #if EMDEM_GATHER_AVX512
-// GCC 12 warns of the unset upper lanes its own intrinsics headers leave (a false positive)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
+EMDEM_INTRINSICS_BEGIN
 namespace {
 
 // Rows row(0..7) of a Vec3 array as vectors of their x, y and z: each row a 3-element masked
@@ -109,7 +107,7 @@ void gather_pairs(const PairSource& s, std::size_t q0, std::size_t n, PairInputs
   gather_scalar(s, q0, n8, n, in);  // the last few pairs
 }
 bool gather_pairs_vectorised() { return true; }
-#pragma GCC diagnostic pop
+EMDEM_INTRINSICS_END
 #else
 void gather_pairs(const PairSource& s, std::size_t q0, std::size_t n, PairInputs& in) {
   gather_pairs_portable(s, q0, n, in);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 
 #include <omp.h>
@@ -11,6 +10,7 @@
 #endif
 
 #include "emdem/contact/hertz_mindlin.hpp"
+#include "emdem/core/intrinsics.hpp"
 #include "emdem/solver/pair_kernel.hpp"
 
 namespace emdem {
@@ -538,10 +538,7 @@ void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
 // Verlet, v += kick f / m (and w), then with `drift` the next step's first half kick and drift,
 // v += (dt/2) f / m, x += v dt; the largest squared speed after them raises v2.
 #if defined(__AVX512F__)
-// GCC 12 warns of the unset upper lanes its own intrinsics headers leave (a false positive)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
+EMDEM_INTRINSICS_BEGIN
 namespace {
 // Eight particles at a time straight on the interleaved arrays (x, y, z of a particle side by
 // side: 24 doubles, three registers); each particle's 1/m and 1/I spread over its three lanes
@@ -615,7 +612,7 @@ void Stepper::kick_drift(std::size_t i0, std::size_t i1, double kick, bool drift
   else if (kick > 0) v2 = kick_drift_range<true, false>(p, i0, i1, kick, w_.dt, v2);
   else if (drift) v2 = kick_drift_range<false, true>(p, i0, i1, kick, w_.dt, v2);
 }
-#pragma GCC diagnostic pop
+EMDEM_INTRINSICS_END
 #else
 void Stepper::kick_drift(std::size_t i0, std::size_t i1, double kick, bool drift, double& v2) {
   for (std::size_t i = i0; i < i1; ++i) kick_drift_one(i, w_.p.f[i], w_.p.t[i], kick, drift, v2);
