@@ -66,7 +66,9 @@ done
 for _ in $(seq "$repeat"); do
   for n in $sizes; do
     /usr/bin/time -f "%M" -o "$tmp/rss_$n" build/emdem run "$tmp/bed_$n.toml" --threads 2 --quiet --out "$tmp/out" > "$tmp/log"
-    t=$(sed -n 's/^done: [0-9]* steps in \([0-9.]*\) s.*/\1/p' "$tmp/log")
+    # the stepper's time alone: the final checkpoint (about 1 s at 1M) costs the same per sphere
+    # on every bed, but the 1M bed spreads it over 200 steps and the 5k bed over 40,000
+    t=$(sed -n 's/^stepping: \([0-9.]*\) s.*/\1/p' "$tmp/log")
     tail -n1 "$tmp/out/series.csv" | cut -d, -f6 > "$tmp/contacts_$n"  # particle-particle contacts at the end
     best=$(cat "$tmp/secs_$n" 2>/dev/null || true)
     awk -v a="$best" -v b="$t" 'BEGIN{print (a == "" || b < a) ? b : a}' > "$tmp/secs_$n"

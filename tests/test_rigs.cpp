@@ -24,7 +24,12 @@ std::vector<std::map<std::string, double>> run_rig(const std::string& name) {
   opt.out_dir = (fs::temp_directory_path() / "emdem_tests" / name).string();
   opt.progress = false;
   fs::remove_all(opt.out_dir);
-  run_case(c, opt);
+  const std::int64_t steps = c.steps;
+  const RunSummary sum = run_case(c, opt);
+  EXPECT_EQ(sum.steps, steps);
+  // the stepper's share of the loop's time (outputs and checkpoints the rest)
+  EXPECT_GT(sum.step_seconds, 0.0);
+  EXPECT_LE(sum.step_seconds, sum.seconds);
   std::ifstream f(opt.out_dir + "/series.csv");
   std::string line;
   std::getline(f, line);

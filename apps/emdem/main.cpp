@@ -105,8 +105,9 @@ int main(int argc, char** argv) {
       s = emdem::run_case(c, opt);
     }
     const double rate = s.seconds > 0 ? s.steps * static_cast<double>(s.particles) / s.seconds : 0;
-    fmt::print("done: {} steps in {:.3f} s ({:.3g} particle-steps/s)\noutputs: {}/series.csv, {}/particles.pvd, {}\n",
-               s.steps, s.seconds, rate, s.out_dir, s.out_dir, s.last_checkpoint);
+    fmt::print("done: {} steps in {:.3f} s ({:.3g} particle-steps/s)\nstepping: {:.3f} s, outputs and checkpoints the rest\n"
+               "outputs: {}/series.csv, {}/particles.pvd, {}\n",
+               s.steps, s.seconds, rate, s.step_seconds, s.out_dir, s.out_dir, s.last_checkpoint);
     if (s.lost > 0) fmt::print("note: {} particles left the domain and were removed\n", s.lost);
     return 0;
   } catch (const emdem::Error& e) {

@@ -85,7 +85,9 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
     return next;
   };
   while (w.step < c.steps) {
+    const auto ts = std::chrono::steady_clock::now();
     s.steps(next_stop(w.step) - w.step);
+    sum.step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
     const auto st = w.step;
     const bool row = st % c.output.series_every == 0 || st == c.steps;
     const bool snap = c.output.vtk_every > 0 && (st % c.output.vtk_every == 0 || st == c.steps);

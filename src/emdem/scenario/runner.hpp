@@ -15,7 +15,8 @@ struct RunOptions {
 struct RunSummary {
   std::string out_dir;
   std::int64_t steps = 0;      // steps taken in this call
-  double seconds = 0;          // wall time of the stepping loop
+  double seconds = 0;          // wall time of the stepping loop, outputs and checkpoints included
+  double step_seconds = 0;     // of which in the stepper alone (what benchmarks compare)
   std::size_t particles = 0;
   std::string last_checkpoint;
   std::size_t lost = 0;        // particles that left the domain and were removed
