@@ -392,7 +392,12 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
     const std::size_t b1 = std::min(end, b0 + kPairBlock);
     // beyond the last-level cache the j particles of the next block are fetched while this
     // one is computed: j runs ahead of the particles in order, and each first visit of a j
-    // waited for memory (bench/RESULTS.md, run 10)
+    // waited for memory (bench/RESULTS.md, run 10). So are the next block's springs, one
+    // line in eight pairs: the kernel reads them in bursts of a block, and the first lines
+    // of each burst waited for memory (0.91-0.95x the time on the 80k-1M beds, session 8)
+    if (beyond_cache_)
+      for (std::size_t q = b1, e1 = std::min(end, b1 + kPairBlock); q < e1; q += 8)
+        for (const auto& a : sel_spring_) __builtin_prefetch(&a[q], 1);
     if (beyond_cache_)
       for (std::size_t q = b1, e1 = std::min(end, b1 + kPairBlock); q < e1; ++q) {
         const std::uint32_t j = pj[q];
