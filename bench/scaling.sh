@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Cost per particle-step against bed size: static settled beds of about 5k, 20k, 80k, 320k and
-# 1M spheres, same physics as bench/cases/bed_static.toml, 2 threads, STEPS steps for the 1M
-# bed and as many particle-steps for each of the others (default 200: about 10 s a run); also
-# peak memory per particle of emdem and of LIGGGHTS (1 rank) on the 20k bed.
+# 1M spheres, same physics as bench/cases/bed_static.toml, STEPS steps for the 1M bed and as
+# many particle-steps for each of the others (default 200: about 10 s a run at 2 threads);
+# also peak memory per particle of emdem and of LIGGGHTS (1 rank) on the 20k bed.
 # BEDS=emdem (default): the 5k, 20k and 80k beds are built by emdem's own insertion and
 # settling (bench/build_bed.sh, cached in $BED_CACHE, about 7 min the first time), 320k and 1M
 # are 4 and 12 tiles of the 80k one unless $BED_CACHE already holds a bed of that size built
@@ -10,6 +10,7 @@
 # bench/build_bed.sh 1008000 $BED_CACHE/bed_1008000.csv: 51 min). Build them: tiled beds slump
 # at their seams while timed (the 12-tile 1M bed lost 8 % of its contacts in 400 steps, see
 # bench/RESULTS.md). BEDS=tiles: tiles of bench/data/bed_settled.data.
+# THREADS=t (default 2): emdem's thread count.
 # REPEAT=k (default 1): k rounds, each running every bed once; each bed's fastest run counts
 # (rounds rather than k runs in a row, so that every bed sees the same minutes of this VM).
 # Usage: bench/scaling.sh [STEPS]
@@ -17,10 +18,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 steps=${1:-200}
 repeat=${REPEAT:-1}
+threads=${THREADS:-2}
 scripts/bootstrap.sh liggghts openmpi-bin
 scripts/build.sh >/dev/null
 tmp=$(mktemp -d)
-echo "| spheres | particle-steps/s (2 threads) | ns per particle-step | contacts per particle at end | peak RSS (MB) | bytes per particle |"
+echo "| spheres | particle-steps/s ($threads threads) | ns per particle-step | contacts per particle at end | peak RSS (MB) | bytes per particle |"
 echo "|---|---|---|---|---|---|"
 beds=${BEDS:-emdem}
 cache=${BED_CACHE:-/tmp/emdem_beds}
@@ -65,7 +67,7 @@ done
 # REPEAT rounds over all beds; each bed keeps its fastest run (this VM's speed moves by minutes)
 for _ in $(seq "$repeat"); do
   for n in $sizes; do
-    /usr/bin/time -f "%M" -o "$tmp/rss_$n" build/emdem run "$tmp/bed_$n.toml" --threads 2 --quiet --out "$tmp/out" > "$tmp/log"
+    /usr/bin/time -f "%M" -o "$tmp/rss_$n" build/emdem run "$tmp/bed_$n.toml" --threads "$threads" --quiet --out "$tmp/out" > "$tmp/log"
     # the stepper's time alone: the final checkpoint (about 1 s at 1M) costs the same per sphere
     # on every bed, but the 1M bed spreads it over 200 steps and the 5k bed over 40,000
     t=$(sed -n 's/^stepping: \([0-9.]*\) s.*/\1/p' "$tmp/log")
