@@ -395,11 +395,11 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
     // waited for memory (bench/RESULTS.md, run 10). So are the next block's springs, one
     // line in eight pairs: the kernel reads them in bursts of a block, and the first lines
     // of each burst waited for memory (0.91-0.95x the time on the 80k-1M beds, session 8)
-    if (beyond_cache_)
-      for (std::size_t q = b1, e1 = std::min(end, b1 + kPairBlock); q < e1; q += 8)
+    if (beyond_cache_) {
+      const std::size_t e1 = std::min(end, b1 + kPairBlock);
+      for (std::size_t q = b1; q < e1; q += 8)
         for (const auto& a : sel_spring_) __builtin_prefetch(&a[q], 1);
-    if (beyond_cache_)
-      for (std::size_t q = b1, e1 = std::min(end, b1 + kPairBlock); q < e1; ++q) {
+      for (std::size_t q = b1; q < e1; ++q) {
         const std::uint32_t j = pj[q];
         __builtin_prefetch(&p.x[j]);
         __builtin_prefetch(&p.v[j]);
@@ -414,6 +414,7 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
           __builtin_prefetch(&cross_side_[cross_slot_[compact ? touching_[q] : q]], 1);
         }
       }
+    }
     gather_pairs(src, b0, b1 - b0, in);
     double* const sp[3] = {&sel_spring_[0][b0], &sel_spring_[1][b0], &sel_spring_[2][b0]};
     compute_pairs<Periodic>(in, sp, &mt.pair(0, 0), w_.domain, w_.dt, b1 - b0, out);
