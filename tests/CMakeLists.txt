@@ -1,11 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+string(JOIN "," EMDEM_LAYER_LIST ${EMDEM_LAYERS})
+
 function(emdem_test name label)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE emdem_core GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE emdem_lib GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE EMDEM_BIN="$<TARGET_FILE:emdem>"
-                                             EMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+                                             EMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             EMDEM_LAYERS="${EMDEM_LAYER_LIST}")
   add_dependencies(${name} emdem)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -19,3 +22,4 @@ emdem_test(test_electric unit)
 emdem_test(test_rigs e2e)
 emdem_test(test_bonds unit)
 emdem_test(test_pack unit)
+emdem_test(test_layers unit)

@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "emdem/io/case.hpp"
-#include "emdem/solver/stepper.hpp"
+#include "emdem/engine/stepper.hpp"
 
 namespace emdem::test {
 

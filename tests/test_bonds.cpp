@@ -6,7 +6,7 @@
 
 #include <unordered_map>
 
-#include "emdem/bond/cluster.hpp"
+#include "emdem/pack/cluster.hpp"
 #include "emdem/core/error.hpp"
 #include "emdem/io/output.hpp"
 #include "helpers_sim.hpp"

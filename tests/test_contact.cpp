@@ -6,9 +6,9 @@
 #include <numbers>
 #include <vector>
 
-#include "emdem/contact/hertz_mindlin.hpp"
+#include "emdem/model/hertz_mindlin.hpp"
 #include "emdem/core/rng.hpp"
-#include "emdem/solver/pair_kernel.hpp"
+#include "emdem/engine/pair_kernel.hpp"
 #include "helpers_sim.hpp"
 
 using namespace emdem;
@@ -219,7 +219,7 @@ TEST(ObliqueImpact, StickingRegime) {
   }
 }
 
-// --- the pair kernel's stages (src/emdem/solver/pair_kernel.hpp) ---------------------------
+// --- the pair kernel's stages (src/emdem/engine/pair_kernel.hpp) ---------------------------
 
 namespace {
 

@@ -123,7 +123,7 @@ TEST(Network, SeriesChainAcross14Decades) {
       if (s.p().id[i] % 2 == 0) s.p().mat[i] = 1;
     s.s->compute_forces();
     Network net(s.c->electric);
-    const NetworkResult r = net.solve(s.w(), *s.s);
+    const NetworkResult r = net.solve(s.w(), s.s->contacts());
     ASSERT_FALSE(r.open);
     const double R = series_sum(s);
     EXPECT_NEAR(r.resistance / R, 1.0, 1e-9) << solver;
@@ -149,7 +149,7 @@ TEST(Network, FloatingClusterAndOpenCircuit) {
   c = c.replace(c.find("positions = ["), 13, "positions = [[0.003, 0.005, 0], [0.004998, 0.005, 0], ");
   Sim s(c);
   Network net(s.c->electric);
-  const NetworkResult r = net.solve(s.w(), *s.s);
+  const NetworkResult r = net.solve(s.w(), s.s->contacts());
   ASSERT_FALSE(r.open);
   EXPECT_EQ(r.active, 4u);
   for (std::size_t i = 0; i < s.p().size(); ++i)
@@ -164,7 +164,7 @@ TEST(Network, FloatingClusterAndOpenCircuit) {
   s.w().walls[1].disp = {0.01, 0, 0};
   s.s->rebuild();
   s.s->compute_forces();
-  const NetworkResult o = net.solve(s.w(), *s.s);
+  const NetworkResult o = net.solve(s.w(), s.s->contacts());
   EXPECT_TRUE(o.open);
   EXPECT_TRUE(std::isinf(o.resistance));
   EXPECT_EQ(o.current, 0.0);
@@ -180,7 +180,7 @@ TEST(Network, DeadEndCarriesNoCurrentAndKirchhoffHolds) {
   c = c.replace(c.find("positions = ["), 13, "positions = [[" + mid + ", 1.998e-3, 0], ");
   Sim s(c);
   Network net(s.c->electric);
-  const NetworkResult r = net.solve(s.w(), *s.s);
+  const NetworkResult r = net.solve(s.w(), s.s->contacts());
   ASSERT_FALSE(r.open);
   EXPECT_EQ(r.active, 6u);
   EXPECT_LT(r.kirchhoff_error, 1e-12);
@@ -198,7 +198,7 @@ TEST(Network, ImposedCurrentScalesPotentials) {
   es.mode = ElectricSettings::Mode::Current;
   es.value = 0.01;
   Network net(es);
-  const NetworkResult r = net.solve(s.w(), *s.s);
+  const NetworkResult r = net.solve(s.w(), s.s->contacts());
   EXPECT_NEAR(r.current, 0.01, 1e-15);
   EXPECT_NEAR(r.voltage, 0.01 * r.resistance, 1e-12 * r.voltage);
   // branch currents all equal the imposed current in a series chain
@@ -213,7 +213,7 @@ TEST(Network, ExportedSystemChecksIndependently) {
   ElectricSettings es = s.c->electric;
   es.value = 1.0;  // unit voltage: the exported rhs is for 1 V
   Network net(es);
-  const NetworkResult r = net.solve(s.w(), *s.s);
+  const NetworkResult r = net.solve(s.w(), s.s->contacts());
   const std::string dir = (std::filesystem::temp_directory_path() / "emdem_tests" / "export").string();
   net.export_system(dir);
   std::map<std::int64_t, double> v_of_id;

@@ -10,8 +10,8 @@
 #include "emdem/core/error.hpp"
 #include "emdem/core/rng.hpp"
 #include "emdem/io/output.hpp"
-#include "emdem/io/particle_files.hpp"
-#include "emdem/neighbor/neighbor_list.hpp"
+#include "emdem/util/particle_files.hpp"
+#include "emdem/engine/neighbor_list.hpp"
 #include "helpers_sim.hpp"
 
 using namespace emdem;

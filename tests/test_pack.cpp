@@ -192,9 +192,9 @@ TEST(Psd, SampledDiametersFollowTheTarget) {
 #include <fstream>
 #include <set>
 
-#include "emdem/bond/cluster.hpp"
+#include "emdem/pack/cluster.hpp"
 #include "emdem/core/union_find.hpp"
-#include "emdem/io/particle_files.hpp"
+#include "emdem/util/particle_files.hpp"
 #include "emdem/pack/export.hpp"
 #include "emdem/pack/laguerre.hpp"
 #include "emdem/pack/shell.hpp"

@@ -17,12 +17,12 @@ EMDEM_INTRINSICS_END
 #include "emdem/core/error.hpp"
 #include "emdem/core/union_find.hpp"
 #include "emdem/electric/resistance.hpp"
-#include "emdem/io/output.hpp"
+#include "emdem/util/files.hpp"
 
 namespace emdem {
 
 
-NetworkResult Network::solve(const World& w, const Stepper& st) {
+NetworkResult Network::solve(const World& w, const ContactView& st) {
   const Particles& p = w.p;
   const std::size_t n = p.size();
   const MaterialTable& mt = w.materials;
@@ -52,7 +52,7 @@ NetworkResult Network::solve(const World& w, const Stepper& st) {
   g_pair_.resize(np);
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < np; ++k) {
-    const double fn = st.pfn[k];
+    const double fn = st.pair_fn[k];
     if (fn <= 0) {
       g_pair_[k] = 0;
       continue;
@@ -63,18 +63,18 @@ NetworkResult Network::solve(const World& w, const Stepper& st) {
                                           mt.pair(p.mat[i], p.mat[j]).e_star);
     g_pair_[k] = 1.0 / R;
   }
-  res.branches.reserve(np / 2 + st.wc.size());
+  res.branches.reserve(np / 2 + st.walls.size());
   for (std::size_t k = 0; k < np; ++k) {
     if (g_pair_[k] <= 0) continue;
     const std::uint32_t i = st.pairs.i[k], j = st.pairs.j[k];
     const Vec3 dx = w.domain.min_image(p.x[i] - p.x[j]);
-    res.branches.push_back({i, static_cast<std::int64_t>(j), g_pair_[k], st.pfn[k], p.x[i], p.x[i] - dx});
+    res.branches.push_back({i, static_cast<std::int64_t>(j), g_pair_[k], st.pair_fn[k], p.x[i], p.x[i] - dx});
   }
   for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t q = st.wc.row[i]; q < st.wc.row[i + 1]; ++q) {
-      const double fn = st.wc.fn[q];
+    for (std::uint32_t q = st.walls.row[i]; q < st.walls.row[i + 1]; ++q) {
+      const double fn = st.walls.fn[q];
       if (fn <= 0) continue;
-      const int wall = st.wc.wall[q];
+      const int wall = st.walls.wall[q];
       const int e = wall == s_.source.wall ? 0 : (wall == s_.sink.wall ? 1 : -1);
       if (e < 0) continue;  // walls other than the electrodes insulate
       const int wm = w.walls[wall].material;
@@ -82,7 +82,7 @@ NetworkResult Network::solve(const World& w, const Stepper& st) {
       // overlap from the Hertz law the force came from: fn = 4/3 E* sqrt(r) delta^1.5
       const double delta = std::pow(3.0 * fn / (4.0 * e_star * std::sqrt(p.r[i])), 2.0 / 3.0);
       const double R = branch_resistance_pw(mt[p.mat[i]].resistivity, mt[wm].resistivity, p.r[i], delta, fn, e_star);
-      res.branches.push_back({static_cast<std::uint32_t>(i), -1 - e, 1.0 / R, fn, p.x[i], st.wc.point[q]});
+      res.branches.push_back({static_cast<std::uint32_t>(i), -1 - e, 1.0 / R, fn, p.x[i], st.walls.point[q]});
     }
 
   // connectivity: node n is the source, n + 1 the sink

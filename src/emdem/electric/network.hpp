@@ -12,8 +12,9 @@
 #include <tuple>
 #include <vector>
 
-#include "emdem/domain/insertion.hpp"
-#include "emdem/solver/stepper.hpp"
+#include "emdem/geometry/insertion.hpp"
+#include "emdem/engine/contacts.hpp"
+#include "emdem/engine/world.hpp"
 
 namespace emdem {
 
@@ -63,7 +64,7 @@ class Network {
  public:
   explicit Network(const ElectricSettings& s) : s_(s) {}
   // Builds branches from the current contacts and solves.
-  NetworkResult solve(const World& w, const Stepper& st);
+  NetworkResult solve(const World& w, const ContactView& c);
   // Writes the last reduced system K V = b (Matrix Market) with the node list, for checking
   // a solve independently.
   void export_system(const std::string& dir) const;

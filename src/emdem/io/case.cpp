@@ -11,11 +11,11 @@
 #include <numbers>
 #include <unordered_map>
 
-#include "emdem/bond/cluster.hpp"
+#include "emdem/pack/cluster.hpp"
 #include "emdem/core/rng.hpp"
-#include "emdem/domain/insertion.hpp"
-#include "emdem/io/particle_files.hpp"
-#include "emdem/io/section.hpp"
+#include "emdem/geometry/insertion.hpp"
+#include "emdem/util/particle_files.hpp"
+#include "emdem/util/section.hpp"
 #include "emdem/pack/voropack.hpp"
 
 namespace emdem {

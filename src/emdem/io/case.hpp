@@ -5,7 +5,7 @@
 #include <string>
 
 #include "emdem/electric/network.hpp"
-#include "emdem/solver/world.hpp"
+#include "emdem/engine/world.hpp"
 
 namespace emdem {
 

@@ -10,33 +10,16 @@
 #include <sstream>
 #include <unordered_map>
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <fmt/format.h>
 
 #include "emdem/core/error.hpp"
+#include "emdem/util/files.hpp"
+#include "emdem/util/vtk_xml.hpp"
 
 namespace emdem {
 
 namespace fs = std::filesystem;
-
-void atomic_write(const std::string& path, const std::function<void(std::ostream&)>& fill) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw Error(path, "cannot write output file", "check that the output directory is writable");
-    fill(f);
-    f.flush();
-    if (!f) throw Error(path, "write failed", "check free disk space");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw Error(path, std::string("cannot rename temporary file: ") + std::strerror(errno), "check permissions");
-}
-
-void atomic_write(const std::string& path, const std::string& content) {
-  atomic_write(path, [&](std::ostream& f) { f.write(content.data(), static_cast<std::streamsize>(content.size())); });
-}
+using namespace vtk;
 
 // ---------------------------------------------------------------------------------- series
 
@@ -91,41 +74,12 @@ void SeriesWriter::write(const World& w, const Stepper& s, const NetworkResult* 
       row += ",nan,nan,nan,0,0,nan";
   }
   row += "\n";
-  const int fd = ::open(path_.c_str(), O_WRONLY | O_APPEND);
-  if (fd < 0) throw Error(path_, "cannot append to series file", "check the output directory");
-  const ssize_t n = ::write(fd, row.data(), row.size());  // one write: a row is complete or absent
-  ::close(fd);
-  if (n != static_cast<ssize_t>(row.size())) throw Error(path_, "short write", "check free disk space");
+  append_row(path_, row);
 }
 
 // ------------------------------------------------------------------------------------- VTK
 
 namespace {
-
-void data_array(std::string& s, const char* name, int comps, const std::string& values, const char* type = "Float64") {
-  s += fmt::format("        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">\n", type,
-                   name, comps);
-  s += values;
-  s += "\n        </DataArray>\n";
-}
-
-std::string vec_values(const std::vector<Vec3>& v) {
-  std::string s;
-  s.reserve(v.size() * 60);
-  for (const Vec3& a : v) s += fmt::format("{:.9g} {:.9g} {:.9g} ", a.x, a.y, a.z);
-  return s;
-}
-
-// Start of a PolyData piece: the header, the Piece element with its cell count (`cells` is
-// e.g. "NumberOfVerts=\"12\"") and the points.
-std::string polydata_begin(const std::vector<Vec3>& points, const std::string& cells) {
-  std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-                  "  <PolyData>\n";
-  s += fmt::format("    <Piece NumberOfPoints=\"{}\" {}>\n      <Points>\n", points.size(), cells);
-  data_array(s, "Points", 3, vec_values(points));
-  s += "      </Points>\n";
-  return s;
-}
 
 // Triangulated surface of each wall in its current pose, for display.
 void wall_surface(const Wall& w, const Domain& d, std::vector<Vec3>& pts, std::vector<std::array<int, 3>>& tris) {
@@ -185,51 +139,6 @@ void wall_surface(const Wall& w, const Domain& d, std::vector<Vec3>& pts, std::v
   }
 }
 
-std::string pvd(const std::vector<std::pair<double, std::string>>& items) {
-  std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
-  for (const auto& [t, f] : items) s += fmt::format("    <DataSet timestep=\"{:.9e}\" file=\"{}\"/>\n", t, f);
-  s += "  </Collection>\n</VTKFile>\n";
-  return s;
-}
-
-}  // namespace
-
-std::string lines_vtp(const std::vector<Vec3>& ends, const std::vector<std::pair<const char*, std::vector<double>>>& cells) {
-  const std::size_t nl = ends.size() / 2;
-  std::string s = polydata_begin(ends, fmt::format("NumberOfLines=\"{}\"", nl));
-  s += fmt::format("      <CellData Scalars=\"{}\">\n", cells.empty() ? "" : cells[0].first);
-  for (const auto& [name, values] : cells) {
-    std::string v;
-    for (double x : values) v += fmt::format("{:.9g} ", x);
-    data_array(s, name, 1, v);
-  }
-  s += "      </CellData>\n      <Lines>\n";
-  std::string c, o;
-  for (std::size_t k = 0; k < nl; ++k) {
-    c += fmt::format("{} {} ", 2 * k, 2 * k + 1);
-    o += fmt::format("{} ", 2 * (k + 1));
-  }
-  data_array(s, "connectivity", 1, c, "Int64");
-  data_array(s, "offsets", 1, o, "Int64");
-  s += "      </Lines>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
-  return s;
-}
-
-namespace {
-
-// The <Verts> section of n points, one vertex cell each.
-void verts_section(std::string& s, std::size_t n) {
-  s += "      <Verts>\n";
-  std::string c, o;
-  for (std::size_t i = 0; i < n; ++i) {
-    c += fmt::format("{} ", i);
-    o += fmt::format("{} ", i + 1);
-  }
-  data_array(s, "connectivity", 1, c, "Int64");
-  data_array(s, "offsets", 1, o, "Int64");
-  s += "      </Verts>\n";
-}
-
 }  // namespace
 
 void write_particles_csv(const std::string& path, const World& w) {
@@ -239,18 +148,6 @@ void write_particles_csv(const std::string& path, const World& w) {
     s += fmt::format("{:.12g},{:.12g},{:.12g},{:.12g},{}\n", w.p.x[i].x, w.p.x[i].y, w.p.x[i].z, w.p.r[i],
                      w.materials[w.p.mat[i]].name);
   atomic_write(path, s);
-}
-
-std::string spheres_vtp(const std::vector<Vec3>& x, const std::vector<double>& radius) {
-  std::string s = polydata_begin(x, fmt::format("NumberOfVerts=\"{}\"", x.size()));
-  s += "      <PointData Scalars=\"radius\">\n";
-  std::string v;
-  for (double r : radius) v += fmt::format("{:.9g} ", r);
-  data_array(s, "radius", 1, v);
-  s += "      </PointData>\n";
-  verts_section(s, x.size());
-  s += "    </Piece>\n  </PolyData>\n</VTKFile>\n";
-  return s;
 }
 
 void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* net) {
@@ -288,7 +185,7 @@ void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* n
   }
   s += "      </PointData>\n";
   verts_section(s, n);
-  s += "    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  polydata_end(s);
   const std::string pname = fmt::format("particles_{:09d}.vtp", index);
   atomic_write((fs::path(dir_) / pname).string(), s);
 
@@ -296,29 +193,10 @@ void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* n
   std::vector<std::array<int, 3>> tris;
   std::vector<int> owner;
   for (std::size_t k = 0; k < w.walls.size(); ++k) {
-    const std::size_t before = tris.size();
     wall_surface(w.walls[k], w.domain, pts, tris);
     owner.resize(tris.size(), static_cast<int>(k));
-    (void)before;
   }
-  std::string ws = polydata_begin(pts, fmt::format("NumberOfPolys=\"{}\"", tris.size()));
-  ws += "      <CellData Scalars=\"wall\">\n";
-  {
-    std::string v;
-    for (int o : owner) v += fmt::format("{} ", o);
-    data_array(ws, "wall", 1, v, "Int32");
-  }
-  ws += "      </CellData>\n      <Polys>\n";
-  {
-    std::string c, o;
-    for (std::size_t k = 0; k < tris.size(); ++k) {
-      c += fmt::format("{} {} {} ", tris[k][0], tris[k][1], tris[k][2]);
-      o += fmt::format("{} ", 3 * (k + 1));
-    }
-    data_array(ws, "connectivity", 1, c, "Int64");
-    data_array(ws, "offsets", 1, o, "Int64");
-  }
-  ws += "      </Polys>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  const std::string ws = triangles_vtp(pts, tris, "wall", owner);
   const std::string wname = fmt::format("walls_{:09d}.vtp", index);
   atomic_write((fs::path(dir_) / wname).string(), ws);
 

@@ -2,29 +2,19 @@
 // walls) with ParaView .pvd collections, and binary checkpoints that restart a run exactly.
 #pragma once
 #include <cstdint>
-#include <functional>
-#include <ostream>
 #include <string>
 #include <vector>
 
 #include "emdem/io/case.hpp"
-#include "emdem/solver/stepper.hpp"
+#include "emdem/util/files.hpp"
+#include "emdem/util/vtk_xml.hpp"
+#include "emdem/engine/stepper.hpp"
 
 namespace emdem {
-
-// Writes `content` to path via a temporary file and rename(): readers never see half a file.
-void atomic_write(const std::string& path, const std::string& content);
-// Same, with the content written by `fill` into the temporary file (no copy in memory).
-void atomic_write(const std::string& path, const std::function<void(std::ostream&)>& fill);
 
 // The particles as CSV x,y,z,radius,material (m; material names), readable by [[particles]]
 // source = "csv": a settled packing reused as the start of another case.
 void write_particles_csv(const std::string& path, const World& w);
-
-// VTK XML PolyData text: spheres as points with a radius array (Glyph them in ParaView), and
-// line segments (consecutive point pairs) with one value per segment and per named array.
-std::string spheres_vtp(const std::vector<Vec3>& x, const std::vector<double>& radius);
-std::string lines_vtp(const std::vector<Vec3>& ends, const std::vector<std::pair<const char*, std::vector<double>>>& cells);
 
 // series.csv: one row per output, appended with a single write per row so a killed run keeps
 // every complete row. Columns are named with their units.

@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 
 #include "emdem/core/error.hpp"
-#include "emdem/io/output.hpp"
+#include "emdem/util/files.hpp"
 
 namespace emdem {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "emdem/bond/cluster.hpp"
+#include "emdem/pack/cluster.hpp"
 
 namespace emdem {
 

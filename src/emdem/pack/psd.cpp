@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "emdem/core/error.hpp"
-#include "emdem/io/csv.hpp"
+#include "emdem/util/csv.hpp"
 
 namespace emdem {
 

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "emdem/bond/cluster.hpp"
+#include "emdem/pack/cluster.hpp"
 #include "emdem/core/error.hpp"
 #include "emdem/core/units.hpp"
 

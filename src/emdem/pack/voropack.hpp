@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "emdem/bond/cluster.hpp"
+#include "emdem/pack/cluster.hpp"
 #include "emdem/pack/psd.hpp"
 #include "emdem/pack/shell.hpp"
 

@@ -5,7 +5,8 @@
 
 #include <fmt/format.h>
 
-#include "emdem/io/output.hpp"
+#include "emdem/util/files.hpp"
+#include "emdem/util/vtk_xml.hpp"
 #include "emdem/pack/export.hpp"
 
 namespace emdem {

@@ -11,7 +11,7 @@
 #include "emdem/core/error.hpp"
 #include "emdem/electric/network.hpp"
 #include "emdem/io/output.hpp"
-#include "emdem/solver/stepper.hpp"
+#include "emdem/engine/stepper.hpp"
 
 namespace emdem {
 
@@ -54,7 +54,7 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   auto solve_if = [&](bool output_now) {
     if (!c.electric.enabled) return;
     const bool due = c.electric.every > 0 ? w.step % c.electric.every == 0 : output_now;
-    if (due) net = network.solve(w, s);
+    if (due) net = network.solve(w, s.contacts());
   };
   const NetworkResult* netp = c.electric.enabled ? &net : nullptr;
   VtkWriter vtk(dir);
@@ -151,7 +151,7 @@ int network_command(const std::string& input, const std::string& export_dir, con
   double secs = 0, first = 0;
   for (int k = 0; k < repeat; ++k) {  // later solves reuse memory, as repeated solves in a run do
     const auto t0 = std::chrono::steady_clock::now();
-    r = net.solve(c.world, s);
+    r = net.solve(c.world, s.contacts());
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     secs = k == 0 ? t : std::min(secs, t);
     if (k == 0) first = t;

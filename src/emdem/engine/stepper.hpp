@@ -7,25 +7,13 @@
 #include <cstdint>
 #include <vector>
 
-#include "emdem/neighbor/neighbor_list.hpp"
-#include "emdem/solver/spin_barrier.hpp"
-#include "emdem/solver/thread_split.hpp"
-#include "emdem/solver/world.hpp"
+#include "emdem/engine/contacts.hpp"
+#include "emdem/engine/neighbor_list.hpp"
+#include "emdem/engine/spin_barrier.hpp"
+#include "emdem/engine/thread_split.hpp"
+#include "emdem/engine/world.hpp"
 
 namespace emdem {
-
-// Particle-wall contact candidates, grouped by particle slot (CSR).
-struct WallContacts {
-  std::vector<std::uint32_t> row{0};
-  std::vector<std::uint16_t> wall;
-  std::vector<std::int32_t> tri;   // triangle for meshes, -1 otherwise
-  std::vector<Vec3> spring;
-  // results of the last force evaluation, per entry
-  std::vector<Vec3> force;         // on the particle
-  std::vector<Vec3> point;         // contact point (world)
-  std::vector<double> fn;          // elastic normal force, 0 when not touching
-  std::size_t size() const { return wall.size(); }
-};
 
 // A cross-chunk pair's j side: the pair's force on i (j gets minus it) and its torque on j.
 struct CrossSide {
@@ -65,6 +53,8 @@ class Stepper {
     if (forced >= 0) beyond_cache_ = forced == 1;
   }
   std::size_t lost_particles() const { return lost_; }
+  // The contacts of the last force evaluation, for probes (network, analyses).
+  ContactView contacts() const { return {pairs, pfn, wc}; }
 
   // State carried by checkpoints.
   PairList pairs;

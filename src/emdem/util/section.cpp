@@ -1,4 +1,4 @@
-#include "emdem/io/section.hpp"
+#include "emdem/util/section.hpp"
 
 namespace emdem {
 

@@ -1,4 +1,4 @@
-#include "emdem/bond/bonds.hpp"
+#include "emdem/engine/bonds.hpp"
 
 #include <omp.h>
 
@@ -37,23 +37,6 @@ double Bonds::stored_energy() const {
          norm2(mt[k]) / (bp.kn * J);
   }
   return e;
-}
-
-void form_cluster_bonds(const Particles& p, std::size_t first, std::size_t count, std::uint16_t param_index,
-                        const BondParams& bp, Bonds& bonds, const FragmentPairs* pairs) {
-  if (pairs) {
-    for (const auto& [a, b] : *pairs) {
-      const std::size_t i = first + a, j = first + b;
-      bonds.add(p.id[i], p.id[j], bp.lambda * std::min(p.r[i], p.r[j]), param_index);
-    }
-    return;
-  }
-  for (std::size_t i = first; i < first + count; ++i)
-    for (std::size_t j = i + 1; j < first + count; ++j) {
-      const double reach = bp.contact_factor * (p.r[i] + p.r[j]);
-      if (norm2(p.x[i] - p.x[j]) <= reach * reach)
-        bonds.add(p.id[i], p.id[j], bp.lambda * std::min(p.r[i], p.r[j]), param_index);
-    }
 }
 
 void BondIndex::build(const Bonds& bonds, const Particles& p) {

@@ -1,11 +1,11 @@
-#include "emdem/io/particle_files.hpp"
+#include "emdem/util/particle_files.hpp"
 
 #include <algorithm>
 #include <fstream>
 #include <sstream>
 
 #include "emdem/core/error.hpp"
-#include "emdem/io/csv.hpp"
+#include "emdem/util/csv.hpp"
 
 namespace emdem {
 

@@ -1,4 +1,4 @@
-#include "emdem/solver/world.hpp"
+#include "emdem/engine/world.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "emdem/bond/cluster.hpp"
+#include "emdem/pack/cluster.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <numbers>
 
 #include "emdem/core/error.hpp"
-#include "emdem/io/csv.hpp"
-#include "emdem/io/particle_files.hpp"
+#include "emdem/util/csv.hpp"
+#include "emdem/util/particle_files.hpp"
 
 namespace emdem {
 
@@ -122,6 +122,23 @@ Rotation Rotation::random(Rng& rng) {
   r.m[1][0] = 2 * (x * y + z * w);     r.m[1][1] = 1 - 2 * (x * x + z * z); r.m[1][2] = 2 * (y * z - x * w);
   r.m[2][0] = 2 * (x * z - y * w);     r.m[2][1] = 2 * (y * z + x * w);     r.m[2][2] = 1 - 2 * (x * x + y * y);
   return r;
+}
+
+void form_cluster_bonds(const Particles& p, std::size_t first, std::size_t count, std::uint16_t param_index,
+                        const BondParams& bp, Bonds& bonds, const FragmentPairs* pairs) {
+  if (pairs) {
+    for (const auto& [a, b] : *pairs) {
+      const std::size_t i = first + a, j = first + b;
+      bonds.add(p.id[i], p.id[j], bp.lambda * std::min(p.r[i], p.r[j]), param_index);
+    }
+    return;
+  }
+  for (std::size_t i = first; i < first + count; ++i)
+    for (std::size_t j = i + 1; j < first + count; ++j) {
+      const double reach = bp.contact_factor * (p.r[i] + p.r[j]);
+      if (norm2(p.x[i] - p.x[j]) <= reach * reach)
+        bonds.add(p.id[i], p.id[j], bp.lambda * std::min(p.r[i], p.r[j]), param_index);
+    }
 }
 
 }  // namespace emdem

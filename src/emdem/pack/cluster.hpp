@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "emdem/core/rng.hpp"
+#include "emdem/engine/bonds.hpp"
 #include "emdem/core/vec3.hpp"
 #include "emdem/geometry/stl.hpp"
 
@@ -42,5 +43,12 @@ struct Rotation {
   Vec3 operator()(const Vec3& v) const;
   static Rotation random(Rng& rng);
 };
+
+// Bonds between fragments of the same cluster whose spheres, scaled by the contact factor,
+// overlap. `first` is the slot of the cluster's first fragment, `count` its fragments. With
+// `pairs` (fragment indices within the cluster, e.g. Voro-Pack cells sharing a face) exactly
+// those are bonded instead, touching or not.
+void form_cluster_bonds(const Particles& p, std::size_t first, std::size_t count, std::uint16_t param_index,
+                        const BondParams& bp, Bonds& bonds, const FragmentPairs* pairs = nullptr);
 
 }  // namespace emdem

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "emdem/core/particles.hpp"
-#include "emdem/domain/domain.hpp"
+#include "emdem/engine/domain.hpp"
 
 namespace emdem {
 

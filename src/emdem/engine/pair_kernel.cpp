@@ -1,8 +1,8 @@
-#include "emdem/solver/pair_kernel.hpp"
+#include "emdem/engine/pair_kernel.hpp"
 
 #include <cmath>
 
-#include "emdem/contact/hertz_mindlin.hpp"
+#include "emdem/model/hertz_mindlin.hpp"
 #include "emdem/core/intrinsics.hpp"
 
 #if defined(__AVX512F__) && defined(__AVX512VL__)

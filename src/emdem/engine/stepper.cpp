@@ -1,4 +1,4 @@
-#include "emdem/solver/stepper.hpp"
+#include "emdem/engine/stepper.hpp"
 
 #include <algorithm>
 #include <array>
@@ -9,9 +9,9 @@
 #include <immintrin.h>
 #endif
 
-#include "emdem/contact/hertz_mindlin.hpp"
+#include "emdem/model/hertz_mindlin.hpp"
 #include "emdem/core/intrinsics.hpp"
-#include "emdem/solver/pair_kernel.hpp"
+#include "emdem/engine/pair_kernel.hpp"
 
 namespace emdem {
 

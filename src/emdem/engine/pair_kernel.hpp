@@ -13,7 +13,7 @@
 
 #include "emdem/core/materials.hpp"
 #include "emdem/core/vec3.hpp"
-#include "emdem/domain/domain.hpp"
+#include "emdem/engine/domain.hpp"
 
 namespace emdem {
 

@@ -1,4 +1,4 @@
-#include "emdem/io/csv.hpp"
+#include "emdem/util/csv.hpp"
 
 #include <sstream>
 

@@ -1,4 +1,4 @@
-#include "emdem/domain/insertion.hpp"
+#include "emdem/geometry/insertion.hpp"
 
 #include <algorithm>
 #include <cmath>

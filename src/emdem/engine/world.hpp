@@ -3,10 +3,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "emdem/bond/bonds.hpp"
+#include "emdem/engine/bonds.hpp"
 #include "emdem/core/materials.hpp"
 #include "emdem/core/particles.hpp"
-#include "emdem/domain/domain.hpp"
+#include "emdem/engine/domain.hpp"
 #include "emdem/geometry/wall.hpp"
 
 namespace emdem {

@@ -9,9 +9,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "emdem/bond/cluster.hpp"
 #include "emdem/core/particles.hpp"
-#include "emdem/domain/domain.hpp"
+#include "emdem/engine/domain.hpp"
 
 namespace emdem {
 
@@ -41,13 +40,6 @@ struct Bonds {
   // Elastic energy stored in the intact bonds, J.
   double stored_energy() const;
 };
-
-// Bonds between fragments of the same cluster whose spheres, scaled by the contact factor,
-// overlap. `first` is the slot of the cluster's first fragment, `count` its fragments. With
-// `pairs` (fragment indices within the cluster, e.g. Voro-Pack cells sharing a face) exactly
-// those are bonded instead, touching or not.
-void form_cluster_bonds(const Particles& p, std::size_t first, std::size_t count, std::uint16_t param_index,
-                        const BondParams& bp, Bonds& bonds, const FragmentPairs* pairs = nullptr);
 
 // Per-slot lookup of bonds, rebuilt when slots change: for slot k the bonds where it is the
 // a end (sign +1) or the b end (sign -1).

@@ -1,4 +1,4 @@
-#include "emdem/neighbor/neighbor_list.hpp"
+#include "emdem/engine/neighbor_list.hpp"
 
 #include <omp.h>
 

@@ -1,0 +1,17 @@
+// Atomic file replacement: every output goes to a temporary name and is renamed, so a reader
+// (or a killed run) never sees half a file.
+#pragma once
+#include <functional>
+#include <ostream>
+#include <string>
+
+namespace emdem {
+
+// Writes `content` to path via a temporary file and rename().
+void atomic_write(const std::string& path, const std::string& content);
+// Same, with the content written by `fill` into the temporary file (no copy in memory).
+void atomic_write(const std::string& path, const std::function<void(std::ostream&)>& fill);
+// Appends one row with a single write(), so the file holds the row whole or not at all.
+void append_row(const std::string& path, const std::string& row);
+
+}  // namespace emdem
