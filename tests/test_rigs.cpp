@@ -77,6 +77,14 @@ bool quasi_static(const std::map<std::string, double>& r) {
   return top > 0 && std::fabs(top - bottom) < 2e-3 * top;
 }
 
+// The contact_chain rig's own columns on a quasi-static row: its load is the mean of the two
+// walls' loads, its closed form the one evaluated here at that load (printed with 13 digits).
+void expect_rig_columns(const std::map<std::string, double>& r, double closed_at_load) {
+  EXPECT_EQ(r.at("quasi_static"), 1.0);
+  EXPECT_NEAR(r.at("load_N"), 0.5 * (r.at("top_fz_N") - r.at("bottom_fz_N")), 1e-9 * r.at("load_N"));
+  EXPECT_NEAR(r.at("closed_form_ohm") / closed_at_load, 1.0, 1e-10);
+}
+
 // Rig 1 (Table 4.1): nickel ball between copper pads; R against eq. 4.21 = 2 x eq. 4.15.
 TEST(Rigs, SingleParticleCompressionMatchesEq421) {
   const auto rows = run_rig("rig_single_particle");
@@ -91,6 +99,7 @@ TEST(Rigs, SingleParticleCompressionMatchesEq421) {
                         (8e-8 + 1.8e-8) * std::cbrt(es / (6 * F * 0.5e-3));
     EXPECT_NEAR(r.at("resistance_ohm") / R421, 1.0, 0.01) << "F = " << F;
     EXPECT_NEAR(R421 / (2 * r_pw(8e-8, 1.8e-8, 0.5e-3, es, F)), 1.0, 1e-12);
+    expect_rig_columns(r, 2 * r_pw(8e-8, 1.8e-8, 0.5e-3, es, r.at("load_N")));
     fmax = std::max(fmax, F);
     fmin = std::min(fmin, F);
     ++checked;
@@ -109,6 +118,7 @@ TEST(Rigs, ParticleParticleContactMatchesEq411) {
     const double F = r.at("top_fz_N");
     if (F < 0.1 || !quasi_static(r)) continue;
     EXPECT_NEAR(r.at("resistance_ohm") / r_pp(8e-8, 0.5e-3, es, F), 1.0, 0.01) << "F = " << F;
+    expect_rig_columns(r, r_pp(8e-8, 0.5e-3, es, r.at("load_N")));
     ++checked;
   }
   EXPECT_GT(checked, 150);
@@ -124,6 +134,8 @@ TEST(Rigs, BeadChainMatchesSeriesSum) {
     const double F = row.at("top_fz_N");
     if (F < 1 || !quasi_static(row)) continue;
     const double R = 2 * r_pw(rho, rho, r, es, F) + 40 * r_pp(rho, r, es, F);
+    const double Fr = row.at("load_N");
+    expect_rig_columns(row, 2 * r_pw(rho, rho, r, es, Fr) + 40 * r_pp(rho, r, es, Fr));
     EXPECT_NEAR(row.at("resistance_ohm") / R, 1.0, 0.01) << "F = " << F;
     EXPECT_NEAR(row.at("voltage_V"), 1e-4 * row.at("resistance_ohm"), 1e-9 * row.at("voltage_V"));
     EXPECT_EQ(row.at("conducting_particles"), 41);

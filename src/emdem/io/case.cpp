@@ -17,6 +17,7 @@
 #include "emdem/util/particle_files.hpp"
 #include "emdem/util/section.hpp"
 #include "emdem/pack/voropack.hpp"
+#include "emdem/rigs/stages.hpp"
 
 namespace emdem {
 
@@ -31,12 +32,6 @@ std::string resolve(const std::string& case_path, const std::string& file) {
 
 void require(bool ok, const Section& s, const std::string& key, const std::string& what, const std::string& fix) {
   if (!ok) throw s.error(key, what, fix);
-}
-
-double positive(const Section& s, const std::string& key, const Dim& dim, std::optional<double> def = std::nullopt) {
-  const double v = s.quantity(key, dim, def);
-  require(v > 0, s, key, "must be positive", "give a value > 0");
-  return v;
 }
 
 int material_of(const Section& s, const std::string& key, const MaterialTable& mt, std::optional<std::string> def = {}) {
@@ -61,12 +56,12 @@ void read_materials(const Section& top, World& w) {
   for (const Section& s : mats) {
     Material m;
     m.name = s.str("name");
-    m.youngs_modulus = positive(s, "youngs_modulus", dims::pressure) * sscale;
+    m.youngs_modulus = s.positive("youngs_modulus", dims::pressure) * sscale;
     m.poisson_ratio = s.number("poisson_ratio");
     require(m.poisson_ratio >= 0 && m.poisson_ratio < 0.5, s, "poisson_ratio",
             "must be in [0, 0.5) for a stable elastic solid", "use e.g. 0.25 (0.5 is incompressible and breaks Hertz)");
-    m.density = positive(s, "density", dims::density) * dscale;
-    m.resistivity = positive(s, "resistivity", dims::resistivity, 1e20);
+    m.density = s.positive("density", dims::density) * dscale;
+    m.resistivity = s.positive("resistivity", dims::resistivity, 1e20);
     s.finish();
     try {
       w.materials.add(m);
@@ -109,8 +104,8 @@ Region read_region(const Section& s) {
   } else {
     r.kind = Region::Kind::Cylinder;
     r.base = s.vec3("base", dims::length);
-    r.radius = positive(s, "radius", dims::length);
-    r.height = positive(s, "height", dims::length);
+    r.radius = s.positive("radius", dims::length);
+    r.height = s.positive("height", dims::length);
     r.inner_radius = s.quantity("inner_radius", dims::length, 0.0);
     require(r.inner_radius >= 0 && r.inner_radius < r.radius, s, "inner_radius", "must be in [0, radius)",
             "give the inner radius of the shell, e.g. \"5.25 mm\"");
@@ -124,11 +119,11 @@ SizeDistribution read_sizes(const Section& s) {
   const std::string type = s.choice("type", {"fixed", "uniform", "bins"});
   if (type == "fixed") {
     d.kind = SizeDistribution::Kind::Fixed;
-    d.d0 = positive(s, "value", dims::length);
+    d.d0 = s.positive("value", dims::length);
   } else if (type == "uniform") {
     d.kind = SizeDistribution::Kind::Uniform;
-    d.d0 = positive(s, "min", dims::length);
-    d.d1 = positive(s, "max", dims::length);
+    d.d0 = s.positive("min", dims::length);
+    d.d1 = s.positive("max", dims::length);
     require(d.d1 >= d.d0, s, "max", "must be >= min", "swap min and max");
   } else {
     d.kind = SizeDistribution::Kind::Bins;
@@ -210,7 +205,7 @@ void read_particles(const Section& top, const std::string& path, World& w, Rng& 
         radii = s.quantities("radii", dims::length);
         for (double r : radii) require(r > 0, s, "radii", "must be positive", "give every radius > 0");
       } else {
-        radii.assign(pos.size(), positive(s, "radius", dims::length));
+        radii.assign(pos.size(), s.positive("radius", dims::length));
       }
       require(radii.size() == pos.size(), s, "radii", "needs one radius per position", "match the array lengths");
       std::vector<Vec3> vel(pos.size()), omg(pos.size());
@@ -276,7 +271,7 @@ void read_clusters(const Section& top, const std::string& path, World& w, Rng& r
       const std::string file = resolve(path, t.str("file"));
       const Mesh mesh = read_mesh(t, file, Vec3{});
       try {
-        frags = fill_mesh(mesh, positive(t, "fragment_diameter", dims::length), file);
+        frags = fill_mesh(mesh, t.positive("fragment_diameter", dims::length), file);
       } catch (const Error& e) {
         throw Error(t.where("file"), e.what());
       }
@@ -287,19 +282,19 @@ void read_clusters(const Section& top, const std::string& path, World& w, Rng& r
         explicit_pairs = true;
       }
     } else {
-      const Vec3 axes = type == "sphere" ? Vec3{1, 1, 1} * positive(t, "diameter", dims::length)
+      const Vec3 axes = type == "sphere" ? Vec3{1, 1, 1} * t.positive("diameter", dims::length)
                                          : t.vec3("axes", dims::length);
       for (int a = 0; a < 3; ++a) require(axes[a] > 0, t, "axes", "must be positive", "give three lengths > 0");
-      frags = fill_ellipsoid(axes, positive(t, "fragment_diameter", dims::length));
+      frags = fill_ellipsoid(axes, t.positive("fragment_diameter", dims::length));
     }
     t.finish();
     Section b = s.sub("bond");
     BondParams bp;
-    bp.kn = positive(b, "normal_stiffness", dims::stiffness_per_area);
+    bp.kn = b.positive("normal_stiffness", dims::stiffness_per_area);
     const double kratio = b.number("stiffness_ratio", 1.0);  // k_n / k_t
     require(kratio > 0, b, "stiffness_ratio", "must be positive", "k_n / k_t, e.g. 1.0");
     bp.kt = bp.kn / kratio;
-    bp.sigma_max = positive(b, "tensile_strength", dims::pressure);
+    bp.sigma_max = b.positive("tensile_strength", dims::pressure);
     const double sratio = b.number("strength_ratio", 1.0);  // sigma_max / tau_max
     require(sratio > 0, b, "strength_ratio", "must be positive", "sigma_max / tau_max, e.g. 1.0");
     bp.tau_max = bp.sigma_max / sratio;
@@ -337,12 +332,6 @@ void read_clusters(const Section& top, const std::string& path, World& w, Rng& r
   }
 }
 
-Vec3 unit(const Section& s, const std::string& key, std::optional<Vec3> def = std::nullopt) {
-  const Vec3 v = s.vec3(key, dims::none, def);
-  require(norm(v) > 0, s, key, "must not be the zero vector", "give a direction such as [0, 0, 1]");
-  return normalized(v);
-}
-
 void read_walls(const Section& top, const std::string& path, World& w) {
   int k = 0;
   for (const Section& s : top.tables("walls")) {
@@ -356,25 +345,25 @@ void read_walls(const Section& top, const std::string& path, World& w) {
     if (type == "plane") {
       wall.type = WallType::Plane;
       wall.point = s.vec3("point", dims::length);
-      wall.normal = unit(s, "normal");
+      wall.normal = s.direction("normal");
       default_axis = wall.normal;
     } else if (type == "cylinder") {
       wall.type = WallType::Cylinder;
       wall.point = s.vec3("point", dims::length);
-      wall.normal = unit(s, "axis", Vec3{0, 0, 1});
-      wall.radius = positive(s, "radius", dims::length);
+      wall.normal = s.direction("axis", Vec3{0, 0, 1});
+      wall.radius = s.positive("radius", dims::length);
       if (s.has("length")) {
         wall.lo = 0;
-        wall.hi = positive(s, "length", dims::length);
+        wall.hi = s.positive("length", dims::length);
       }
       wall.inside = s.choice("side", {"inside", "outside"}, "inside") == "inside";
       default_axis = wall.normal;
     } else if (type == "annulus") {
       wall.type = WallType::Annulus;
       wall.point = s.vec3("center", dims::length);
-      wall.normal = unit(s, "normal");
+      wall.normal = s.direction("normal");
       wall.r_in = s.quantity("inner_radius", dims::length, 0.0);
-      wall.r_out = positive(s, "outer_radius", dims::length);
+      wall.r_out = s.positive("outer_radius", dims::length);
       require(wall.r_in >= 0 && wall.r_in < wall.r_out, s, "inner_radius", "must be in [0, outer_radius)", "fix the radii");
       default_axis = wall.normal;
     } else {
@@ -385,35 +374,7 @@ void read_walls(const Section& top, const std::string& path, World& w) {
     }
     wall.motion.axis_point = wall.point;
     wall.motion.axis = default_axis;
-    if (s.has("motion")) {
-      Section m = s.sub("motion");
-      const std::string mt = m.choice("type", {"fixed", "velocity", "rotation", "servo"});
-      wall.motion.axis_point = m.vec3("axis_point", dims::length, wall.point);
-      wall.motion.axis = unit(m, "axis", default_axis);
-      if (mt == "velocity" || mt == "servo") wall.motion.velocity = m.vec3("velocity", dims::velocity, Vec3{});
-      if (mt == "rotation") wall.motion.angular_velocity = m.quantity("angular_velocity", dims::angular_velocity);
-      if (mt == "servo") {
-        WallMotion& sv = wall.motion;
-        sv.servo = true;
-        sv.servo_direction = unit(m, "direction", default_axis);  // planes: along the normal, into the domain
-        if (m.has("target_pressure")) {
-          sv.target_force = m.quantity("target_pressure", dims::pressure) * positive(m, "area", {{2, 0, 0, 0}});
-        } else {
-          sv.target_force = m.quantity("target_force", dims::force);
-        }
-        require(sv.target_force >= 0, m, "target_force", "must be >= 0 (a compressive load)", "give a positive force");
-        sv.target_force_end = m.quantity("target_force_end", dims::force, sv.target_force);
-        sv.ramp_time = m.quantity("ramp_time", dims::time, 0.0);
-        sv.ramp_start = m.quantity("ramp_start", dims::time, 0.0);
-        require(sv.ramp_time >= 0 && sv.ramp_start >= 0, m, "ramp_time", "ramp_time and ramp_start must be >= 0",
-                "give times >= 0");
-        sv.gain = positive(m, "gain", {{-1, -1, 1, 0}});
-        sv.max_speed = positive(m, "max_speed", dims::velocity);
-        sv.approach_speed = m.quantity("approach_speed", dims::velocity, 0.0);
-        require(sv.approach_speed >= 0, m, "approach_speed", "must be >= 0", "give a speed, or 0 for none");
-      }
-      m.finish();
-    }
+    if (s.has("motion")) wall.motion = read_wall_motion(s.sub("motion"), wall, default_axis);
     s.finish();
     w.walls.push_back(std::move(wall));
   }
@@ -449,7 +410,7 @@ void read_electric(const Section& top, Case& c) {
   if (es.source.name == es.sink.name) throw e.error("sink", "is the same electrode as source", "name two different electrodes");
   const std::string mode = e.choice("mode", {"voltage", "current"});
   es.mode = mode == "voltage" ? ElectricSettings::Mode::Voltage : ElectricSettings::Mode::Current;
-  es.value = mode == "voltage" ? positive(e, "voltage", dims::voltage) : positive(e, "current", dims::current);
+  es.value = mode == "voltage" ? e.positive("voltage", dims::voltage) : e.positive("current", dims::current);
   es.solver = e.choice("solver", {"direct", "cg"}, "direct") == "direct" ? ElectricSettings::Solver::Direct
                                                                          : ElectricSettings::Solver::CG;
   es.tolerance = e.number("tolerance", 1e-12);
@@ -526,7 +487,7 @@ Case parse_case(const std::string& text, const std::string& path) {
   for (double r : w.p.r) rmax = std::max(rmax, r);
   const double tr = w.rayleigh_step();
   if (sim.has("dt")) {
-    w.dt = positive(sim, "dt", dims::time);
+    w.dt = sim.positive("dt", dims::time);
     if (tr > 0 && w.dt > tr) {
       std::ostringstream os;
       os << "time step " << w.dt << " s exceeds the Rayleigh step " << tr << " s of the smallest particle";
@@ -558,14 +519,18 @@ Case parse_case(const std::string& text, const std::string& path) {
   if (sim.has("steps")) {
     c.steps = sim.integer("steps");
   } else {
-    c.steps = static_cast<std::int64_t>(std::llround(positive(sim, "duration", dims::time) / (w.dt > 0 ? w.dt : 1)));
+    c.steps = static_cast<std::int64_t>(std::llround(sim.positive("duration", dims::time) / (w.dt > 0 ? w.dt : 1)));
   }
   require(c.steps >= 0, sim, "steps", "must be >= 0", "give a number of steps");
   w.skin = sim.quantity("skin", dims::length, 0.2 * rmax);
   require(w.skin > 0 || w.p.size() == 0, sim, "skin", "must be positive", "use e.g. 10 % of the largest diameter");
+  const double check = sim.quantity("stage_check_interval", dims::time, 100 * (w.dt > 0 ? w.dt : 1));
+  require(check > 0, sim, "stage_check_interval", "must be positive", "e.g. \"1e-5 s\" (stage end conditions are checked this often)");
   sim.finish();
 
   read_electric(top, c);
+  c.stages.read(top.tables("stages"), w, check);
+  if (top.has("rig")) c.rig = make_rig(top.sub("rig"), w, c.electric.enabled);
   Section out = top.has("output") ? top.sub("output") : Section(nullptr, "output", path, 1);
   c.output.directory = out.str("directory", "out/" + c.name);
   const double dtt = w.dt > 0 ? w.dt : 1;

@@ -5,6 +5,8 @@
 #include <string>
 
 #include "emdem/electric/network.hpp"
+#include "emdem/rigs/rig.hpp"
+#include "emdem/rigs/stages.hpp"
 #include "emdem/engine/world.hpp"
 
 namespace emdem {
@@ -26,6 +28,8 @@ struct Case {
   std::uint64_t seed = 1;
   OutputSettings output;
   ElectricSettings electric;
+  Stages stages;              // [[stages]], empty when the walls keep their motions
+  std::shared_ptr<Rig> rig;   // [rig], null when none
 };
 
 // Reads and validates a case file and builds its world (a restart rebuilds it from the text

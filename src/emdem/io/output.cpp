@@ -8,11 +8,13 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <type_traits>
 #include <unordered_map>
 
 #include <fmt/format.h>
 
 #include "emdem/core/error.hpp"
+#include "emdem/util/csv.hpp"
 #include "emdem/util/files.hpp"
 #include "emdem/util/vtk_xml.hpp"
 
@@ -23,8 +25,9 @@ using namespace vtk;
 
 // ---------------------------------------------------------------------------------- series
 
-SeriesWriter::SeriesWriter(std::string path, const World& w, bool electric)
-    : path_(std::move(path)), electric_(electric) {
+SeriesWriter::SeriesWriter(std::string path, const World& w, bool electric, bool stages,
+                           const std::vector<std::string>& rig_columns)
+    : path_(std::move(path)), electric_(electric), stages_(stages) {
   header_ = "time_s,step,kinetic_energy_J,translational_energy_J,contacts,pair_contacts,wall_contacts,particles";
   for (const Wall& wl : w.walls) {
     for (const char* c : {"fx_N", "fy_N", "fz_N", "tx_Nm", "ty_Nm", "tz_Nm", "dx_m", "dy_m", "dz_m"})
@@ -33,6 +36,9 @@ SeriesWriter::SeriesWriter(std::string path, const World& w, bool electric)
   bonded_ = w.bonds.size() > 0;
   if (bonded_) header_ += ",bonds,broken_bonds,fragments";
   if (electric_) header_ += ",resistance_ohm,current_A,voltage_V,conducting_particles,branches,kirchhoff_error";
+  if (stages_) header_ += ",stage";
+  for (const std::string& c : rig_columns) header_ += "," + c;
+  names_ = split_fields(header_);
   header_ += "\n";
 }
 
@@ -54,7 +60,8 @@ void SeriesWriter::open(bool resume, std::int64_t up_to_step) {
   atomic_write(path_, content);
 }
 
-void SeriesWriter::write(const World& w, const Stepper& s, const NetworkResult* net) {
+std::map<std::string, double> SeriesWriter::write(const World& w, const Stepper& s, const NetworkResult* net, int stage,
+                                                  const std::vector<double>& rig_values) {
   const std::size_t pc = s.pair_contacts(), wcn = s.wall_contacts();
   std::string row = fmt::format("{:.9e},{},{:.9e},{:.9e},{},{},{},{}", w.time, w.step, s.kinetic_energy(),
                                 s.translational_energy(), pc + wcn, pc,
@@ -73,8 +80,17 @@ void SeriesWriter::write(const World& w, const Stepper& s, const NetworkResult* 
     else
       row += ",nan,nan,nan,0,0,nan";
   }
+  if (stages_) row += fmt::format(",{}", stage);
+  for (double v : rig_values) row += fmt::format(",{:.12e}", v);
+  const std::vector<std::string> fields = split_fields(row);
+  if (fields.size() != names_.size())
+    throw Error(path_, fmt::format("a series row has {} values for {} columns", fields.size(), names_.size()),
+                "report this: a rig gave the wrong number of values");
+  std::map<std::string, double> named;
+  for (std::size_t k = 0; k < fields.size(); ++k) named[names_[k]] = std::strtod(fields[k].c_str(), nullptr);
   row += "\n";
   append_row(path_, row);
+  return named;
 }
 
 // ------------------------------------------------------------------------------------- VTK
@@ -271,7 +287,7 @@ void VtkWriter::resume(const World& w, std::int64_t up_to_step) {
 namespace {
 
 // Bump the last character whenever the checkpoint layout changes: an older file is then refused.
-constexpr char kMagic[8] = {'E', 'M', 'D', 'E', 'M', 'C', 'K', '2'};
+constexpr char kMagic[8] = {'E', 'M', 'D', 'E', 'M', 'C', 'K', '3'};
 
 // Writes straight to the file: building the whole checkpoint in memory first took 2.4-3.2 s
 // for a million spheres (288 MB), against 0.4 s for the write itself.
@@ -336,22 +352,47 @@ In load(const std::string& path) {
   return in;
 }
 
+// The two directions of state(): every field goes through io(field).
+struct Writer {
+  Out& o;
+  static constexpr bool reading = false;
+  template <class T>
+  void operator()(const T& v) { o.put(v); }
+};
+struct Reader {
+  In& in;
+  static constexpr bool reading = true;
+  template <class T>
+  void operator()(T& v) { in.get(v); }
+};
+
+static_assert(std::is_trivially_copyable_v<WallMotion> && std::is_trivially_copyable_v<Domain>,
+              "checkpoints store these as bytes");
+
 template <class S>
 void state(S& io, Case& c, Stepper& s) {
   World& w = c.world;
   Particles& p = w.p;
-  io(w.step); io(w.time); io(w.dt);
+  io(w.step); io(w.time); io(w.dt); io(w.domain);
   io(p.x); io(p.v); io(p.w); io(p.f); io(p.t); io(p.r); io(p.m); io(p.inv_m); io(p.inv_i); io(p.mat); io(p.id);
   std::uint64_t nw = w.walls.size();
   io(nw);
   if (nw != w.walls.size()) throw Error("checkpoint", "wall count differs from the case", "restart with the same case");
-  for (Wall& wl : w.walls) { io(wl.disp); io(wl.angle); io(wl.vel); io(wl.force); io(wl.torque); io(wl.servo_load); }
+  for (Wall& wl : w.walls) { io(wl.motion); io(wl.disp); io(wl.angle); io(wl.vel); io(wl.force); io(wl.torque); io(wl.servo_load); }
   io(s.pairs.row); io(s.pairs.j); io(s.pairs.spring);
   io(s.wc.row); io(s.wc.wall); io(s.wc.tri); io(s.wc.spring);
   io(s.x_ref); io(s.wall_travel);
   Bonds& b = w.bonds;
   io(b.a); io(b.b); io(b.param); io(b.rb); io(b.fn); io(b.mn); io(b.ft); io(b.mt); io(b.broken);
   io(p.cluster);
+  // stages and rig: their own bytes
+  std::string stages = c.stages.save(), rig = c.rig ? c.rig->save() : std::string();
+  io(stages);
+  io(rig);
+  if constexpr (S::reading) {
+    c.stages.load(stages);
+    if (c.rig) c.rig->load(rig);
+  }
 }
 
 }  // namespace
@@ -362,7 +403,7 @@ void write_checkpoint(const std::string& path, const Case& c, const Stepper& s) 
     o.bytes(kMagic, 8);
     o.put(c.path);
     o.put(c.text);
-    auto put = [&](const auto& v) { o.put(v); };
+    Writer put{o};
     state(put, const_cast<Case&>(c), const_cast<Stepper&>(s));
   });
 }
@@ -380,7 +421,7 @@ void read_checkpoint_state(const std::string& path, Case& c, Stepper& s) {
   std::string cpath, text;
   in.get(cpath);
   in.get(text);
-  auto get = [&](auto& v) { in.get(v); };
+  Reader get{in};
   state(get, c, s);
   s.restore_derived();
 }

@@ -2,6 +2,7 @@
 // walls) with ParaView .pvd collections, and binary checkpoints that restart a run exactly.
 #pragma once
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -20,18 +21,23 @@ void write_particles_csv(const std::string& path, const World& w);
 // every complete row. Columns are named with their units.
 class SeriesWriter {
  public:
-  // With electric = true the rows carry the network columns (resistance_ohm, current_A, ...).
-  SeriesWriter(std::string path, const World& w, bool electric = false);
+  // With electric = true the rows carry the network columns (resistance_ohm, current_A, ...);
+  // with stages a `stage` column (the stage running, from 0); then the rig's own columns.
+  SeriesWriter(std::string path, const World& w, bool electric = false, bool stages = false,
+               const std::vector<std::string>& rig_columns = {});
   // Starts a new file, or (restart) keeps the rows up to and including `up_to_step`.
   void open(bool resume, std::int64_t up_to_step);
-  void write(const World& w, const Stepper& s, const NetworkResult* net = nullptr);
+  // Appends a row; returns its values by column name (what stage conditions read).
+  std::map<std::string, double> write(const World& w, const Stepper& s, const NetworkResult* net = nullptr,
+                                      int stage = 0, const std::vector<double>& rig_values = {});
   const std::string& path() const { return path_; }
 
  private:
   std::string path_;
   std::string header_;
-  bool electric_;
+  bool electric_, stages_;
   bool bonded_ = false;
+  std::vector<std::string> names_;
 };
 
 class VtkWriter {

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -47,7 +48,8 @@ class Progress {
 
 RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const RunOptions& opt) {
   World& w = c.world;
-  SeriesWriter series((fs::path(dir) / "series.csv").string(), w, c.electric.enabled);
+  SeriesWriter series((fs::path(dir) / "series.csv").string(), w, c.electric.enabled, !c.stages.empty(),
+                      c.rig ? c.rig->columns() : std::vector<std::string>{});
   Network network(c.electric);
   NetworkResult net;
   // the network is solved every `every` steps, or at output times when that is 0
@@ -57,13 +59,19 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
     if (due) net = network.solve(w, s.contacts());
   };
   const NetworkResult* netp = c.electric.enabled ? &net : nullptr;
+  // a series row, with the rig's columns; returns the row by column name
+  auto write_row = [&]() {
+    std::vector<double> rig;
+    if (c.rig) rig = c.rig->values({w, s.contacts(), netp && net.solved ? netp : nullptr});
+    return series.write(w, s, netp, c.stages.current(), rig);
+  };
   VtkWriter vtk(dir);
   series.open(resumed, w.step);
   if (resumed) {
     vtk.resume(w, w.step);
   } else {
     solve_if(true);
-    series.write(w, s, netp);
+    write_row();
     if (c.output.vtk_every > 0) vtk.write(w, w.step, netp);
   }
   RunSummary sum;
@@ -80,21 +88,34 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   auto next_stop = [&](std::int64_t st) {
     std::int64_t next = std::min(c.steps, st + kBatch);
     for (std::int64_t every : {c.output.series_every, c.output.vtk_every, c.output.checkpoint_every,
-                               c.electric.enabled ? c.electric.every : std::int64_t{0}})
+                               c.electric.enabled ? c.electric.every : std::int64_t{0},
+                               c.stages.empty() ? std::int64_t{0} : c.stages.check_every()})
       if (every > 0) next = std::min(next, (st / every + 1) * every);
     return next;
   };
-  while (w.step < c.steps) {
+  // the run ends at the case's duration, or earlier when its last stage ends
+  while (w.step < c.steps && !c.stages.finished()) {
     const auto ts = std::chrono::steady_clock::now();
     s.steps(next_stop(w.step) - w.step);
     sum.step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
     const auto st = w.step;
+    const bool check = !c.stages.empty() && st % c.stages.check_every() == 0;
     const bool row = st % c.output.series_every == 0 || st == c.steps;
     const bool snap = c.output.vtk_every > 0 && (st % c.output.vtk_every == 0 || st == c.steps);
     solve_if(row || snap);
-    if (row) series.write(w, s, netp);
-    if (snap) vtk.write(w, st, netp);
-    if ((c.output.checkpoint_every > 0 && st % c.output.checkpoint_every == 0) || st == c.steps) checkpoint();
+    std::map<std::string, double> named;
+    if (row) named = write_row();
+    if (check && c.stages.check(w, row ? &named : nullptr)) {
+      if (c.stages.finished()) {  // the last row and snapshot of the run
+        if (!row) write_row();
+        if (!snap && c.output.vtk_every > 0) vtk.write(w, st, netp);
+      }
+      if (opt.progress) std::fprintf(stderr, "%sstage '%s' from t = %.6g s\n", "", c.stages.name().c_str(), w.time);
+    } else if (snap) {
+      vtk.write(w, st, netp);
+    }
+    if ((c.output.checkpoint_every > 0 && st % c.output.checkpoint_every == 0) || st == c.steps || c.stages.finished())
+      checkpoint();
     prog.update(st, w.time);
   }
   if (w.step == first) checkpoint();
@@ -117,6 +138,7 @@ std::string prepare_dir(const std::string& d) {
 RunSummary run_case(Case& c, const RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const std::string dir = prepare_dir(opt.out_dir.empty() ? c.output.directory : opt.out_dir);
+  c.stages.begin(c.world);  // the first stage's wall motions, before the stepper reads them
   Stepper s(c.world);
   s.setup();
   return loop(c, s, dir, false, opt);

@@ -165,4 +165,16 @@ void Section::finish() const {
   }
 }
 
+double Section::positive(const std::string& key, const Dim& dim, std::optional<double> def) const {
+  const double v = quantity(key, dim, def);
+  if (!(v > 0)) throw error(key, "must be positive", "give a value > 0");
+  return v;
+}
+
+Vec3 Section::direction(const std::string& key, std::optional<Vec3> def) const {
+  const Vec3 v = vec3(key, dims::none, def);
+  if (!(norm(v) > 0)) throw error(key, "must not be the zero vector", "give a direction such as [0, 0, 1]");
+  return normalized(v);
+}
+
 }  // namespace emdem

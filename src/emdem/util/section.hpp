@@ -30,6 +30,10 @@ class Section {
   std::string choice(const std::string& key, const std::vector<std::string>& allowed,
                      std::optional<std::string> def = std::nullopt) const;
   Vec3 vec3(const std::string& key, const Dim& dim, std::optional<Vec3> def = std::nullopt) const;
+  // A quantity that must be > 0.
+  double positive(const std::string& key, const Dim& dim, std::optional<double> def = std::nullopt) const;
+  // A direction (not the zero vector), normalised.
+  Vec3 direction(const std::string& key, std::optional<Vec3> def = std::nullopt) const;
   std::vector<double> quantities(const std::string& key, const Dim& dim) const;
   std::vector<std::string> strings(const std::string& key) const;
   std::vector<Vec3> vec3s(const std::string& key, const Dim& dim) const;

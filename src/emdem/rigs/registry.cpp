@@ -1,0 +1,44 @@
+// The rig registry: one row per rig type, each rig in a file of its own.
+#include <utility>
+
+#include "emdem/rigs/rig.hpp"
+
+namespace emdem {
+
+std::shared_ptr<Rig> make_contact_chain(const Section& s, const World& w);
+std::shared_ptr<Rig> make_piston_bed(const Section& s, const World& w);
+
+namespace {
+
+struct Entry {
+  const char* type;
+  std::shared_ptr<Rig> (*make)(const Section&, const World&);
+  bool needs_electric;
+};
+
+const Entry kRigs[] = {
+    {"contact_chain", make_contact_chain, true},  // thesis 4.4.1-4.4.2.1: chain resistance vs eq. 4.11/4.15
+    {"piston_bed", make_piston_bed, false},       // thesis 4.4.2.2, 4.6.2: bed under a piston
+};
+
+}  // namespace
+
+std::vector<std::string> rig_types() {
+  std::vector<std::string> out;
+  for (const Entry& e : kRigs) out.emplace_back(e.type);
+  return out;
+}
+
+std::shared_ptr<Rig> make_rig(const Section& s, const World& w, bool electric) {
+  const std::string type = s.choice("type", rig_types());
+  for (const Entry& e : kRigs)
+    if (type == e.type) {
+      if (e.needs_electric && !electric)
+        throw s.error("type", "the '" + type + "' rig compares resistances and needs an [electric] section",
+                      "add [electric] naming the source and sink electrodes");
+      return e.make(s, w);
+    }
+  return nullptr;
+}
+
+}  // namespace emdem

@@ -1,0 +1,83 @@
+// Stages: a run as a sequence of steps of a test procedure (approach, load, hold, rotate,
+// unload). Each stage sets the motions of the walls it names and ends on one condition: a time
+// in the stage, a wall's load, displacement or rotation since the stage began, a load steady
+// within a tolerance over a window, or any series column (a rig's included) reaching a value.
+// Conditions are checked every `check_every` steps, so a run and its restart end stages at the
+// same steps.
+#pragma once
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "emdem/engine/world.hpp"
+#include "emdem/util/section.hpp"
+
+namespace emdem {
+
+// Reads a wall motion table (the wall's `motion`, or a stage's `[[stages.walls]]` entry):
+// `type` fixed | velocity | rotation | servo; a velocity or servo wall may also turn at
+// `angular_velocity` about `axis` (a servo along an axis with a rotation about it).
+WallMotion read_wall_motion(const Section& m, const Wall& wall, const Vec3& default_axis);
+
+struct EndCondition {
+  enum class Kind { Time, Force, Displacement, Rotation, Steady, Column } kind = Kind::Time;
+  int wall = -1;
+  double value = 0;   // s, N, m, rad; Steady: the relative tolerance
+  double window = 0;  // Steady: s
+  std::string column; // Column: a series column name
+  bool below = false; // Column: ends when the value falls to `value` or below (else rises to it)
+};
+
+struct Stage {
+  std::string name;
+  std::vector<std::pair<int, WallMotion>> motions;  // wall index, its motion from the stage's start
+  EndCondition until;
+};
+
+class Stages {
+ public:
+  // Reads every [[stages]] table of the case (none: no stages).
+  void read(const std::vector<Section>& tables, const World& w, double check_interval);
+  bool empty() const { return stages_.empty(); }
+  bool finished() const { return !empty() && current_ >= static_cast<int>(stages_.size()); }
+  int current() const { return current_; }
+  const std::string& name() const;  // of the current stage ("done" after the last)
+  std::int64_t check_every() const { return check_every_; }
+  std::size_t size() const { return stages_.size(); }
+
+  // Starts the first stage (a fresh run).
+  void begin(World& w);
+  // At a check step: ends the current stage when its condition holds and starts the next
+  // (which is checked at the next check step). `columns` holds the series row's named values
+  // when a row is written at this step, else null (a column condition then waits for a row).
+  // Returns true when a stage ended.
+  bool check(World& w, const std::map<std::string, double>* columns);
+
+  // The state that checkpoints carry.
+  std::string save() const;
+  void load(const std::string& bytes);
+
+ private:
+  void start(World& w, int k);
+  bool holds(const World& w, const std::map<std::string, double>* columns);
+  std::vector<Stage> stages_;
+  std::int64_t check_every_ = 1;
+  int current_ = 0;
+  double t0_ = 0;                 // time the current stage began, s
+  std::vector<Vec3> disp0_;       // each wall's displacement then
+  std::vector<double> angle0_;    // and its rotation
+  struct Sample {
+    double time, load;
+  };
+  std::vector<Sample> samples_;  // Steady: the loads over the window
+};
+
+// The index of the wall the key names, or an error naming the key.
+int wall_named(const Section& s, const std::string& key, const World& w);
+
+// The compressive load of a wall: along its servo direction for a servo, else the magnitude
+// of the force the particles exert on it.
+double wall_load(const Wall& w);
+
+}  // namespace emdem

@@ -1,0 +1,227 @@
+// Stages: a sphere between a fixed base and a top plate that approaches at a set speed, is
+// servo-loaded to a force until the load is steady, turns about the vertical axis while the
+// servo holds the load, and lifts off until the load is gone. Each stage must end at the
+// first check at which its condition holds, the run must end with the last stage, and a
+// restart from a checkpoint in the middle of a stage must end bit-identically.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "emdem/scenario/runner.hpp"
+#include "helpers.hpp"
+
+using namespace emdem;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kCase = R"(
+[simulation]
+duration = "20 ms"
+dt = "2e-7 s"
+gravity = [0, 0, 0]
+stage_check_interval = "20 us"
+
+[domain]
+min = ["-5 mm", "-5 mm", "-1 mm"]
+max = ["5 mm", "5 mm", "5 mm"]
+
+[[materials]]
+name = "steel"
+youngs_modulus = "2e11 Pa"
+poisson_ratio = 0.3
+density = "7850 kg/m^3"
+
+[[interactions]]
+materials = ["steel", "steel"]
+restitution = 0.5
+friction = 0.5
+
+[[particles]]
+source = "list"
+material = "steel"
+positions = [[0, 0, "1 mm"]]
+radius = "1 mm"
+
+[[walls]]
+name = "base"
+type = "plane"
+material = "steel"
+point = [0, 0, 0]
+normal = [0, 0, 1]
+
+[[walls]]
+name = "top"
+type = "plane"
+material = "steel"
+point = [0, 0, "2.5 mm"]
+normal = [0, 0, -1]
+
+[[stages]]
+name = "approach"
+walls = [{ wall = "top", type = "velocity", velocity = [0, 0, "-0.5 m/s"] }]
+until = { wall = "top", force = "1 N" }
+
+[[stages]]
+name = "load"
+walls = [{ wall = "top", type = "servo", target_force = "10 N", gain = 0.002, max_speed = "0.05 m/s" }]
+until = { wall = "top", steady = 0.01, window = "0.2 ms" }
+
+[[stages]]
+name = "turn"
+walls = [{ wall = "top", type = "servo", target_force = "10 N", gain = 0.002, max_speed = "0.05 m/s", angular_velocity = "10 rad/s" }]
+until = { wall = "top", rotation = "0.01 rad" }
+
+[[stages]]
+name = "lift"
+walls = [{ wall = "top", type = "velocity", velocity = [0, 0, "0.1 m/s"] }]
+until = { column = "top_fz_N", at_most = 0.0 }
+
+[output]
+series_interval = "20 us"
+vtk_interval = 0
+checkpoint_interval = "0.5 ms"
+)";
+
+std::vector<std::map<std::string, double>> read_series(const std::string& path) {
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> head;
+  std::stringstream hs(line);
+  for (std::string h; std::getline(hs, h, ',');) head.push_back(h);
+  std::vector<std::map<std::string, double>> rows;
+  while (std::getline(f, line)) {
+    std::stringstream ss(line);
+    std::map<std::string, double> r;
+    std::string v;
+    for (const auto& h : head) {
+      std::getline(ss, v, ',');
+      r[h] = std::strtod(v.c_str(), nullptr);
+    }
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+struct StagedRun {
+  RunSummary sum;
+  Case c;
+  std::vector<std::map<std::string, double>> rows;
+};
+
+StagedRun run_fresh(const std::string& dir) {
+  StagedRun r{{}, test::make_case(kCase, "stages.toml"), {}};
+  fs::remove_all(dir);
+  RunOptions opt;
+  opt.out_dir = dir;
+  opt.progress = false;
+  opt.threads = 1;
+  r.sum = run_case(r.c, opt);
+  r.rows = read_series(dir + "/series.csv");
+  return r;
+}
+
+}  // namespace
+
+TEST(Stages, EachStageEndsAtTheFirstCheckItsConditionHolds) {
+  const StagedRun r = run_fresh((fs::temp_directory_path() / "emdem_tests" / "stages_full").string());
+  const auto& rows = r.rows;
+  ASSERT_GT(rows.size(), 20u);
+  // the run ended with the last stage, before the case's duration
+  EXPECT_TRUE(r.c.stages.finished());
+  EXPECT_LT(r.sum.steps, r.c.steps);
+  // rows are the checks: the last row of a stage is the one its condition first held on
+  std::map<int, std::vector<std::size_t>> by_stage;
+  for (std::size_t k = 0; k < rows.size(); ++k) by_stage[static_cast<int>(rows[k].at("stage"))].push_back(k);
+  ASSERT_EQ(by_stage.size(), 4u);
+  auto load = [&](std::size_t k) { return rows[k].at("top_fz_N"); };
+  // approach: the plate moves at 0.5 m/s and touches the sphere after 0.5 mm (1 ms); it ends
+  // on the first row with a load of 1 N or more
+  const auto& a = by_stage[0];
+  for (std::size_t k = 0; k + 1 < a.size(); ++k) EXPECT_LT(load(a[k]), 1.0) << "row " << a[k];
+  EXPECT_GE(load(a.back()), 1.0);
+  EXPECT_GE(rows[a.back()].at("time_s"), 1e-3 - 1e-12);
+  EXPECT_NEAR(rows[a.back()].at("top_dz_m"), -0.5 * rows[a.back()].at("time_s"), 1e-12);
+  // load: ends when the load has stayed within 1 % over 0.2 ms (11 checks) and is at 10 N
+  const auto& l = by_stage[1];
+  ASSERT_GE(l.size(), 11u);
+  for (std::size_t k = l.size() - 11; k < l.size(); ++k) EXPECT_NEAR(load(l[k]), 10.0, 0.1) << "row " << l[k];
+  // turn: the servo holds 10 N while the plate turns at 10 rad/s; 0.01 rad takes 1 ms (50 checks)
+  const auto& t = by_stage[2];
+  EXPECT_EQ(t.size(), 50u);
+  for (std::size_t k : t) EXPECT_NEAR(load(k), 10.0, 0.2) << "row " << k;
+  const Wall& top = r.c.world.walls[1];
+  EXPECT_NEAR(top.angle, 10.0 * (rows[t.back()].at("time_s") - rows[l.back()].at("time_s")), 1e-12);
+  EXPECT_GE(top.angle, 0.01 - 1e-12);
+  // lift: ends on the first row without load, the run's last
+  const auto& u = by_stage[3];
+  for (std::size_t k = 0; k + 1 < u.size(); ++k) EXPECT_GT(load(u[k]), 0.0) << "row " << u[k];
+  EXPECT_EQ(load(u.back()), 0.0);
+  EXPECT_EQ(u.back(), rows.size() - 1);
+}
+
+TEST(Stages, RestartInsideAStageIsBitIdentical) {
+  const std::string base = (fs::temp_directory_path() / "emdem_tests").string();
+  const StagedRun full = run_fresh(base + "/stages_ref");
+  std::vector<fs::path> cks;
+  for (const auto& e : fs::directory_iterator(base + "/stages_ref"))
+    if (e.path().extension() == ".bin") cks.push_back(e.path());
+  std::sort(cks.begin(), cks.end());
+  ASSERT_GE(cks.size(), 4u);
+  const fs::path last = cks.back();
+  // every checkpoint but the last lies inside a stage (the load stage's window holds samples)
+  for (std::size_t k = 0; k + 1 < cks.size(); ++k) {
+    const std::string dir = base + "/stages_restart";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    for (const auto& e : fs::directory_iterator(base + "/stages_ref"))
+      if (e.path().filename() == "series.csv") fs::copy_file(e.path(), dir + "/series.csv");
+    RunOptions opt;
+    opt.out_dir = dir;
+    opt.progress = false;
+    opt.threads = 1;
+    restart_run(cks[k].string(), opt);
+    EXPECT_EQ(slurp(dir + "/series.csv"), slurp(base + "/stages_ref/series.csv")) << "from " << cks[k];
+    EXPECT_EQ(slurp(dir + "/" + last.filename().string()), slurp(last.string())) << "from " << cks[k];
+  }
+}
+
+TEST(Stages, BadStagesAreErrorsNamingTheKey) {
+  auto error_of = [](const std::string& text) {
+    try {
+      test::make_case(text, "bad_stages.toml");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::string c = kCase;
+  const auto with = [&](const std::string& from, const std::string& to) {
+    std::string s = c;
+    s.replace(s.find(from), from.size(), to);
+    return s;
+  };
+  std::string e = error_of(with("until = { wall = \"top\", force = \"1 N\" }", "until = { wall = \"lid\", force = \"1 N\" }"));
+  EXPECT_NE(e.find("stages[0].until.wall"), std::string::npos) << e;
+  EXPECT_NE(e.find("names no wall"), std::string::npos) << e;
+  e = error_of(with("until = { wall = \"top\", force = \"1 N\" }", "until = { wall = \"top\", force = \"1 m\" }"));
+  EXPECT_NE(e.find("stages[0].until.force"), std::string::npos) << e;
+  e = error_of(with("until = { wall = \"top\", force = \"1 N\" }", "until = { wall = \"top\", force = \"1 N\", time = \"1 ms\" }"));
+  EXPECT_NE(e.find("exactly one of"), std::string::npos) << e;
+  e = error_of(with("window = \"0.2 ms\"", "window = \"20 us\""));
+  EXPECT_NE(e.find("shorter than two checks"), std::string::npos) << e;
+  e = error_of(with("velocity = [0, 0, \"0.1 m/s\"] }", "velocity = [0, 0, \"0.1 m/s\"], speed = 1 }"));
+  EXPECT_NE(e.find("stages[3].walls[0].speed"), std::string::npos) << e;
+}
