@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "emdem/core/error.hpp"
 #include "emdem/io/case.hpp"
@@ -80,6 +81,9 @@ int main(int argc, char** argv) {
       fmt::print("{}: {} particles, {} bonds, {} walls, {} materials, dt = {:.4g} s ({:.3g} of the Rayleigh step), {} steps\n",
                  check_file, c.world.p.size(), c.world.bonds.size(), c.world.walls.size(), c.world.materials.size(),
                  c.world.dt, c.world.dt / c.world.rayleigh_step(), c.steps);
+      if (!c.stages.empty())
+        fmt::print("{} stages, end conditions checked every {} steps\n", c.stages.size(), c.stages.check_every());
+      if (c.rig) fmt::print("rig columns: {}\n", fmt::join(c.rig->columns(), ", "));
       return 0;
     }
     if (*netcmd) return emdem::network_command(net_input, net_export, net_solver, net_repeat);

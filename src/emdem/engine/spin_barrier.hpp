@@ -1,6 +1,6 @@
 // A barrier for the threads of one OpenMP team that spins instead of sleeping: libgomp's
-// barrier makes a futex system call at every release, and on this project's VM a barrier took
-// 1.6 us (3.7 us inside the stepper) against 0.3-0.4 us spinning (bench/RESULTS.md, run 14).
+// barrier makes a futex system call at every release, several times the cost of spinning at
+// the thousands of barriers a second the stepper meets (bench/RESULTS.md).
 // After a few thousand spins a waiting thread yields its core, so more threads than cores
 // still make progress.
 #pragma once

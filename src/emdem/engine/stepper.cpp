@@ -49,9 +49,9 @@ void Stepper::build_chunks() {
       if (pairs.j[k] >= end_of[i]) cross_slot_[k] = fill[pairs.j[k]]++;
   cross_side_.assign(cross_row_[n], CrossSide{});
   // the data one force evaluation walks through (particles about 180 B, listed pairs 44 B)
-  // against half of a 32 MB last-level cache: below it, prefetching j only cost instructions
-  // (5k and 20k beds 1.05-1.1x slower with it, 80k and 320k faster), and the finishing pass
-  // in two loops (the second vectorised) is faster, above it slower
+  // against half of a 32 MB last-level cache: below it, prefetching j only costs instructions
+  // and the finishing pass in two loops (the second vectorised) is faster; above it, the
+  // prefetch pays and one pass is faster (bench/RESULTS.md has the measurements)
   beyond_cache_ = force_beyond_cache_ >= 0 ? force_beyond_cache_ == 1 : n * 180 + pairs.size() * 44 > (16u << 20);
 }
 
@@ -391,10 +391,9 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
   for (std::size_t b0 = k0; b0 < end; b0 += kPairBlock) {
     const std::size_t b1 = std::min(end, b0 + kPairBlock);
     // beyond the last-level cache the j particles of the next block are fetched while this
-    // one is computed: j runs ahead of the particles in order, and each first visit of a j
-    // waited for memory (bench/RESULTS.md, run 10). So are the next block's springs, one
-    // line in eight pairs: the kernel reads them in bursts of a block, and the first lines
-    // of each burst waited for memory (0.91-0.95x the time on the 80k-1M beds, session 8)
+    // one is computed: j runs ahead of the particles in order, so each first visit of a j
+    // would wait for memory. So are the next block's springs, one line in eight pairs: the
+    // kernel reads them in bursts of a block, faster than the hardware prefetcher runs ahead
     if (beyond_cache_) {
       const std::size_t e1 = std::min(end, b1 + kPairBlock);
       for (std::size_t q = b1; q < e1; q += 8)
@@ -463,8 +462,8 @@ void Stepper::sync_springs() {
 void Stepper::compute_forces(double kick) { evaluate(kick, true); }
 
 // Thread th's chunks: each thread takes a contiguous run of chunks, the particles it also
-// integrates: their data stay in that core's cache (a chunk taken by whichever thread is free
-// made two threads 1.4x slower than one here). The runs follow the measured speed of the
+// integrates: their data stay in that core's cache (chunks taken by whichever thread is free
+// move between the cores' caches every step). The runs follow the measured speed of the
 // threads; who sums a chunk never changes the result.
 void Stepper::chunk_pass(std::size_t th, bool select, bool record) {
   const double t0 = omp_get_wtime();
@@ -515,7 +514,7 @@ void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
   double v2 = 0;
   if (beyond_cache_) {
     // data beyond the cache: one pass, each particle completed, kicked and drifted in turn
-    // (two passes measured 1.05-1.1x slower on the 80k-1M beds); f and t stored only when the
+    // (a second pass would read the arrays from memory again); f and t stored only when the
     // next chunk pass does not overwrite them unread
     for (std::size_t i = i0; i < i1; ++i) {
       Vec3 f = p.f[i], t = p.t[i];
@@ -528,8 +527,7 @@ void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
     }
   } else {
     // the forces completed in place (only the particles that have something to add), then the
-    // kicks and the drift in a loop of their own, with no inner loop and no branch (vectorised;
-    // taking the range in pieces of 256 particles measured no faster)
+    // kicks and the drift in a loop of their own, with no inner loop and no branch (vectorised)
     for (std::size_t i = i0; i < i1; ++i) {
       if (cross_row_[i] == cross_row_[i + 1] && !bonded && alpha == 0) continue;
       complete(i, p.f[i], p.t[i]);
@@ -610,7 +608,7 @@ double kick_drift_range(Particles& p, std::size_t i0, std::size_t i1, double kic
 
 void Stepper::kick_drift(std::size_t i0, std::size_t i1, double kick, bool drift, double& v2) {
   Particles& p = w_.p;
-  if (beyond_cache_) {  // measured 1.05-1.1x slower than the scalar loop on the 322k bed
+  if (beyond_cache_) {  // beyond the cache the scalar loop: the vectorised one is slower there (bench/RESULTS.md)
     for (std::size_t i = i0; i < i1; ++i) kick_drift_one(i, p.f[i], p.t[i], kick, drift, v2);
     return;
   }

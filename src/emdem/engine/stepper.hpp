@@ -132,7 +132,7 @@ class Stepper {
   void sync_springs();
   bool select_ = true;
   double select_travel_ = 0;  // bound on any particle's travel since the last selection, m
-  double select_fraction_ = 0.1;  // margin, as a fraction of the skin (measured: 0.02-0.1 alike, 0.25 1.04x and 0.5 1.3x slower on the pour)
+  double select_fraction_ = 0.1;  // margin, as a fraction of the skin (only speed depends on it)
   double select_margin() const { return select_fraction_ * w_.skin; }
   void evaluate(double kick, bool select);  // compute_forces, selecting anew or not
 };

@@ -289,8 +289,8 @@ namespace {
 // Bump the last character whenever the checkpoint layout changes: an older file is then refused.
 constexpr char kMagic[8] = {'E', 'M', 'D', 'E', 'M', 'C', 'K', '3'};
 
-// Writes straight to the file: building the whole checkpoint in memory first took 2.4-3.2 s
-// for a million spheres (288 MB), against 0.4 s for the write itself.
+// Writes straight to the file: a copy of the whole checkpoint in memory first would cost
+// several times the write itself and double the peak memory of a large run.
 struct Out {
   std::ostream& f;
   void bytes(const void* p, std::size_t n) { f.write(static_cast<const char*>(p), static_cast<std::streamsize>(n)); }

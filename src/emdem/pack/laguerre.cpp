@@ -15,7 +15,7 @@ std::vector<LaguerreCell> laguerre_cells(const Vec3& lo, const Vec3& hi, const s
   std::vector<LaguerreCell> out(n);
   if (n == 0) return out;
   const Vec3 L = hi - lo;
-  // about 12 generators per voro++ block (measured fastest for radical cells, 5 to 40 tried)
+  // about 12 generators per voro++ block (the block size that computes radical cells fastest)
   const double h = std::cbrt(L.x * L.y * L.z * 12.0 / static_cast<double>(n));
   const int nx = std::max(1, static_cast<int>(L.x / h)), ny = std::max(1, static_cast<int>(L.y / h)),
             nz = std::max(1, static_cast<int>(L.z / h));

@@ -3,8 +3,8 @@
 // resistance has a closed form: the chain's wall contacts each add eq. 4.15 and its
 // particle-particle contacts each add eq. 4.11, with the Hertz overlap taken from F. The rig
 // reports F (the mean of the two walls' loads), that closed form, and whether the row is
-// quasi-static (the reaction wall carries the load wall's load within 0.2 %: while the servo closes in, the loads differ
-// and the wall force also holds damping).
+// quasi-static: the reaction wall carries the load wall's load within 0.2 % (while the servo
+// closes in, the loads differ and the wall force also holds damping).
 #include <cmath>
 
 #include "emdem/electric/resistance.hpp"
