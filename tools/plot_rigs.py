@@ -3,7 +3,9 @@
 
 Run the rigs first (scripts/run.sh rig_single_particle, ... ; outputs in out/<case>/), then
     /usr/bin/python3 tools/plot_rigs.py [OUT_DIR] [DOCS_DIR]
-Writes docs/rigs/*.png and prints the numbers quoted in docs/rigs.md. The closed forms here
+Writes docs/rigs/*.png and the numbers of docs/rigs.md (the tables between its
+<!-- generated:NAME --> markers). A figure or table is redrawn only when every case it shows
+has outputs, so a partial set of runs never replaces a complete one. The closed forms here
 are evaluated independently of emdem from the measured piston force (Hertz overlap from F).
 """
 import csv
@@ -19,7 +21,24 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 OUT = sys.argv[1] if len(sys.argv) > 1 else "out"
 DOCS = sys.argv[2] if len(sys.argv) > 2 else "docs/rigs"
+MD = os.path.join(os.path.dirname(os.path.abspath(DOCS)), "rigs.md")
 os.makedirs(DOCS, exist_ok=True)
+
+
+def generated(name, text):
+    """Replaces the block between <!-- generated:name --> and <!-- /generated:name --> in rigs.md."""
+    if not os.path.exists(MD):
+        print(text)
+        return
+    md = open(MD).read()
+    begin, end = f"<!-- generated:{name} -->", f"<!-- /generated:{name} -->"
+    if begin not in md or end not in md:
+        sys.exit(f"{MD} has no {begin} ... {end} block")
+    a, b = md.index(begin) + len(begin), md.index(end)
+    md = md[:a] + "\n" + text.rstrip() + "\n" + md[b:]
+    tmp = MD + ".tmp"
+    open(tmp, "w").write(md)
+    os.replace(tmp, MD)
 
 
 def rows(case):
@@ -58,7 +77,7 @@ def quasi_static(row):
 def rig_curve(case, closed, title, label, fname):
     rs = rows(case)
     if rs is None:
-        return
+        return None
     pts = [(float(r["top_fz_N"]), float(r["resistance_ohm"])) for r in rs if quasi_static(r)]
     F = [p[0] for p in pts]
     R = [p[1] for p in pts]
@@ -75,8 +94,12 @@ def rig_curve(case, closed, title, label, fname):
     plt.tight_layout()
     plt.savefig(os.path.join(DOCS, fname), dpi=120)
     plt.close()
+    worst = max(pts, key=lambda p: abs(p[1] / closed(p[0]) - 1))
+    hi = [abs(r / closed(f) - 1) for f, r in pts if f > 30]
     print(f"{case}: {len(pts)} quasi-static points, F {F[0]:.3g}..{F[-1]:.4g} N, "
           f"R {R[0]:.4g}..{R[-1]:.4g} ohm, max |R/closed - 1| = {err:.2e}")
+    return (f"| `{case}` | {len(pts)} | {F[0]:.3g}–{F[-1]:.4g} N | {R[0] * 1e3:.4g} → {R[-1] * 1e3:.4g} mOhm | "
+            f"{err * 100:.2g} % (at {worst[0]:.3g} N) | {max(hi) * 100:.2g} % |")
 
 
 def read_vtp(path):
@@ -92,15 +115,19 @@ def read_vtp(path):
 
 def main():
     es_nc = e_star(199.5e9, 0.312, 129.8e9, 0.343)
-    rig_curve("rig_single_particle", lambda F: 2 * r_pw(8e-8, 1.8e-8, 0.5e-3, es_nc, F),
-              "Rig 1: nickel ball between copper pads (Fig. 4.5)", "eq. 4.21", "rig1_single_particle.png")
+    table = []
+    table.append(rig_curve("rig_single_particle", lambda F: 2 * r_pw(8e-8, 1.8e-8, 0.5e-3, es_nc, F),
+              "Rig 1: nickel ball between copper pads (Fig. 4.5)", "eq. 4.21", "rig1_single_particle.png"))
     es_nn = e_star(199.5e9, 0.312, 199.5e9, 0.312)
-    rig_curve("rig_particle_pair", lambda F: r_pp(8e-8, 0.5e-3, es_nn, F),
-              "Rig 2: nickel-nickel contact (Fig. 4.6)", "eq. 4.11", "rig2_particle_pair.png")
+    table.append(rig_curve("rig_particle_pair", lambda F: r_pp(8e-8, 0.5e-3, es_nn, F),
+              "Rig 2: nickel-nickel contact (Fig. 4.6)", "eq. 4.11", "rig2_particle_pair.png"))
     es_ss = e_star(1.95e11, 0.27, 1.95e11, 0.27)
     chain = lambda F: 2 * r_pw(72e-8, 72e-8, 4e-3, es_ss, F) + 40 * r_pp(72e-8, 4e-3, es_ss, F)
-    rig_curve("rig_bead_chain", chain, "Rig 3: chain of 41 stainless beads (Fig. 4.9)",
-              "series sum 2 R_iw + 40 R_ij", "rig3_bead_chain_resistance.png")
+    table.append(rig_curve("rig_bead_chain", chain, "Rig 3: chain of 41 stainless beads (Fig. 4.9)",
+              "series sum 2 R_iw + 40 R_ij", "rig3_bead_chain_resistance.png"))
+    if all(table):
+        generated("chains", "| case | quasi-static points | load | R | largest deviation from the closed form | above 30 N |\n"
+                            "|---|---|---|---|---|---|\n" + "\n".join(table))
     # potential along the chain at the snapshot nearest 100 N (thesis Fig. 4.8: 100 N, 1e-4 A)
     rs = rows("rig_bead_chain")
     if rs:
@@ -124,13 +151,17 @@ def main():
         plt.savefig(os.path.join(DOCS, "rig3_bead_chain_potential.png"), dpi=120)
         plt.close()
         print(f"rig_bead_chain potential at {best[1]:.1f} N: top bead {zs[-1][1]:.4g} V, bottom bead {zs[0][1]:.4g} V")
+        generated("potential", f"At {best[1]:.1f} N and 1e-4 A the potential falls from {zs[-1][1] * 1e6:.3g} micro-V "
+                               f"(top bead) to {zs[0][1] * 1e6:.3g} micro-V (bottom bead).")
     # steel beds: R(F) in the loading phase and the high-load exponent
+    beds = ((3, "tab:blue"), (5, "tab:green"), (10, "tab:red"))
+    if not all(os.path.exists(os.path.join(OUT, f"rig_steel_bed_{L}", "series.csv")) for L, _ in beds):
+        print("skip rig 4: it needs the outputs of all three beds (rig_steel_bed_3, _5, _10)")
+        return
     fig = plt.figure(figsize=(6, 4.2))
-    any_bed = False
-    for L, colour in ((3, "tab:blue"), (5, "tab:green"), (10, "tab:red")):
+    bed_rows = []
+    for L, colour in beds:
         rs = rows(f"rig_steel_bed_{L}")
-        if not rs:
-            continue
         # quasi-static rows only: piston load plus the bed's weight balance what the base and the
         # cylinder wall (by friction) carry, within 5 % of the piston load
         weight = int(rs[-1]["particles"]) * 7850 * 4 / 3 * math.pi * 1e-9 * 9.81
@@ -143,8 +174,9 @@ def main():
                if float(r["time_s"]) > 0.1 and float(r["piston_fz_N"]) > 5 and r["resistance_ohm"] not in ("inf", "nan")
                and balanced(r)]
         if len(pts) < 10:
-            continue
-        any_bed = True
+            print(f"skip rig 4: rig_steel_bed_{L} has {len(pts)} quasi-static points")
+            plt.close(fig)
+            return
         hi = [(math.log(f), math.log(r)) for f, r in pts if f > 200]
         n = len(hi)
         mx = sum(x for x, _ in hi) / n
@@ -154,14 +186,17 @@ def main():
                    label=f"{L} layers, n = {slope:.3f} (F > 200 N)")
         print(f"rig_steel_bed_{L}: weight {weight:.3f} N, {len(pts)} quasi-static points, R({pts[0][0]:.3g} N) = {pts[0][1]:.4g} ohm, "
               f"R({pts[-1][0]:.4g} N) = {pts[-1][1]:.4g} ohm, fitted n = {slope:.4f}")
-    if any_bed:
-        plt.xlabel("piston force (N)")
-        plt.ylabel("resistance (mOhm)")
-        plt.title("Rig 4: steel particle beds, 0.01 A (Fig. 4.12)")
-        plt.legend()
-        plt.grid(alpha=0.3, which="both")
-        plt.tight_layout()
-        plt.savefig(os.path.join(DOCS, "rig4_steel_beds.png"), dpi=120)
+        bed_rows.append(f"| {L} layers | {rs[-1]['particles']} | {pts[0][0]:.3g} N: {pts[0][1] * 1e6:.3g} micro-Ohm | "
+                        f"{pts[-1][0]:.4g} N: {pts[-1][1] * 1e6:.3g} micro-Ohm | {slope:.3f} |")
+    generated("beds", "| bed | spheres | lowest quasi-static load: R | highest load: R | fitted n of R ~ F^n, F > 200 N |\n"
+                      "|---|---|---|---|---|\n" + "\n".join(bed_rows))
+    plt.xlabel("piston force (N)")
+    plt.ylabel("resistance (mOhm)")
+    plt.title("Rig 4: steel particle beds, 0.01 A (Fig. 4.12)")
+    plt.legend()
+    plt.grid(alpha=0.3, which="both")
+    plt.tight_layout()
+    plt.savefig(os.path.join(DOCS, "rig4_steel_beds.png"), dpi=120)
     plt.close(fig)
 
 
