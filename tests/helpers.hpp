@@ -3,7 +3,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -26,6 +29,28 @@ inline std::string temp_file(const std::string& name, const std::string& content
   const auto p = dir / name;
   std::ofstream(p) << content;
   return p.string();
+}
+
+// series.csv as rows of values by column name.
+inline std::vector<std::map<std::string, double>> read_series(const std::string& path) {
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> head;
+  std::stringstream hs(line);
+  for (std::string h; std::getline(hs, h, ',');) head.push_back(h);
+  std::vector<std::map<std::string, double>> rows;
+  while (std::getline(f, line)) {
+    std::stringstream ss(line);
+    std::map<std::string, double> r;
+    std::string v;
+    for (const auto& h : head) {
+      std::getline(ss, v, ',');
+      r[h] = std::strtod(v.c_str(), nullptr);
+    }
+    rows.push_back(r);
+  }
+  return rows;
 }
 
 // A number written so that it reads back exactly.

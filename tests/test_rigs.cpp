@@ -12,6 +12,7 @@
 
 #include "emdem/io/case.hpp"
 #include "emdem/scenario/runner.hpp"
+#include "helpers.hpp"
 
 using namespace emdem;
 namespace fs = std::filesystem;
@@ -30,27 +31,7 @@ std::vector<std::map<std::string, double>> run_rig(const std::string& name) {
   // the stepper's share of the loop's time (outputs and checkpoints the rest)
   EXPECT_GT(sum.step_seconds, 0.0);
   EXPECT_LE(sum.step_seconds, sum.seconds);
-  std::ifstream f(opt.out_dir + "/series.csv");
-  std::string line;
-  std::getline(f, line);
-  std::vector<std::string> head;
-  {
-    std::stringstream ss(line);
-    std::string h;
-    while (std::getline(ss, h, ',')) head.push_back(h);
-  }
-  std::vector<std::map<std::string, double>> rows;
-  while (std::getline(f, line)) {
-    std::stringstream ss(line);
-    std::string v;
-    std::map<std::string, double> row;
-    for (const auto& h : head) {
-      std::getline(ss, v, ',');
-      row[h] = std::strtod(v.c_str(), nullptr);
-    }
-    rows.push_back(row);
-  }
-  return rows;
+  return test::read_series(opt.out_dir + "/series.csv");
 }
 
 double e_star(double E1, double n1, double E2, double n2) { return 1 / ((1 - n1 * n1) / E1 + (1 - n2 * n2) / E2); }

@@ -87,27 +87,6 @@ vtk_interval = 0
 checkpoint_interval = "0.5 ms"
 )";
 
-std::vector<std::map<std::string, double>> read_series(const std::string& path) {
-  std::ifstream f(path);
-  std::string line;
-  std::getline(f, line);
-  std::vector<std::string> head;
-  std::stringstream hs(line);
-  for (std::string h; std::getline(hs, h, ',');) head.push_back(h);
-  std::vector<std::map<std::string, double>> rows;
-  while (std::getline(f, line)) {
-    std::stringstream ss(line);
-    std::map<std::string, double> r;
-    std::string v;
-    for (const auto& h : head) {
-      std::getline(ss, v, ',');
-      r[h] = std::strtod(v.c_str(), nullptr);
-    }
-    rows.push_back(r);
-  }
-  return rows;
-}
-
 std::string slurp(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   std::stringstream ss;
@@ -129,7 +108,7 @@ StagedRun run_fresh(const std::string& dir) {
   opt.progress = false;
   opt.threads = 1;
   r.sum = run_case(r.c, opt);
-  r.rows = read_series(dir + "/series.csv");
+  r.rows = test::read_series(dir + "/series.csv");
   return r;
 }
 

@@ -27,16 +27,23 @@ std::string polydata_begin(const std::vector<Vec3>& points, const std::string& c
   return s;
 }
 
+namespace {
+// A cell section (Verts, Lines, Polys): its connectivity and offsets arrays.
+void cell_section(std::string& s, const char* tag, const std::string& connectivity, const std::string& offsets) {
+  s += fmt::format("      <{}>\n", tag);
+  data_array(s, "connectivity", 1, connectivity, "Int64");
+  data_array(s, "offsets", 1, offsets, "Int64");
+  s += fmt::format("      </{}>\n", tag);
+}
+}  // namespace
+
 void verts_section(std::string& s, std::size_t n) {
-  s += "      <Verts>\n";
   std::string c, o;
   for (std::size_t i = 0; i < n; ++i) {
     c += fmt::format("{} ", i);
     o += fmt::format("{} ", i + 1);
   }
-  data_array(s, "connectivity", 1, c, "Int64");
-  data_array(s, "offsets", 1, o, "Int64");
-  s += "      </Verts>\n";
+  cell_section(s, "Verts", c, o);
 }
 
 void polydata_end(std::string& s) { s += "    </Piece>\n  </PolyData>\n</VTKFile>\n"; }
@@ -75,15 +82,13 @@ std::string lines_vtp(const std::vector<Vec3>& ends, const std::vector<std::pair
     for (double x : values) v += fmt::format("{:.9g} ", x);
     data_array(s, name, 1, v);
   }
-  s += "      </CellData>\n      <Lines>\n";
+  s += "      </CellData>\n";
   std::string c, o;
   for (std::size_t k = 0; k < nl; ++k) {
     c += fmt::format("{} {} ", 2 * k, 2 * k + 1);
     o += fmt::format("{} ", 2 * (k + 1));
   }
-  data_array(s, "connectivity", 1, c, "Int64");
-  data_array(s, "offsets", 1, o, "Int64");
-  s += "      </Lines>\n";
+  cell_section(s, "Lines", c, o);
   polydata_end(s);
   return s;
 }
@@ -97,15 +102,13 @@ std::string triangles_vtp(const std::vector<Vec3>& pts, const std::vector<std::a
     for (int o : values) v += fmt::format("{} ", o);
     data_array(s, name, 1, v, "Int32");
   }
-  s += "      </CellData>\n      <Polys>\n";
+  s += "      </CellData>\n";
   std::string c, o;
   for (std::size_t k = 0; k < tris.size(); ++k) {
     c += fmt::format("{} {} {} ", tris[k][0], tris[k][1], tris[k][2]);
     o += fmt::format("{} ", 3 * (k + 1));
   }
-  data_array(s, "connectivity", 1, c, "Int64");
-  data_array(s, "offsets", 1, o, "Int64");
-  s += "      </Polys>\n";
+  cell_section(s, "Polys", c, o);
   polydata_end(s);
   return s;
 }
