@@ -172,8 +172,8 @@ TEST(Stages, RestartInsideAStageIsBitIdentical) {
     opt.progress = false;
     opt.threads = 1;
     restart_run(cks[k].string(), opt);
-    EXPECT_EQ(slurp(dir + "/series.csv"), slurp(base + "/stages_ref/series.csv")) << "from " << cks[k];
-    EXPECT_EQ(slurp(dir + "/" + last.filename().string()), slurp(last.string())) << "from " << cks[k];
+    EXPECT_TRUE(slurp(dir + "/series.csv") == slurp(base + "/stages_ref/series.csv")) << "from " << cks[k];
+    EXPECT_TRUE(slurp(dir + "/" + last.filename().string()) == slurp(last.string())) << "from " << cks[k];
   }
 }
 

@@ -21,6 +21,7 @@ struct PairParams {
   double friction = 0.5;
   double rolling_friction = 0.0;
   RollingModel rolling = RollingModel::None;
+  int model = 0;  // row of the contact-model registry (model/registry.hpp); 0 = "hm"
   bool defined = false;
   // derived (finalize)
   double e_star = 0;  // effective Young's modulus, eq. 2.9
@@ -43,11 +44,14 @@ class MaterialTable {
   // Computes the derived constants of every defined pair. Call after all materials and pairs.
   void finalize();
   bool any_rolling() const { return any_rolling_; }
+  // Whether any defined pair uses a contact model other than "hm" (model != 0).
+  bool any_extended() const { return any_extended_; }
 
  private:
   std::vector<Material> mats_;
   std::vector<PairParams> pairs_;
   bool any_rolling_ = false;
+  bool any_extended_ = false;
 };
 
 double tsuji_beta(double restitution);

@@ -1,5 +1,7 @@
 #include "emdem/engine/neighbor_list.hpp"
 
+#include "emdem/model/contact_history.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -202,8 +204,14 @@ void transfer_history(const PairList& old, const std::vector<std::uint32_t>& per
       auto b = old.j.begin() + old.row[lo], e = old.j.begin() + old.row[lo + 1];
       auto it = std::lower_bound(b, e, hi);
       if (it != e && *it == hi) {
-        const Vec3 s = old.spring[it - old.j.begin()];
+        const std::size_t ko = it - old.j.begin();
+        const Vec3 s = old.spring[ko];
         now.spring[k] = oa < ob ? s : -s;
+        if (!now.hist.empty() && !old.hist.empty()) {
+          const double sign = oa < ob ? 1.0 : -1.0;
+          for (int h = 0; h < kHistory; ++h)
+            now.hist[k * kHistory + h] = old.hist[ko * kHistory + h] * (h < kHistoryVectors ? sign : 1.0);
+        }
       }
     }
   }

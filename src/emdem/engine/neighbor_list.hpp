@@ -15,6 +15,7 @@ struct PairList {
   std::vector<std::uint32_t> row{0};  // size n+1: pairs of i are [row[i], row[i+1])
   std::vector<std::uint32_t> j;       // partner slot, j > i
   std::vector<Vec3> spring;           // tangential displacement of i relative to j
+  std::vector<double> hist;           // kHistory per pair for contact models beyond "hm", else empty
   std::vector<std::uint32_t> i;       // first slot of each pair (derived from row)
   std::size_t size() const { return j.size(); }
   void fill_first(std::size_t n);  // fills i from row
@@ -53,8 +54,9 @@ class CellGrid {
 // axes). `x` must be in the grid's sorted order.
 void build_pairs(const CellGrid& grid, const Particles& p, const Domain& d, double skin, PairList& out);
 
-// Copies tangential springs from `old` (built on old slots) into `now`, where old slot of new
-// slot k is perm[k]. A pair found with its ends swapped gets the negated spring.
+// Copies tangential springs (and the models' history, when both lists have it) from `old`
+// (built on old slots) into `now`, where old slot of new slot k is perm[k]. A pair found with
+// its ends swapped gets the negated spring and history vectors.
 void transfer_history(const PairList& old, const std::vector<std::uint32_t>& perm, std::size_t old_n,
                       PairList& now);
 

@@ -128,25 +128,7 @@ void compute_pairs(const PairInputs& in_ref, double* const spring[3], const Pair
   using Out = PairOutputs;
 #pragma GCC ivdep
   for (std::size_t o = 0; o < n; ++o) {
-    Vec3 dx{in->a[In::DX][o], in->a[In::DY][o], in->a[In::DZ][o]};
-    if constexpr (Periodic) dx = dom.min_image(dx);
-    const double d2 = norm2(dx);
-    const double ri = in->a[In::RI][o], rj = in->a[In::RJ][o], rs = ri + rj;
-    const double mi = in->a[In::MI][o], mj = in->a[In::MJ][o];
-    const double d = std::sqrt(d2) + 1e-300;
-    const double inv = 1.0 / (d * rs * (mi + mj));  // one division for 1/d, R* and m*
-    const Vec3 vi{in->a[In::VIX][o], in->a[In::VIY][o], in->a[In::VIZ][o]};
-    const Vec3 vj{in->a[In::VJX][o], in->a[In::VJY][o], in->a[In::VJZ][o]};
-    const Vec3 wi{in->a[In::WIX][o], in->a[In::WIY][o], in->a[In::WIZ][o]};
-    const Vec3 wj{in->a[In::WJX][o], in->a[In::WJY][o], in->a[In::WJZ][o]};
-    ContactGeom g;
-    g.n = dx * (rs * (mi + mj) * inv);
-    g.delta = d2 < rs * rs ? rs - d : 0.0;
-    g.arm_i = ri - 0.5 * g.delta;
-    g.arm_j = rj - 0.5 * g.delta;
-    g.r_star = ri * rj * (mi + mj) * d * inv;
-    g.m_star = mi * mj * rs * d * inv;
-    g.v_rel = (vi + cross(wi, g.n * (-g.arm_i))) - (vj + cross(wj, g.n * g.arm_j));
+    const ContactGeom g = pair_geometry<Periodic>(*in, o, dom);
     Vec3 s{sx[o], sy[o], sz[o]};
     const ContactOut r = hertz_mindlin(table[in->pp[o]], g, dt, s);
     sx[o] = s.x; sy[o] = s.y; sz[o] = s.z;

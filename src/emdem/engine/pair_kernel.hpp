@@ -14,6 +14,7 @@
 #include "emdem/core/materials.hpp"
 #include "emdem/core/vec3.hpp"
 #include "emdem/engine/domain.hpp"
+#include "emdem/model/hertz_mindlin.hpp"
 
 namespace emdem {
 
@@ -50,6 +51,32 @@ struct PairSource {
 void gather_pairs(const PairSource& s, std::size_t q0, std::size_t n, PairInputs& in);
 void gather_pairs_portable(const PairSource& s, std::size_t q0, std::size_t n, PairInputs& in);
 bool gather_pairs_vectorised();  // whether gather_pairs uses the transposing form
+
+// The contact geometry and kinematics of pair o of a block (delta = 0 when not touching).
+template <bool Periodic>
+[[gnu::always_inline]] inline ContactGeom pair_geometry(const PairInputs& in, std::size_t o, const Domain& dom) {
+  using In = PairInputs;
+  Vec3 dx{in.a[In::DX][o], in.a[In::DY][o], in.a[In::DZ][o]};
+  if constexpr (Periodic) dx = dom.min_image(dx);
+  const double d2 = norm2(dx);
+  const double ri = in.a[In::RI][o], rj = in.a[In::RJ][o], rs = ri + rj;
+  const double mi = in.a[In::MI][o], mj = in.a[In::MJ][o];
+  const double d = std::sqrt(d2) + 1e-300;
+  const double inv = 1.0 / (d * rs * (mi + mj));  // one division for 1/d, R* and m*
+  const Vec3 vi{in.a[In::VIX][o], in.a[In::VIY][o], in.a[In::VIZ][o]};
+  const Vec3 vj{in.a[In::VJX][o], in.a[In::VJY][o], in.a[In::VJZ][o]};
+  ContactGeom g;
+  g.w_i = Vec3{in.a[In::WIX][o], in.a[In::WIY][o], in.a[In::WIZ][o]};
+  g.w_j = Vec3{in.a[In::WJX][o], in.a[In::WJY][o], in.a[In::WJZ][o]};
+  g.n = dx * (rs * (mi + mj) * inv);
+  g.delta = d2 < rs * rs ? rs - d : 0.0;
+  g.arm_i = ri - 0.5 * g.delta;
+  g.arm_j = rj - 0.5 * g.delta;
+  g.r_star = ri * rj * (mi + mj) * d * inv;
+  g.m_star = mi * mj * rs * d * inv;
+  g.v_rel = (vi + cross(g.w_i, g.n * (-g.arm_i))) - (vj + cross(g.w_j, g.n * g.arm_j));
+  return g;
+}
 
 // Hertz-Mindlin (Tsuji damping, Mindlin no-slip, Coulomb) of the n pairs of a block. The springs
 // spring[0..2][o] (x, y, z) are updated in place; the other results go to `out`.

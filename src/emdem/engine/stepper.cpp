@@ -12,6 +12,7 @@
 #include "emdem/model/hertz_mindlin.hpp"
 #include "emdem/core/intrinsics.hpp"
 #include "emdem/engine/pair_kernel.hpp"
+#include "emdem/model/registry.hpp"
 
 namespace emdem {
 
@@ -63,6 +64,19 @@ void Stepper::reset_pair_results() {
   pfn.assign(pairs.size(), 0.0);
 }
 
+void Stepper::find_models() {
+  models_ = 0;
+  const MaterialTable& mt = w_.materials;
+  for (int a = 0; a < mt.size(); ++a)
+    for (int b = 0; b < mt.size(); ++b)
+      if (mt.pair_defined(a, b)) models_ |= 1u << mt.pair(a, b).model;
+}
+
+double* Stepper::wall_hist(std::size_t k) { return wc.hist.empty() ? nullptr : &wc.hist[k * kHistory]; }
+void Stepper::clear_wall_hist(std::size_t k) {
+  if (!wc.hist.empty()) std::fill_n(wc.hist.begin() + k * kHistory, kHistory, 0.0);
+}
+
 void Stepper::compute_extent() {
   extent_ = 0;
   const Vec3 lo = w_.domain.lo, hi = w_.domain.hi;
@@ -75,6 +89,7 @@ void Stepper::compute_extent() {
 
 void Stepper::setup() {
   compute_extent();
+  find_models();
   for (Wall& wall : w_.walls)
     if (!wall.motion.servo) wall.vel = wall.motion.velocity;
   rebuild();
@@ -104,6 +119,7 @@ void Stepper::rebuild() {
   PairList old = std::move(pairs);
   pairs = PairList{};
   build_pairs(grid_, p, w_.domain, w_.skin, pairs);
+  if (w_.materials.any_extended()) pairs.hist.assign(pairs.size() * kHistory, 0.0);
   transfer_history(old, perm, old_n, pairs);
   build_wall_contacts(perm, old_n);
 
@@ -117,6 +133,7 @@ void Stepper::rebuild() {
 }
 
 void Stepper::restore_derived() {
+  find_models();
   pairs.fill_first(w_.p.size());
   if (w_.bonds.size()) bond_index.build(w_.bonds, w_.p);
   build_chunks();
@@ -166,6 +183,8 @@ void Stepper::build_wall_contacts(const std::vector<std::uint32_t>& perm, std::s
   now.wall.resize(m);
   now.tri.resize(m);
   now.spring.assign(m, Vec3{});
+  const bool hist = w_.materials.any_extended();
+  if (hist) now.hist.assign(m * kHistory, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = now.row[i];
     for (const Entry& e : rows[i]) {
@@ -182,6 +201,8 @@ void Stepper::build_wall_contacts(const std::vector<std::uint32_t>& perm, std::s
         for (std::uint32_t q = wc.row[o]; q < wc.row[o + 1]; ++q)
           if (wc.wall[q] == now.wall[k] && wc.tri[q] == now.tri[k]) {
             now.spring[k] = wc.spring[q];
+            if (hist && !wc.hist.empty())
+              std::copy_n(wc.hist.begin() + q * kHistory, kHistory, now.hist.begin() + k * kHistory);
             break;
           }
     }
@@ -195,7 +216,7 @@ void Stepper::build_wall_contacts(const std::vector<std::uint32_t>& perm, std::s
 // One particle-wall contact through the composed contact law.
 namespace {
 inline void wall_contact(const World& w, std::uint32_t i, const Wall& wall, const WallHit& hit, Vec3& spring,
-                         Vec3& f_out, Vec3& t_out, Vec3& point_out, double& fn_out) {
+                         double* hist, Vec3& f_out, Vec3& t_out, Vec3& point_out, double& fn_out) {
   const Particles& p = w.p;
   const double r = p.r[i];
   const double delta = r - hit.gap;
@@ -210,7 +231,9 @@ inline void wall_contact(const World& w, std::uint32_t i, const Wall& wall, cons
   g.v_rel = p.v[i] + cross(p.w[i], g.n * (-g.arm_i)) - wall.velocity_at(cp);
   g.w_i = p.w[i];
   g.w_j = wall.motion.axis * wall.motion.angular_velocity;
-  const ContactOut out = contact_force(w.materials.pair(p.mat[i], wall.material), g, w.dt, spring, false);
+  const PairParams& pp = w.materials.pair(p.mat[i], wall.material);
+  ContactOut out = contact_force(pp, g, w.dt, spring, false);
+  if (pp.model != 0) extend_contact(pp, g, out.fn_elastic, w.dt, hist, out.force, out.torque_i, out.torque_j);
   f_out = out.force;
   t_out = out.torque_i;
   point_out = cp;
@@ -229,11 +252,12 @@ void Stepper::wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t) {
       WallHit hit;
       if (wall.query(p.x[i], r, hit) && hit.gap < r) {
         Vec3 tf;
-        wall_contact(w_, i, wall, hit, wc.spring[k], wc.force[k], tf, wc.point[k], wc.fn[k]);
+        wall_contact(w_, i, wall, hit, wc.spring[k], wall_hist(k), wc.force[k], tf, wc.point[k], wc.fn[k]);
         f += wc.force[k];
         t += tf;
       } else {
         wc.spring[k] = Vec3{};
+        clear_wall_hist(k);
         wc.force[k] = Vec3{};
         wc.fn[k] = 0;
       }
@@ -271,11 +295,12 @@ void Stepper::wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t) {
       const std::uint32_t q = k + h;
       if (h < count && valid[h]) {
         Vec3 tf;
-        wall_contact(w_, i, wall, hits[h], wc.spring[q], wc.force[q], tf, wc.point[q], wc.fn[q]);
+        wall_contact(w_, i, wall, hits[h], wc.spring[q], wall_hist(q), wc.force[q], tf, wc.point[q], wc.fn[q]);
         f += wc.force[q];
         t += tf;
       } else {
         wc.spring[q] = Vec3{};
+        clear_wall_hist(q);
         wc.force[q] = Vec3{};
         wc.fn[q] = 0;
       }
@@ -293,7 +318,7 @@ namespace {
 // kernel runs over the selected pairs only.
 template <bool Periodic>
 std::size_t select_near(const Vec3* __restrict x, const double* __restrict r, const std::uint32_t* __restrict pi,
-                            const std::uint32_t* __restrict pj, Vec3* __restrict spring,
+                            const std::uint32_t* __restrict pj, Vec3* __restrict spring, double* __restrict hist,
                             const std::uint32_t* __restrict cross_slot, CrossSide* __restrict cross_side,
                             double* __restrict fn_out,
                             std::uint32_t* __restrict touching, std::uint32_t* __restrict ti,
@@ -312,6 +337,7 @@ std::size_t select_near(const Vec3* __restrict x, const double* __restrict r, co
     c += t;
     if (!t) {
       spring[k] = Vec3{};
+      if (hist) std::fill_n(hist + k * kHistory, kHistory, 0.0);
       fn_out[k] = 0;
       if (j >= p1) cross_side[cross_slot[k]] = CrossSide{};
     }
@@ -362,6 +388,7 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
     if (spring_live_[c]) put_back_springs(c);
     spring_live_[c] = 0;
     chunk_selected_[c] = select_near<Periodic>(p.x.data(), p.r.data(), pi, pj, pairs.spring.data(),
+                                                   pairs.hist.empty() ? nullptr : pairs.hist.data(),
                                                    cross_slot_.data(), cross_side_.data(), pfn.data(), touching_.data(),
                                                    touching_i_.data(), touching_j_.data(), w_.domain, k0, k1, p1,
                                                    select_margin());
@@ -384,6 +411,7 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
     spring_live_[c] = 1;
   }
   const bool rolling = mt.any_rolling();
+  const bool extended = mt.any_extended();
   const PairSource src{p.x.data(), p.v.data(), p.w.data(), p.r.data(), p.m.data(), p.mat.data(), mt.size(), pi, pj};
   PairInputs in;
   PairOutputs out;
@@ -417,6 +445,7 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
     gather_pairs(src, b0, b1 - b0, in);
     double* const sp[3] = {&sel_spring_[0][b0], &sel_spring_[1][b0], &sel_spring_[2][b0]};
     compute_pairs<Periodic>(in, sp, &mt.pair(0, 0), w_.domain, w_.dt, b1 - b0, out);
+    if (extended) extended_models<Periodic>(in, out, b0, b1, compact);
     for (std::size_t q = b0; q < b1; ++q) {
       const std::size_t o = q - b0;
       const std::size_t k = compact ? touching_[q] : q;
@@ -439,6 +468,32 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
   }
   for (std::uint32_t i = p0; i < p1; ++i)
     if (wc.row[i] != wc.row[i + 1]) wall_forces_of(i, f[i], t[i]);
+}
+
+// The contact models beyond Hertz-Mindlin on the pairs [b0, b1) of a block, after its
+// Hertz-Mindlin stage: one pass per model present, over that model's pairs, which update the
+// stage's outputs in place with the history in pairs.hist.
+template <bool Periodic>
+void Stepper::extended_models(const PairInputs& in, PairOutputs& out, std::size_t b0, std::size_t b1, bool compact) {
+  using O = PairOutputs;
+  const PairParams* table = &w_.materials.pair(0, 0);
+  for_each_extended_model([&]<class M>(int row) {
+    if (!(models_ & (1u << row))) return;
+    for (std::size_t q = b0; q < b1; ++q) {
+      const std::size_t o = q - b0;
+      const PairParams& pp = table[in.pp[o]];
+      if (pp.model != row) continue;
+      const std::size_t k = compact ? touching_[q] : q;
+      const ContactGeom g = pair_geometry<Periodic>(in, o, w_.domain);
+      Vec3 f{out.a[O::FX][o], out.a[O::FY][o], out.a[O::FZ][o]};
+      Vec3 ti{out.a[O::TIX][o], out.a[O::TIY][o], out.a[O::TIZ][o]};
+      Vec3 tj{out.a[O::TJX][o], out.a[O::TJY][o], out.a[O::TJZ][o]};
+      extend_contact<M>(pp, g, out.a[O::FN][o], w_.dt, &pairs.hist[k * kHistory], f, ti, tj);
+      out.a[O::FX][o] = f.x; out.a[O::FY][o] = f.y; out.a[O::FZ][o] = f.z;
+      out.a[O::TIX][o] = ti.x; out.a[O::TIY][o] = ti.y; out.a[O::TIZ][o] = ti.z;
+      out.a[O::TJX][o] = tj.x; out.a[O::TJY][o] = tj.y; out.a[O::TJZ][o] = tj.z;
+    }
+  });
 }
 
 bool Stepper::compacted(std::size_t c) const {

@@ -9,6 +9,7 @@
 
 #include "emdem/engine/contacts.hpp"
 #include "emdem/engine/neighbor_list.hpp"
+#include "emdem/engine/pair_kernel.hpp"
 #include "emdem/engine/spin_barrier.hpp"
 #include "emdem/engine/thread_split.hpp"
 #include "emdem/engine/world.hpp"
@@ -73,6 +74,13 @@ class Stepper {
   void build_wall_contacts(const std::vector<std::uint32_t>& perm, std::size_t old_n);
   void wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t);
   void compute_extent();
+  void find_models();  // models_: the contact-model rows the pair table uses
+  std::uint32_t models_ = 0;
+  // a wall contact's history (null without extended models), and clearing it
+  double* wall_hist(std::size_t k);
+  void clear_wall_hist(std::size_t k);
+  template <bool Periodic>
+  void extended_models(const PairInputs& in, PairOutputs& out, std::size_t b0, std::size_t b1, bool compact);
   void build_chunks();  // chunk ranges (equal work) and the cross-chunk pair lists
   static constexpr std::size_t kChunks = 64, kChunkMin = 512;
   template <bool Periodic>

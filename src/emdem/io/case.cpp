@@ -16,6 +16,7 @@
 #include "emdem/geometry/insertion.hpp"
 #include "emdem/util/particle_files.hpp"
 #include "emdem/util/section.hpp"
+#include "emdem/model/registry.hpp"
 #include "emdem/pack/voropack.hpp"
 #include "emdem/rigs/stages.hpp"
 
@@ -86,7 +87,9 @@ void read_materials(const Section& top, World& w) {
     const std::string rm = s.choice("rolling_model", {"edem", "relative"}, "edem");
     p.rolling = p.rolling_friction > 0 ? (rm == "edem" ? RollingModel::CdtOwn : RollingModel::CdtRelative)
                                        : RollingModel::None;
-    s.choice("tangential_model", {"mindlin_no_slip"}, "mindlin_no_slip");  // the only one so far (HMD/HMT: later)
+    const auto models = contact_model_names();
+    const std::string model = s.choice("model", std::vector<std::string>(models.begin(), models.end()), "hm");
+    p.model = static_cast<int>(std::find(models.begin(), models.end(), model) - models.begin());
     s.finish();
     w.materials.set_pair(a, b, p);
   }

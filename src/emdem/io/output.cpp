@@ -287,7 +287,7 @@ void VtkWriter::resume(const World& w, std::int64_t up_to_step) {
 namespace {
 
 // Bump the last character whenever the checkpoint layout changes: an older file is then refused.
-constexpr char kMagic[8] = {'E', 'M', 'D', 'E', 'M', 'C', 'K', '3'};
+constexpr char kMagic[8] = {'E', 'M', 'D', 'E', 'M', 'C', 'K', '4'};
 
 // Writes straight to the file: a copy of the whole checkpoint in memory first would cost
 // several times the write itself and double the peak memory of a large run.
@@ -379,8 +379,8 @@ void state(S& io, Case& c, Stepper& s) {
   io(nw);
   if (nw != w.walls.size()) throw Error("checkpoint", "wall count differs from the case", "restart with the same case");
   for (Wall& wl : w.walls) { io(wl.motion); io(wl.disp); io(wl.angle); io(wl.vel); io(wl.force); io(wl.torque); io(wl.servo_load); }
-  io(s.pairs.row); io(s.pairs.j); io(s.pairs.spring);
-  io(s.wc.row); io(s.wc.wall); io(s.wc.tri); io(s.wc.spring);
+  io(s.pairs.row); io(s.pairs.j); io(s.pairs.spring); io(s.pairs.hist);
+  io(s.wc.row); io(s.wc.wall); io(s.wc.tri); io(s.wc.spring); io(s.wc.hist);
   io(s.x_ref); io(s.wall_travel);
   Bonds& b = w.bonds;
   io(b.a); io(b.b); io(b.param); io(b.rb); io(b.fn); io(b.mn); io(b.ft); io(b.mt); io(b.broken);
