@@ -30,6 +30,8 @@ inline constexpr Dim resistance{{2, 1, -3, -2}};
 inline constexpr Dim current{{0, 0, 0, 1}};
 inline constexpr Dim voltage{{2, 1, -3, -1}};
 inline constexpr Dim stiffness_per_area{{-2, 1, -2, 0}};  // N/m^3
+inline constexpr Dim area{{2, 0, 0, 0}};
+inline constexpr Dim servo_gain{{-1, -1, 1, 0}};  // m/(N s): wall speed per newton of load error
 }  // namespace dims
 
 struct Quantity {

@@ -67,7 +67,11 @@ class Stepper {
   // Bonds: slot lookup (rebuilt with the neighbour list) and per-bond results.
   BondIndex bond_index;
   std::vector<Vec3> bond_f, bond_ta, bond_tb;
-  // After restoring `pairs`, `wc`, `x_ref` from a checkpoint: rebuild the derived indexes.
+  // The bound on any particle's displacement since the last rebuild, which decides when the
+  // next one is due: checkpoints carry it, so a restarted run rebuilds at the same steps.
+  double& displacement_bound() { return disp_bound_; }
+  // After restoring `pairs`, `wc`, `x_ref` (and the bound) from a checkpoint: rebuild the
+  // derived indexes.
   void restore_derived();
 
  private:

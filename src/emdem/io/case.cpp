@@ -24,6 +24,184 @@ namespace emdem {
 
 namespace {
 
+using K = KeyKind;
+namespace d = dims;
+
+// The case file's own tables (the walls' motion, stages and rigs declare theirs with their
+// readers in rigs/). docs/cases.md shows them between <!-- keys:NAME --> markers.
+const KeyTable kCase{"case", nullptr, {
+    {"simulation", K::Table, d::none, "", "", "time step, duration, gravity"},
+    {"domain", K::Table, d::none, "", "", "the box and its periodic axes"},
+    {"scaling", K::Table, d::none, "{}", "", "density and stiffness scaling (thesis Table 3.1)"},
+    {"materials", K::Tables, d::none, "", "", "one per material"},
+    {"interactions", K::Tables, d::none, "", "", "one per pair of materials that meet"},
+    {"particles", K::Tables, d::none, "", "", "spheres: inserted, read from a file or listed"},
+    {"clusters", K::Tables, d::none, "", "", "bonded grains"},
+    {"walls", K::Tables, d::none, "", "", "planes, cylinders, annuli, meshes"},
+    {"stages", K::Tables, d::none, "", "", "a test procedure in steps"},
+    {"electric", K::Table, d::none, "", "", "the contact resistor network (absent: none)"},
+    {"rig", K::Table, d::none, "", "", "a rig's own measurements (absent: none)"},
+    {"output", K::Table, d::none, "{}", "", "output intervals and folder"},
+}};
+const KeyTable kSimulation{"simulation", nullptr, {
+    {"name", K::String, d::none, "=file stem", "", "names the default output folder out/<name>"},
+    {"duration", K::Quantity, d::time, "=(or steps)", "> 0", "simulated time"},
+    {"steps", K::Integer, d::none, "=(or duration)", ">= 0", "number of time steps (instead of duration)"},
+    {"dt", K::Quantity, d::time, "=dt_fraction x T_R", "> 0", "time step; refused above the Rayleigh step T_R (eq. 2.3) of the smallest particle or the stability limit of the stiffest bond"},
+    {"dt_fraction", K::Number, d::none, "0.2", "(0, 1]", "used when dt is absent: dt = fraction x T_R"},
+    {"gravity", K::Vec3, d::acceleration, "[0, 0, -9.81]", "", "gravitational acceleration"},
+    {"seed", K::Integer, d::none, "1", ">= 0", "random insertion and orientations"},
+    {"skin", K::Quantity, d::length, "=0.2 x largest radius", "> 0", "Verlet skin; the list is rebuilt when a particle has moved half of it"},
+    {"local_damping", K::Number, d::none, "0", "[0, 1)", "Cundall non-viscous damping coefficient (0.2 in thesis ch. 5)"},
+    {"stage_check_interval", K::Quantity, d::time, "=100 x dt", "> 0", "how often the [[stages]] end conditions are checked (rounded to whole steps)"},
+}};
+const KeyTable kDomain{"domain", nullptr, {
+    {"min", K::Vec3, d::length, "", "", "lower corner"},
+    {"max", K::Vec3, d::length, "", "", "upper corner (above min on every axis)"},
+    {"periodic", K::Strings, d::none, "[false, false, false]", "", "three booleans: which axes are periodic"},
+}};
+const KeyTable kScaling{"scaling", nullptr, {
+    {"density", K::Number, d::none, "1", "> 0", "factor on every material's density (mass scaling)"},
+    {"stiffness", K::Number, d::none, "1", "> 0", "factor on every material's Young's modulus (stiffness scaling)"},
+}};
+const KeyTable kMaterials{"materials", nullptr, {
+    {"name", K::String, d::none, "", "", "unique; used by interactions, particles and walls"},
+    {"youngs_modulus", K::Quantity, d::pressure, "", "> 0", "Young's modulus E (times scaling.stiffness)"},
+    {"poisson_ratio", K::Number, d::none, "", "[0, 0.5)", "Poisson's ratio (0.5 is incompressible and breaks Hertz)"},
+    {"density", K::Quantity, d::density, "", "> 0", "density (times scaling.density)"},
+    {"resistivity", K::Quantity, d::resistivity, "\"1e20 ohm m\"", "> 0", "electrical resistivity (insulating by default)"},
+}};
+const std::string kModelNames = [] {
+  std::string s;
+  for (const char* m : contact_model_names()) s += (s.empty() ? "" : " | ") + std::string(m);
+  return s;
+}();
+const KeyTable kInteractions{"interactions", nullptr, {
+    {"materials", K::Strings, d::none, "", "", "the two materials, e.g. [\"glass\", \"steel\"]"},
+    {"restitution", K::Number, d::none, "", "(0, 1]", "coefficient of restitution e (Tsuji damping)"},
+    {"friction", K::Number, d::none, "", ">= 0", "sliding friction mu"},
+    {"rolling_friction", K::Number, d::none, "0", ">= 0", "rolling friction mu_r (constant directional torque)"},
+    {"rolling_model", K::Choice, d::none, "\"edem\"", "edem | relative", "\"edem\": each sphere's own angular velocity (EDEM); \"relative\": the relative one (LIGGGHTS cdt)"},
+    {"model", K::Choice, d::none, "\"hm\"", kModelNames.c_str(), "contact model of the pair (thesis 2.2.2, docs/theory.md): hm no slip (2.19); hmd partial slip with load-reversal memory (2.14-2.18); hmt a twisting couple (2.25, 2.26); hmdt both with partial slip (2.21-2.25)"},
+}};
+const KeyTable kParticles{"particles", nullptr, {
+    {"source", K::Choice, d::none, "", "insert | csv | lammps | list", "where the spheres come from"},
+    {"count", K::Integer, d::none, "", "> 0", "insert: number of spheres"},
+    {"material", K::String, d::none, "", "", "insert, list: their material; csv: for rows without a material column"},
+    {"region", K::Table, d::none, "", "", "insert: where (a region table)"},
+    {"diameter", K::Table, d::none, "", "", "insert: the size distribution"},
+    {"velocity", K::Vec3, d::velocity, "[0, 0, 0]", "", "insert: initial velocity"},
+    {"max_attempts", K::Integer, d::none, "1000", "> 0", "insert: placement tries per sphere"},
+    {"file", K::String, d::none, "", "", "csv (x,y,z,radius[,material]), lammps (a data file); relative to the case file"},
+    {"length_unit", K::Quantity, d::length, "1", "> 0", "csv: the length of one unit of the file"},
+    {"materials", K::Strings, d::none, "", "", "lammps: one material per atom type"},
+    {"positions", K::Vec3s, d::length, "", "", "list: centres"},
+    {"radius", K::Quantity, d::length, "", "> 0", "list: one radius for all (or radii)"},
+    {"radii", K::Quantities, d::length, "", "> 0", "list: one radius per position"},
+    {"velocities", K::Vec3s, d::velocity, "=zero", "", "list: one velocity per position"},
+    {"angular_velocities", K::Vec3s, d::angular_velocity, "=zero", "", "list: one angular velocity per position"},
+}};
+const KeyTable kRegion{"region", nullptr, {
+    {"type", K::Choice, d::none, "", "box | cylinder", "shape"},
+    {"min", K::Vec3, d::length, "", "", "box: lower corner"},
+    {"max", K::Vec3, d::length, "", "", "box: upper corner"},
+    {"base", K::Vec3, d::length, "", "", "cylinder: centre of the bottom face (axis +z)"},
+    {"radius", K::Quantity, d::length, "", "> 0", "cylinder: radius"},
+    {"height", K::Quantity, d::length, "", "> 0", "cylinder: height"},
+    {"inner_radius", K::Quantity, d::length, "0", ">= 0", "cylinder: a cylindrical shell when > 0 (the HPT bin); below radius"},
+}};
+const KeyTable kDiameter{"diameter", nullptr, {
+    {"type", K::Choice, d::none, "", "fixed | uniform | bins", "distribution"},
+    {"value", K::Quantity, d::length, "", "> 0", "fixed: the diameter"},
+    {"min", K::Quantity, d::length, "", "> 0", "uniform: smallest"},
+    {"max", K::Quantity, d::length, "", "> 0", "uniform: largest"},
+    {"diameters", K::Quantities, d::length, "", "> 0", "bins: diameter of each bin"},
+    {"fractions", K::Quantities, d::none, "", ">= 0", "bins: fraction of each bin (normalised)"},
+    {"basis", K::Choice, d::none, "\"number\"", "number | mass", "bins: fractions by number or by mass"},
+}};
+const KeyTable kClusters{"clusters", nullptr, {
+    {"material", K::String, d::none, "", "", "the fragments' material"},
+    {"template", K::Table, d::none, "", "", "the grain's fragments (clusters.template)"},
+    {"bond", K::Table, d::none, "", "", "bond parameters (clusters.bond)"},
+    {"positions", K::Vec3s, d::length, "", "", "grain centres (or count and region)"},
+    {"count", K::Integer, d::none, "", "> 0", "number of grains placed at random in region"},
+    {"region", K::Table, d::none, "", "", "with count: where"},
+    {"max_attempts", K::Integer, d::none, "1000", "> 0", "with count: placement tries per grain"},
+    {"velocity", K::Vec3, d::velocity, "[0, 0, 0]", "", "initial velocity"},
+    {"random_orientation", K::Bool, d::none, "=true with count, else false", "", "rotate each grain at random"},
+}};
+const KeyTable kTemplate{"clusters.template", nullptr, {
+    {"type", K::Choice, d::none, "", "sphere | ellipsoid | stl | csv | voropack", "how the fragments are made"},
+    {"diameter", K::Quantity, d::length, "", "> 0", "sphere: grain diameter"},
+    {"axes", K::Vec3, d::length, "", "", "ellipsoid: the three axis lengths"},
+    {"fragment_diameter", K::Quantity, d::length, "", "> 0", "sphere, ellipsoid, stl: lattice fragment diameter"},
+    {"file", K::String, d::none, "", "", "stl: closed STL; csv: a cluster CSV (docs/pack.md)"},
+    {"scale", K::Number, d::none, "1", "> 0", "stl, voropack: length of one file unit in m (0.001 for mm)"},
+    {"length_unit", K::Quantity, d::length, "1", "> 0", "csv: the length of one unit of the file"},
+    {"bonds_file", K::String, d::none, "", "", "csv: the fragment pairs to bond (else by distance)"},
+    {"shape", K::String, d::none, "", "", "voropack: sphere:D, ellipsoid:A,B,C or stl:FILE"},
+    {"psd", K::String, d::none, "", "", "voropack: fragment size distribution CSV"},
+    {"trim", K::Choice, d::none, "\"centre\"", "centre | whole", "voropack: keep fragments whose centre (or whole sphere) is inside"},
+    {"density", K::Number, d::none, "0.64", "(0, 1)", "voropack: solid fraction of the sampled spheres"},
+    {"seed", K::Integer, d::none, "1", ">= 0", "voropack: random seed"},
+    {"bonds", K::Choice, d::none, "\"cells\"", "cells | distance", "voropack: bond fragments whose cells share a face, or by distance"},
+}};
+const KeyTable kBond{"clusters.bond", nullptr, {
+    {"normal_stiffness", K::Quantity, d::stiffness_per_area, "", "> 0", "k_n,b per unit area"},
+    {"stiffness_ratio", K::Number, d::none, "1", "> 0", "k_n,b / k_t,b"},
+    {"tensile_strength", K::Quantity, d::pressure, "", "> 0", "sigma_max (eq. 2.31)"},
+    {"strength_ratio", K::Number, d::none, "1", "> 0", "sigma_max / tau_max"},
+    {"disk_scale", K::Number, d::none, "1", "> 0", "lambda: R_B = lambda min(r_i, r_j) (1.25 in the thesis)"},
+    {"contact_radius_factor", K::Number, d::none, "1.05", ">= 1", "fragments bond when |x_i - x_j| <= factor (r_i + r_j)"},
+}};
+const KeyTable kWalls{"walls", nullptr, {
+    {"name", K::String, d::none, "=wallN", "", "unique; used by electrodes, stages and rigs"},
+    {"material", K::String, d::none, "", "", "its material"},
+    {"type", K::Choice, d::none, "", "plane | cylinder | annulus | mesh", "shape"},
+    {"point", K::Vec3, d::length, "", "", "plane: a point; cylinder: a point on the axis"},
+    {"normal", K::Direction, d::none, "", "", "plane: normal into the domain; annulus: its normal"},
+    {"axis", K::Direction, d::none, "[0, 0, 1]", "", "cylinder: axis"},
+    {"radius", K::Quantity, d::length, "", "> 0", "cylinder: radius"},
+    {"length", K::Quantity, d::length, "=infinite", "> 0", "cylinder: length from point along the axis"},
+    {"side", K::Choice, d::none, "\"inside\"", "inside | outside", "cylinder: where the particles are"},
+    {"center", K::Vec3, d::length, "", "", "annulus: centre"},
+    {"inner_radius", K::Quantity, d::length, "0", ">= 0", "annulus: inner radius (below outer_radius)"},
+    {"outer_radius", K::Quantity, d::length, "", "> 0", "annulus: outer radius"},
+    {"file", K::String, d::none, "", "", "mesh: ASCII or binary STL"},
+    {"scale", K::Number, d::none, "1", "> 0", "mesh: length of one file unit in m (0.001 for mm)"},
+    {"translate", K::Vec3, d::length, "[0, 0, 0]", "", "mesh: shift"},
+    {"motion", K::Table, d::none, "", "", "how it moves (walls.motion; absent: fixed)"},
+}};
+const KeyTable kElectric{"electric", nullptr, {
+    {"source", K::String, d::none, "", "", "electrode the current enters: a wall or a particle set"},
+    {"sink", K::String, d::none, "", "", "electrode it leaves (at 0 V)"},
+    {"mode", K::Choice, d::none, "", "voltage | current", "what is imposed"},
+    {"voltage", K::Quantity, d::voltage, "", "> 0", "mode voltage: source - sink"},
+    {"current", K::Quantity, d::current, "", "> 0", "mode current: through the network"},
+    {"solver", K::Choice, d::none, "\"direct\"", "direct | cg", "sparse LDL^T, or incomplete-Cholesky CG warm-started (faster above ~20k particles, bench/RESULTS.md)"},
+    {"tolerance", K::Number, d::none, "1e-12", "(0, 1)", "CG relative residual"},
+    {"interval", K::Quantity, d::time, "0", ">= 0", "solve this often (0: at every output)"},
+    {"particle_sets", K::Tables, d::none, "", "", "electrodes made of particles: name and region"},
+}};
+const KeyTable kParticleSets{"electric.particle_sets", nullptr, {
+    {"name", K::String, d::none, "", "", "the electrode's name"},
+    {"region", K::Table, d::none, "", "", "the particles whose centres lie in it"},
+}};
+const KeyTable kOutput{"output", nullptr, {
+    {"directory", K::String, d::none, "=out/<name>", "", "overridden by --out"},
+    {"series_interval", K::Quantity, d::time, "=duration / 200", ">= 0", "rows of series.csv"},
+    {"vtk_interval", K::Quantity, d::time, "=duration / 20", ">= 0", "VTK snapshots (0: none)"},
+    {"checkpoint_interval", K::Quantity, d::time, "=duration / 4", ">= 0", "checkpoints (0: only the final one)"},
+    {"final_csv", K::Bool, d::none, "false", "", "also write particles_final.csv (x,y,z,radius,material), a packing to start another case from"},
+}};
+const KeyTableRegistrar kRegistered[] = {
+    KeyTableRegistrar{kCase},      KeyTableRegistrar{kSimulation}, KeyTableRegistrar{kDomain},
+    KeyTableRegistrar{kScaling},   KeyTableRegistrar{kMaterials},  KeyTableRegistrar{kInteractions},
+    KeyTableRegistrar{kParticles}, KeyTableRegistrar{kRegion},     KeyTableRegistrar{kDiameter},
+    KeyTableRegistrar{kClusters},  KeyTableRegistrar{kTemplate},   KeyTableRegistrar{kBond},
+    KeyTableRegistrar{kWalls},     KeyTableRegistrar{kElectric},   KeyTableRegistrar{kParticleSets},
+    KeyTableRegistrar{kOutput}};
+
 std::string resolve(const std::string& case_path, const std::string& file) {
   namespace fs = std::filesystem;
   fs::path p(file);
@@ -35,34 +213,26 @@ void require(bool ok, const Section& s, const std::string& key, const std::strin
   if (!ok) throw s.error(key, what, fix);
 }
 
-int material_of(const Section& s, const std::string& key, const MaterialTable& mt, std::optional<std::string> def = {}) {
-  const std::string name = s.str(key, def);
+int material_of(const Section& s, const std::string& key, const MaterialTable& mt) {
+  const std::string name = s.str(key);
   const int m = mt.index(name);
   if (m < 0) throw s.error(key, "unknown material '" + name + "'", "define it in a [[materials]] section first");
   return m;
 }
 
 void read_materials(const Section& top, World& w) {
-  double dscale = 1, sscale = 1;
-  if (top.has("scaling")) {
-    Section sc = top.sub("scaling");
-    dscale = sc.number("density", 1.0);
-    sscale = sc.number("stiffness", 1.0);
-    require(dscale > 0, sc, "density", "must be positive", "give a factor > 0 (1 = unscaled)");
-    require(sscale > 0, sc, "stiffness", "must be positive", "give a factor > 0 (1 = unscaled)");
-    sc.finish();
-  }
+  const Section sc = top.sub("scaling");
+  const double dscale = sc.number("density"), sscale = sc.number("stiffness");
+  sc.finish();
   const auto mats = top.tables("materials");
   if (mats.empty()) throw top.error("materials", "is missing", "add at least one [[materials]] section");
   for (const Section& s : mats) {
     Material m;
     m.name = s.str("name");
-    m.youngs_modulus = s.positive("youngs_modulus", dims::pressure) * sscale;
+    m.youngs_modulus = s.quantity("youngs_modulus") * sscale;
     m.poisson_ratio = s.number("poisson_ratio");
-    require(m.poisson_ratio >= 0 && m.poisson_ratio < 0.5, s, "poisson_ratio",
-            "must be in [0, 0.5) for a stable elastic solid", "use e.g. 0.25 (0.5 is incompressible and breaks Hertz)");
-    m.density = s.positive("density", dims::density) * dscale;
-    m.resistivity = s.positive("resistivity", dims::resistivity, 1e20);
+    m.density = s.quantity("density") * dscale;
+    m.resistivity = s.quantity("resistivity");
     s.finish();
     try {
       w.materials.add(m);
@@ -79,16 +249,13 @@ void read_materials(const Section& top, World& w) {
               "define it in a [[materials]] section");
     PairParams p;
     p.restitution = s.number("restitution");
-    require(p.restitution > 0 && p.restitution <= 1, s, "restitution", "must be in (0, 1]", "use e.g. 0.5");
     p.friction = s.number("friction");
-    require(p.friction >= 0, s, "friction", "must be >= 0", "use e.g. 0.5");
-    p.rolling_friction = s.number("rolling_friction", 0.0);
-    require(p.rolling_friction >= 0, s, "rolling_friction", "must be >= 0", "use e.g. 0.01");
-    const std::string rm = s.choice("rolling_model", {"edem", "relative"}, "edem");
+    p.rolling_friction = s.number("rolling_friction");
+    const std::string rm = s.choice("rolling_model");
     p.rolling = p.rolling_friction > 0 ? (rm == "edem" ? RollingModel::CdtOwn : RollingModel::CdtRelative)
                                        : RollingModel::None;
     const auto models = contact_model_names();
-    const std::string model = s.choice("model", std::vector<std::string>(models.begin(), models.end()), "hm");
+    const std::string model = s.choice("model");
     p.model = static_cast<int>(std::find(models.begin(), models.end(), model) - models.begin());
     s.finish();
     w.materials.set_pair(a, b, p);
@@ -98,19 +265,19 @@ void read_materials(const Section& top, World& w) {
 
 Region read_region(const Section& s) {
   Region r;
-  const std::string type = s.choice("type", {"box", "cylinder"});
+  const std::string type = s.choice("type");
   if (type == "box") {
     r.kind = Region::Kind::Box;
-    r.lo = s.vec3("min", dims::length);
-    r.hi = s.vec3("max", dims::length);
+    r.lo = s.vec3("min");
+    r.hi = s.vec3("max");
     for (int a = 0; a < 3; ++a) require(r.hi[a] > r.lo[a], s, "max", "must exceed min on every axis", "swap min and max");
   } else {
     r.kind = Region::Kind::Cylinder;
-    r.base = s.vec3("base", dims::length);
-    r.radius = s.positive("radius", dims::length);
-    r.height = s.positive("height", dims::length);
-    r.inner_radius = s.quantity("inner_radius", dims::length, 0.0);
-    require(r.inner_radius >= 0 && r.inner_radius < r.radius, s, "inner_radius", "must be in [0, radius)",
+    r.base = s.vec3("base");
+    r.radius = s.quantity("radius");
+    r.height = s.quantity("height");
+    r.inner_radius = s.quantity("inner_radius");
+    require(r.inner_radius < r.radius, s, "inner_radius", "must be in [0, radius)",
             "give the inner radius of the shell, e.g. \"5.25 mm\"");
   }
   s.finish();
@@ -119,26 +286,24 @@ Region read_region(const Section& s) {
 
 SizeDistribution read_sizes(const Section& s) {
   SizeDistribution d;
-  const std::string type = s.choice("type", {"fixed", "uniform", "bins"});
+  const std::string type = s.choice("type");
   if (type == "fixed") {
     d.kind = SizeDistribution::Kind::Fixed;
-    d.d0 = s.positive("value", dims::length);
+    d.d0 = s.quantity("value");
   } else if (type == "uniform") {
     d.kind = SizeDistribution::Kind::Uniform;
-    d.d0 = s.positive("min", dims::length);
-    d.d1 = s.positive("max", dims::length);
+    d.d0 = s.quantity("min");
+    d.d1 = s.quantity("max");
     require(d.d1 >= d.d0, s, "max", "must be >= min", "swap min and max");
   } else {
     d.kind = SizeDistribution::Kind::Bins;
-    d.diameters = s.quantities("diameters", dims::length);
-    std::vector<double> f = s.quantities("fractions", dims::none);
-    const std::string basis = s.choice("basis", {"number", "mass"}, "number");
+    d.diameters = s.quantities("diameters");
+    std::vector<double> f = s.quantities("fractions");
+    const std::string basis = s.choice("basis");
     require(!d.diameters.empty() && f.size() == d.diameters.size(), s, "fractions",
             "needs one fraction per diameter", "give as many fractions as diameters");
     double sum = 0;
     for (std::size_t k = 0; k < f.size(); ++k) {
-      require(d.diameters[k] > 0, s, "diameters", "must be positive", "fix the diameters");
-      require(f[k] >= 0, s, "fractions", "must be >= 0", "fix the fractions");
       if (basis == "mass") f[k] /= d.diameters[k] * d.diameters[k] * d.diameters[k];
       sum += f[k];
     }
@@ -153,15 +318,14 @@ SizeDistribution read_sizes(const Section& s) {
 void read_particles(const Section& top, const std::string& path, World& w, Rng& rng) {
   std::int64_t next_id = 1;
   for (const Section& s : top.tables("particles")) {
-    const std::string src = s.choice("source", {"insert", "csv", "lammps", "list"});
+    const std::string src = s.choice("source");
     if (src == "insert") {
       const long long count = s.integer("count");
-      require(count > 0, s, "count", "must be positive", "give the number of particles");
       const int mat = material_of(s, "material", w.materials);
       Region region = read_region(s.sub("region"));
       SizeDistribution sizes = read_sizes(s.sub("diameter"));
-      const Vec3 vel = s.vec3("velocity", dims::velocity, Vec3{});
-      const long long attempts = s.integer("max_attempts", 1000);
+      const Vec3 vel = s.vec3("velocity");
+      const long long attempts = s.integer("max_attempts");
       s.finish();
       std::vector<Vec3> pos;
       std::vector<double> rad;
@@ -170,7 +334,7 @@ void read_particles(const Section& top, const std::string& path, World& w, Rng& 
       for (std::size_t k = 0; k < pos.size(); ++k) w.p.add(next_id++, pos[k], rad[k], w.materials[mat].density, mat, vel);
     } else if (src == "csv") {
       const std::string file = resolve(path, s.str("file"));
-      const double scale = s.quantity("length_unit", dims::length, 1.0);
+      const double scale = s.quantity("length_unit");
       const bool has_default = s.has("material");
       const int def = has_default ? material_of(s, "material", w.materials) : -1;
       s.finish();
@@ -202,18 +366,17 @@ void read_particles(const Section& top, const std::string& path, World& w, Rng& 
       }
     } else {
       const int mat = material_of(s, "material", w.materials);
-      const auto pos = s.vec3s("positions", dims::length);
+      const auto pos = s.vec3s("positions");
       std::vector<double> radii;
       if (s.has("radii")) {
-        radii = s.quantities("radii", dims::length);
-        for (double r : radii) require(r > 0, s, "radii", "must be positive", "give every radius > 0");
+        radii = s.quantities("radii");
       } else {
-        radii.assign(pos.size(), s.positive("radius", dims::length));
+        radii.assign(pos.size(), s.quantity("radius"));
       }
       require(radii.size() == pos.size(), s, "radii", "needs one radius per position", "match the array lengths");
       std::vector<Vec3> vel(pos.size()), omg(pos.size());
-      if (s.has("velocities")) vel = s.vec3s("velocities", dims::velocity);
-      if (s.has("angular_velocities")) omg = s.vec3s("angular_velocities", dims::angular_velocity);
+      if (s.has("velocities")) vel = s.vec3s("velocities");
+      if (s.has("angular_velocities")) omg = s.vec3s("angular_velocities");
       require(vel.size() == pos.size(), s, "velocities", "needs one velocity per position", "match the array lengths");
       require(omg.size() == pos.size(), s, "angular_velocities", "needs one entry per position", "match the array lengths");
       s.finish();
@@ -226,8 +389,7 @@ void read_particles(const Section& top, const std::string& path, World& w, Rng& 
 // An STL file scaled by the section's `scale` (0.001 for an STL in mm) and shifted; a read
 // error names the case file and key.
 Mesh read_mesh(const Section& s, const std::string& file, const Vec3& shift) {
-  const double scale = s.number("scale", 1.0);
-  require(scale > 0, s, "scale", "must be positive", "e.g. 0.001 for an STL in mm");
+  const double scale = s.number("scale");
   Mesh mesh;
   try {
     mesh = read_stl(file);
@@ -245,7 +407,7 @@ void read_clusters(const Section& top, const std::string& path, World& w, Rng& r
   for (const Section& s : top.tables("clusters")) {
     const int mat = material_of(s, "material", w.materials);
     Section t = s.sub("template");
-    const std::string type = t.choice("type", {"sphere", "ellipsoid", "stl", "csv", "voropack"});
+    const std::string type = t.choice("type");
     std::vector<Fragment> frags;
     FragmentPairs pairs;
     bool explicit_pairs = false;
@@ -255,13 +417,11 @@ void read_clusters(const Section& top, const std::string& path, World& w, Rng& r
       if (shape.rfind("stl:", 0) == 0) shape = "stl:" + resolve(path, shape.substr(4));
       const std::string psd_file = resolve(path, t.str("psd"));
       VoroPackOptions opt;
-      opt.trim = t.choice("trim", {"centre", "whole"}, "centre") == "whole" ? VoroPackOptions::Trim::Whole
-                                                                         : VoroPackOptions::Trim::Centre;
-      opt.density = t.number("density", opt.density);
-      const long long seed = t.integer("seed", 1);
-      const double scale = t.number("scale", 1.0);
-      require(scale > 0, t, "scale", "must be positive", "e.g. 0.001 for an STL in mm");
-      explicit_pairs = t.choice("bonds", {"cells", "distance"}, "cells") == "cells";
+      opt.trim = t.choice("trim") == "whole" ? VoroPackOptions::Trim::Whole : VoroPackOptions::Trim::Centre;
+      opt.density = t.number("density");
+      const long long seed = t.integer("seed");
+      const double scale = t.number("scale");
+      explicit_pairs = t.choice("bonds") == "cells";
       try {
         VoroPackResult vp = voro_pack(Shell::parse(shape, scale), read_psd_csv(psd_file), static_cast<std::uint64_t>(seed), opt);
         frags = std::move(vp.fragments);
@@ -274,51 +434,43 @@ void read_clusters(const Section& top, const std::string& path, World& w, Rng& r
       const std::string file = resolve(path, t.str("file"));
       const Mesh mesh = read_mesh(t, file, Vec3{});
       try {
-        frags = fill_mesh(mesh, t.positive("fragment_diameter", dims::length), file);
+        frags = fill_mesh(mesh, t.quantity("fragment_diameter"), file);
       } catch (const Error& e) {
         throw Error(t.where("file"), e.what());
       }
     } else if (type == "csv") {
-      frags = read_cluster_csv(resolve(path, t.str("file")), t.quantity("length_unit", dims::length, 1.0));
+      frags = read_cluster_csv(resolve(path, t.str("file")), t.quantity("length_unit"));
       if (t.has("bonds_file")) {
         pairs = read_fragment_pairs_csv(resolve(path, t.str("bonds_file")), frags.size());
         explicit_pairs = true;
       }
     } else {
-      const Vec3 axes = type == "sphere" ? Vec3{1, 1, 1} * t.positive("diameter", dims::length)
-                                         : t.vec3("axes", dims::length);
+      const Vec3 axes = type == "sphere" ? Vec3{1, 1, 1} * t.quantity("diameter") : t.vec3("axes");
       for (int a = 0; a < 3; ++a) require(axes[a] > 0, t, "axes", "must be positive", "give three lengths > 0");
-      frags = fill_ellipsoid(axes, t.positive("fragment_diameter", dims::length));
+      frags = fill_ellipsoid(axes, t.quantity("fragment_diameter"));
     }
     t.finish();
     Section b = s.sub("bond");
     BondParams bp;
-    bp.kn = b.positive("normal_stiffness", dims::stiffness_per_area);
-    const double kratio = b.number("stiffness_ratio", 1.0);  // k_n / k_t
-    require(kratio > 0, b, "stiffness_ratio", "must be positive", "k_n / k_t, e.g. 1.0");
-    bp.kt = bp.kn / kratio;
-    bp.sigma_max = b.positive("tensile_strength", dims::pressure);
-    const double sratio = b.number("strength_ratio", 1.0);  // sigma_max / tau_max
-    require(sratio > 0, b, "strength_ratio", "must be positive", "sigma_max / tau_max, e.g. 1.0");
-    bp.tau_max = bp.sigma_max / sratio;
-    bp.lambda = b.number("disk_scale", 1.0);
-    require(bp.lambda > 0, b, "disk_scale", "must be positive", "R_B = disk_scale x min(r_i, r_j), e.g. 1.25");
-    bp.contact_factor = b.number("contact_radius_factor", 1.05);
-    require(bp.contact_factor >= 1, b, "contact_radius_factor", "must be >= 1", "e.g. 1.05");
+    bp.kn = b.quantity("normal_stiffness");
+    bp.kt = bp.kn / b.number("stiffness_ratio");
+    bp.sigma_max = b.quantity("tensile_strength");
+    bp.tau_max = bp.sigma_max / b.number("strength_ratio");
+    bp.lambda = b.number("disk_scale");
+    bp.contact_factor = b.number("contact_radius_factor");
     b.finish();
-    const Vec3 vel = s.vec3("velocity", dims::velocity, Vec3{});
+    const Vec3 vel = s.vec3("velocity");
     std::vector<Vec3> centres;
     const bool random_orientation = s.boolean("random_orientation", s.has("count"));
     if (s.has("positions")) {
-      centres = s.vec3s("positions", dims::length);
+      centres = s.vec3s("positions");
     } else {
       const long long count = s.integer("count");
-      require(count > 0, s, "count", "must be positive", "give the number of clusters");
       Region region = read_region(s.sub("region"));
       SizeDistribution sd;
       sd.d0 = 2 * bounding_radius(frags);
       std::vector<double> radii;
-      insert_random(region, sd, static_cast<std::size_t>(count), rng, w.p, static_cast<std::size_t>(s.integer("max_attempts", 1000)),
+      insert_random(region, sd, static_cast<std::size_t>(count), rng, w.p, static_cast<std::size_t>(s.integer("max_attempts")),
                     s.where("count"), centres, radii);
     }
     s.finish();
@@ -343,36 +495,36 @@ void read_walls(const Section& top, const std::string& path, World& w) {
     for (const Wall& o : w.walls)
       if (o.name == wall.name) throw s.error("name", "wall name '" + wall.name + "' is used twice", "give each wall a unique name");
     wall.material = material_of(s, "material", w.materials);
-    const std::string type = s.choice("type", {"plane", "cylinder", "annulus", "mesh"});
+    const std::string type = s.choice("type");
     Vec3 default_axis{0, 0, 1};
     if (type == "plane") {
       wall.type = WallType::Plane;
-      wall.point = s.vec3("point", dims::length);
+      wall.point = s.vec3("point");
       wall.normal = s.direction("normal");
       default_axis = wall.normal;
     } else if (type == "cylinder") {
       wall.type = WallType::Cylinder;
-      wall.point = s.vec3("point", dims::length);
-      wall.normal = s.direction("axis", Vec3{0, 0, 1});
-      wall.radius = s.positive("radius", dims::length);
+      wall.point = s.vec3("point");
+      wall.normal = s.direction("axis");
+      wall.radius = s.quantity("radius");
       if (s.has("length")) {
         wall.lo = 0;
-        wall.hi = s.positive("length", dims::length);
+        wall.hi = s.quantity("length", 0.0);
       }
-      wall.inside = s.choice("side", {"inside", "outside"}, "inside") == "inside";
+      wall.inside = s.choice("side") == "inside";
       default_axis = wall.normal;
     } else if (type == "annulus") {
       wall.type = WallType::Annulus;
-      wall.point = s.vec3("center", dims::length);
+      wall.point = s.vec3("center");
       wall.normal = s.direction("normal");
-      wall.r_in = s.quantity("inner_radius", dims::length, 0.0);
-      wall.r_out = s.positive("outer_radius", dims::length);
-      require(wall.r_in >= 0 && wall.r_in < wall.r_out, s, "inner_radius", "must be in [0, outer_radius)", "fix the radii");
+      wall.r_in = s.quantity("inner_radius");
+      wall.r_out = s.quantity("outer_radius");
+      require(wall.r_in < wall.r_out, s, "inner_radius", "must be in [0, outer_radius)", "fix the radii");
       default_axis = wall.normal;
     } else {
       wall.type = WallType::Mesh;
       const std::string file = resolve(path, s.str("file"));
-      wall.mesh = read_mesh(s, file, s.vec3("translate", dims::length, Vec3{}));
+      wall.mesh = read_mesh(s, file, s.vec3("translate"));
       wall.point = wall.mesh.tris[0].a;
     }
     wall.motion.axis_point = wall.point;
@@ -411,21 +563,18 @@ void read_electric(const Section& top, Case& c) {
   es.source = electrode("source");
   es.sink = electrode("sink");
   if (es.source.name == es.sink.name) throw e.error("sink", "is the same electrode as source", "name two different electrodes");
-  const std::string mode = e.choice("mode", {"voltage", "current"});
+  const std::string mode = e.choice("mode");
   es.mode = mode == "voltage" ? ElectricSettings::Mode::Voltage : ElectricSettings::Mode::Current;
-  es.value = mode == "voltage" ? e.positive("voltage", dims::voltage) : e.positive("current", dims::current);
-  es.solver = e.choice("solver", {"direct", "cg"}, "direct") == "direct" ? ElectricSettings::Solver::Direct
-                                                                         : ElectricSettings::Solver::CG;
-  es.tolerance = e.number("tolerance", 1e-12);
-  require(es.tolerance > 0 && es.tolerance < 1, e, "tolerance", "must be in (0, 1)", "use e.g. 1e-12");
-  const double iv = e.quantity("interval", dims::time, 0.0);
-  require(iv >= 0, e, "interval", "must be >= 0", "give a time, or leave it out to solve at output times");
+  es.value = mode == "voltage" ? e.quantity("voltage") : e.quantity("current");
+  es.solver = e.choice("solver") == "direct" ? ElectricSettings::Solver::Direct : ElectricSettings::Solver::CG;
+  es.tolerance = e.number("tolerance");
+  const double iv = e.quantity("interval");
   es.every = iv > 0 ? std::max<std::int64_t>(1, std::llround(iv / c.world.dt)) : 0;
   e.finish();
 }
 
-std::int64_t every(const Section& s, const std::string& key, double dt, std::optional<double> def) {
-  const double t = s.quantity(key, dims::time, def);
+std::int64_t every(const Section& s, const std::string& key, double dt, double def) {
+  const double t = s.quantity(key, def);
   if (t <= 0) return 0;
   return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(t / dt)));
 }
@@ -447,14 +596,13 @@ Case parse_case(const std::string& text, const std::string& path) {
   World& w = c.world;
   Section sim = top.sub("simulation");
   c.name = sim.str("name", std::filesystem::path(path).stem().string());
-  c.seed = static_cast<std::uint64_t>(sim.integer("seed", 1));
-  w.gravity = sim.vec3("gravity", dims::acceleration, Vec3{0, 0, -9.81});
-  w.local_damping = sim.number("local_damping", 0.0);
-  require(w.local_damping >= 0 && w.local_damping < 1, sim, "local_damping", "must be in [0, 1)", "use e.g. 0.2 or 0");
+  c.seed = static_cast<std::uint64_t>(sim.integer("seed"));
+  w.gravity = sim.vec3("gravity");
+  w.local_damping = sim.number("local_damping");
 
   Section dom = top.sub("domain");
-  w.domain.lo = dom.vec3("min", dims::length);
-  w.domain.hi = dom.vec3("max", dims::length);
+  w.domain.lo = dom.vec3("min");
+  w.domain.hi = dom.vec3("max");
   for (int a = 0; a < 3; ++a)
     require(w.domain.hi[a] > w.domain.lo[a], dom, "max", "must exceed min on every axis", "swap min and max");
   if (dom.has("periodic")) {
@@ -490,15 +638,14 @@ Case parse_case(const std::string& text, const std::string& path) {
   for (double r : w.p.r) rmax = std::max(rmax, r);
   const double tr = w.rayleigh_step();
   if (sim.has("dt")) {
-    w.dt = sim.positive("dt", dims::time);
+    w.dt = sim.quantity("dt", 0.0);
     if (tr > 0 && w.dt > tr) {
       std::ostringstream os;
       os << "time step " << w.dt << " s exceeds the Rayleigh step " << tr << " s of the smallest particle";
       throw sim.error("dt", os.str(), "use dt <= " + std::to_string(0.2 * tr) + " s (20 % of T_R) or dt_fraction = 0.2");
     }
   } else {
-    const double frac = sim.number("dt_fraction", 0.2);
-    require(frac > 0 && frac <= 1, sim, "dt_fraction", "must be in (0, 1]", "use e.g. 0.2");
+    const double frac = sim.number("dt_fraction");
     if (tr <= 0) throw sim.error("dt", "cannot derive dt without particles", "give dt = \"1e-6 s\"");
     w.dt = frac * tr;
   }
@@ -522,26 +669,25 @@ Case parse_case(const std::string& text, const std::string& path) {
   if (sim.has("steps")) {
     c.steps = sim.integer("steps");
   } else {
-    c.steps = static_cast<std::int64_t>(std::llround(sim.positive("duration", dims::time) / (w.dt > 0 ? w.dt : 1)));
+    if (!sim.has("duration")) throw sim.error("duration", "is missing", "give duration = \"0.1 s\" or steps = 1000");
+    c.steps = static_cast<std::int64_t>(std::llround(sim.quantity("duration", 0.0) / (w.dt > 0 ? w.dt : 1)));
   }
-  require(c.steps >= 0, sim, "steps", "must be >= 0", "give a number of steps");
-  w.skin = sim.quantity("skin", dims::length, 0.2 * rmax);
+  w.skin = sim.quantity("skin", 0.2 * rmax);
   require(w.skin > 0 || w.p.size() == 0, sim, "skin", "must be positive", "use e.g. 10 % of the largest diameter");
-  const double check = sim.quantity("stage_check_interval", dims::time, 100 * (w.dt > 0 ? w.dt : 1));
-  require(check > 0, sim, "stage_check_interval", "must be positive", "e.g. \"1e-5 s\" (stage end conditions are checked this often)");
+  const double check = sim.quantity("stage_check_interval", 100 * (w.dt > 0 ? w.dt : 1));
   sim.finish();
 
   read_electric(top, c);
   c.stages.read(top.tables("stages"), w, check);
   if (top.has("rig")) c.rig = make_rig(top.sub("rig"), w, c.electric.enabled);
-  Section out = top.has("output") ? top.sub("output") : Section(nullptr, "output", path, 1);
+  Section out = top.sub("output");
   c.output.directory = out.str("directory", "out/" + c.name);
   const double dtt = w.dt > 0 ? w.dt : 1;
   const double total = c.steps * dtt;
   c.output.series_every = every(out, "series_interval", dtt, total / 200);
   c.output.vtk_every = every(out, "vtk_interval", dtt, total / 20);
   c.output.checkpoint_every = every(out, "checkpoint_interval", dtt, total / 4);
-  c.output.final_csv = out.boolean("final_csv", false);
+  c.output.final_csv = out.boolean("final_csv");
   out.finish();
   top.finish();
   return c;

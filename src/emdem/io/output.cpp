@@ -366,22 +366,40 @@ struct Reader {
   void operator()(T& v) { in.get(v); }
 };
 
-static_assert(std::is_trivially_copyable_v<WallMotion> && std::is_trivially_copyable_v<Domain>,
-              "checkpoints store these as bytes");
+// Field by field, so that no padding byte (whose value is undefined) reaches the file.
+template <class S>
+void domain_state(S& io, Domain& d) {
+  io(d.lo); io(d.hi);
+  for (bool& p : d.periodic) {
+    std::uint8_t b = p;
+    io(b);
+    p = b != 0;
+  }
+}
+static_assert(sizeof(WallMotion) == 168, "a new WallMotion field must be saved here too");
+template <class S>
+void motion_state(S& io, WallMotion& m) {
+  std::uint8_t servo = m.servo;
+  io(m.velocity); io(m.axis_point); io(m.axis); io(m.angular_velocity); io(servo); io(m.servo_direction);
+  io(m.target_force); io(m.target_force_end); io(m.ramp_time); io(m.ramp_start); io(m.gain); io(m.max_speed);
+  io(m.approach_speed);
+  m.servo = servo != 0;
+}
 
 template <class S>
 void state(S& io, Case& c, Stepper& s) {
   World& w = c.world;
   Particles& p = w.p;
-  io(w.step); io(w.time); io(w.dt); io(w.domain);
+  io(w.step); io(w.time); io(w.dt);
+  domain_state(io, w.domain);
   io(p.x); io(p.v); io(p.w); io(p.f); io(p.t); io(p.r); io(p.m); io(p.inv_m); io(p.inv_i); io(p.mat); io(p.id);
   std::uint64_t nw = w.walls.size();
   io(nw);
   if (nw != w.walls.size()) throw Error("checkpoint", "wall count differs from the case", "restart with the same case");
-  for (Wall& wl : w.walls) { io(wl.motion); io(wl.disp); io(wl.angle); io(wl.vel); io(wl.force); io(wl.torque); io(wl.servo_load); }
+  for (Wall& wl : w.walls) { motion_state(io, wl.motion); io(wl.disp); io(wl.angle); io(wl.vel); io(wl.force); io(wl.torque); io(wl.servo_load); }
   io(s.pairs.row); io(s.pairs.j); io(s.pairs.spring); io(s.pairs.hist);
   io(s.wc.row); io(s.wc.wall); io(s.wc.tri); io(s.wc.spring); io(s.wc.hist);
-  io(s.x_ref); io(s.wall_travel);
+  io(s.x_ref); io(s.wall_travel); io(s.displacement_bound());
   Bonds& b = w.bonds;
   io(b.a); io(b.b); io(b.param); io(b.rb); io(b.fn); io(b.mn); io(b.ft); io(b.mt); io(b.broken);
   io(p.cluster);

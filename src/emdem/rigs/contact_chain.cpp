@@ -15,17 +15,24 @@ namespace emdem {
 
 namespace {
 
+const KeyTable kKeys{"rig.contact_chain", "rig", {
+    {"load_wall", KeyKind::String, dims::none, "", "", "the loaded (servo) wall"},
+    {"reaction_wall", KeyKind::String, dims::none, "", "", "the wall on the other end of the chain"},
+    {"wall_contacts", KeyKind::Integer, dims::none, "", "[0, 2]", "contacts of the chain with the electrode walls (eq. 4.15 each)"},
+    {"pair_contacts", KeyKind::Integer, dims::none, "", ">= 0", "particle-particle contacts of the chain (eq. 4.11 each)"},
+}};
+const KeyTableRegistrar kRegistered{kKeys};
+
 class ContactChain final : public Rig {
  public:
-  ContactChain(const Section& s, const World& w) {
+  ContactChain(const Section& rig, const World& w) {
+    const Section s = rig.as(kKeys.name);
     load_ = wall_named(s, "load_wall", w);
     reaction_ = wall_named(s, "reaction_wall", w);
     wall_contacts_ = static_cast<int>(s.integer("wall_contacts"));
     pair_contacts_ = static_cast<int>(s.integer("pair_contacts"));
-    if (wall_contacts_ < 0 || wall_contacts_ > 2)
-      throw s.error("wall_contacts", "must be 0, 1 or 2", "count the chain's contacts with the electrode walls");
-    if (pair_contacts_ < 0 || wall_contacts_ + pair_contacts_ == 0)
-      throw s.error("pair_contacts", "must be >= 0, with at least one contact in the chain", "count the chain's contacts");
+    if (wall_contacts_ + pair_contacts_ == 0)
+      throw s.error("pair_contacts", "the chain has no contacts", "count the chain's contacts");
     if (w.p.size() == 0) throw s.error("type", "the chain has no particles", "add the chain's spheres in [[particles]]");
     mat_ = w.p.mat[0];
     r_ = w.p.r[0];

@@ -12,9 +12,17 @@ namespace emdem {
 
 namespace {
 
+const KeyTable kKeys{"rig.piston_bed", "rig", {
+    {"piston", KeyKind::String, dims::none, "", "", "the piston (a plane wall)"},
+    {"base", KeyKind::String, dims::none, "", "", "the base (a plane wall)"},
+    {"radius", KeyKind::Quantity, dims::length, "", "> 0", "the bore: pressure = load / (pi radius^2)"},
+}};
+const KeyTableRegistrar kRegistered{kKeys};
+
 class PistonBed final : public Rig {
  public:
-  PistonBed(const Section& s, const World& w) {
+  PistonBed(const Section& rig, const World& w) {
+    const Section s = rig.as(kKeys.name);
     auto find = [&](const std::string& key) {
       const int k = wall_named(s, key, w);
       if (w.walls[k].type != WallType::Plane) throw s.error(key, "'" + w.walls[k].name + "' is not a plane", "name a plane wall");
@@ -22,8 +30,7 @@ class PistonBed final : public Rig {
     };
     piston_ = find("piston");
     base_ = find("base");
-    const double radius = s.quantity("radius", dims::length);
-    if (!(radius > 0)) throw s.error("radius", "must be positive", "the bed's (cylinder's) inner radius");
+    const double radius = s.quantity("radius");
     area_ = std::numbers::pi * radius * radius;
     s.finish();
   }

@@ -21,6 +21,16 @@ const Entry kRigs[] = {
     {"piston_bed", make_piston_bed, false},       // thesis 4.4.2.2, 4.6.2: bed under a piston
 };
 
+const std::string kTypes = [] {
+  std::string s;
+  for (const Entry& e : kRigs) s += (s.empty() ? "" : " | ") + std::string(e.type);
+  return s;
+}();
+const KeyTable kKeys{"rig", nullptr, {
+    {"type", KeyKind::Choice, dims::none, "", kTypes.c_str(), "the rig; its other keys are in the table rig.TYPE"},
+}};
+const KeyTableRegistrar kRegistered{kKeys};
+
 }  // namespace
 
 std::vector<std::string> rig_types() {
@@ -30,7 +40,7 @@ std::vector<std::string> rig_types() {
 }
 
 std::shared_ptr<Rig> make_rig(const Section& s, const World& w, bool electric) {
-  const std::string type = s.choice("type", rig_types());
+  const std::string type = s.choice("type");
   for (const Entry& e : kRigs)
     if (type == e.type) {
       if (e.needs_electric && !electric)

@@ -8,6 +8,55 @@
 
 namespace emdem {
 
+namespace {
+
+using K = KeyKind;
+namespace d = dims;
+
+const KeyTable kMotion{"motion", nullptr, {
+    {"type", K::Choice, d::none, "", "fixed | velocity | rotation | servo", "how the wall moves"},
+    {"velocity", K::Vec3, d::velocity, "[0, 0, 0]", "", "velocity, servo: translation"},
+    {"axis_point", K::Vec3, d::length, "=the wall's point", "", "rotation axis point; also the point torques are reported about"},
+    {"axis", K::Direction, d::none, "=the wall's normal or axis", "", "rotation axis (and torque axis)"},
+    {"angular_velocity", K::Quantity, d::angular_velocity, "=0 (required for rotation)", "", "rate about axis, e.g. \"1 deg/s\"; velocity and servo walls may turn too"},
+    {"direction", K::Direction, d::none, "=the wall's normal", "", "servo: direction the wall moves to compress"},
+    {"target_force", K::Quantity, d::force, "", ">= 0", "servo: compressive load to hold (or target_pressure and area)"},
+    {"target_pressure", K::Quantity, d::pressure, "", "", "servo: instead of target_force, with area"},
+    {"area", K::Quantity, d::area, "", "> 0", "servo: the area target_pressure acts on"},
+    {"target_force_end", K::Quantity, d::force, "=target_force", "", "servo: the target ramps linearly to this over ramp_time"},
+    {"ramp_time", K::Quantity, d::time, "0", ">= 0", "servo: length of the ramp"},
+    {"ramp_start", K::Quantity, d::time, "0", ">= 0", "servo: the ramp begins here (in a stage: from the stage's start)"},
+    {"gain", K::Quantity, d::servo_gain, "", "> 0", "servo: wall speed per newton of load error"},
+    {"max_speed", K::Quantity, d::velocity, "", "> 0", "servo: speed limit"},
+    {"approach_speed", K::Quantity, d::velocity, "0", ">= 0", "servo: speed towards the sample while the wall carries no load (0: the proportional law alone)"},
+}};
+const KeyTable kStages{"stages", nullptr, {
+    {"name", K::String, d::none, "=stageN", "", "shown in progress lines"},
+    {"walls", K::Tables, d::none, "", "", "the motions this stage sets: wall and the keys of walls.motion"},
+    {"until", K::Table, d::none, "", "", "the end condition: exactly one of time, force, pressure, displacement, rotation, steady, column"},
+}};
+const KeyTable kStageWalls{"stages.walls", "motion", {
+    {"wall", K::String, d::none, "", "", "the wall's name"},
+}};
+const KeyTable kUntil{"stages.until", nullptr, {
+    {"time", K::Quantity, d::time, "", "> 0", "this long in the stage"},
+    {"wall", K::String, d::none, "", "", "the wall of a force, pressure, displacement, rotation or steady condition"},
+    {"force", K::Quantity, d::force, "", "> 0", "the wall's compressive load reaches this (servo: along its direction; plane: along its normal; else the magnitude)"},
+    {"pressure", K::Quantity, d::pressure, "", "> 0", "the same with force = pressure x area"},
+    {"area", K::Quantity, d::area, "", "> 0", "with pressure"},
+    {"displacement", K::Quantity, d::length, "", "> 0", "the wall has moved this far since the stage began"},
+    {"rotation", K::Quantity, d::none, "", "> 0", "the wall has turned this far since the stage began (\"deg\", \"rad\")"},
+    {"steady", K::Number, d::none, "", "(0, 1)", "over the last window the load's spread stays within steady x its mean (a servo: the mean within steady x the target)"},
+    {"window", K::Quantity, d::time, "", "> 0", "with steady; at least two checks long"},
+    {"column", K::String, d::none, "", "", "a series column (a rig's included) reaching at_least or at_most; checked at series rows"},
+    {"at_least", K::Number, d::none, "", "", "with column: ends when the value rises to this"},
+    {"at_most", K::Number, d::none, "", "", "with column: ends when the value falls to this"},
+}};
+const KeyTableRegistrar kRegistered[] = {KeyTableRegistrar{kMotion}, KeyTableRegistrar{kStages},
+                                         KeyTableRegistrar{kStageWalls}, KeyTableRegistrar{kUntil}};
+
+}  // namespace
+
 int wall_named(const Section& s, const std::string& key, const World& w) {
   const std::string name = s.str(key);
   for (std::size_t k = 0; k < w.walls.size(); ++k)
@@ -17,30 +66,28 @@ int wall_named(const Section& s, const std::string& key, const World& w) {
 
 WallMotion read_wall_motion(const Section& m, const Wall& wall, const Vec3& default_axis) {
   WallMotion mo;
-  const std::string mt = m.choice("type", {"fixed", "velocity", "rotation", "servo"});
-  mo.axis_point = m.vec3("axis_point", dims::length, wall.point);
+  const std::string mt = m.choice("type");
+  mo.axis_point = m.vec3("axis_point", wall.point);
   mo.axis = m.direction("axis", default_axis);
-  if (mt == "velocity" || mt == "servo") mo.velocity = m.vec3("velocity", dims::velocity, Vec3{});
-  if (mt == "rotation") mo.angular_velocity = m.quantity("angular_velocity", dims::angular_velocity);
-  if (mt == "velocity" || mt == "servo") mo.angular_velocity = m.quantity("angular_velocity", dims::angular_velocity, 0.0);
+  if (mt == "velocity" || mt == "servo") mo.velocity = m.vec3("velocity");
+  if (mt == "rotation" && !m.has("angular_velocity"))
+    throw m.error("angular_velocity", "is missing", "a rotation needs angular_velocity, e.g. \"1 deg/s\"");
+  if (mt != "fixed") mo.angular_velocity = m.quantity("angular_velocity", 0.0);
   if (mt == "servo") {
     mo.servo = true;
     mo.servo_direction = m.direction("direction", default_axis);  // planes: along the normal, into the domain
     if (m.has("target_pressure")) {
-      mo.target_force = m.quantity("target_pressure", dims::pressure) * m.positive("area", {{2, 0, 0, 0}});
+      mo.target_force = m.quantity("target_pressure") * m.quantity("area");
+      if (!(mo.target_force >= 0)) throw m.error("target_pressure", "must be >= 0 (a compressive load)", "give a positive pressure");
     } else {
-      mo.target_force = m.quantity("target_force", dims::force);
+      mo.target_force = m.quantity("target_force");
     }
-    if (!(mo.target_force >= 0)) throw m.error("target_force", "must be >= 0 (a compressive load)", "give a positive force");
-    mo.target_force_end = m.quantity("target_force_end", dims::force, mo.target_force);
-    mo.ramp_time = m.quantity("ramp_time", dims::time, 0.0);
-    mo.ramp_start = m.quantity("ramp_start", dims::time, 0.0);
-    if (mo.ramp_time < 0 || mo.ramp_start < 0)
-      throw m.error("ramp_time", "ramp_time and ramp_start must be >= 0", "give times >= 0");
-    mo.gain = m.positive("gain", {{-1, -1, 1, 0}});
-    mo.max_speed = m.positive("max_speed", dims::velocity);
-    mo.approach_speed = m.quantity("approach_speed", dims::velocity, 0.0);
-    if (mo.approach_speed < 0) throw m.error("approach_speed", "must be >= 0", "give a speed, or 0 for none");
+    mo.target_force_end = m.quantity("target_force_end", mo.target_force);
+    mo.ramp_time = m.quantity("ramp_time");
+    mo.ramp_start = m.quantity("ramp_start");
+    mo.gain = m.quantity("gain");
+    mo.max_speed = m.quantity("max_speed");
+    mo.approach_speed = m.quantity("approach_speed");
   }
   m.finish();
   return mo;
@@ -73,7 +120,7 @@ void Stages::read(const std::vector<Section>& tables, const World& w, double che
                     "e.g. until = { wall = \"piston\", force = \"100 N\" } or until = { time = \"1 ms\" }");
     if (u.has("time")) {
       c.kind = EndCondition::Kind::Time;
-      c.value = u.positive("time", dims::time);
+      c.value = u.quantity("time");
     } else if (u.has("column")) {
       c.kind = EndCondition::Kind::Column;
       c.column = u.str("column");
@@ -85,21 +132,20 @@ void Stages::read(const std::vector<Section>& tables, const World& w, double che
       c.wall = wall_named(u, "wall", w);
       if (u.has("force")) {
         c.kind = EndCondition::Kind::Force;
-        c.value = u.positive("force", dims::force);
+        c.value = u.quantity("force");
       } else if (u.has("pressure")) {
         c.kind = EndCondition::Kind::Force;
-        c.value = u.positive("pressure", dims::pressure) * u.positive("area", {{2, 0, 0, 0}});
+        c.value = u.quantity("pressure") * u.quantity("area");
       } else if (u.has("displacement")) {
         c.kind = EndCondition::Kind::Displacement;
-        c.value = u.positive("displacement", dims::length);
+        c.value = u.quantity("displacement");
       } else if (u.has("rotation")) {
         c.kind = EndCondition::Kind::Rotation;
-        c.value = u.positive("rotation", dims::none);
+        c.value = u.quantity("rotation");
       } else {
         c.kind = EndCondition::Kind::Steady;
         c.value = u.number("steady");
-        if (!(c.value > 0 && c.value < 1)) throw u.error("steady", "must be in (0, 1)", "a relative tolerance, e.g. 0.02");
-        c.window = u.positive("window", dims::time);
+        c.window = u.quantity("window");
         if (c.window < 2 * check_every_ * w.dt)
           throw u.error("window", "is shorter than two checks", fmt::format("use a window of at least {:.3g} s", 2 * check_every_ * w.dt));
       }

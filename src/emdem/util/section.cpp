@@ -1,9 +1,61 @@
 #include "emdem/util/section.hpp"
 
+#include <cmath>
+#include <memory>
+#include <regex>
+
 namespace emdem {
 
+namespace {
+
+// "walls[1].motion" -> "walls.motion"; "" -> "case"
+std::string table_name(const std::string& path) {
+  if (path.empty()) return "case";
+  static const std::regex index(R"(\[[0-9]+\])");
+  return std::regex_replace(path, index, "");
+}
+
+const char* kind_word(KeyKind k) {
+  switch (k) {
+    case KeyKind::Quantity: return "quantity";
+    case KeyKind::Number: return "number";
+    case KeyKind::Integer: return "integer";
+    case KeyKind::Bool: return "boolean";
+    case KeyKind::String: return "string";
+    case KeyKind::Choice: return "choice";
+    case KeyKind::Vec3: return "vector";
+    case KeyKind::Direction: return "direction";
+    case KeyKind::Quantities: return "array of quantities";
+    case KeyKind::Strings: return "array of strings";
+    case KeyKind::Vec3s: return "array of vectors";
+    case KeyKind::Table: return "table";
+    case KeyKind::Tables: return "array of tables";
+  }
+  return "?";
+}
+
+std::vector<std::string> words(const std::string& range) {
+  std::vector<std::string> out;
+  std::size_t p = 0;
+  for (;;) {
+    const auto q = range.find(" | ", p);
+    out.push_back(range.substr(p, q == std::string::npos ? std::string::npos : q - p));
+    if (q == std::string::npos) break;
+    p = q + 3;
+  }
+  return out;
+}
+
+}  // namespace
+
 Section::Section(const toml::table* t, std::string path, std::string file, int line)
-    : t_(t), path_(std::move(path)), file_(std::move(file)), line_(line) {}
+    : t_(t), path_(std::move(path)), file_(std::move(file)), line_(line), keys_(find_key_table(table_name(path_))) {}
+
+Section Section::as(const std::string& table) const {
+  Section s = *this;
+  s.keys_ = find_key_table(table);
+  return s;
+}
 
 std::string Section::where(const std::string& key) const {
   int line = line_;
@@ -18,7 +70,21 @@ Error Section::error(const std::string& key, const std::string& what, const std:
   return Error(where(key), what, fix);
 }
 
+const KeyDecl& Section::decl(const std::string& key, KeyKind kind) const {
+  const KeyDecl* d = keys_ ? find_key(*keys_, key) : nullptr;
+  if (!d)
+    throw error(key, "internal: the key is not declared for [" + table_name(path_) + "]",
+                "declare it in the KeyTable of its reader (docs/design-notes.md, case keys)");
+  if (d->kind != kind && !(kind == KeyKind::String && d->kind == KeyKind::Choice))
+    throw error(key, std::string("internal: read as a ") + kind_word(kind) + " but declared a " + kind_word(d->kind),
+                "make the reader and the declaration agree");
+  return *d;
+}
+
 bool Section::has(const std::string& key) const {
+  if (keys_ && !find_key(*keys_, key))
+    throw error(key, "internal: the key is not declared for [" + table_name(path_) + "]",
+                "declare it in the KeyTable of its reader");
   if (t_ && t_->contains(key)) {
     used_.insert(key);
     return true;
@@ -26,14 +92,24 @@ bool Section::has(const std::string& key) const {
   return false;
 }
 
-const toml::node* Section::get(const std::string& key, bool required) const {
-  const toml::node* n = t_ ? t_->get(key) : nullptr;
-  if (!n) {
-    if (required) throw error(key, "is missing", "add " + key + " = ... to [" + (path_.empty() ? "top level" : path_) + "] (see docs/cases.md)");
+const toml::node* Section::node(const KeyDecl& d, bool computed) const {
+  if (const toml::node* n = t_ ? t_->get(d.key) : nullptr) {
+    used_.insert(d.key);
+    return n;
+  }
+  const std::string def = d.def;
+  if (computed) {
+    if (def.empty() || def[0] != '=')
+      throw error(d.key, "internal: a computed default for a key declared without one", "declare def = \"=...\"");
     return nullptr;
   }
-  used_.insert(key);
-  return n;
+  if (def.empty())
+    throw error(d.key, "is missing",
+                "add " + std::string(d.key) + " = ... to [" + (path_.empty() ? "top level" : path_) + "] (see docs/cases.md)");
+  if (def[0] == '=') throw error(d.key, "internal: the reader must compute this default", "pass the computed default");
+  auto tbl = std::make_shared<toml::table>(toml::parse("v = " + def));
+  defaults_.push_back(tbl);
+  return tbl->get("v");
 }
 
 double Section::to_quantity(const toml::node& n, const Dim& dim, const std::string& key) const {
@@ -44,43 +120,84 @@ double Section::to_quantity(const toml::node& n, const Dim& dim, const std::stri
   throw error(key, "must be a number or a quantity string", "write e.g. 0.002 or \"2 mm\" (unit of " + dim.str() + ")");
 }
 
-double Section::quantity(const std::string& key, const Dim& dim, std::optional<double> def) const {
-  const toml::node* n = get(key, !def.has_value());
-  if (!n) return *def;
-  return to_quantity(*n, dim, key);
+double Section::checked(const KeyDecl& d, double v) const {
+  const std::string bad = range_violation(d, v);
+  if (!bad.empty())
+    throw error(d.key, bad, std::string("give a value ") + (d.range[0] == '[' || d.range[0] == '(' ? "in " : "") + d.range);
+  return v;
 }
 
-double Section::number(const std::string& key, std::optional<double> def) const {
-  const toml::node* n = get(key, !def.has_value());
-  if (!n) return *def;
+double Section::quantity(const std::string& key) const {
+  const KeyDecl& d = decl(key, KeyKind::Quantity);
+  return checked(d, to_quantity(*node(d, false), d.dim, key));
+}
+
+double Section::quantity(const std::string& key, double computed) const {
+  const KeyDecl& d = decl(key, KeyKind::Quantity);
+  const toml::node* n = node(d, true);
+  return n ? checked(d, to_quantity(*n, d.dim, key)) : computed;
+}
+
+double Section::number(const std::string& key) const {
+  const KeyDecl& d = decl(key, KeyKind::Number);
+  const toml::node* n = node(d, false);
   if (!n->is_number()) throw error(key, "must be a plain number", "write e.g. 0.5");
-  return *n->value<double>();
+  return checked(d, *n->value<double>());
 }
 
-long long Section::integer(const std::string& key, std::optional<long long> def) const {
-  const toml::node* n = get(key, !def.has_value());
-  if (!n) return *def;
+double Section::number(const std::string& key, double computed) const {
+  const KeyDecl& d = decl(key, KeyKind::Number);
+  const toml::node* n = node(d, true);
+  if (!n) return computed;
+  if (!n->is_number()) throw error(key, "must be a plain number", "write e.g. 0.5");
+  return checked(d, *n->value<double>());
+}
+
+long long Section::integer(const std::string& key) const {
+  const KeyDecl& d = decl(key, KeyKind::Integer);
+  const toml::node* n = node(d, false);
   if (!n->is_integer()) throw error(key, "must be an integer", "write e.g. 1000");
-  return *n->value<long long>();
+  const long long v = *n->value<long long>();
+  checked(d, static_cast<double>(v));
+  return v;
 }
 
-bool Section::boolean(const std::string& key, std::optional<bool> def) const {
-  const toml::node* n = get(key, !def.has_value());
-  if (!n) return *def;
+bool Section::boolean(const std::string& key) const {
+  const KeyDecl& d = decl(key, KeyKind::Bool);
+  const toml::node* n = node(d, false);
   if (!n->is_boolean()) throw error(key, "must be true or false", "write true or false");
   return *n->value<bool>();
 }
 
-std::string Section::str(const std::string& key, std::optional<std::string> def) const {
-  const toml::node* n = get(key, !def.has_value());
-  if (!n) return *def;
+bool Section::boolean(const std::string& key, bool computed) const {
+  const KeyDecl& d = decl(key, KeyKind::Bool);
+  const toml::node* n = node(d, true);
+  if (!n) return computed;
+  if (!n->is_boolean()) throw error(key, "must be true or false", "write true or false");
+  return *n->value<bool>();
+}
+
+std::string Section::str(const std::string& key) const {
+  const KeyDecl& d = decl(key, KeyKind::String);
+  const toml::node* n = node(d, false);
   if (!n->is_string()) throw error(key, "must be a string", "write it in double quotes");
   return *n->value<std::string>();
 }
 
-std::string Section::choice(const std::string& key, const std::vector<std::string>& allowed,
-                            std::optional<std::string> def) const {
-  const std::string v = str(key, def);
+std::string Section::str(const std::string& key, const std::string& computed) const {
+  const KeyDecl& d = decl(key, KeyKind::String);
+  const toml::node* n = node(d, true);
+  if (!n) return computed;
+  if (!n->is_string()) throw error(key, "must be a string", "write it in double quotes");
+  return *n->value<std::string>();
+}
+
+std::string Section::choice(const std::string& key) const {
+  const KeyDecl& d = decl(key, KeyKind::Choice);
+  const toml::node* n = node(d, false);
+  if (!n->is_string()) throw error(key, "must be a string", "write it in double quotes");
+  const std::string v = *n->value<std::string>();
+  const auto allowed = words(d.range);
   for (const auto& a : allowed)
     if (a == v) return v;
   std::string list;
@@ -88,28 +205,52 @@ std::string Section::choice(const std::string& key, const std::vector<std::strin
   throw error(key, "'" + v + "' is not allowed", "use one of " + list);
 }
 
-Vec3 Section::vec3(const std::string& key, const Dim& dim, std::optional<Vec3> def) const {
-  const toml::node* n = get(key, !def.has_value());
-  if (!n) return *def;
+Vec3 Section::to_vec3(const toml::node* n, const KeyDecl& d) const {
   const toml::array* a = n->as_array();
-  if (!a || a->size() != 3) throw error(key, "must be an array of three values", "write e.g. [0, 0, \"-9.81 m/s^2\"]");
+  if (!a || a->size() != 3) throw error(d.key, "must be an array of three values", "write e.g. [0, 0, \"-9.81 m/s^2\"]");
   Vec3 v;
-  for (int k = 0; k < 3; ++k) v[k] = to_quantity(*a->get(k), dim, key);
+  for (int k = 0; k < 3; ++k) v[k] = to_quantity(*a->get(k), d.dim, d.key);
+  if (d.kind == KeyKind::Direction) {
+    if (!(norm(v) > 0)) throw error(d.key, "must not be the zero vector", "give a direction such as [0, 0, 1]");
+    v = normalized(v);
+  }
   return v;
 }
 
-std::vector<double> Section::quantities(const std::string& key, const Dim& dim) const {
-  const toml::node* n = get(key, true);
-  const toml::array* a = n->as_array();
+Vec3 Section::vec3(const std::string& key) const {
+  const KeyDecl& d = decl(key, KeyKind::Vec3);
+  return to_vec3(node(d, false), d);
+}
+
+Vec3 Section::vec3(const std::string& key, const Vec3& computed) const {
+  const KeyDecl& d = decl(key, KeyKind::Vec3);
+  const toml::node* n = node(d, true);
+  return n ? to_vec3(n, d) : computed;
+}
+
+Vec3 Section::direction(const std::string& key) const {
+  const KeyDecl& d = decl(key, KeyKind::Direction);
+  return to_vec3(node(d, false), d);
+}
+
+Vec3 Section::direction(const std::string& key, const Vec3& computed) const {
+  const KeyDecl& d = decl(key, KeyKind::Direction);
+  const toml::node* n = node(d, true);
+  return n ? to_vec3(n, d) : computed;
+}
+
+std::vector<double> Section::quantities(const std::string& key) const {
+  const KeyDecl& d = decl(key, KeyKind::Quantities);
+  const toml::array* a = node(d, false)->as_array();
   if (!a) throw error(key, "must be an array", "write e.g. [\"1 mm\", \"2 mm\"]");
   std::vector<double> out;
-  for (const auto& e : *a) out.push_back(to_quantity(e, dim, key));
+  for (const auto& e : *a) out.push_back(checked(d, to_quantity(e, d.dim, key)));
   return out;
 }
 
 std::vector<std::string> Section::strings(const std::string& key) const {
-  const toml::node* n = get(key, true);
-  const toml::array* a = n->as_array();
+  const KeyDecl& d = decl(key, KeyKind::Strings);
+  const toml::array* a = node(d, false)->as_array();
   if (!a) throw error(key, "must be an array of strings", "write e.g. [\"glass\", \"steel\"]");
   std::vector<std::string> out;
   for (const auto& e : *a) {
@@ -119,32 +260,40 @@ std::vector<std::string> Section::strings(const std::string& key) const {
   return out;
 }
 
-std::vector<Vec3> Section::vec3s(const std::string& key, const Dim& dim) const {
-  const toml::node* n = get(key, true);
-  const toml::array* a = n->as_array();
+std::vector<Vec3> Section::vec3s(const std::string& key) const {
+  const KeyDecl& d = decl(key, KeyKind::Vec3s);
+  const toml::array* a = node(d, false)->as_array();
   if (!a) throw error(key, "must be an array of [x, y, z] triples", "write e.g. [[0, 0, 0.01], [0, 0, 0.02]]");
   std::vector<Vec3> out;
   for (const auto& e : *a) {
     const toml::array* t = e.as_array();
     if (!t || t->size() != 3) throw error(key, "every entry must be [x, y, z]", "write e.g. [[0, 0, 0.01]]");
     Vec3 v;
-    for (int k = 0; k < 3; ++k) v[k] = to_quantity(*t->get(k), dim, key);
+    for (int k = 0; k < 3; ++k) v[k] = to_quantity(*t->get(k), d.dim, key);
     out.push_back(v);
   }
   return out;
 }
 
 Section Section::sub(const std::string& key) const {
-  const toml::node* n = get(key, true);
+  const KeyDecl& d = decl(key, KeyKind::Table);
+  const toml::node* n = t_ ? t_->get(key) : nullptr;
+  if (!n) {
+    if (std::string(d.def) == "{}") return Section(nullptr, path_.empty() ? key : path_ + "." + key, file_, line_);
+    throw error(key, "is missing", "add " + key + " = { ... } or a [" + key + "] section (see docs/cases.md)");
+  }
+  used_.insert(key);
   const toml::table* t = n->as_table();
   if (!t) throw error(key, "must be a table", "write " + key + " = { ... } or a [" + key + "] section");
   return Section(t, path_.empty() ? key : path_ + "." + key, file_, static_cast<int>(n->source().begin.line));
 }
 
 std::vector<Section> Section::tables(const std::string& key) const {
+  decl(key, KeyKind::Tables);
   std::vector<Section> out;
-  const toml::node* n = get(key, false);
+  const toml::node* n = t_ ? t_->get(key) : nullptr;
   if (!n) return out;
+  used_.insert(key);
   const toml::array* a = n->as_array();
   if (!a) throw error(key, "must be an array of tables", "write [[" + key + "]] sections");
   for (std::size_t k = 0; k < a->size(); ++k) {
@@ -163,18 +312,6 @@ void Section::finish() const {
     if (!used_.count(key))
       throw error(key, "unknown key", "remove it or check its spelling against docs/cases.md");
   }
-}
-
-double Section::positive(const std::string& key, const Dim& dim, std::optional<double> def) const {
-  const double v = quantity(key, dim, def);
-  if (!(v > 0)) throw error(key, "must be positive", "give a value > 0");
-  return v;
-}
-
-Vec3 Section::direction(const std::string& key, std::optional<Vec3> def) const {
-  const Vec3 v = vec3(key, dims::none, def);
-  if (!(norm(v) > 0)) throw error(key, "must not be the zero vector", "give a direction such as [0, 0, 1]");
-  return normalized(v);
 }
 
 }  // namespace emdem

@@ -1,6 +1,7 @@
-// Checked access to one TOML table of a case file: every read names its key, every value is
-// validated (type, unit dimension, range), and finish() rejects keys nobody read, so a typo
-// is an error naming the file, line and key rather than a silently ignored setting.
+// Checked access to one TOML table of a case file, through its key declarations
+// (util/keys.hpp): every read names its key; the unit, default and allowed range come from
+// the declaration; finish() rejects keys nobody read, so a typo is an error naming the file,
+// line and key rather than a silently ignored setting.
 #pragma once
 #include <memory>
 #include <optional>
@@ -13,32 +14,40 @@
 #include "emdem/core/error.hpp"
 #include "emdem/core/units.hpp"
 #include "emdem/core/vec3.hpp"
+#include "emdem/util/keys.hpp"
 
 namespace emdem {
 
 class Section {
  public:
+  // `path` is the table's place in the file ("materials[0]", "walls[1].motion"); its keys are
+  // those of the declared table of that name without indices ("materials", "walls.motion").
   Section(const toml::table* t, std::string path, std::string file, int line = 0);
 
   bool has(const std::string& key) const;
-  double quantity(const std::string& key, const Dim& dim, std::optional<double> def = std::nullopt) const;
-  double number(const std::string& key, std::optional<double> def = std::nullopt) const;
-  long long integer(const std::string& key, std::optional<long long> def = std::nullopt) const;
-  bool boolean(const std::string& key, std::optional<bool> def = std::nullopt) const;
-  std::string str(const std::string& key, std::optional<std::string> def = std::nullopt) const;
-  // One of the allowed words.
-  std::string choice(const std::string& key, const std::vector<std::string>& allowed,
-                     std::optional<std::string> def = std::nullopt) const;
-  Vec3 vec3(const std::string& key, const Dim& dim, std::optional<Vec3> def = std::nullopt) const;
-  // A quantity that must be > 0.
-  double positive(const std::string& key, const Dim& dim, std::optional<double> def = std::nullopt) const;
-  // A direction (not the zero vector), normalised.
-  Vec3 direction(const std::string& key, std::optional<Vec3> def = std::nullopt) const;
-  std::vector<double> quantities(const std::string& key, const Dim& dim) const;
+  // Reads with the declared default; the overloads with a value give a default the reader
+  // computes (declared with a default text starting with '=').
+  double quantity(const std::string& key) const;
+  double quantity(const std::string& key, double computed) const;
+  double number(const std::string& key) const;
+  double number(const std::string& key, double computed) const;
+  long long integer(const std::string& key) const;
+  bool boolean(const std::string& key) const;
+  bool boolean(const std::string& key, bool computed) const;
+  std::string str(const std::string& key) const;
+  std::string str(const std::string& key, const std::string& computed) const;
+  std::string choice(const std::string& key) const;
+  Vec3 vec3(const std::string& key) const;
+  Vec3 vec3(const std::string& key, const Vec3& computed) const;
+  Vec3 direction(const std::string& key) const;
+  Vec3 direction(const std::string& key, const Vec3& computed) const;
+  std::vector<double> quantities(const std::string& key) const;
   std::vector<std::string> strings(const std::string& key) const;
-  std::vector<Vec3> vec3s(const std::string& key, const Dim& dim) const;
+  std::vector<Vec3> vec3s(const std::string& key) const;
   Section sub(const std::string& key) const;
   std::vector<Section> tables(const std::string& key) const;
+  // The same table read against another declaration (a rig's keys, chosen by its type).
+  Section as(const std::string& table) const;
 
   // Rejects keys that were never read.
   void finish() const;
@@ -48,12 +57,19 @@ class Section {
   const std::string& file() const { return file_; }
 
  private:
-  const toml::node* get(const std::string& key, bool required) const;
+  const KeyDecl& decl(const std::string& key, KeyKind kind) const;
+  // The key's node, or the declared default's (parsed from its text), or null for a computed
+  // default; a missing required key is an error.
+  const toml::node* node(const KeyDecl& d, bool computed) const;
   double to_quantity(const toml::node& n, const Dim& dim, const std::string& key) const;
+  double checked(const KeyDecl& d, double v) const;
+  Vec3 to_vec3(const toml::node* n, const KeyDecl& d) const;
   const toml::table* t_;
   std::string path_, file_;
   int line_;
+  const KeyTable* keys_ = nullptr;
   mutable std::set<std::string> used_;
+  mutable std::vector<std::shared_ptr<toml::table>> defaults_;  // parsed default texts, kept alive
 };
 
 }  // namespace emdem
