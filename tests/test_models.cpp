@@ -156,6 +156,27 @@ TEST(Hmdt, TwistFollowsEq222UpToTheLimit) {
   EXPECT_NEAR(-d.twist<Hmdt>(1e-9) / 1e-9, kr, 1e-6 * kr);
 }
 
+// A fall of the normal force after a reversal (the unloading branch then reaches past the new
+// slip limit): both partial-slip laws stay finite and within their new limits.
+TEST(Hmdt, NormalForceFallAfterReversalStaysBounded) {
+  Contact c(kMu, kG, kFn, kA, kDt);
+  const double kr = 16.0 / 3.0 * kG * kA * kA * kA, m0 = kMu * kFn * kA;
+  const double dphi = m0 / kr / 2000, dd = kSlip / 2000;
+  // load the couple to 0.5 mu N a (below its cap) and the force to 0.5 mu N, then unload both
+  while (-c.twist<Hmdt>(dphi) < 0.5 * m0) c.slide<Hmdt>(dd);
+  while (-c.twist<Hmdt>(-dphi) > 0.1 * m0) c.slide<Hmdt>(-dd);
+  // N falls to 0.35: the unloading branch's (M' - M) / (2 mu N a) is now past 2/3
+  c.k.fn = 0.35 * kFn;
+  c.k.a = kA * std::cbrt(0.35);
+  const double cap = 3.0 / 16.0 * std::numbers::pi * kMu * c.k.fn * c.k.a;
+  for (int s = 0; s < 4000; ++s) {
+    const double M = c.twist<Hmdt>(-dphi), F = c.slide<Hmdt>(-dd);
+    ASSERT_TRUE(std::isfinite(M) && std::isfinite(F)) << "step " << s;
+    ASSERT_LE(std::fabs(M), cap * (1 + 1e-12)) << "step " << s;
+    ASSERT_LE(std::fabs(F), kMu * c.k.fn * (1 + 1e-12)) << "step " << s;
+  }
+}
+
 namespace {
 
 constexpr double kE = 7e10, kNu = 0.3, kR = 1e-3, kRho = 2500, kLoad = 1.0;
@@ -293,6 +314,8 @@ TEST(ContactModels, HistoryIsThreadIndependentAndRestartsExactly) {
   omp_set_num_threads(saved);
   EXPECT_TRUE(slurp(dir + "/series.csv") == slurp(base + "/hmdt_1/series.csv"));
   EXPECT_TRUE(slurp(dir + "/" + final_name) == slurp(base + "/hmdt_1/" + final_name));
+  // every row finite (a partial-slip law must never yield NaN, whatever f_n does)
+  for (const auto& row : read_series(base + "/hmdt_1/series.csv")) ASSERT_TRUE(std::isfinite(row.at("kinetic_energy_J")));
   // the history is in use: the series differs from the same pour with Hertz-Mindlin
   std::string hm = hmdt_pour();
   hm.replace(hm.find("model = \"hmdt\""), 14, "model = \"hm\"  ");

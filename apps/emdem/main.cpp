@@ -3,7 +3,9 @@
 #include <malloc.h>
 
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -13,6 +15,7 @@
 #include "emdem/io/case.hpp"
 #include "emdem/scenario/pack.hpp"
 #include "emdem/scenario/runner.hpp"
+#include "emdem/util/files.hpp"
 
 int main(int argc, char** argv) {
   // Large blocks (neighbour lists, network buffers) come from the heap and are reused, not
@@ -33,6 +36,10 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "read and validate a case file without running it");
   std::string check_file;
   check->add_option("case", check_file, "case file (TOML)")->required();
+
+  auto* keyscmd = app.add_subcommand("keys", "print every case-file key (unit, default, range, doc), or refresh docs/cases.md");
+  std::string keys_update;
+  keyscmd->add_option("--update", keys_update, "rewrite the generated key tables of this file (docs/cases.md)");
 
   auto* netcmd = app.add_subcommand("network", "solve the resistor network of a case's initial state or of a checkpoint");
   std::string net_input, net_export;
@@ -84,6 +91,20 @@ int main(int argc, char** argv) {
       if (!c.stages.empty())
         fmt::print("{} stages, end conditions checked every {} steps\n", c.stages.size(), c.stages.check_every());
       if (c.rig) fmt::print("rig columns: {}\n", fmt::join(c.rig->columns(), ", "));
+      return 0;
+    }
+    if (*keyscmd) {
+      if (keys_update.empty()) {
+        fmt::print("{}", emdem::case_keys_markdown());
+        return 0;
+      }
+      std::ifstream f(keys_update);
+      if (!f) throw emdem::Error(keys_update, "cannot open", "give the path of docs/cases.md");
+      std::stringstream ss;
+      ss << f.rdbuf();
+      const std::string fresh = emdem::refresh_case_keys(ss.str());
+      if (fresh != ss.str()) emdem::atomic_write(keys_update, fresh);
+      fmt::print("{}: key tables {}\n", keys_update, fresh != ss.str() ? "refreshed" : "already fresh");
       return 0;
     }
     if (*netcmd) return emdem::network_command(net_input, net_export, net_solver, net_repeat);

@@ -44,7 +44,7 @@ const KeyTable kCase{"case", nullptr, {
     {"output", K::Table, d::none, "{}", "", "output intervals and folder"},
 }};
 const KeyTable kSimulation{"simulation", nullptr, {
-    {"name", K::String, d::none, "=file stem", "", "names the default output folder out/<name>"},
+    {"name", K::String, d::none, "=file stem", "", "names the default output folder out/NAME"},
     {"duration", K::Quantity, d::time, "=(or steps)", "> 0", "simulated time"},
     {"steps", K::Integer, d::none, "=(or duration)", ">= 0", "number of time steps (instead of duration)"},
     {"dt", K::Quantity, d::time, "=dt_fraction x T_R", "> 0", "time step; refused above the Rayleigh step T_R (eq. 2.3) of the smallest particle or the stability limit of the stiffest bond"},
@@ -188,7 +188,7 @@ const KeyTable kParticleSets{"electric.particle_sets", nullptr, {
     {"region", K::Table, d::none, "", "", "the particles whose centres lie in it"},
 }};
 const KeyTable kOutput{"output", nullptr, {
-    {"directory", K::String, d::none, "=out/<name>", "", "overridden by --out"},
+    {"directory", K::String, d::none, "=out/NAME", "", "overridden by --out"},
     {"series_interval", K::Quantity, d::time, "=duration / 200", ">= 0", "rows of series.csv"},
     {"vtk_interval", K::Quantity, d::time, "=duration / 20", ">= 0", "VTK snapshots (0: none)"},
     {"checkpoint_interval", K::Quantity, d::time, "=duration / 4", ">= 0", "checkpoints (0: only the final one)"},
@@ -691,6 +691,23 @@ Case parse_case(const std::string& text, const std::string& path) {
   out.finish();
   top.finish();
   return c;
+}
+
+std::string refresh_case_keys(const std::string& text) {
+  std::vector<std::string> missing;
+  const std::string out = update_key_blocks(text, &missing);
+  if (!missing.empty()) {
+    std::string list;
+    for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+    throw Error("docs/cases.md", "has no key block for " + list, "add <!-- keys:NAME --> <!-- /keys:NAME --> where it belongs");
+  }
+  return out;
+}
+
+std::string case_keys_markdown() {
+  std::string s;
+  for (const KeyTable* t : key_tables()) s += fmt::format("## {}\n\n{}\n", t->name, keys_markdown(*t));
+  return s;
 }
 
 Case load_case(const std::string& path) {

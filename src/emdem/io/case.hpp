@@ -12,7 +12,7 @@
 namespace emdem {
 
 struct OutputSettings {
-  std::string directory;             // default out/<name>
+  std::string directory;             // default out/NAME
   std::int64_t series_every = 0;     // steps between series rows
   std::int64_t vtk_every = 0;        // 0 = no snapshots
   std::int64_t checkpoint_every = 0; // 0 = only at the end
@@ -35,6 +35,12 @@ struct Case {
 // Reads and validates a case file and builds its world (a restart rebuilds it from the text
 // stored in the checkpoint, then overwrites the state).
 Case load_case(const std::string& path);
+
+// `text` (docs/cases.md) with its generated key tables made fresh from the declarations of
+// every case-file table; an error names a declared table that has no block in it.
+std::string refresh_case_keys(const std::string& text);
+// Every declared table of a case file as Markdown (`emdem keys`).
+std::string case_keys_markdown();
 Case parse_case(const std::string& text, const std::string& path);
 
 }  // namespace emdem

@@ -22,8 +22,12 @@ struct Hmdt {
       return;
     }
     const double trial = -twist_stiffness(p, k) * k.spin * k.dt;
-    twist = md_step(h[10], h[11], h[12], h[13], trial, m0, twist_limit(p, k),
-                    [](double x) { return 1.0 / (2.0 / std::sqrt(1.0 - 1.5 * x) - 1.0); });
+    // the ratio stays at or below the cap's, 3 pi / 16: beyond it the moment slides (and the
+    // series of 2.22 has no real value past 2/3), which a fall of f_n after a reversal can ask for
+    twist = md_step(h[10], h[11], h[12], h[13], trial, m0, twist_limit(p, k), [](double x) {
+      const double y = std::min(x, 3.0 / 16.0 * std::numbers::pi);
+      return 1.0 / (2.0 / std::sqrt(1.0 - 1.5 * y) - 1.0);
+    });
     h[10] = twist;
   }
 };
