@@ -5,6 +5,8 @@
 # energy) as a Markdown table; also writes it to bench/last_run.md.
 # REPEAT=k (default 1): every code runs each configuration k times and its fastest run counts
 # (the same for all codes; this VM's speed moves from minute to minute).
+# BASELINE=path/to/another/emdem: that binary runs too, in the same run, and the table gets its
+# rows and the ratio of this build to it (to check that a change keeps the speed).
 # Usage: bench/peers.sh [static|pour|all]   (default all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,9 +18,10 @@ N=20160
 tmp=$(mktemp -d)
 mpi="mpirun --allow-run-as-root --oversubscribe -np"
 
-emdem_run() {  # case threads -> "rate contacts ke"
-  local out="$tmp/emdem_$1_$2"
-  build/emdem run "bench/cases/$1.toml" --threads "$2" --quiet --out "$out" > "$out.log"
+emdem_run() {  # case threads [binary] -> "rate contacts ke"
+  local bin=${3:-build/emdem}
+  local out="$tmp/emdem_$1_$2_$(basename "$bin")"
+  "$bin" run "bench/cases/$1.toml" --threads "$2" --quiet --out "$out" > "$out.log"
   local secs steps
   steps=$(sed -n 's/^done: \([0-9]*\) steps in \([0-9.]*\) s.*/\1/p' "$out.log")
   secs=$(sed -n 's/^done: \([0-9]*\) steps in \([0-9.]*\) s.*/\2/p' "$out.log")
@@ -58,6 +61,10 @@ bench_problem() {  # name case data steps
   local name=$1 kase=$2 data=$3 steps=$4
   for w in 1 2; do
     read -r er ec ek < <(best_of emdem_run "$kase" "$w")
+    if [ -n "${BASELINE:-}" ]; then
+      read -r br bc bk < <(best_of emdem_run "$kase" "$w" "$BASELINE")
+      echo "| $name | emdem baseline ($BASELINE) | $w threads | $br | this build / baseline $(awk -v a="$er" -v b="$br" 'BEGIN{printf "%.3f", a/b}') | $bc | $bk |" >> "$report"
+    fi
     read -r lr lc lk < <(best_of peer_run liggghts liggghts "$data" "$steps" "$w")
     read -r ar ac ak < <(best_of peer_run lmp lammps "$data" "$steps" "$w")
     {

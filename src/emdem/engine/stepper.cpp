@@ -73,8 +73,11 @@ void Stepper::find_models() {
 }
 
 double* Stepper::wall_hist(std::size_t k) { return wc.hist.empty() ? nullptr : &wc.hist[k * kHistory]; }
-void Stepper::clear_wall_hist(std::size_t k) {
+void Stepper::clear_wall_contact(std::size_t k) {
+  wc.spring[k] = Vec3{};
   if (!wc.hist.empty()) std::fill_n(wc.hist.begin() + k * kHistory, kHistory, 0.0);
+  wc.force[k] = Vec3{};
+  wc.fn[k] = 0;
 }
 
 void Stepper::compute_extent() {
@@ -256,10 +259,7 @@ void Stepper::wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t) {
         f += wc.force[k];
         t += tf;
       } else {
-        wc.spring[k] = Vec3{};
-        clear_wall_hist(k);
-        wc.force[k] = Vec3{};
-        wc.fn[k] = 0;
+        clear_wall_contact(k);
       }
       ++k;
       continue;
@@ -299,10 +299,7 @@ void Stepper::wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t) {
         f += wc.force[q];
         t += tf;
       } else {
-        wc.spring[q] = Vec3{};
-        clear_wall_hist(q);
-        wc.force[q] = Vec3{};
-        wc.fn[q] = 0;
+        clear_wall_contact(q);
       }
     }
     k = g_end;

@@ -80,9 +80,9 @@ class Stepper {
   void compute_extent();
   void find_models();  // models_: the contact-model rows the pair table uses
   std::uint32_t models_ = 0;
-  // a wall contact's history (null without extended models), and clearing it
+  // a wall contact's history (null without extended models); a candidate that does not touch
   double* wall_hist(std::size_t k);
-  void clear_wall_hist(std::size_t k);
+  void clear_wall_contact(std::size_t k);
   template <bool Periodic>
   void extended_models(const PairInputs& in, PairOutputs& out, std::size_t b0, std::size_t b1, bool compact);
   void build_chunks();  // chunk ranges (equal work) and the cross-chunk pair lists
