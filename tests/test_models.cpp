@@ -12,6 +12,7 @@
 
 #include <omp.h>
 
+#include "emdem/engine/neighbor_list.hpp"
 #include "emdem/model/registry.hpp"
 #include "emdem/scenario/runner.hpp"
 #include "helpers_sim.hpp"
@@ -27,7 +28,7 @@ namespace {
 struct Contact {
   PairParams p;
   ContactKinematics k;
-  double h[kHistory] = {};
+  double h[kMaxHistory] = {};
   Contact(double mu, double g_star, double fn, double a, double dt) {
     p.friction = mu;
     p.g_star = g_star;
@@ -325,4 +326,29 @@ TEST(ContactModels, HistoryIsThreadIndependentAndRestartsExactly) {
   opt.threads = 1;
   run_case(c, opt);
   EXPECT_TRUE(slurp(base + "/hm_pour/series.csv") != slurp(base + "/hmdt_1/series.csv"));
+}
+
+// A rebuild that swaps a pair's ends (new slot order) negates the plane vectors of its model
+// history, as it negates the spring, and keeps the rest (moments about n, branches).
+TEST(ContactModels, HistoryFollowsSwappedEnds) {
+  auto list = [](std::vector<double> hist) {
+    PairList l;
+    l.row = {0, 1, 1};
+    l.j = {1};
+    l.spring = {Vec3{1, 2, 3}};
+    l.history_width = 3;
+    l.hist = std::move(hist);
+    l.fill_first(2);
+    return l;
+  };
+  const PairList old = list({1, 2, 5});
+  for (const bool swap : {true, false}) {
+    PairList now = list({0, 0, 0});
+    now.spring = {Vec3{}};
+    const std::vector<std::uint32_t> perm = swap ? std::vector<std::uint32_t>{1, 0} : std::vector<std::uint32_t>{0, 1};
+    transfer_history(old, perm, 2, now, [](std::uint32_t, std::uint32_t) { return 2; });
+    const double s = swap ? -1 : 1;
+    EXPECT_EQ(now.spring[0], (Vec3{s, 2 * s, 3 * s}));
+    EXPECT_EQ(now.hist, (std::vector<double>{s, 2 * s, 5}));
+  }
 }

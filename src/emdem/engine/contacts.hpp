@@ -16,7 +16,7 @@ struct WallContacts {
   std::vector<std::uint16_t> wall;
   std::vector<std::int32_t> tri;   // triangle for meshes, -1 otherwise
   std::vector<Vec3> spring;
-  std::vector<double> hist;        // kHistory per entry for contact models beyond "hm", else empty
+  std::vector<double> hist;        // Stepper's history width per entry for models beyond "hm", else empty
   // results of the last force evaluation, per entry
   std::vector<Vec3> force;         // on the particle
   std::vector<Vec3> point;         // contact point (world)

@@ -1,6 +1,5 @@
 #include "emdem/engine/neighbor_list.hpp"
 
-#include "emdem/model/contact_history.hpp"
 
 #include <omp.h>
 
@@ -191,7 +190,7 @@ void build_pairs(const CellGrid& grid, const Particles& p, const Domain& d, doub
 }
 
 void transfer_history(const PairList& old, const std::vector<std::uint32_t>& perm, std::size_t old_n,
-                      PairList& now) {
+                      PairList& now, const std::function<int(std::uint32_t, std::uint32_t)>& vectors) {
   if (old.j.empty()) return;
   const std::size_t n = now.row.size() - 1;
   if (old.row.size() != old_n + 1) return;
@@ -207,10 +206,11 @@ void transfer_history(const PairList& old, const std::vector<std::uint32_t>& per
         const std::size_t ko = it - old.j.begin();
         const Vec3 s = old.spring[ko];
         now.spring[k] = oa < ob ? s : -s;
-        if (!now.hist.empty() && !old.hist.empty()) {
+        const int hw = now.history_width;
+        if (hw > 0 && old.history_width == hw) {
           const double sign = oa < ob ? 1.0 : -1.0;
-          for (int h = 0; h < kHistory; ++h)
-            now.hist[k * kHistory + h] = old.hist[ko * kHistory + h] * (h < kHistoryVectors ? sign : 1.0);
+          const int nv = sign < 0 && vectors ? vectors(a, now.j[k]) : 0;
+          for (int h = 0; h < hw; ++h) now.hist[k * hw + h] = old.hist[ko * hw + h] * (h < nv ? sign : 1.0);
         }
       }
     }

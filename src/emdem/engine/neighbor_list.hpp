@@ -4,6 +4,7 @@
 // atomics. Tangential history lives in the list and is carried across rebuilds.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "emdem/core/particles.hpp"
@@ -15,7 +16,8 @@ struct PairList {
   std::vector<std::uint32_t> row{0};  // size n+1: pairs of i are [row[i], row[i+1])
   std::vector<std::uint32_t> j;       // partner slot, j > i
   std::vector<Vec3> spring;           // tangential displacement of i relative to j
-  std::vector<double> hist;           // kHistory per pair for contact models beyond "hm", else empty
+  std::vector<double> hist;           // history_width per pair for contact models beyond "hm", else empty
+  int history_width = 0;
   std::vector<std::uint32_t> i;       // first slot of each pair (derived from row)
   std::size_t size() const { return j.size(); }
   void fill_first(std::size_t n);  // fills i from row
@@ -57,7 +59,8 @@ void build_pairs(const CellGrid& grid, const Particles& p, const Domain& d, doub
 // Copies tangential springs (and the models' history, when both lists have it) from `old`
 // (built on old slots) into `now`, where old slot of new slot k is perm[k]. A pair found with
 // its ends swapped gets the negated spring and history vectors.
+// vectors(a, b): how many leading history doubles of the pair of new slots (a, b) are plane vectors.
 void transfer_history(const PairList& old, const std::vector<std::uint32_t>& perm, std::size_t old_n,
-                      PairList& now);
+                      PairList& now, const std::function<int(std::uint32_t, std::uint32_t)>& vectors = {});
 
 }  // namespace emdem

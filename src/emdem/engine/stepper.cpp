@@ -10,6 +10,7 @@
 #endif
 
 #include "emdem/model/hertz_mindlin.hpp"
+#include "emdem/core/error.hpp"
 #include "emdem/core/intrinsics.hpp"
 #include "emdem/engine/pair_kernel.hpp"
 #include "emdem/model/registry.hpp"
@@ -66,16 +67,24 @@ void Stepper::reset_pair_results() {
 
 void Stepper::find_models() {
   models_ = 0;
+  hist_w_ = 0;
   const MaterialTable& mt = w_.materials;
+  const auto history = contact_model_history(), vectors = contact_model_vectors();
+  hist_vectors_.assign(mt.size() * mt.size(), 0);
   for (int a = 0; a < mt.size(); ++a)
     for (int b = 0; b < mt.size(); ++b)
-      if (mt.pair_defined(a, b)) models_ |= 1u << mt.pair(a, b).model;
+      if (mt.pair_defined(a, b)) {
+        const int m = mt.pair(a, b).model;
+        models_ |= 1u << m;
+        hist_w_ = std::max(hist_w_, history[m]);
+        hist_vectors_[a * mt.size() + b] = static_cast<std::uint8_t>(vectors[m]);
+      }
 }
 
-double* Stepper::wall_hist(std::size_t k) { return wc.hist.empty() ? nullptr : &wc.hist[k * kHistory]; }
+double* Stepper::wall_hist(std::size_t k) { return wc.hist.empty() ? nullptr : &wc.hist[k * hist_w_]; }
 void Stepper::clear_wall_contact(std::size_t k) {
   wc.spring[k] = Vec3{};
-  if (!wc.hist.empty()) std::fill_n(wc.hist.begin() + k * kHistory, kHistory, 0.0);
+  if (!wc.hist.empty()) std::fill_n(wc.hist.begin() + k * hist_w_, hist_w_, 0.0);
   wc.force[k] = Vec3{};
   wc.fn[k] = 0;
 }
@@ -122,8 +131,12 @@ void Stepper::rebuild() {
   PairList old = std::move(pairs);
   pairs = PairList{};
   build_pairs(grid_, p, w_.domain, w_.skin, pairs);
-  if (w_.materials.any_extended()) pairs.hist.assign(pairs.size() * kHistory, 0.0);
-  transfer_history(old, perm, old_n, pairs);
+  pairs.history_width = hist_w_;
+  pairs.hist.assign(pairs.size() * hist_w_, 0.0);
+  const int nm = w_.materials.size();
+  transfer_history(old, perm, old_n, pairs, [&](std::uint32_t a, std::uint32_t b) {
+    return hist_vectors_[p.mat[a] * nm + p.mat[b]];
+  });
   build_wall_contacts(perm, old_n);
 
   if (w_.bonds.size()) bond_index.build(w_.bonds, p);
@@ -137,6 +150,11 @@ void Stepper::rebuild() {
 
 void Stepper::restore_derived() {
   find_models();
+  pairs.history_width = hist_w_;
+  if (pairs.hist.size() != pairs.size() * static_cast<std::size_t>(hist_w_) ||
+      wc.hist.size() != wc.size() * static_cast<std::size_t>(hist_w_))
+    throw Error("checkpoint", "its contact history does not fit the case's contact models",
+                "restart with the case (and build) that wrote the checkpoint");
   pairs.fill_first(w_.p.size());
   if (w_.bonds.size()) bond_index.build(w_.bonds, w_.p);
   build_chunks();
@@ -186,8 +204,8 @@ void Stepper::build_wall_contacts(const std::vector<std::uint32_t>& perm, std::s
   now.wall.resize(m);
   now.tri.resize(m);
   now.spring.assign(m, Vec3{});
-  const bool hist = w_.materials.any_extended();
-  if (hist) now.hist.assign(m * kHistory, 0.0);
+  const bool hist = hist_w_ > 0;
+  now.hist.assign(m * hist_w_, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = now.row[i];
     for (const Entry& e : rows[i]) {
@@ -204,8 +222,8 @@ void Stepper::build_wall_contacts(const std::vector<std::uint32_t>& perm, std::s
         for (std::uint32_t q = wc.row[o]; q < wc.row[o + 1]; ++q)
           if (wc.wall[q] == now.wall[k] && wc.tri[q] == now.tri[k]) {
             now.spring[k] = wc.spring[q];
-            if (hist && !wc.hist.empty())
-              std::copy_n(wc.hist.begin() + q * kHistory, kHistory, now.hist.begin() + k * kHistory);
+            if (hist && wc.hist.size() == wc.wall.size() * hist_w_)
+              std::copy_n(wc.hist.begin() + q * hist_w_, hist_w_, now.hist.begin() + k * hist_w_);
             break;
           }
     }
@@ -315,7 +333,7 @@ namespace {
 // kernel runs over the selected pairs only.
 template <bool Periodic>
 std::size_t select_near(const Vec3* __restrict x, const double* __restrict r, const std::uint32_t* __restrict pi,
-                            const std::uint32_t* __restrict pj, Vec3* __restrict spring, double* __restrict hist,
+                            const std::uint32_t* __restrict pj, Vec3* __restrict spring, double* __restrict hist, int hist_w,
                             const std::uint32_t* __restrict cross_slot, CrossSide* __restrict cross_side,
                             double* __restrict fn_out,
                             std::uint32_t* __restrict touching, std::uint32_t* __restrict ti,
@@ -334,7 +352,7 @@ std::size_t select_near(const Vec3* __restrict x, const double* __restrict r, co
     c += t;
     if (!t) {
       spring[k] = Vec3{};
-      if (hist) std::fill_n(hist + k * kHistory, kHistory, 0.0);
+      if (hist) std::fill_n(hist + k * hist_w, hist_w, 0.0);
       fn_out[k] = 0;
       if (j >= p1) cross_side[cross_slot[k]] = CrossSide{};
     }
@@ -385,7 +403,7 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
     if (spring_live_[c]) put_back_springs(c);
     spring_live_[c] = 0;
     chunk_selected_[c] = select_near<Periodic>(p.x.data(), p.r.data(), pi, pj, pairs.spring.data(),
-                                                   pairs.hist.empty() ? nullptr : pairs.hist.data(),
+                                                   pairs.hist.empty() ? nullptr : pairs.hist.data(), hist_w_,
                                                    cross_slot_.data(), cross_side_.data(), pfn.data(), touching_.data(),
                                                    touching_i_.data(), touching_j_.data(), w_.domain, k0, k1, p1,
                                                    select_margin());
@@ -485,7 +503,7 @@ void Stepper::extended_models(const PairInputs& in, PairOutputs& out, std::size_
       Vec3 f{out.a[O::FX][o], out.a[O::FY][o], out.a[O::FZ][o]};
       Vec3 ti{out.a[O::TIX][o], out.a[O::TIY][o], out.a[O::TIZ][o]};
       Vec3 tj{out.a[O::TJX][o], out.a[O::TJY][o], out.a[O::TJZ][o]};
-      extend_contact<M>(pp, g, out.a[O::FN][o], w_.dt, &pairs.hist[k * kHistory], f, ti, tj);
+      extend_contact<M>(pp, g, out.a[O::FN][o], w_.dt, &pairs.hist[k * hist_w_], f, ti, tj);
       out.a[O::FX][o] = f.x; out.a[O::FY][o] = f.y; out.a[O::FZ][o] = f.z;
       out.a[O::TIX][o] = ti.x; out.a[O::TIY][o] = ti.y; out.a[O::TIZ][o] = ti.z;
       out.a[O::TJX][o] = tj.x; out.a[O::TJY][o] = tj.y; out.a[O::TJZ][o] = tj.z;

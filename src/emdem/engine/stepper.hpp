@@ -78,8 +78,10 @@ class Stepper {
   void build_wall_contacts(const std::vector<std::uint32_t>& perm, std::size_t old_n);
   void wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t);
   void compute_extent();
-  void find_models();  // models_: the contact-model rows the pair table uses
+  void find_models();  // the contact-model rows the pair table uses, the history they keep
   std::uint32_t models_ = 0;
+  int hist_w_ = 0;                          // history doubles per contact: the largest of the models'
+  std::vector<std::uint8_t> hist_vectors_;  // per pair type, how many of them are plane vectors
   // a wall contact's history (null without extended models); a candidate that does not touch
   double* wall_hist(std::size_t k);
   void clear_wall_contact(std::size_t k);

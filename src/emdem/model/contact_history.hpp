@@ -1,12 +1,13 @@
 // What the contact models beyond Hertz-Mindlin read and keep per contact.
 //
-// Every extended model keeps kHistory doubles per contact, in one layout:
-//   [0, 3)  tangential elastic force on i          [9]   tangential branch (0 virgin, 1 unload, 2 reload)
-//   [3, 6)  its last reversal point (F')           [10]  twisting moment on i about n
-//   [6, 9)  the reversal point before it (F'')     [11]  its last reversal point (M'), [12] the one before (M'')
-//                                                  [13]  twisting branch
-// The first kHistoryVectors doubles are vectors in the contact plane and change sign when the
-// pair's ends are swapped; moments about n (from j to i) and branches do not.
+// Each model declares how many doubles of history it keeps per contact (`history`) and how
+// many of the first ones are vectors in the contact plane (`vectors`), which change sign when
+// the pair's ends are swapped (moments about n, from j to i, and branch numbers do not). A run
+// stores the largest `history` of the models it uses for every contact. The layouts:
+//   hmd:  [0, 3) tangential elastic force on i, [3, 6) its last reversal point F', [6, 9) the
+//         one before F'', [9] its branch (0 first loading, 1 unloading, 2 reloading)
+//   hmt:  [0] twisting moment on i about n
+//   hmdt: hmd's ten, then [10] twisting moment, [11] M', [12] M'', [13] its branch
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -15,8 +16,7 @@
 
 namespace emdem {
 
-constexpr int kHistory = 14;
-constexpr int kHistoryVectors = 9;
+constexpr int kMaxHistory = 14;  // the largest `history` of the registry's models
 
 // One contact seen from i, as the Hertz-Mindlin stage left it.
 struct ContactKinematics {

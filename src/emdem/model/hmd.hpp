@@ -33,6 +33,7 @@ inline Vec3 partial_slip_force(const PairParams& p, const ContactKinematics& k, 
 
 struct Hmd {
   static constexpr const char* name = "hmd";
+  static constexpr int history = 10, vectors = 9;
   static constexpr const char* doc = "Hertz-Mindlin-Deresiewicz: partial slip with load-reversal memory (eqs. 2.14, 2.16-2.18)";
   static void apply(const PairParams& p, const ContactKinematics& k, double* h, Vec3& ft, double& twist) {
     ft = partial_slip_force(p, k, h);

@@ -12,6 +12,7 @@ namespace emdem {
 
 struct Hmdt {
   static constexpr const char* name = "hmdt";
+  static constexpr int history = 14, vectors = 9;
   static constexpr const char* doc = "HMD with a twisting couple with partial slip (eqs. 2.21-2.25)";
   static void apply(const PairParams& p, const ContactKinematics& k, double* h, Vec3& ft, double& twist) {
     ft = partial_slip_force(p, k, h);

@@ -20,12 +20,13 @@ inline double twist_stiffness(const PairParams& p, const ContactKinematics& k) {
 
 struct Hmt {
   static constexpr const char* name = "hmt";
+  static constexpr int history = 1, vectors = 0;
   static constexpr const char* doc = "Hertz-Mindlin with a twisting couple, no partial slip (eqs. 2.25, 2.26)";
   static void apply(const PairParams& p, const ContactKinematics& k, double* h, Vec3& ft, double& twist) {
     (void)ft;
     const double cap = twist_limit(p, k);
-    const double m = std::clamp(h[10] - twist_stiffness(p, k) * k.spin * k.dt, -cap, cap);
-    h[10] = m;
+    const double m = std::clamp(h[0] - twist_stiffness(p, k) * k.spin * k.dt, -cap, cap);
+    h[0] = m;
     twist = m;
   }
 };

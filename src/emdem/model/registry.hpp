@@ -18,6 +18,7 @@ namespace emdem {
 
 struct Hm {
   static constexpr const char* name = "hm";
+  static constexpr int history = 0, vectors = 0;
   static constexpr const char* doc = "Hertz-Mindlin no slip (eqs. 2.11, 2.19), EDEM's default";
 };
 
@@ -28,6 +29,17 @@ constexpr int kContactModels = std::tuple_size_v<ContactModels>;
 inline std::array<const char*, kContactModels> contact_model_names() {
   return []<std::size_t... I>(std::index_sequence<I...>) {
     return std::array<const char*, kContactModels>{std::tuple_element_t<I, ContactModels>::name...};
+  }(std::make_index_sequence<kContactModels>{});
+}
+// History doubles per contact, and how many of them are plane vectors, by row.
+inline std::array<int, kContactModels> contact_model_history() {
+  return []<std::size_t... I>(std::index_sequence<I...>) {
+    return std::array<int, kContactModels>{std::tuple_element_t<I, ContactModels>::history...};
+  }(std::make_index_sequence<kContactModels>{});
+}
+inline std::array<int, kContactModels> contact_model_vectors() {
+  return []<std::size_t... I>(std::index_sequence<I...>) {
+    return std::array<int, kContactModels>{std::tuple_element_t<I, ContactModels>::vectors...};
   }(std::make_index_sequence<kContactModels>{});
 }
 inline std::array<const char*, kContactModels> contact_model_docs() {
@@ -52,7 +64,7 @@ template <class M>
 inline void extend_contact(const PairParams& p, const ContactGeom& g, double fn, double dt, double* h, Vec3& force,
                            Vec3& ti, Vec3& tj) {
   if (!(fn > 0)) {
-    std::fill_n(h, kHistory, 0.0);
+    std::fill_n(h, M::history, 0.0);
     return;
   }
   ContactKinematics k;
