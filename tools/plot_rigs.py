@@ -15,6 +15,8 @@ import os
 import re
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import docs_blocks  # noqa: E402
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -26,19 +28,7 @@ os.makedirs(DOCS, exist_ok=True)
 
 
 def generated(name, text):
-    """Replaces the block between <!-- generated:name --> and <!-- /generated:name --> in rigs.md."""
-    if not os.path.exists(MD):
-        print(text)
-        return
-    md = open(MD).read()
-    begin, end = f"<!-- generated:{name} -->", f"<!-- /generated:{name} -->"
-    if begin not in md or end not in md:
-        sys.exit(f"{MD} has no {begin} ... {end} block")
-    a, b = md.index(begin) + len(begin), md.index(end)
-    md = md[:a] + "\n" + text.rstrip() + "\n" + md[b:]
-    tmp = MD + ".tmp"
-    open(tmp, "w").write(md)
-    os.replace(tmp, MD)
+    docs_blocks.generated(MD, name, text)
 
 
 def rows(case):
