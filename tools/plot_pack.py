@@ -2,12 +2,15 @@
 """Runs emdem pack on the shipped Voro-Pack examples and draws docs/pack/*.png:
 convergence.png (gamma, eq. 3.5, per Lloyd step; thesis Fig. 3.15b), fsd.png (target against
 produced fragment size distribution with R^2; thesis Fig. 3.17) and cluster.png (the STL grain's
-fragments; thesis Fig. 3.16d). Usage: /usr/bin/python3 tools/plot_pack.py [build/emdem]"""
+fragments; thesis Fig. 3.16d), and the results table between docs/pack.md's
+<!-- generated:pack --> markers. Usage: /usr/bin/python3 tools/plot_pack.py [build/emdem]"""
 import csv
 import os
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import docs_blocks  # noqa: E402
 import matplotlib
 
 matplotlib.use("Agg")
@@ -49,6 +52,9 @@ def main():
         res[name] = dict(label=label, r2=r2, rmse=rmse, n=n, fsd=read(os.path.join(OUT, name + "_fsd.csv")),
                          conv=read(os.path.join(OUT, name + "_convergence.csv")), cluster=read(out))
         print(f"{name}: {n} fragments, R^2 = {r2:.4f}, RMSE = {rmse:.2f} %")
+    docs_blocks.generated(os.path.join(ROOT, "docs", "pack.md"), "pack",
+                          "| shape | fragments | R^2 | RMSE (%) |\n|---|---|---|---|\n" +
+                          "\n".join(f"| {r['label']} | {r['n']} | {r['r2']:.4f} | {r['rmse']:.2f} |" for r in res.values()))
 
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     for name, style in (("sphere", "-"), ("sphere_plain", "--")):
