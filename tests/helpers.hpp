@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "emdem/io/case.hpp"
+#include "emdem/util/files.hpp"
 #include "emdem/engine/stepper.hpp"
 
 namespace emdem::test {
@@ -29,6 +30,13 @@ inline std::string temp_file(const std::string& name, const std::string& content
   const auto p = dir / name;
   std::ofstream(p) << content;
   return p.string();
+}
+
+// A file's bytes ("" when it cannot be read).
+inline std::string slurp(const std::string& path) {
+  std::string s;
+  read_file(path, s);
+  return s;
 }
 
 // series.csv as rows of values by column name.

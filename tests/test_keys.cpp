@@ -14,12 +14,6 @@ using namespace emdem;
 
 namespace {
 
-std::string read_file(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 // A minimal valid case, so that every table's reader (and its declarations) is linked in.
 const char* kTiny = R"(
@@ -41,7 +35,7 @@ density = 2500
 TEST(Keys, DocsCasesMdIsFresh) {
   test::make_case(kTiny, "keys_tiny.toml");
   const std::string path = std::string(EMDEM_SOURCE_DIR) + "/docs/cases.md";
-  const std::string text = read_file(path);
+  const std::string text = test::slurp(path);
   ASSERT_FALSE(text.empty());
   const std::string fresh = refresh_case_keys(text);
   EXPECT_TRUE(fresh == text) << "docs/cases.md's key tables are stale: run build/emdem keys --update docs/cases.md";

@@ -271,12 +271,6 @@ std::string hmdt_pour() {
          "[output]\nseries_interval = \"1 ms\"\nvtk_interval = 0\ncheckpoint_interval = \"10 ms\"\n";
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 }  // namespace
 
@@ -300,8 +294,8 @@ TEST(ContactModels, HistoryIsThreadIndependentAndRestartsExactly) {
   std::sort(cks.begin(), cks.end());
   ASSERT_GE(cks.size(), 3u);
   const std::string final_name = cks.back().filename().string();
-  EXPECT_TRUE(slurp(base + "/hmdt_1/series.csv") == slurp(base + "/hmdt_2/series.csv"));
-  EXPECT_TRUE(slurp(base + "/hmdt_1/" + final_name) == slurp(base + "/hmdt_2/" + final_name));
+  EXPECT_TRUE(test::slurp(base + "/hmdt_1/series.csv") == test::slurp(base + "/hmdt_2/series.csv"));
+  EXPECT_TRUE(test::slurp(base + "/hmdt_1/" + final_name) == test::slurp(base + "/hmdt_2/" + final_name));
   // from the first mid-run checkpoint, with two threads
   const std::string dir = base + "/hmdt_restart";
   fs::remove_all(dir);
@@ -313,8 +307,8 @@ TEST(ContactModels, HistoryIsThreadIndependentAndRestartsExactly) {
   opt.threads = 2;
   restart_run(cks[0].string(), opt);
   omp_set_num_threads(saved);
-  EXPECT_TRUE(slurp(dir + "/series.csv") == slurp(base + "/hmdt_1/series.csv"));
-  EXPECT_TRUE(slurp(dir + "/" + final_name) == slurp(base + "/hmdt_1/" + final_name));
+  EXPECT_TRUE(test::slurp(dir + "/series.csv") == test::slurp(base + "/hmdt_1/series.csv"));
+  EXPECT_TRUE(test::slurp(dir + "/" + final_name) == test::slurp(base + "/hmdt_1/" + final_name));
   // every row finite (a partial-slip law must never yield NaN, whatever f_n does)
   for (const auto& row : read_series(base + "/hmdt_1/series.csv")) ASSERT_TRUE(std::isfinite(row.at("kinetic_energy_J")));
   // the history is in use: the series differs from the same pour with Hertz-Mindlin
@@ -325,7 +319,7 @@ TEST(ContactModels, HistoryIsThreadIndependentAndRestartsExactly) {
   opt.out_dir = base + "/hm_pour";
   opt.threads = 1;
   run_case(c, opt);
-  EXPECT_TRUE(slurp(base + "/hm_pour/series.csv") != slurp(base + "/hmdt_1/series.csv"));
+  EXPECT_TRUE(test::slurp(base + "/hm_pour/series.csv") != test::slurp(base + "/hmdt_1/series.csv"));
 }
 
 // A rebuild that swaps a pair's ends (new slot order) negates the plane vectors of its model

@@ -87,12 +87,6 @@ vtk_interval = 0
 checkpoint_interval = "0.5 ms"
 )";
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 struct StagedRun {
   RunSummary sum;
@@ -172,8 +166,8 @@ TEST(Stages, RestartInsideAStageIsBitIdentical) {
     opt.progress = false;
     opt.threads = 1;
     restart_run(cks[k].string(), opt);
-    EXPECT_TRUE(slurp(dir + "/series.csv") == slurp(base + "/stages_ref/series.csv")) << "from " << cks[k];
-    EXPECT_TRUE(slurp(dir + "/" + last.filename().string()) == slurp(last.string())) << "from " << cks[k];
+    EXPECT_TRUE(test::slurp(dir + "/series.csv") == test::slurp(base + "/stages_ref/series.csv")) << "from " << cks[k];
+    EXPECT_TRUE(test::slurp(dir + "/" + last.filename().string()) == test::slurp(last.string())) << "from " << cks[k];
   }
 }
 
@@ -204,3 +198,4 @@ TEST(Stages, BadStagesAreErrorsNamingTheKey) {
   e = error_of(with("velocity = [0, 0, \"0.1 m/s\"] }", "velocity = [0, 0, \"0.1 m/s\"], speed = 1 }"));
   EXPECT_NE(e.find("stages[3].walls[0].speed"), std::string::npos) << e;
 }
+

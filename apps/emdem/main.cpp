@@ -3,9 +3,7 @@
 #include <malloc.h>
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -98,13 +96,11 @@ int main(int argc, char** argv) {
         fmt::print("{}", emdem::case_keys_markdown());
         return 0;
       }
-      std::ifstream f(keys_update);
-      if (!f) throw emdem::Error(keys_update, "cannot open", "give the path of docs/cases.md");
-      std::stringstream ss;
-      ss << f.rdbuf();
-      const std::string fresh = emdem::refresh_case_keys(ss.str());
-      if (fresh != ss.str()) emdem::atomic_write(keys_update, fresh);
-      fmt::print("{}: key tables {}\n", keys_update, fresh != ss.str() ? "refreshed" : "already fresh");
+      std::string text;
+      if (!emdem::read_file(keys_update, text)) throw emdem::Error(keys_update, "cannot open", "give the path of docs/cases.md");
+      const std::string fresh = emdem::refresh_case_keys(text);
+      if (fresh != text) emdem::atomic_write(keys_update, fresh);
+      fmt::print("{}: key tables {}\n", keys_update, fresh != text ? "refreshed" : "already fresh");
       return 0;
     }
     if (*netcmd) return emdem::network_command(net_input, net_export, net_solver, net_repeat);

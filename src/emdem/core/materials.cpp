@@ -41,7 +41,6 @@ double tsuji_beta(double e) {
 void MaterialTable::finalize() {
   const int n = size();
   any_rolling_ = false;
-  any_extended_ = false;
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b) {
       PairParams& p = pairs_[a * n + b];
@@ -58,7 +57,6 @@ void MaterialTable::finalize() {
       p.damp = 1.8257418583505538 * p.beta;  // 2 sqrt(5/6) beta
       p.st_over_sn_sqrt = std::sqrt(4 * p.g_star / p.e_star);
       any_rolling_ = any_rolling_ || p.rolling != RollingModel::None;
-      any_extended_ = any_extended_ || p.model != 0;
     }
 }
 

@@ -44,14 +44,11 @@ class MaterialTable {
   // Computes the derived constants of every defined pair. Call after all materials and pairs.
   void finalize();
   bool any_rolling() const { return any_rolling_; }
-  // Whether any defined pair uses a contact model other than "hm" (model != 0).
-  bool any_extended() const { return any_extended_; }
 
  private:
   std::vector<Material> mats_;
   std::vector<PairParams> pairs_;
   bool any_rolling_ = false;
-  bool any_extended_ = false;
 };
 
 double tsuji_beta(double restitution);

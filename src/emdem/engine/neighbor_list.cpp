@@ -1,6 +1,5 @@
 #include "emdem/engine/neighbor_list.hpp"
 
-
 #include <omp.h>
 
 #include <algorithm>

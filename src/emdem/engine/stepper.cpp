@@ -69,15 +69,14 @@ void Stepper::find_models() {
   models_ = 0;
   hist_w_ = 0;
   const MaterialTable& mt = w_.materials;
-  const auto history = contact_model_history(), vectors = contact_model_vectors();
   hist_vectors_.assign(mt.size() * mt.size(), 0);
   for (int a = 0; a < mt.size(); ++a)
     for (int b = 0; b < mt.size(); ++b)
       if (mt.pair_defined(a, b)) {
         const int m = mt.pair(a, b).model;
         models_ |= 1u << m;
-        hist_w_ = std::max(hist_w_, history[m]);
-        hist_vectors_[a * mt.size() + b] = static_cast<std::uint8_t>(vectors[m]);
+        hist_w_ = std::max(hist_w_, kContactModelInfo[m].history);
+        hist_vectors_[a * mt.size() + b] = static_cast<std::uint8_t>(kContactModelInfo[m].vectors);
       }
 }
 
@@ -426,7 +425,7 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
     spring_live_[c] = 1;
   }
   const bool rolling = mt.any_rolling();
-  const bool extended = mt.any_extended();
+  const bool extended = models_ > 1;  // a row other than Hertz-Mindlin's (bit 0)
   const PairSource src{p.x.data(), p.v.data(), p.w.data(), p.r.data(), p.m.data(), p.mat.data(), mt.size(), pi, pj};
   PairInputs in;
   PairOutputs out;

@@ -14,6 +14,7 @@
 #include "emdem/pack/cluster.hpp"
 #include "emdem/core/rng.hpp"
 #include "emdem/geometry/insertion.hpp"
+#include "emdem/util/files.hpp"
 #include "emdem/util/particle_files.hpp"
 #include "emdem/util/section.hpp"
 #include "emdem/model/registry.hpp"
@@ -73,7 +74,13 @@ const KeyTable kMaterials{"materials", nullptr, {
 }};
 const std::string kModelNames = [] {
   std::string s;
-  for (const char* m : contact_model_names()) s += (s.empty() ? "" : " | ") + std::string(m);
+  for (const ContactModelInfo& m : kContactModelInfo) s += (s.empty() ? "" : " | ") + std::string(m.name);
+  return s;
+}();
+const std::string kModelDoc = [] {
+  std::string s = "contact model of the pair (docs/theory.md):";
+  for (const ContactModelInfo& m : kContactModelInfo) s += std::string(" ") + m.name + ", " + m.doc + ";";
+  s.back() = '.';
   return s;
 }();
 const KeyTable kInteractions{"interactions", nullptr, {
@@ -82,7 +89,7 @@ const KeyTable kInteractions{"interactions", nullptr, {
     {"friction", K::Number, d::none, "", ">= 0", "sliding friction mu"},
     {"rolling_friction", K::Number, d::none, "0", ">= 0", "rolling friction mu_r (constant directional torque)"},
     {"rolling_model", K::Choice, d::none, "\"edem\"", "edem | relative", "\"edem\": each sphere's own angular velocity (EDEM); \"relative\": the relative one (LIGGGHTS cdt)"},
-    {"model", K::Choice, d::none, "\"hm\"", kModelNames.c_str(), "contact model of the pair (thesis 2.2.2, docs/theory.md): hm no slip (2.19); hmd partial slip with load-reversal memory (2.14-2.18); hmt a twisting couple (2.25, 2.26); hmdt both with partial slip (2.21-2.25)"},
+    {"model", K::Choice, d::none, "\"hm\"", kModelNames.c_str(), kModelDoc.c_str()},
 }};
 const KeyTable kParticles{"particles", nullptr, {
     {"source", K::Choice, d::none, "", "insert | csv | lammps | list", "where the spheres come from"},
@@ -254,9 +261,10 @@ void read_materials(const Section& top, World& w) {
     const std::string rm = s.choice("rolling_model");
     p.rolling = p.rolling_friction > 0 ? (rm == "edem" ? RollingModel::CdtOwn : RollingModel::CdtRelative)
                                        : RollingModel::None;
-    const auto models = contact_model_names();
     const std::string model = s.choice("model");
-    p.model = static_cast<int>(std::find(models.begin(), models.end(), model) - models.begin());
+    p.model = static_cast<int>(std::find_if(kContactModelInfo.begin(), kContactModelInfo.end(),
+                                            [&](const ContactModelInfo& m) { return model == m.name; }) -
+                               kContactModelInfo.begin());
     s.finish();
     w.materials.set_pair(a, b, p);
   }
@@ -711,11 +719,9 @@ std::string case_keys_markdown() {
 }
 
 Case load_case(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw Error(path, "cannot open case file", "check the path");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse_case(ss.str(), path);
+  std::string text;
+  if (!read_file(path, text)) throw Error(path, "cannot open case file", "check the path");
+  return parse_case(text, path);
 }
 
 }  // namespace emdem

@@ -8,7 +8,6 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
-#include <type_traits>
 #include <unordered_map>
 
 #include <fmt/format.h>
@@ -60,8 +59,8 @@ void SeriesWriter::open(bool resume, std::int64_t up_to_step) {
   atomic_write(path_, content);
 }
 
-std::map<std::string, double> SeriesWriter::write(const World& w, const Stepper& s, const NetworkResult* net, int stage,
-                                                  const std::vector<double>& rig_values) {
+void SeriesWriter::write(const World& w, const Stepper& s, const NetworkResult* net, int stage,
+                         const std::vector<double>& rig_values, std::map<std::string, double>* named) {
   const std::size_t pc = s.pair_contacts(), wcn = s.wall_contacts();
   std::string row = fmt::format("{:.9e},{},{:.9e},{:.9e},{},{},{},{}", w.time, w.step, s.kinetic_energy(),
                                 s.translational_energy(), pc + wcn, pc,
@@ -82,15 +81,14 @@ std::map<std::string, double> SeriesWriter::write(const World& w, const Stepper&
   }
   if (stages_) row += fmt::format(",{}", stage);
   for (double v : rig_values) row += fmt::format(",{:.12e}", v);
-  const std::vector<std::string> fields = split_fields(row);
-  if (fields.size() != names_.size())
-    throw Error(path_, fmt::format("a series row has {} values for {} columns", fields.size(), names_.size()),
-                "report this: a rig gave the wrong number of values");
-  std::map<std::string, double> named;
-  for (std::size_t k = 0; k < fields.size(); ++k) named[names_[k]] = std::strtod(fields[k].c_str(), nullptr);
+  if (named) {
+    const std::vector<std::string> fields = split_fields(row);
+    named->clear();
+    for (std::size_t k = 0; k < fields.size() && k < names_.size(); ++k)
+      (*named)[names_[k]] = std::strtod(fields[k].c_str(), nullptr);
+  }
   row += "\n";
   append_row(path_, row);
-  return named;
 }
 
 // ------------------------------------------------------------------------------------- VTK
@@ -341,11 +339,9 @@ struct In {
 };
 
 In load(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error(path, "cannot open checkpoint", "give a checkpoint_*.bin file from an output directory");
   In in;
   in.path = path;
-  in.buf.assign((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (!read_file(path, in.buf)) throw Error(path, "cannot open checkpoint", "give a checkpoint_*.bin file from an output directory");
   if (in.buf.size() < 8 || std::memcmp(in.buf.data(), kMagic, 8) != 0)
     throw Error(path, "not an emdem checkpoint of this version", "give a checkpoint_*.bin written by this build of emdem run");
   in.pos = 8;

@@ -27,9 +27,10 @@ class SeriesWriter {
                const std::vector<std::string>& rig_columns = {});
   // Starts a new file, or (restart) keeps the rows up to and including `up_to_step`.
   void open(bool resume, std::int64_t up_to_step);
-  // Appends a row; returns its values by column name (what stage conditions read).
-  std::map<std::string, double> write(const World& w, const Stepper& s, const NetworkResult* net = nullptr,
-                                      int stage = 0, const std::vector<double>& rig_values = {});
+  // Appends a row; with `named`, also gives its values by column name (what stage conditions
+  // on a column read, as written).
+  void write(const World& w, const Stepper& s, const NetworkResult* net = nullptr, int stage = 0,
+             const std::vector<double>& rig_values = {}, std::map<std::string, double>* named = nullptr);
   const std::string& path() const { return path_; }
 
  private:

@@ -16,7 +16,6 @@
 
 namespace emdem {
 
-constexpr int kMaxHistory = 14;  // the largest `history` of the registry's models
 
 // One contact seen from i, as the Hertz-Mindlin stage left it.
 struct ContactKinematics {

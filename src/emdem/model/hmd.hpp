@@ -11,12 +11,15 @@
 
 namespace emdem {
 
+// History of the partial-slip tangential law: the force, its two reversal points, the branch.
+constexpr int kPartialSlipHistory = 10;
+
 // The tangential force of a partial-slip contact on i (elastic from the history, plus damping,
-// limited at mu f_n), advancing the history h[0..9] by one step.
+// limited at mu f_n), advancing the history h[0, kPartialSlipHistory) by one step.
 inline Vec3 partial_slip_force(const PairParams& p, const ContactKinematics& k, double* h) {
   const double limit = p.friction * k.fn;
   if (!(limit > 0)) {
-    std::fill(h, h + 10, 0.0);
+    std::fill(h, h + kPartialSlipHistory, 0.0);
     return Vec3{};
   }
   Vec3 f = in_plane(load_vec(h), k.n), r1 = in_plane(load_vec(h + 3), k.n), r2 = in_plane(load_vec(h + 6), k.n);
@@ -33,7 +36,7 @@ inline Vec3 partial_slip_force(const PairParams& p, const ContactKinematics& k, 
 
 struct Hmd {
   static constexpr const char* name = "hmd";
-  static constexpr int history = 10, vectors = 9;
+  static constexpr int history = kPartialSlipHistory, vectors = 9;
   static constexpr const char* doc = "Hertz-Mindlin-Deresiewicz: partial slip with load-reversal memory (eqs. 2.14, 2.16-2.18)";
   static void apply(const PairParams& p, const ContactKinematics& k, double* h, Vec3& ft, double& twist) {
     ft = partial_slip_force(p, k, h);

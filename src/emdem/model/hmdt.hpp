@@ -12,24 +12,25 @@ namespace emdem {
 
 struct Hmdt {
   static constexpr const char* name = "hmdt";
-  static constexpr int history = 14, vectors = 9;
+  static constexpr int history = kPartialSlipHistory + 4, vectors = 9;
   static constexpr const char* doc = "HMD with a twisting couple with partial slip (eqs. 2.21-2.25)";
   static void apply(const PairParams& p, const ContactKinematics& k, double* h, Vec3& ft, double& twist) {
     ft = partial_slip_force(p, k, h);
     const double m0 = p.friction * k.fn * k.a;  // the scale mu f_n a of eqs. 2.22-2.24
     if (!(m0 > 0)) {
-      std::fill(h + 10, h + 14, 0.0);
+      std::fill(h + kPartialSlipHistory, h + history, 0.0);
       twist = 0;
       return;
     }
     const double trial = -twist_stiffness(p, k) * k.spin * k.dt;
     // the ratio stays at or below the cap's, 3 pi / 16: beyond it the moment slides (and the
     // series of 2.22 has no real value past 2/3), which a fall of f_n after a reversal can ask for
-    twist = md_step(h[10], h[11], h[12], h[13], trial, m0, twist_limit(p, k), [](double x) {
+    double* t = h + kPartialSlipHistory;  // moment, its two reversal points, the branch
+    twist = md_step(t[0], t[1], t[2], t[3], trial, m0, twist_limit(p, k), [](double x) {
       const double y = std::min(x, 3.0 / 16.0 * std::numbers::pi);
       return 1.0 / (2.0 / std::sqrt(1.0 - 1.5 * y) - 1.0);
     });
-    h[10] = twist;
+    t[0] = twist;
   }
 };
 

@@ -25,28 +25,28 @@ struct Hm {
 using ContactModels = std::tuple<Hm, Hmd, Hmt, Hmdt>;
 constexpr int kContactModels = std::tuple_size_v<ContactModels>;
 
-// Names and one-line docs by row.
-inline std::array<const char*, kContactModels> contact_model_names() {
-  return []<std::size_t... I>(std::index_sequence<I...>) {
-    return std::array<const char*, kContactModels>{std::tuple_element_t<I, ContactModels>::name...};
-  }(std::make_index_sequence<kContactModels>{});
-}
-// History doubles per contact, and how many of them are plane vectors, by row.
-inline std::array<int, kContactModels> contact_model_history() {
-  return []<std::size_t... I>(std::index_sequence<I...>) {
-    return std::array<int, kContactModels>{std::tuple_element_t<I, ContactModels>::history...};
-  }(std::make_index_sequence<kContactModels>{});
-}
-inline std::array<int, kContactModels> contact_model_vectors() {
-  return []<std::size_t... I>(std::index_sequence<I...>) {
-    return std::array<int, kContactModels>{std::tuple_element_t<I, ContactModels>::vectors...};
-  }(std::make_index_sequence<kContactModels>{});
-}
-inline std::array<const char*, kContactModels> contact_model_docs() {
-  return []<std::size_t... I>(std::index_sequence<I...>) {
-    return std::array<const char*, kContactModels>{std::tuple_element_t<I, ContactModels>::doc...};
-  }(std::make_index_sequence<kContactModels>{});
-}
+// What the rest of the code needs to know of each row.
+struct ContactModelInfo {
+  const char* name;
+  const char* doc;
+  int history;  // doubles of history per contact
+  int vectors;  // how many of them are plane vectors (negated when a pair's ends swap)
+};
+
+inline constexpr std::array<ContactModelInfo, kContactModels> kContactModelInfo =
+    []<std::size_t... I>(std::index_sequence<I...>) {
+      return std::array<ContactModelInfo, kContactModels>{
+          ContactModelInfo{std::tuple_element_t<I, ContactModels>::name, std::tuple_element_t<I, ContactModels>::doc,
+                           std::tuple_element_t<I, ContactModels>::history,
+                           std::tuple_element_t<I, ContactModels>::vectors}...};
+    }(std::make_index_sequence<kContactModels>{});
+
+// The largest history of any row: the most a run stores per contact.
+inline constexpr int kMaxHistory = [] {
+  int m = 0;
+  for (const ContactModelInfo& i : kContactModelInfo) m = i.history > m ? i.history : m;
+  return m;
+}();
 
 // Calls f.template operator()<Model>(row) for every row but Hertz-Mindlin's.
 template <class F>

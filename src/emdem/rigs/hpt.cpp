@@ -33,14 +33,8 @@ class Hpt final : public Rig {
  public:
   Hpt(const Section& rig, const World& w) {
     const Section s = rig.as(kKeys.name);
-    auto plane = [&](const std::string& key) {
-      const int k = wall_named(s, key, w);
-      if (w.walls[k].type != WallType::Plane && w.walls[k].type != WallType::Annulus)
-        throw s.error(key, "'" + w.walls[k].name + "' is neither a plane nor an annulus", "name the specimen's face");
-      return k;
-    };
-    wheel_ = plane("wheel");
-    rail_ = plane("rail");
+    wheel_ = wall_named(s, "wheel", w, {WallType::Plane, WallType::Annulus});
+    rail_ = wall_named(s, "rail", w, {WallType::Plane, WallType::Annulus});
     centre_ = s.vec3("center", w.walls[rail_].point);
     axis_ = s.direction("axis", w.walls[rail_].normal);
     r_in_ = s.quantity("inner_radius");

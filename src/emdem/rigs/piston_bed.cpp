@@ -23,13 +23,8 @@ class PistonBed final : public Rig {
  public:
   PistonBed(const Section& rig, const World& w) {
     const Section s = rig.as(kKeys.name);
-    auto find = [&](const std::string& key) {
-      const int k = wall_named(s, key, w);
-      if (w.walls[k].type != WallType::Plane) throw s.error(key, "'" + w.walls[k].name + "' is not a plane", "name a plane wall");
-      return k;
-    };
-    piston_ = find("piston");
-    base_ = find("base");
+    piston_ = wall_named(s, "piston", w, {WallType::Plane});
+    base_ = wall_named(s, "base", w, {WallType::Plane});
     const double radius = s.quantity("radius");
     area_ = std::numbers::pi * radius * radius;
     s.finish();

@@ -35,12 +35,6 @@ const KeyTableRegistrar kRegistered{kKeys};
 
 }  // namespace
 
-std::vector<std::string> rig_types() {
-  std::vector<std::string> out;
-  for (const Entry& e : kRigs) out.emplace_back(e.type);
-  return out;
-}
-
 std::shared_ptr<Rig> make_rig(const Section& s, const World& w, bool electric) {
   const std::string type = s.choice("type");
   for (const Entry& e : kRigs)

@@ -26,7 +26,7 @@ class Rig {
   virtual ~Rig() = default;
   // Column names, each with its unit (e.g. "closed_form_ohm").
   virtual std::vector<std::string> columns() const = 0;
-  // One value per column.
+  // One value per column (checked by the runner).
   virtual std::vector<double> values(const Probe& p) = 0;
   // State carried by checkpoints (rigs whose values depend on the past).
   virtual std::string save() const { return {}; }
@@ -35,7 +35,5 @@ class Rig {
 
 // The rig named by the section's `type`; reads and checks the rest of the section.
 std::shared_ptr<Rig> make_rig(const Section& s, const World& w, bool electric);
-// Rig types known to make_rig, for messages and docs.
-std::vector<std::string> rig_types();
 
 }  // namespace emdem

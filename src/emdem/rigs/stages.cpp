@@ -57,10 +57,14 @@ const KeyTableRegistrar kRegistered[] = {KeyTableRegistrar{kMotion}, KeyTableReg
 
 }  // namespace
 
-int wall_named(const Section& s, const std::string& key, const World& w) {
+int wall_named(const Section& s, const std::string& key, const World& w, std::initializer_list<WallType> types) {
   const std::string name = s.str(key);
   for (std::size_t k = 0; k < w.walls.size(); ++k)
-    if (w.walls[k].name == name) return static_cast<int>(k);
+    if (w.walls[k].name == name) {
+      if (types.size() && std::find(types.begin(), types.end(), w.walls[k].type) == types.end())
+        throw s.error(key, "'" + name + "' is not a flat face of the right kind", "name a plane wall (or an annulus where allowed)");
+      return static_cast<int>(k);
+    }
   throw s.error(key, "names no wall ('" + name + "')", "name one of the [[walls]] entries");
 }
 

@@ -6,6 +6,7 @@
 // same steps.
 #pragma once
 #include <cstdint>
+#include <initializer_list>
 #include <map>
 #include <string>
 #include <vector>
@@ -73,8 +74,9 @@ class Stages {
   std::vector<Sample> samples_;  // Steady: the loads over the window
 };
 
-// The index of the wall the key names, or an error naming the key.
-int wall_named(const Section& s, const std::string& key, const World& w);
+// The index of the wall the key names, or an error naming the key; with `types`, the wall must
+// be of one of them.
+int wall_named(const Section& s, const std::string& key, const World& w, std::initializer_list<WallType> types = {});
 
 // The compressive load of a wall: along its servo direction for a servo, else the magnitude
 // of the force the particles exert on it.

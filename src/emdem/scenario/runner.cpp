@@ -59,11 +59,15 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
     if (due) net = network.solve(w, s.contacts());
   };
   const NetworkResult* netp = c.electric.enabled ? &net : nullptr;
-  // a series row, with the rig's columns; returns the row by column name
+  // a series row, with the rig's columns (and by column name, for the stages' conditions)
+  const std::size_t rig_columns = c.rig ? c.rig->columns().size() : 0;
+  std::map<std::string, double> named;
   auto write_row = [&]() {
     std::vector<double> rig;
     if (c.rig) rig = c.rig->values({w, s.contacts(), netp && net.solved ? netp : nullptr});
-    return series.write(w, s, netp, c.stages.current(), rig);
+    if (rig.size() != rig_columns)
+      throw Error("rig", fmt::format("gave {} values for its {} columns", rig.size(), rig_columns), "report this bug");
+    series.write(w, s, netp, c.stages.current(), rig, c.stages.empty() ? nullptr : &named);
   };
   VtkWriter vtk(dir);
   series.open(resumed, w.step);
@@ -103,14 +107,13 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
     const bool row = st % c.output.series_every == 0 || st == c.steps;
     const bool snap = c.output.vtk_every > 0 && (st % c.output.vtk_every == 0 || st == c.steps);
     solve_if(row || snap);
-    std::map<std::string, double> named;
-    if (row) named = write_row();
+    if (row) write_row();
     if (check && c.stages.check(w, row ? &named : nullptr)) {
       if (c.stages.finished()) {  // the last row and snapshot of the run
         if (!row) write_row();
         if (!snap && c.output.vtk_every > 0) vtk.write(w, st, netp);
       }
-      if (opt.progress) std::fprintf(stderr, "%sstage '%s' from t = %.6g s\n", "", c.stages.name().c_str(), w.time);
+      if (opt.progress) std::fprintf(stderr, "stage '%s' from t = %.6g s\n", c.stages.name().c_str(), w.time);
     } else if (snap) {
       vtk.write(w, st, netp);
     }

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -27,6 +28,13 @@ void atomic_write(const std::string& path, const std::function<void(std::ostream
 
 void atomic_write(const std::string& path, const std::string& content) {
   atomic_write(path, [&](std::ostream& f) { f.write(content.data(), static_cast<std::streamsize>(content.size())); });
+}
+
+bool read_file(const std::string& path, std::string& out) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return false;
+  out.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  return true;
 }
 
 void append_row(const std::string& path, const std::string& row) {

@@ -11,6 +11,8 @@ namespace emdem {
 void atomic_write(const std::string& path, const std::string& content);
 // Same, with the content written by `fill` into the temporary file (no copy in memory).
 void atomic_write(const std::string& path, const std::function<void(std::ostream&)>& fill);
+// The whole file (bytes as they are) into `out`; false when it cannot be opened.
+bool read_file(const std::string& path, std::string& out);
 // Appends one row with a single write(), so the file holds the row whole or not at all.
 void append_row(const std::string& path, const std::string& row);
 
