@@ -199,3 +199,26 @@ TEST(Stages, BadStagesAreErrorsNamingTheKey) {
   EXPECT_NE(e.find("stages[3].walls[0].speed"), std::string::npos) << e;
 }
 
+// A snapshot due at the step a stage ends is written like any other (every row has one here).
+TEST(Stages, SnapshotsAtStageEnds) {
+  std::string c = kCase;
+  c.replace(c.find("vtk_interval = 0"), 16, "vtk_interval = \"20 us\"");
+  Case cs = test::make_case(c, "stages_vtk.toml");
+  const std::string dir = (fs::temp_directory_path() / "emdem_tests" / "stages_vtk").string();
+  fs::remove_all(dir);
+  RunOptions opt;
+  opt.out_dir = dir;
+  opt.progress = false;
+  opt.threads = 1;
+  run_case(cs, opt);
+  const auto rows = test::read_series(dir + "/series.csv");
+  ASSERT_GT(rows.size(), 20u);
+  int ends = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    char name[64];
+    std::snprintf(name, sizeof name, "/particles_%09lld.vtp", static_cast<long long>(rows[k].at("step")));
+    EXPECT_TRUE(fs::exists(dir + name)) << name;
+    if (k + 1 < rows.size() && rows[k + 1].at("stage") != rows[k].at("stage")) ++ends;
+  }
+  EXPECT_EQ(ends, 3);
+}

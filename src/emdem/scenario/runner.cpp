@@ -108,14 +108,13 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
     const bool snap = c.output.vtk_every > 0 && (st % c.output.vtk_every == 0 || st == c.steps);
     solve_if(row || snap);
     if (row) write_row();
+    if (snap) vtk.write(w, st, netp);
     if (check && c.stages.check(w, row ? &named : nullptr)) {
       if (c.stages.finished()) {  // the last row and snapshot of the run
         if (!row) write_row();
         if (!snap && c.output.vtk_every > 0) vtk.write(w, st, netp);
       }
       if (opt.progress) std::fprintf(stderr, "stage '%s' from t = %.6g s\n", c.stages.name().c_str(), w.time);
-    } else if (snap) {
-      vtk.write(w, st, netp);
     }
     if ((c.output.checkpoint_every > 0 && st % c.output.checkpoint_every == 0) || st == c.steps || c.stages.finished())
       checkpoint();
