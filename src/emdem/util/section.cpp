@@ -127,30 +127,74 @@ double Section::checked(const KeyDecl& d, double v) const {
   return v;
 }
 
+template <class T>
+T Section::read(const std::string& key, KeyKind kind, const T* computed,
+                T (Section::*convert)(const toml::node&, const KeyDecl&) const) const {
+  const KeyDecl& d = decl(key, kind);
+  const toml::node* n = node(d, computed != nullptr);
+  return n ? (this->*convert)(*n, d) : *computed;
+}
+
+double Section::as_quantity(const toml::node& n, const KeyDecl& d) const { return checked(d, to_quantity(n, d.dim, d.key)); }
+
+double Section::as_number(const toml::node& n, const KeyDecl& d) const {
+  if (!n.is_number()) throw error(d.key, "must be a plain number", "write e.g. 0.5");
+  return checked(d, *n.value<double>());
+}
+
+bool Section::as_bool(const toml::node& n, const KeyDecl& d) const {
+  if (!n.is_boolean()) throw error(d.key, "must be true or false", "write true or false");
+  return *n.value<bool>();
+}
+
+std::string Section::as_string(const toml::node& n, const KeyDecl& d) const {
+  if (!n.is_string()) throw error(d.key, "must be a string", "write it in double quotes");
+  return *n.value<std::string>();
+}
+
+Vec3 Section::as_vec3(const toml::node& n, const KeyDecl& d) const {
+  const toml::array* a = n.as_array();
+  if (!a || a->size() != 3) throw error(d.key, "must be an array of three values", "write e.g. [0, 0, \"-9.81 m/s^2\"]");
+  Vec3 v;
+  for (int k = 0; k < 3; ++k) v[k] = to_quantity(*a->get(k), d.dim, d.key);
+  if (d.kind == KeyKind::Direction) {
+    if (!(norm(v) > 0)) throw error(d.key, "must not be the zero vector", "give a direction such as [0, 0, 1]");
+    v = normalized(v);
+  }
+  return v;
+}
+
 double Section::quantity(const std::string& key) const {
-  const KeyDecl& d = decl(key, KeyKind::Quantity);
-  return checked(d, to_quantity(*node(d, false), d.dim, key));
+  return read<double>(key, KeyKind::Quantity, nullptr, &Section::as_quantity);
 }
-
 double Section::quantity(const std::string& key, double computed) const {
-  const KeyDecl& d = decl(key, KeyKind::Quantity);
-  const toml::node* n = node(d, true);
-  return n ? checked(d, to_quantity(*n, d.dim, key)) : computed;
+  return read(key, KeyKind::Quantity, &computed, &Section::as_quantity);
 }
-
 double Section::number(const std::string& key) const {
-  const KeyDecl& d = decl(key, KeyKind::Number);
-  const toml::node* n = node(d, false);
-  if (!n->is_number()) throw error(key, "must be a plain number", "write e.g. 0.5");
-  return checked(d, *n->value<double>());
+  return read<double>(key, KeyKind::Number, nullptr, &Section::as_number);
 }
-
 double Section::number(const std::string& key, double computed) const {
-  const KeyDecl& d = decl(key, KeyKind::Number);
-  const toml::node* n = node(d, true);
-  if (!n) return computed;
-  if (!n->is_number()) throw error(key, "must be a plain number", "write e.g. 0.5");
-  return checked(d, *n->value<double>());
+  return read(key, KeyKind::Number, &computed, &Section::as_number);
+}
+bool Section::boolean(const std::string& key) const { return read<bool>(key, KeyKind::Bool, nullptr, &Section::as_bool); }
+bool Section::boolean(const std::string& key, bool computed) const {
+  return read(key, KeyKind::Bool, &computed, &Section::as_bool);
+}
+std::string Section::str(const std::string& key) const {
+  return read<std::string>(key, KeyKind::String, nullptr, &Section::as_string);
+}
+std::string Section::str(const std::string& key, const std::string& computed) const {
+  return read(key, KeyKind::String, &computed, &Section::as_string);
+}
+Vec3 Section::vec3(const std::string& key) const { return read<Vec3>(key, KeyKind::Vec3, nullptr, &Section::as_vec3); }
+Vec3 Section::vec3(const std::string& key, const Vec3& computed) const {
+  return read(key, KeyKind::Vec3, &computed, &Section::as_vec3);
+}
+Vec3 Section::direction(const std::string& key) const {
+  return read<Vec3>(key, KeyKind::Direction, nullptr, &Section::as_vec3);
+}
+Vec3 Section::direction(const std::string& key, const Vec3& computed) const {
+  return read(key, KeyKind::Direction, &computed, &Section::as_vec3);
 }
 
 long long Section::integer(const std::string& key) const {
@@ -162,81 +206,15 @@ long long Section::integer(const std::string& key) const {
   return v;
 }
 
-bool Section::boolean(const std::string& key) const {
-  const KeyDecl& d = decl(key, KeyKind::Bool);
-  const toml::node* n = node(d, false);
-  if (!n->is_boolean()) throw error(key, "must be true or false", "write true or false");
-  return *n->value<bool>();
-}
-
-bool Section::boolean(const std::string& key, bool computed) const {
-  const KeyDecl& d = decl(key, KeyKind::Bool);
-  const toml::node* n = node(d, true);
-  if (!n) return computed;
-  if (!n->is_boolean()) throw error(key, "must be true or false", "write true or false");
-  return *n->value<bool>();
-}
-
-std::string Section::str(const std::string& key) const {
-  const KeyDecl& d = decl(key, KeyKind::String);
-  const toml::node* n = node(d, false);
-  if (!n->is_string()) throw error(key, "must be a string", "write it in double quotes");
-  return *n->value<std::string>();
-}
-
-std::string Section::str(const std::string& key, const std::string& computed) const {
-  const KeyDecl& d = decl(key, KeyKind::String);
-  const toml::node* n = node(d, true);
-  if (!n) return computed;
-  if (!n->is_string()) throw error(key, "must be a string", "write it in double quotes");
-  return *n->value<std::string>();
-}
-
 std::string Section::choice(const std::string& key) const {
   const KeyDecl& d = decl(key, KeyKind::Choice);
-  const toml::node* n = node(d, false);
-  if (!n->is_string()) throw error(key, "must be a string", "write it in double quotes");
-  const std::string v = *n->value<std::string>();
+  const std::string v = as_string(*node(d, false), d);
   const auto allowed = words(d.range);
   for (const auto& a : allowed)
     if (a == v) return v;
   std::string list;
   for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
   throw error(key, "'" + v + "' is not allowed", "use one of " + list);
-}
-
-Vec3 Section::to_vec3(const toml::node* n, const KeyDecl& d) const {
-  const toml::array* a = n->as_array();
-  if (!a || a->size() != 3) throw error(d.key, "must be an array of three values", "write e.g. [0, 0, \"-9.81 m/s^2\"]");
-  Vec3 v;
-  for (int k = 0; k < 3; ++k) v[k] = to_quantity(*a->get(k), d.dim, d.key);
-  if (d.kind == KeyKind::Direction) {
-    if (!(norm(v) > 0)) throw error(d.key, "must not be the zero vector", "give a direction such as [0, 0, 1]");
-    v = normalized(v);
-  }
-  return v;
-}
-
-Vec3 Section::vec3(const std::string& key) const {
-  const KeyDecl& d = decl(key, KeyKind::Vec3);
-  return to_vec3(node(d, false), d);
-}
-
-Vec3 Section::vec3(const std::string& key, const Vec3& computed) const {
-  const KeyDecl& d = decl(key, KeyKind::Vec3);
-  const toml::node* n = node(d, true);
-  return n ? to_vec3(n, d) : computed;
-}
-
-Vec3 Section::direction(const std::string& key) const {
-  const KeyDecl& d = decl(key, KeyKind::Direction);
-  return to_vec3(node(d, false), d);
-}
-
-Vec3 Section::direction(const std::string& key, const Vec3& computed) const {
-  const KeyDecl& d = decl(key, KeyKind::Direction);
-  const toml::node* n = node(d, true);
-  return n ? to_vec3(n, d) : computed;
 }
 
 std::vector<double> Section::quantities(const std::string& key) const {

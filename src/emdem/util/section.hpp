@@ -63,7 +63,16 @@ class Section {
   const toml::node* node(const KeyDecl& d, bool computed) const;
   double to_quantity(const toml::node& n, const Dim& dim, const std::string& key) const;
   double checked(const KeyDecl& d, double v) const;
-  Vec3 to_vec3(const toml::node* n, const KeyDecl& d) const;
+  // A read through the declaration: the key's node converted, or `computed` (null: the
+  // declared default) when the key is absent.
+  template <class T>
+  T read(const std::string& key, KeyKind kind, const T* computed,
+         T (Section::*convert)(const toml::node&, const KeyDecl&) const) const;
+  double as_quantity(const toml::node& n, const KeyDecl& d) const;
+  double as_number(const toml::node& n, const KeyDecl& d) const;
+  bool as_bool(const toml::node& n, const KeyDecl& d) const;
+  std::string as_string(const toml::node& n, const KeyDecl& d) const;
+  Vec3 as_vec3(const toml::node& n, const KeyDecl& d) const;  // Vec3 or Direction
   const toml::table* t_;
   std::string path_, file_;
   int line_;
