@@ -21,9 +21,9 @@ const KeyTable kMotion{"motion", nullptr, {
     {"angular_velocity", K::Quantity, d::angular_velocity, "=0 (required for rotation)", "", "rate about axis, e.g. \"1 deg/s\"; velocity and servo walls may turn too"},
     {"direction", K::Direction, d::none, "=the wall's normal", "", "servo: direction the wall moves to compress"},
     {"target_force", K::Quantity, d::force, "", ">= 0", "servo: compressive load to hold (or target_pressure and area)"},
-    {"target_pressure", K::Quantity, d::pressure, "", "", "servo: instead of target_force, with area"},
+    {"target_pressure", K::Quantity, d::pressure, "", ">= 0", "servo: instead of target_force, with area"},
     {"area", K::Quantity, d::area, "", "> 0", "servo: the area target_pressure acts on"},
-    {"target_force_end", K::Quantity, d::force, "=target_force", "", "servo: the target ramps linearly to this over ramp_time"},
+    {"target_force_end", K::Quantity, d::force, "=target_force", ">= 0", "servo: the target ramps linearly to this over ramp_time"},
     {"ramp_time", K::Quantity, d::time, "0", ">= 0", "servo: length of the ramp"},
     {"ramp_start", K::Quantity, d::time, "0", ">= 0", "servo: the ramp begins here (in a stage: from the stage's start)"},
     {"gain", K::Quantity, d::servo_gain, "", "> 0", "servo: wall speed per newton of load error"},
@@ -82,7 +82,6 @@ WallMotion read_wall_motion(const Section& m, const Wall& wall, const Vec3& defa
     mo.servo_direction = m.direction("direction", default_axis);  // planes: along the normal, into the domain
     if (m.has("target_pressure")) {
       mo.target_force = m.quantity("target_pressure") * m.quantity("area");
-      if (!(mo.target_force >= 0)) throw m.error("target_pressure", "must be >= 0 (a compressive load)", "give a positive pressure");
     } else {
       mo.target_force = m.quantity("target_force");
     }
