@@ -197,6 +197,10 @@ TEST(Stages, BadStagesAreErrorsNamingTheKey) {
   EXPECT_NE(e.find("shorter than two checks"), std::string::npos) << e;
   e = error_of(with("velocity = [0, 0, \"0.1 m/s\"] }", "velocity = [0, 0, \"0.1 m/s\"], speed = 1 }"));
   EXPECT_NE(e.find("stages[3].walls[0].speed"), std::string::npos) << e;
+  // a column condition on a column the series does not have fails when the case is read
+  e = error_of(with("column = \"top_fz_N\"", "column = \"top_fz\""));
+  EXPECT_NE(e.find("stages[3].until.column"), std::string::npos) << e;
+  EXPECT_NE(e.find("is not a column"), std::string::npos) << e;
 }
 
 // A snapshot due at the step a stage ends is written like any other (every row has one here).

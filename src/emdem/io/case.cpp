@@ -17,6 +17,7 @@
 #include "emdem/util/files.hpp"
 #include "emdem/util/particle_files.hpp"
 #include "emdem/util/section.hpp"
+#include "emdem/io/output.hpp"
 #include "emdem/model/registry.hpp"
 #include "emdem/pack/voropack.hpp"
 #include "emdem/rigs/stages.hpp"
@@ -688,6 +689,8 @@ Case parse_case(const std::string& text, const std::string& path) {
   read_electric(top, c);
   c.stages.read(top.tables("stages"), w, check);
   if (top.has("rig")) c.rig = make_rig(top.sub("rig"), w, c.electric.enabled);
+  c.stages.check_columns(series_columns(w, c.electric.enabled, !c.stages.empty(),
+                                        c.rig ? c.rig->columns() : std::vector<std::string>{}));
   Section out = top.sub("output");
   c.output.directory = out.str("directory", "out/" + c.name);
   const double dtt = w.dt > 0 ? w.dt : 1;

@@ -24,20 +24,25 @@ using namespace vtk;
 
 // ---------------------------------------------------------------------------------- series
 
+std::vector<std::string> series_columns(const World& w, bool electric, bool stages,
+                                        const std::vector<std::string>& rig_columns) {
+  std::vector<std::string> c = {"time_s", "step", "kinetic_energy_J", "translational_energy_J", "contacts",
+                                "pair_contacts", "wall_contacts", "particles"};
+  for (const Wall& wl : w.walls)
+    for (const char* q : {"fx_N", "fy_N", "fz_N", "tx_Nm", "ty_Nm", "tz_Nm", "dx_m", "dy_m", "dz_m"}) c.push_back(wl.name + "_" + q);
+  if (w.bonds.size() > 0) c.insert(c.end(), {"bonds", "broken_bonds", "fragments"});
+  if (electric)
+    c.insert(c.end(), {"resistance_ohm", "current_A", "voltage_V", "conducting_particles", "branches", "kirchhoff_error"});
+  if (stages) c.push_back("stage");
+  c.insert(c.end(), rig_columns.begin(), rig_columns.end());
+  return c;
+}
+
 SeriesWriter::SeriesWriter(std::string path, const World& w, bool electric, bool stages,
                            const std::vector<std::string>& rig_columns)
-    : path_(std::move(path)), electric_(electric), stages_(stages) {
-  header_ = "time_s,step,kinetic_energy_J,translational_energy_J,contacts,pair_contacts,wall_contacts,particles";
-  for (const Wall& wl : w.walls) {
-    for (const char* c : {"fx_N", "fy_N", "fz_N", "tx_Nm", "ty_Nm", "tz_Nm", "dx_m", "dy_m", "dz_m"})
-      header_ += "," + wl.name + "_" + c;
-  }
-  bonded_ = w.bonds.size() > 0;
-  if (bonded_) header_ += ",bonds,broken_bonds,fragments";
-  if (electric_) header_ += ",resistance_ohm,current_A,voltage_V,conducting_particles,branches,kirchhoff_error";
-  if (stages_) header_ += ",stage";
-  for (const std::string& c : rig_columns) header_ += "," + c;
-  names_ = split_fields(header_);
+    : path_(std::move(path)), electric_(electric), stages_(stages), bonded_(w.bonds.size() > 0),
+      names_(series_columns(w, electric, stages, rig_columns)) {
+  for (const std::string& n : names_) header_ += (header_.empty() ? "" : ",") + n;
   header_ += "\n";
 }
 

@@ -17,6 +17,10 @@ namespace emdem {
 // source = "csv": a settled packing reused as the start of another case.
 void write_particles_csv(const std::string& path, const World& w);
 
+// The columns of series.csv, in order, with their units.
+std::vector<std::string> series_columns(const World& w, bool electric, bool stages,
+                                        const std::vector<std::string>& rig_columns);
+
 // series.csv: one row per output, appended with a single write per row so a killed run keeps
 // every complete row. Columns are named with their units.
 class SeriesWriter {
@@ -35,10 +39,9 @@ class SeriesWriter {
 
  private:
   std::string path_;
-  std::string header_;
-  bool electric_, stages_;
-  bool bonded_ = false;
+  bool electric_, stages_, bonded_;
   std::vector<std::string> names_;
+  std::string header_;
 };
 
 class VtkWriter {

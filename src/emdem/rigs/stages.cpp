@@ -127,6 +127,7 @@ void Stages::read(const std::vector<Section>& tables, const World& w, double che
     } else if (u.has("column")) {
       c.kind = EndCondition::Kind::Column;
       c.column = u.str("column");
+      c.where = u.where("column");
       const bool above = u.has("at_least"), below = u.has("at_most");
       if (above == below) throw u.error("column", "needs one of at_least or at_most", "e.g. at_least = 4e-4 (in the column's unit)");
       c.below = below;
@@ -218,14 +219,24 @@ bool Stages::holds(const World& w, const std::map<std::string, double>* columns)
     }
     case EndCondition::Kind::Column: {
       if (!columns) return false;
-      const auto it = columns->find(c.column);
-      if (it == columns->end())
-        throw Error("stage '" + stages_[current_].name + "'", "ends on the column '" + c.column + "', which the series does not have",
-                    "name a column of series.csv (the rig's columns included)");
-      return c.below ? it->second <= c.value : it->second >= c.value;
+      const auto it = columns->find(c.column);  // check_columns made sure it is there
+      return it != columns->end() && (c.below ? it->second <= c.value : it->second >= c.value);
     }
   }
   return false;
+}
+
+void Stages::check_columns(const std::vector<std::string>& columns) const {
+  for (const Stage& st : stages_) {
+    const EndCondition& c = st.until;
+    if (c.kind != EndCondition::Kind::Column || std::find(columns.begin(), columns.end(), c.column) != columns.end())
+      continue;
+    std::string some;
+    for (std::size_t k = 0; k < columns.size(); ++k)
+      if (columns[k].find(c.column.substr(0, 3)) != std::string::npos) some += (some.empty() ? "" : ", ") + columns[k];
+    throw Error(c.where, "'" + c.column + "' is not a column of this case's series.csv",
+                "name one of its columns" + (some.empty() ? std::string(" (emdem check lists the rig's)") : " such as " + some));
+  }
 }
 
 bool Stages::check(World& w, const std::map<std::string, double>* columns) {

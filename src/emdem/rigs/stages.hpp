@@ -27,6 +27,7 @@ struct EndCondition {
   double value = 0;   // s, N, m, rad; Steady: the relative tolerance
   double window = 0;  // Steady: s
   std::string column; // Column: a series column name
+  std::string where;  // Column: the case file's place of the key, for messages
   bool below = false; // Column: ends when the value falls to `value` or below (else rises to it)
 };
 
@@ -54,6 +55,9 @@ class Stages {
   // when a row is written at this step, else null (a column condition then waits for a row).
   // Returns true when a stage ended.
   bool check(World& w, const std::map<std::string, double>* columns);
+
+  // Column conditions must name one of the series' columns: an error names the key otherwise.
+  void check_columns(const std::vector<std::string>& columns) const;
 
   // The state that checkpoints carry.
   std::string save() const;
