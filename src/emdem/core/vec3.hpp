@@ -34,9 +34,10 @@ inline Vec3 normalized(const Vec3& a) {
 }
 
 // Rotation of vector v about unit axis k by angle a (Rodrigues).
-inline Vec3 rotate(const Vec3& v, const Vec3& k, double a) {
-  const double c = std::cos(a), s = std::sin(a);
+// v turned about the unit axis k by the angle whose cosine and sine are c and s (Rodrigues).
+inline Vec3 rotate(const Vec3& v, const Vec3& k, double c, double s) {
   return v * c + cross(k, v) * s + k * (dot(k, v) * (1 - c));
 }
+inline Vec3 rotate(const Vec3& v, const Vec3& k, double a) { return rotate(v, k, std::cos(a), std::sin(a)); }
 
 }  // namespace emdem

@@ -60,6 +60,10 @@ struct Wall {
   Vec3 to_ref(const Vec3& p) const;          // world -> reference frame
   Vec3 to_world(const Vec3& p) const;        // reference -> world
   Vec3 dir_to_world(const Vec3& d) const;
+  // The same at rotation angle a instead of the current one, and a vector turned by a.
+  Vec3 to_ref(const Vec3& p, double a) const;
+  Vec3 to_world(const Vec3& p, double a) const;
+  Vec3 rotated(const Vec3& v, double a) const;
   Vec3 velocity_at(const Vec3& world_point) const;
   Vec3 torque_point() const { return motion.axis_point + disp; }
   // Target servo load at time t (linear ramp).
@@ -70,6 +74,12 @@ struct Wall {
   bool query_triangle(const Vec3& p, int tri, double reach, WallHit& hit) const;
   // Advances the rigid motion by dt with the current velocities.
   void advance(double dt);
+
+ private:
+  bool turns_onto_itself() const;  // turning about motion.axis maps the shape onto itself
+  // cos and sin of rot_angle_ = |angle|, kept by advance() so that queries need no
+  // trigonometry; a query at any other angle (one set directly, as by a checkpoint) computes its own
+  double rot_angle_ = 0, rot_cos_ = 1, rot_sin_ = 0;
 };
 
 }  // namespace emdem
