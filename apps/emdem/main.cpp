@@ -1,5 +1,6 @@
 // emdem command line: emdem run CASE.toml [--out DIR] [--threads N] | emdem run --restart CKPT
 //   | emdem check CASE | emdem network CASE|CKPT | emdem pack --shape S --psd F --out C
+//   | emdem sweep FILE [--jobs N]
 #include <malloc.h>
 
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "emdem/io/case.hpp"
 #include "emdem/scenario/pack.hpp"
 #include "emdem/scenario/runner.hpp"
+#include "emdem/scenario/sweep.hpp"
 #include "emdem/util/files.hpp"
 
 int main(int argc, char** argv) {
@@ -48,6 +50,14 @@ int main(int argc, char** argv) {
   netcmd->add_option("--repeat", net_repeat, "solve this many times and report the fastest (as in a run)")
       ->check(CLI::PositiveNumber);
   netcmd->add_option("--solver", net_solver, "override the case's solver")->check(CLI::IsMember({"direct", "cg"}));
+
+  auto* sweepcmd = app.add_subcommand("sweep", "run a family of cases made from one base case, resuming where it stopped");
+  emdem::SweepOptions sw;
+  sweepcmd->add_option("file", sw.file, "sweep file (TOML, docs/cases.md: sweep files)")->required();
+  sweepcmd->add_option("--jobs", sw.jobs, "members run at once (default: the file's jobs, else the cores)")
+      ->check(CLI::PositiveNumber);
+  sweepcmd->add_option("--out", sw.out, "folder of the runs and the summary (default: the file's out)");
+  sweepcmd->add_flag("--summary-only", sw.summary_only, "write summary.csv and the plots of what has finished; run nothing");
 
   auto* packcmd = app.add_subcommand("pack", "Voro-Pack: fill a grain with fragments of a given size distribution");
   emdem::PackArgs pk;
@@ -103,6 +113,7 @@ int main(int argc, char** argv) {
       fmt::print("{}: key tables {}\n", keys_update, fresh != text ? "refreshed" : "already fresh");
       return 0;
     }
+    if (*sweepcmd) return emdem::sweep_command(sw);
     if (*netcmd) return emdem::network_command(net_input, net_export, net_solver, net_repeat);
     if (*packcmd) {
       pk.opt.trim = pk_trim == "whole" ? emdem::VoroPackOptions::Trim::Whole : emdem::VoroPackOptions::Trim::Centre;

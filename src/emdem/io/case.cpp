@@ -56,6 +56,7 @@ const KeyTable kSimulation{"simulation", nullptr, {
     {"skin", K::Quantity, d::length, "=0.2 x largest radius", "> 0", "Verlet skin; the list is rebuilt when a particle has moved half of it"},
     {"local_damping", K::Number, d::none, "0", "[0, 1)", "Cundall non-viscous damping coefficient (0.2 in thesis ch. 5)"},
     {"stage_check_interval", K::Quantity, d::time, "=100 x dt", "> 0", "how often the [[stages]] end conditions are checked (rounded to whole steps)"},
+    {"file_directory", K::String, d::none, "=the case file's folder", "", "where relative file names in the case start, itself relative to the case file (emdem sweep sets it to the base case's folder)"},
 }};
 const KeyTable kDomain{"domain", nullptr, {
     {"min", K::Vec3, d::length, "", "", "lower corner"},
@@ -210,11 +211,12 @@ const KeyTableRegistrar kRegistered[] = {
     KeyTableRegistrar{kWalls},     KeyTableRegistrar{kElectric},   KeyTableRegistrar{kParticleSets},
     KeyTableRegistrar{kOutput}};
 
-std::string resolve(const std::string& case_path, const std::string& file) {
+// A file named in the case, relative to the folder `files` (absolute names stay as they are).
+std::string resolve(const std::string& files, const std::string& file) {
   namespace fs = std::filesystem;
   fs::path p(file);
   if (p.is_absolute()) return file;
-  return (fs::path(case_path).parent_path() / p).string();
+  return (fs::path(files) / p).lexically_normal().string();
 }
 
 void require(bool ok, const Section& s, const std::string& key, const std::string& what, const std::string& fix) {
@@ -324,7 +326,7 @@ SizeDistribution read_sizes(const Section& s) {
   return d;
 }
 
-void read_particles(const Section& top, const std::string& path, World& w, Rng& rng) {
+void read_particles(const Section& top, const std::string& files, World& w, Rng& rng) {
   std::int64_t next_id = 1;
   for (const Section& s : top.tables("particles")) {
     const std::string src = s.choice("source");
@@ -342,7 +344,7 @@ void read_particles(const Section& top, const std::string& path, World& w, Rng& 
                     s.where("count"), pos, rad);
       for (std::size_t k = 0; k < pos.size(); ++k) w.p.add(next_id++, pos[k], rad[k], w.materials[mat].density, mat, vel);
     } else if (src == "csv") {
-      const std::string file = resolve(path, s.str("file"));
+      const std::string file = resolve(files, s.str("file"));
       const double scale = s.quantity("length_unit");
       const bool has_default = s.has("material");
       const int def = has_default ? material_of(s, "material", w.materials) : -1;
@@ -357,7 +359,7 @@ void read_particles(const Section& top, const std::string& path, World& w, Rng& 
         w.p.add(next_id++, r.x, r.radius, w.materials[m].density, m);
       }
     } else if (src == "lammps") {
-      const std::string file = resolve(path, s.str("file"));
+      const std::string file = resolve(files, s.str("file"));
       const auto names = s.strings("materials");
       std::vector<int> mats;
       for (const auto& n : names) {
@@ -409,7 +411,7 @@ Mesh read_mesh(const Section& s, const std::string& file, const Vec3& shift) {
   return mesh;
 }
 
-void read_clusters(const Section& top, const std::string& path, World& w, Rng& rng) {
+void read_clusters(const Section& top, const std::string& files, World& w, Rng& rng) {
   std::int64_t next_id = 1;
   for (auto id : w.p.id) next_id = std::max(next_id, id + 1);
   std::int32_t next_cluster = 0;
@@ -423,8 +425,8 @@ void read_clusters(const Section& top, const std::string& path, World& w, Rng& r
     if (type == "voropack") {
       // a Voro-Pack cluster made here, exactly as `emdem pack` makes it (docs/pack.md)
       std::string shape = t.str("shape");
-      if (shape.rfind("stl:", 0) == 0) shape = "stl:" + resolve(path, shape.substr(4));
-      const std::string psd_file = resolve(path, t.str("psd"));
+      if (shape.rfind("stl:", 0) == 0) shape = "stl:" + resolve(files, shape.substr(4));
+      const std::string psd_file = resolve(files, t.str("psd"));
       VoroPackOptions opt;
       opt.trim = t.choice("trim") == "whole" ? VoroPackOptions::Trim::Whole : VoroPackOptions::Trim::Centre;
       opt.density = t.number("density");
@@ -440,7 +442,7 @@ void read_clusters(const Section& top, const std::string& path, World& w, Rng& r
       }
       if (frags.empty()) throw t.error("shape", "the Voro-Pack cluster has no fragments", "use a larger shape or smaller fragments");
     } else if (type == "stl") {
-      const std::string file = resolve(path, t.str("file"));
+      const std::string file = resolve(files, t.str("file"));
       const Mesh mesh = read_mesh(t, file, Vec3{});
       try {
         frags = fill_mesh(mesh, t.quantity("fragment_diameter"), file);
@@ -448,9 +450,9 @@ void read_clusters(const Section& top, const std::string& path, World& w, Rng& r
         throw Error(t.where("file"), e.what());
       }
     } else if (type == "csv") {
-      frags = read_cluster_csv(resolve(path, t.str("file")), t.quantity("length_unit"));
+      frags = read_cluster_csv(resolve(files, t.str("file")), t.quantity("length_unit"));
       if (t.has("bonds_file")) {
-        pairs = read_fragment_pairs_csv(resolve(path, t.str("bonds_file")), frags.size());
+        pairs = read_fragment_pairs_csv(resolve(files, t.str("bonds_file")), frags.size());
         explicit_pairs = true;
       }
     } else {
@@ -496,7 +498,7 @@ void read_clusters(const Section& top, const std::string& path, World& w, Rng& r
   }
 }
 
-void read_walls(const Section& top, const std::string& path, World& w) {
+void read_walls(const Section& top, const std::string& files, World& w) {
   int k = 0;
   for (const Section& s : top.tables("walls")) {
     Wall wall;
@@ -532,7 +534,7 @@ void read_walls(const Section& top, const std::string& path, World& w) {
       default_axis = wall.normal;
     } else {
       wall.type = WallType::Mesh;
-      const std::string file = resolve(path, s.str("file"));
+      const std::string file = resolve(files, s.str("file"));
       wall.mesh = read_mesh(s, file, s.vec3("translate"));
       wall.point = wall.mesh.tris[0].a;
     }
@@ -606,6 +608,8 @@ Case parse_case(const std::string& text, const std::string& path) {
   Section sim = top.sub("simulation");
   c.name = sim.str("name", std::filesystem::path(path).stem().string());
   c.seed = static_cast<std::uint64_t>(sim.integer("seed"));
+  const std::string files =
+      resolve(std::filesystem::path(path).parent_path().string(), sim.str("file_directory", "."));
   w.gravity = sim.vec3("gravity");
   w.local_damping = sim.number("local_damping");
 
@@ -626,9 +630,9 @@ Case parse_case(const std::string& text, const std::string& path) {
 
   read_materials(top, w);
   Rng rng(c.seed);
-  read_particles(top, path, w, rng);
-  read_clusters(top, path, w, rng);
-  read_walls(top, path, w);
+  read_particles(top, files, w, rng);
+  read_clusters(top, files, w, rng);
+  read_walls(top, files, w);
 
   // every material pair that can meet must be defined
   std::vector<bool> used(w.materials.size(), false), wall_used(w.materials.size(), false);

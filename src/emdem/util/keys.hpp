@@ -24,6 +24,7 @@ enum class KeyKind {
   Vec3s,       // array of [x, y, z]
   Table,       // a sub-table: `key = { ... }` or [parent.key]
   Tables,      // an array of tables: [[key]]
+  Value,       // any TOML value, passed on as it is (a sweep's values for case keys)
 };
 
 struct KeyDecl {

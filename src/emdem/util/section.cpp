@@ -30,6 +30,7 @@ const char* kind_word(KeyKind k) {
     case KeyKind::Vec3s: return "array of vectors";
     case KeyKind::Table: return "table";
     case KeyKind::Tables: return "array of tables";
+    case KeyKind::Value: return "value";
   }
   return "?";
 }
@@ -264,6 +265,16 @@ Section Section::sub(const std::string& key) const {
   const toml::table* t = n->as_table();
   if (!t) throw error(key, "must be a table", "write " + key + " = { ... } or a [" + key + "] section");
   return Section(t, path_.empty() ? key : path_ + "." + key, file_, static_cast<int>(n->source().begin.line));
+}
+
+const toml::node* Section::raw(const std::string& key) const {
+  const KeyDecl* d = keys_ ? find_key(*keys_, key) : nullptr;
+  if (!d || (d->kind != KeyKind::Value && d->kind != KeyKind::Table)) decl(key, KeyKind::Value);
+  const toml::node* n = t_ ? t_->get(key) : nullptr;
+  if (n) used_.insert(key);
+  if (n && d->kind == KeyKind::Table && !n->is_table())
+    throw error(key, "must be a table", "write " + key + " = { ... }");
+  return n;
 }
 
 std::vector<Section> Section::tables(const std::string& key) const {

@@ -46,6 +46,8 @@ class Section {
   std::vector<Vec3> vec3s(const std::string& key) const;
   Section sub(const std::string& key) const;
   std::vector<Section> tables(const std::string& key) const;
+  // A Value or free-form Table key's node as written, or null when absent.
+  const toml::node* raw(const std::string& key) const;
   // The same table read against another declaration (a rig's keys, chosen by its type).
   Section as(const std::string& table) const;
 

@@ -1,0 +1,195 @@
+// emdem sweep as a user meets it: members made from a base case by setting keys, their
+// summary checked against the closed form of the run and against the members' own series,
+// one run for members with the same case, resumption from the last checkpoint giving the
+// same summary, and errors for keys the base case lacks or a folder holding another case.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "emdem/scenario/sweep.hpp"
+#include "emdem/util/csv.hpp"
+#include "helpers.hpp"
+
+namespace fs = std::filesystem;
+using emdem::test::read_series;
+using emdem::test::slurp;
+using emdem::test::temp_file;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(EMDEM_BIN) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+// One glass sphere falling freely (nothing to hit) for 2 ms.
+const char* kBase = R"([simulation]
+duration = "2 ms"
+dt = "1 us"
+gravity = [0, 0, "-9.81 m/s^2"]
+
+[domain]
+min = [-1, -1, -1]
+max = [1, 1, 1]
+
+[[materials]]
+name = "glass"
+youngs_modulus = "63 GPa"
+poisson_ratio = 0.23
+density = "2500 kg/m^3"
+
+[[interactions]]
+materials = ["glass", "glass"]
+restitution = 0.5
+friction = 0.3
+
+[[particles]]
+source = "list"
+material = "glass"
+radius = "1 mm"
+positions = [[0, 0, 0]]
+
+[output]
+series_interval = "0.1 ms"
+checkpoint_interval = "0.5 ms"
+)";
+
+// A sweep over gravity; g2 repeats g1's case and must share its run.
+std::string sweep_text(const std::string& out) {
+  return "[sweep]\nbase = \"base.toml\"\nout = \"" + out +
+         "\"\njobs = 2\ncolumns = [\"kinetic_energy_J\"]\nwindow_column = \"time_s\"\nwindow_from = 1e-3\n"
+         "plot_y = \"kinetic_energy_J\"\n\n[[sweep.families]]\nname = \"g\"\nkey = \"simulation.gravity\"\n"
+         "members = [\n"
+         "  { name = \"g1\", value = [0, 0, \"-9.81 m/s^2\"], thesis = { kinetic_energy_J = 1e-6 } },\n"
+         "  { name = \"g2\", value = [0, 0, \"-19.62 m/s^2\"] },\n"
+         "  { name = \"g1-again\", value = [0, 0, \"-9.81 m/s^2\"] },\n"
+         "]\n";
+}
+
+std::vector<std::map<std::string, std::string>> read_csv(const std::string& path) {
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  const auto head = emdem::split_fields(line);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(f, line)) {
+    const auto v = emdem::split_fields(line);
+    std::map<std::string, std::string> r;
+    for (std::size_t k = 0; k < head.size() && k < v.size(); ++k) r[head[k]] = v[k];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+struct SweepDir {
+  std::string file, out;
+};
+
+SweepDir make_sweep(const std::string& tag) {
+  SweepDir s;
+  const std::string base = temp_file(tag + "/base.toml", "");
+  fs::create_directories(fs::path(base).parent_path());
+  std::ofstream(base) << kBase;
+  s.out = (fs::path(base).parent_path() / "runs").string();
+  fs::remove_all(s.out);
+  s.file = (fs::path(base).parent_path() / "sweep.toml").string();
+  std::ofstream(s.file) << sweep_text(s.out);
+  return s;
+}
+
+}  // namespace
+
+TEST(Sweep, SetCaseKeyWalksTablesAndArrays) {
+  const std::string text = "[a]\nx = 1\n[[w]]\nv = 1\n[[w]]\nv = { q = [1, 2] }\n";
+  const toml::table t = toml::parse(emdem::set_case_key(text, "w[1].v.q[0]", "\"5 mm\""));
+  EXPECT_EQ(t["w"][1]["v"]["q"][0].value<std::string>().value_or(""), "5 mm");
+  EXPECT_EQ(t["w"][1]["v"]["q"][1].value<long long>().value_or(0), 2);
+  const toml::table u = toml::parse(emdem::set_case_key(text, "b.c", "3"));  // a new table
+  EXPECT_EQ(u["b"]["c"].value<long long>().value_or(0), 3);
+  EXPECT_EQ(u["a"]["x"].value<long long>().value_or(0), 1);
+  EXPECT_THROW(emdem::set_case_key(text, "w[2].v", "1"), emdem::Error);    // no such entry
+  EXPECT_THROW(emdem::set_case_key(text, "a.x.y", "1"), emdem::Error);     // x is not a table
+  EXPECT_THROW(emdem::set_case_key(text, "w[x].v", "1"), emdem::Error);    // not an index
+}
+
+TEST(Sweep, SummaryMatchesFreeFallAndTheMembersSeries) {
+  const SweepDir s = make_sweep("sweep_fall");
+  const Result r = run("sweep " + s.file);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = read_csv(s.out + "/summary.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[2].at("run"), "g1");  // the repeated case ran once
+  EXPECT_FALSE(fs::exists(s.out + "/g1-again"));
+  const double m = 2500 * 4.0 / 3.0 * std::numbers::pi * 1e-9, T = 2e-3;
+  for (int k = 0; k < 2; ++k) {
+    const double g = k == 0 ? 9.81 : 19.62;
+    EXPECT_EQ(rows[k].at("status"), "finished");
+    // free fall: KE = m (g t)^2 / 2 exactly for velocity Verlet under constant gravity
+    const double ke_final = std::stod(rows[k].at("kinetic_energy_J_final"));
+    EXPECT_NEAR(ke_final, 0.5 * m * g * g * T * T, 1e-8 * ke_final);  // 9 digits written
+    // mean and max over the window rows (t >= 1 ms) of the member's own series
+    const auto series = read_series(s.out + "/" + rows[k].at("run") + "/series.csv");
+    double sum = 0, mx = 0;
+    int n = 0;
+    for (const auto& row : series)
+      if (row.at("time_s") >= 1e-3) sum += row.at("kinetic_energy_J"), mx = std::max(mx, row.at("kinetic_energy_J")), ++n;
+    EXPECT_EQ(std::stoi(rows[k].at("rows")), n);
+    EXPECT_NEAR(std::stod(rows[k].at("kinetic_energy_J_mean")), sum / n, 1e-8 * sum / n);
+    EXPECT_NEAR(std::stod(rows[k].at("kinetic_energy_J_max")), mx, 1e-8 * mx);
+  }
+  EXPECT_EQ(rows[0].at("thesis_kinetic_energy_J"), "1e-06");
+  EXPECT_EQ(rows[1].at("value"), "[0 0 -19.62 m/s^2]");
+  const std::string svg = slurp(s.out + "/g.svg");
+  EXPECT_NE(svg.find("<polyline"), std::string::npos);
+  EXPECT_NE(svg.find("g1 thesis"), std::string::npos);
+}
+
+TEST(Sweep, ResumesFromTheLastCheckpointWithTheSameSummary) {
+  const SweepDir s = make_sweep("sweep_resume");
+  ASSERT_EQ(run("sweep " + s.file).code, 0);
+  const std::string first = slurp(s.out + "/summary.csv");
+  // as if the sweep had been killed during g2 after its checkpoint at 1 ms
+  fs::remove(s.out + "/g2/finished");
+  for (const auto& e : fs::directory_iterator(s.out + "/g2")) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("checkpoint_", 0) == 0 && n > "checkpoint_000001000.bin") fs::remove(e.path());
+  }
+  const std::string g1_series = slurp(s.out + "/g1/series.csv");
+  const Result r = run("sweep " + s.file);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("resume g2"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("g1 "), std::string::npos) << r.out;  // finished members are not run again
+  EXPECT_EQ(slurp(s.out + "/g1/series.csv"), g1_series);
+  EXPECT_EQ(slurp(s.out + "/summary.csv"), first);
+}
+
+TEST(Sweep, RefusesAFolderOfAnotherCaseAndAKeyTheBaseLacks) {
+  const SweepDir s = make_sweep("sweep_errors");
+  ASSERT_EQ(run("sweep " + s.file + " --summary-only").code, 0);
+  fs::create_directories(s.out + "/g1");
+  std::ofstream(s.out + "/g1/case.toml") << "# another case\n";
+  Result r = run("sweep " + s.file);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("holds the run of another case"), std::string::npos) << r.out;
+  std::string text = slurp(s.file);
+  text.replace(text.find("simulation.gravity"), 18, "particles[3].radius");
+  std::ofstream(s.file) << text;
+  r = run("sweep " + s.file);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("sweep.toml:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no entry 3 of 'particles'"), std::string::npos) << r.out;
+}
