@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "helpers.hpp"
@@ -310,4 +311,52 @@ TEST(Cli, FinalCsvStartsAnotherCase) {
   const Result chk = run("check " + temp_file("from_final.toml", again));
   ASSERT_EQ(chk.code, 0) << chk.out;
   EXPECT_NE(chk.out.find("2 particles"), std::string::npos) << chk.out;
+}
+
+namespace {
+// The numbers of the DataArray `name` of a VTK XML file written in ASCII.
+std::vector<double> vtk_array(const std::string& path, const std::string& name) {
+  const std::string s = emdem::test::slurp(path);
+  const auto at = s.find("Name=\"" + name + "\"");
+  std::vector<double> v;
+  if (at == std::string::npos) return v;
+  const auto b = s.find('>', at) + 1, e = s.find("</DataArray>", b);
+  std::stringstream in(s.substr(b, e - b));
+  for (double x; in >> x;) v.push_back(x);
+  return v;
+}
+}  // namespace
+
+// Two glass spheres stacked on a floor, settled: the contact snapshot holds the one pair
+// branch, carrying the top sphere's weight m g; each sphere's compressive force is the sum of
+// its contacts' normal forces, m g on top and m g + 2 m g (floor) below.
+TEST(Cli, ContactSnapshotsCarryNormalAndCompressiveForces) {
+  const fs::path dir = fs::temp_directory_path() / "emdem_tests" / "contact_snapshots";
+  fs::remove_all(dir);
+  std::string c = replace(std::string(kGood), "duration = \"20 us\"", "duration = \"20 ms\"");
+  c = replace(c, "gravity = [0, 0, 0]", "gravity = [0, 0, \"-9.81 m/s^2\"]\nlocal_damping = 0.5");
+  c = replace(c, "restitution = 0.5", "restitution = 0.1");
+  c = replace(c, "positions = [[\"-1.01 mm\", 0, 0], [\"1.01 mm\", 0, 0]]",
+              "positions = [[0, 0, \"1 mm\"], [0, 0, \"3 mm\"]]");
+  c += "\n[[walls]]\nname = \"floor\"\ntype = \"plane\"\nmaterial = \"glass\"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\n"
+       "\n[output]\nvtk_interval = \"20 ms\"\n";
+  const Result r = run("run " + temp_file("contact_snapshots.toml", c) + " --quiet --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const double mg = 2500 * 4.0 / 3.0 * std::numbers::pi * 1e-9 * 9.81;
+  const std::string last = (dir / "contacts_000000000.vtp").string();
+  ASSERT_TRUE(fs::exists(last));
+  EXPECT_TRUE(vtk_array(last, "normal_force_N").empty());  // apart at the start
+  std::string snap;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().rfind("contacts_", 0) == 0 && e.path().string() > snap) snap = e.path().string();
+  const std::vector<double> fn = vtk_array(snap, "normal_force_N");
+  ASSERT_EQ(fn.size(), 1u);
+  EXPECT_NEAR(fn[0], mg, 1e-3 * mg);
+  const std::string parts = replace(snap, "contacts_", "particles_");
+  const std::vector<double> z = vtk_array(parts, "Points"), comp = vtk_array(parts, "compressive_force_N");
+  ASSERT_EQ(comp.size(), 2u);
+  const bool first_low = z[2] < z[5];
+  EXPECT_NEAR(comp[first_low ? 0 : 1], 3 * mg, 1e-3 * mg);
+  EXPECT_NEAR(comp[first_low ? 1 : 0], mg, 1e-3 * mg);
+  EXPECT_NE(emdem::test::slurp((dir / "contacts.pvd").string()).find(fs::path(snap).filename().string()), std::string::npos);
 }

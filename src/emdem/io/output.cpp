@@ -169,9 +169,30 @@ void write_particles_csv(const std::string& path, const World& w) {
   atomic_write(path, s);
 }
 
-void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* net) {
+void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* net, const ContactView* contacts) {
   const Particles& p = w.p;
   const std::size_t n = p.size();
+  std::vector<double> compressive;
+  std::vector<Vec3> branch_ends;
+  std::vector<double> branch_fn;
+  if (contacts) {
+    compressive.assign(n, 0.0);
+    const PairList& pl = contacts->pairs;
+    for (std::size_t i = 0; i < n && i + 1 < pl.row.size(); ++i)
+      for (std::uint32_t k = pl.row[i]; k < pl.row[i + 1]; ++k) {
+        const double fn = contacts->pair_fn[k];
+        if (fn <= 0) continue;
+        const std::uint32_t j = pl.j[k];
+        compressive[i] += fn;
+        compressive[j] += fn;
+        branch_ends.push_back(p.x[i]);
+        branch_ends.push_back(p.x[i] + w.domain.min_image(p.x[j] - p.x[i]));
+        branch_fn.push_back(fn);
+      }
+    const WallContacts& wc = contacts->walls;
+    for (std::size_t i = 0; i < n && i + 1 < wc.row.size(); ++i)
+      for (std::uint32_t k = wc.row[i]; k < wc.row[i + 1]; ++k) compressive[i] += std::max(wc.fn[k], 0.0);
+  }
   std::string s = polydata_begin(p.x, fmt::format("NumberOfVerts=\"{}\"", n));
   s += "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
   {
@@ -191,6 +212,11 @@ void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* n
   data_array(s, "velocity", 3, vec_values(p.v));
   data_array(s, "angular_velocity", 3, vec_values(p.w));
   data_array(s, "force", 3, vec_values(p.f));
+  if (contacts) {
+    std::string v;
+    for (double x : compressive) v += fmt::format("{:.9g} ", x);
+    data_array(s, "compressive_force_N", 1, v);
+  }
   if (net && net->solved) {
     std::string v;
     for (double x : net->potential) v += fmt::format("{:.12g} ", x);
@@ -237,6 +263,11 @@ void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* n
     atomic_write((fs::path(dir_) / fmt::format("bonds_{:09d}.vtp", index)).string(),
                  lines_vtp(ends, {{"normal_force_N", fnv}, {"shear_force_N", ftv}}));
   }
+  if (contacts) {
+    const std::string cname = fmt::format("contacts_{:09d}.vtp", index);
+    atomic_write((fs::path(dir_) / cname).string(), lines_vtp(branch_ends, {{"normal_force_N", branch_fn}}));
+    contacts_.emplace_back(w.time, cname);
+  }
   if (net && net->solved) {  // conducting contacts as lines with current and normal force
     std::vector<Vec3> ends;
     std::vector<double> cur, fnv, g;
@@ -260,12 +291,14 @@ void VtkWriter::write_collections() {
   atomic_write((fs::path(dir_) / "particles.pvd").string(), pvd(particles_));
   atomic_write((fs::path(dir_) / "walls.pvd").string(), pvd(walls_));
   if (!branches_.empty()) atomic_write((fs::path(dir_) / "branches.pvd").string(), pvd(branches_));
+  if (!contacts_.empty()) atomic_write((fs::path(dir_) / "contacts.pvd").string(), pvd(contacts_));
 }
 
 void VtkWriter::resume(const World& w, std::int64_t up_to_step) {
   particles_.clear();
   walls_.clear();
   branches_.clear();
+  contacts_.clear();
   std::vector<std::int64_t> steps;
   if (fs::exists(dir_))
     for (const auto& e : fs::directory_iterator(dir_)) {
@@ -281,6 +314,8 @@ void VtkWriter::resume(const World& w, std::int64_t up_to_step) {
     walls_.emplace_back(st * w.dt, fmt::format("walls_{:09d}.vtp", st));
     const std::string b = fmt::format("branches_{:09d}.vtp", st);
     if (fs::exists(fs::path(dir_) / b)) branches_.emplace_back(st * w.dt, b);
+    const std::string c = fmt::format("contacts_{:09d}.vtp", st);
+    if (fs::exists(fs::path(dir_) / c)) contacts_.emplace_back(st * w.dt, c);
   }
   write_collections();
 }

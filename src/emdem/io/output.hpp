@@ -47,16 +47,19 @@ class SeriesWriter {
 class VtkWriter {
  public:
   explicit VtkWriter(std::string dir) : dir_(std::move(dir)) {}
-  // Particles and walls; with a network result also node potentials and particle currents,
-  // the branches as lines (current, normal force) and the electroactivity CSV.
-  void write(const World& w, std::int64_t index, const NetworkResult* net = nullptr);
+  // Particles and walls; with the contacts also each particle's compressive force (the sum of
+  // its contacts' normal forces) and the touching pairs as branch lines between centres with
+  // their normal force (contacts_*.vtp); with a network result also node potentials and
+  // particle currents, the branches as lines (current, normal force) and the electroactivity CSV.
+  void write(const World& w, std::int64_t index, const NetworkResult* net = nullptr,
+             const ContactView* contacts = nullptr);
   // On restart: forget snapshots after `up_to_step`.
   void resume(const World& w, std::int64_t up_to_step);
 
  private:
   void write_collections();
   std::string dir_;
-  std::vector<std::pair<double, std::string>> particles_, walls_, branches_;
+  std::vector<std::pair<double, std::string>> particles_, walls_, branches_, contacts_;
 };
 
 // Checkpoint: the case text, the full mechanical state and the neighbour data (with contact

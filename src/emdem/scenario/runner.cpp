@@ -70,13 +70,14 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
     series.write(w, s, netp, c.stages.current(), rig, c.stages.empty() ? nullptr : &named);
   };
   VtkWriter vtk(dir);
+  const ContactView contacts = s.contacts();
   series.open(resumed, w.step);
   if (resumed) {
     vtk.resume(w, w.step);
   } else {
     solve_if(true);
     write_row();
-    if (c.output.vtk_every > 0) vtk.write(w, w.step, netp);
+    if (c.output.vtk_every > 0) vtk.write(w, w.step, netp, &contacts);
   }
   RunSummary sum;
   sum.out_dir = dir;
@@ -108,11 +109,11 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
     const bool snap = c.output.vtk_every > 0 && (st % c.output.vtk_every == 0 || st == c.steps);
     solve_if(row || snap);
     if (row) write_row();
-    if (snap) vtk.write(w, st, netp);
+    if (snap) vtk.write(w, st, netp, &contacts);
     if (check && c.stages.check(w, row ? &named : nullptr)) {
       if (c.stages.finished()) {  // the last row and snapshot of the run
         if (!row) write_row();
-        if (!snap && c.output.vtk_every > 0) vtk.write(w, st, netp);
+        if (!snap && c.output.vtk_every > 0) vtk.write(w, st, netp, &contacts);
       }
       if (opt.progress) std::fprintf(stderr, "stage '%s' from t = %.6g s\n", c.stages.name().c_str(), w.time);
     }
