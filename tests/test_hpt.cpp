@@ -1,7 +1,8 @@
 // The HPT rig (thesis 3.2) against closed forms: ERF_avg (eq. 3.1) of fragments spread evenly
 // over the contact annulus is the annulus' uniform-pressure ERF, 2/3 (R_o^3 - R_i^3) /
 // (R_o^2 - R_i^2) = 7.29 mm; a bonded pair of fragments held by a high-friction wheel and
-// sliding on the turning rail gives CoT (eq. 3.2) = the rail's friction coefficient.
+// sliding on the turning rail gives CoT (eq. 3.2) = the rail's friction coefficient; a monolayer
+// of free spheres rolling between the specimens gives CoT = the rolling-friction coefficient.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -132,4 +133,52 @@ TEST(Hpt, BondedPairHeldByTheWheelSlidesOnTheRail) {
   }
   EXPECT_GT(checked, 50);
   EXPECT_NEAR(rows.back().at("sweep_m"), 0.01 * rows.back().at("erf_avg_m"), 1e-3 * 0.01 * erf);
+}
+
+// A monolayer of six free 0.1 mm spheres on the circle r0 = 7 mm, squeezed between a fixed
+// wheel and a rail turning at 10 deg/s, both annuli. Each sphere rolls without sliding; in
+// steady rolling the two contact forces are equal and opposite along the path and their couple
+// 2 F_t R balances the two rolling-friction torques 2 mu_r F_n R (EDEM's rolling model, the
+// torque opposing the sphere's own spin), so F_t = mu_r F_n at the rail: T = mu_r F_N r0 and
+// CoT (eq. 3.2) = mu_r, with ERF_avg = r0.
+TEST(Hpt, MonolayerOfFreeSpheresRollsWithCotEqualToRollingFriction) {
+  const double r0 = 7e-3, R = 0.05e-3;
+  for (double mu_r : {0.005, 0.01}) {  // Table 3.1 has 0.01
+    std::string pos;
+    for (int k = 0; k < 6; ++k)
+      pos += (k ? ", " : "") + test::fmt_vec(r0 * std::cos(k * M_PI / 3), r0 * std::sin(k * M_PI / 3), R);
+    const std::string mr = test::fmt_num(mu_r);
+    const std::string c =
+        "[simulation]\nduration = \"6 ms\"\ndt = \"2e-8 s\"\ngravity = [0, 0, 0]\nskin = \"0.02 mm\"\n"
+        "[domain]\nmin = [\"-11 mm\", \"-11 mm\", \"-0.5 mm\"]\nmax = [\"11 mm\", \"11 mm\", \"1 mm\"]\n"
+        "[[materials]]\nname = \"sand\"\nyoungs_modulus = \"0.7 GPa\"\npoisson_ratio = 0.3\ndensity = \"2.65e4 kg/m^3\"\n"
+        "[[materials]]\nname = \"steel\"\nyoungs_modulus = \"210 GPa\"\npoisson_ratio = 0.3\ndensity = \"7850 kg/m^3\"\n"
+        "[[interactions]]\nmaterials = [\"sand\", \"sand\"]\nrestitution = 0.1\nfriction = 0.5\nrolling_friction = " + mr + "\n"
+        "[[interactions]]\nmaterials = [\"sand\", \"steel\"]\nrestitution = 0.1\nfriction = 0.5\nrolling_friction = " + mr + "\n"
+        "[[particles]]\nsource = \"list\"\nmaterial = \"sand\"\nradius = \"0.05 mm\"\npositions = [" + pos + "]\n"
+        "[[walls]]\nname = \"rail\"\ntype = \"annulus\"\nmaterial = \"steel\"\ncenter = [0, 0, 0]\nnormal = [0, 0, 1]\n"
+        "inner_radius = \"5.25 mm\"\nouter_radius = \"9 mm\"\n"
+        "motion = { type = \"rotation\", angular_velocity = \"10 deg/s\", axis_point = [0, 0, 0] }\n"
+        "[[walls]]\nname = \"wheel\"\ntype = \"annulus\"\nmaterial = \"steel\"\ncenter = [0, 0, \"0.098 mm\"]\n"
+        "normal = [0, 0, -1]\ninner_radius = \"5.25 mm\"\nouter_radius = \"9 mm\"\n"
+        "[rig]\ntype = \"hpt\"\nwheel = \"wheel\"\nrail = \"rail\"\n"
+        "[output]\nseries_interval = \"0.05 ms\"\nvtk_interval = 0\ncheckpoint_interval = 0\n";
+    Case cs = test::make_case(c, "hpt_monolayer.toml");
+    RunOptions opt;
+    opt.out_dir = (fs::temp_directory_path() / "emdem_tests" / "hpt_monolayer").string();
+    opt.progress = false;
+    opt.threads = 1;
+    fs::remove_all(opt.out_dir);
+    run_case(cs, opt);
+    const auto rows = test::read_series(opt.out_dir + "/series.csv");
+    int checked = 0;
+    for (const auto& r : rows) {
+      if (r.at("time_s") < 2e-3) continue;  // past the start of rolling
+      EXPECT_NEAR(r.at("cot"), mu_r, 1e-4 * mu_r) << "mu_r " << mu_r << ", t = " << r.at("time_s");
+      EXPECT_NEAR(r.at("erf_avg_m") / r0, 1.0, 1e-6);
+      EXPECT_EQ(r.at("fragments_in_bin"), 6);
+      ++checked;
+    }
+    EXPECT_GT(checked, 50);
+  }
 }
