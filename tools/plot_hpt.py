@@ -1,0 +1,151 @@
+#!/usr/bin/python3
+"""The HPT figures and tables of docs/hpt.md from the sweeps' outputs. Run
+    emdem sweep cases/hpt/speed_check.toml
+    emdem sweep cases/hpt/table_3_2.toml
+then
+    /usr/bin/python3 tools/plot_hpt.py [OUT_DIR] [DOCS_DIR]
+Writes docs/hpt/speed_check.png, docs/hpt/fig_3_5.png, fig_3_7.png, fig_3_9.png, fig_3_13.png
+and the tables between docs/hpt.md's <!-- generated:... --> markers, for what has finished."""
+import csv
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import docs_blocks  # noqa: E402
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+OUT = sys.argv[1] if len(sys.argv) > 1 else "out"
+DOCS = sys.argv[2] if len(sys.argv) > 2 else "docs/hpt"
+MD = os.path.join(os.path.dirname(os.path.abspath(DOCS)), "hpt.md")
+os.makedirs(DOCS, exist_ok=True)
+
+
+def summary(sweep):
+    path = os.path.join(OUT, sweep, "summary.csv")
+    if not os.path.exists(path):
+        return []
+    return list(csv.DictReader(open(path)))
+
+
+def series(sweep, run):
+    rows = list(csv.DictReader(open(os.path.join(OUT, sweep, run, "series.csv"))))
+    return [r for r in rows if float(r["sweep_m"]) > 1e-6]
+
+
+def num(row, key, scale=1.0, fmt="{:.3g}"):
+    v = row.get(key, "")
+    return fmt.format(float(v) * scale) if v not in ("", "nan") else "—"
+
+
+def turning_seconds(sweep, run):
+    """Wall time of the member's run from its log (the last 'done:' line)."""
+    log = os.path.join(OUT, sweep, run, "log.txt")
+    secs = None
+    if os.path.exists(log):
+        for line in open(log):
+            if line.startswith("done:"):
+                secs = float(line.split(" in ")[1].split(" s")[0])
+    return secs
+
+
+def family_figure(rows, sweep, family, name, title, thesis_note):
+    members = [r for r in rows if r["family"] == family and r["status"] == "finished"]
+    if not members:
+        return False
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for r in members:
+        s = series(sweep, r["run"])
+        x = [float(q["sweep_m"]) * 1e3 for q in s]
+        line, = ax1.plot(x, [float(q["cot"]) for q in s], label=f"{r['member']}: {r['value']}")
+        ax2.plot(x, [float(q["fragments_in_bin"]) for q in s], color=line.get_color())
+        if r.get("thesis_cot"):
+            ax1.axhline(float(r["thesis_cot"]), color=line.get_color(), ls="--", lw=1)
+    ax1.set_xlabel("sweep at ERF_avg [mm]")
+    ax1.set_ylabel("coefficient of traction (eq. 3.2)")
+    ax1.set_title(title, fontsize=10)
+    ax1.legend(fontsize=7)
+    ax1.set_ylim(bottom=0)
+    ax2.set_xlabel("sweep at ERF_avg [mm]")
+    ax2.set_ylabel("fragments in the annular bin")
+    ax2.set_title(thesis_note, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(DOCS, name), dpi=110)
+    plt.close(fig)
+    return True
+
+
+def family_table(rows, family, sweep, extra=()):
+    head = ["member", "value", "run", "CoT mean", "CoT max", "CoT at 0.4 mm", "fragments in bin (end)",
+            "broken bonds (end)", "ERF_avg [mm]", "inertial number (max)"] + [e[0] for e in extra] + ["run time [s]"]
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        if r["family"] != family:
+            continue
+        if r["status"] != "finished":
+            out.append(f"| {r['member']} | {r['value']} | {r['status']} |" + " |" * (len(head) - 3))
+            continue
+        secs = turning_seconds(sweep, r["run"])
+        cells = [r["member"], r["value"], r["run"], num(r, "cot_mean"), num(r, "cot_max"), num(r, "cot_final"),
+                 num(r, "fragments_in_bin_final", fmt="{:.0f}"), num(r, "broken_bonds_final", fmt="{:.0f}"),
+                 num(r, "erf_avg_m_final", 1e3, "{:.2f}"), num(r, "inertial_number_max", fmt="{:.2g}")]
+        cells += [e[1](r) for e in extra]
+        cells.append(f"{secs:.0f}" if secs else "—")
+        out.append("| " + " | ".join(cells) + " |")
+    return "\n".join(out)
+
+
+# the speed check: c.2 at three turning speeds
+speed = summary("speed_check")
+if speed and any(r["status"] == "finished" for r in speed):
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for r in speed:
+        if r["status"] != "finished":
+            continue
+        s = series("speed_check", r["run"])
+        x = [float(q["sweep_m"]) * 1e3 for q in s]
+        ax1.plot(x, [float(q["cot"]) for q in s], label=r["value"])
+        ax2.plot(x, [float(q["inertial_number"]) for q in s], label=r["value"])
+    ax1.set_xlabel("sweep at ERF_avg [mm]")
+    ax1.set_ylabel("coefficient of traction")
+    ax1.set_title("Case c.2 turned at three speeds", fontsize=10)
+    ax1.legend(fontsize=8)
+    ax2.set_xlabel("sweep at ERF_avg [mm]")
+    ax2.set_ylabel("inertial number of the layer")
+    ax2.set_yscale("log")
+    ax2.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(DOCS, "speed_check.png"), dpi=110)
+    plt.close(fig)
+    done = {r["value"]: r for r in speed if r["status"] == "finished"}
+    lines = [family_table(speed, "speed", "speed_check")]
+    if "50 deg/s" in done:
+        ref = done["50 deg/s"]
+        for v, r in done.items():
+            if v == "50 deg/s":
+                continue
+            d_mean = float(r["cot_mean"]) - float(ref["cot_mean"])
+            d_end = float(r["cot_final"]) - float(ref["cot_final"])
+            lines.append(f"\n{v} against 50 deg/s: CoT mean {d_mean:+.3f} ({100 * d_mean / float(ref['cot_mean']):+.1f} %), "
+                         f"CoT at 0.4 mm {d_end:+.3f} ({100 * d_end / float(ref['cot_final']):+.1f} %).")
+    docs_blocks.generated(MD, "speed", "\n".join(lines))
+
+rows = summary("table_3_2")
+if rows:
+    figures = (("a", "fig_3_5.png", "Bond strength (Table 3.2 a.1-a.7; thesis Fig. 3.5)",
+                "thesis: CoT hardly changes with bond strength"),
+               ("b", "fig_3_7.png", "Bond stiffness (Table 3.2 b.1-b.7; thesis Fig. 3.7)",
+                "thesis: fragments in the bin fall during torsion above 5e10 N/m3"),
+               ("c", "fig_3_9.png", "Grain diameter (Table 3.2 c.1-c.4; thesis Fig. 3.9e)",
+                "thesis: CoT falls as the grains grow"),
+               ("d", "fig_3_13.png", "Number of grains (Table 3.2 d.1-d.3; thesis Fig. 3.13d, dashed)",
+                "thesis: 0.30, 0.21, 0.15 for 4, 8, 16 grains"))
+    for family, name, title, note in figures:
+        family_figure(rows, "table_3_2", family, name, title, note)
+    thesis_erf = ("thesis ERF_avg [mm]", lambda r: num(r, "thesis_erf_avg_m", 1e3, "{:.2f}"))
+    thesis_cot = ("thesis CoT", lambda r: num(r, "thesis_cot"))
+    docs_blocks.generated(MD, "family_a", family_table(rows, "a", "table_3_2"))
+    docs_blocks.generated(MD, "family_b", family_table(rows, "b", "table_3_2"))
+    docs_blocks.generated(MD, "family_c", family_table(rows, "c", "table_3_2", (thesis_erf,)))
+    docs_blocks.generated(MD, "family_d", family_table(rows, "d", "table_3_2", (thesis_cot, thesis_erf)))
