@@ -118,6 +118,14 @@ TEST(Cli, UnreadableStl) {
 
 TEST(Cli, TimeStepAboveRayleigh) {
   expect_error("big_dt", replace(kGood, "dt_fraction = 0.1", "dt = \"1 ms\""), {"simulation.dt", "Rayleigh"});
+  // the fix names a time step that passes the check when it is used as printed
+  const Result r = run("check " + temp_file("big_dt2.toml", replace(kGood, "dt_fraction = 0.1", "dt = \"1 ms\"")));
+  const auto at = r.out.find("use dt <= ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const std::string dt = r.out.substr(at + 10, r.out.find(" s ", at + 10) - at - 10);
+  EXPECT_GT(std::stod(dt), 0.0) << r.out;
+  const Result ok = run("check " + temp_file("fixed_dt.toml", replace(kGood, "dt_fraction = 0.1", "dt = " + dt)));
+  EXPECT_EQ(ok.code, 0) << dt << ": " << ok.out;
 }
 
 TEST(Cli, WrongUnit) {

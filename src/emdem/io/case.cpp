@@ -154,6 +154,7 @@ const KeyTable kTemplate{"clusters.template", nullptr, {
     {"density", K::Number, d::none, "0.64", "(0, 1)", "voropack: solid fraction of the sampled spheres"},
     {"seed", K::Integer, d::none, "1", ">= 0", "voropack: random seed"},
     {"bonds", K::Choice, d::none, "\"cells\"", "cells | distance", "voropack: bond fragments whose cells share a face, or by distance"},
+    {"min_diameter", K::Quantity, d::length, "0", ">= 0", "voropack: fragments smaller than this are left out (slivers far below the distribution that would set a tiny time step)"},
 }};
 const KeyTable kBond{"clusters.bond", nullptr, {
     {"normal_stiffness", K::Quantity, d::stiffness_per_area, "", "> 0", "k_n,b per unit area"},
@@ -210,6 +211,13 @@ const KeyTableRegistrar kRegistered[] = {
     KeyTableRegistrar{kClusters},  KeyTableRegistrar{kTemplate},   KeyTableRegistrar{kBond},
     KeyTableRegistrar{kWalls},     KeyTableRegistrar{kElectric},   KeyTableRegistrar{kParticleSets},
     KeyTableRegistrar{kOutput}};
+
+// v rounded down to `digits` significant digits: a suggested limit that, printed, still holds.
+double round_down(double v, int digits) {
+  if (!(v > 0) || !std::isfinite(v)) return v;
+  const double p = std::pow(10.0, std::floor(std::log10(v)) - (digits - 1));
+  return std::floor(v / p * (1 + 1e-12)) * p * (1 - 1e-15);
+}
 
 // A file named in the case, relative to the folder `files` (absolute names stay as they are).
 std::string resolve(const std::string& files, const std::string& file) {
@@ -440,6 +448,21 @@ void read_clusters(const Section& top, const std::string& files, World& w, Rng& 
       } catch (const Error& e) {
         throw Error(t.where("shape"), e.what());
       }
+      const double dmin = t.quantity("min_diameter");
+      if (dmin > 0) {  // keep the fragments at least dmin across, and the cell pairs between them
+        std::vector<std::uint32_t> keep_as(frags.size(), UINT32_MAX);
+        std::vector<Fragment> kept;
+        for (std::size_t k = 0; k < frags.size(); ++k)
+          if (2 * frags[k].r >= dmin) {
+            keep_as[k] = static_cast<std::uint32_t>(kept.size());
+            kept.push_back(frags[k]);
+          }
+        FragmentPairs kept_pairs;
+        for (const auto& [a, b] : pairs)
+          if (keep_as[a] != UINT32_MAX && keep_as[b] != UINT32_MAX) kept_pairs.emplace_back(keep_as[a], keep_as[b]);
+        frags = std::move(kept);
+        pairs = std::move(kept_pairs);
+      }
       if (frags.empty()) throw t.error("shape", "the Voro-Pack cluster has no fragments", "use a larger shape or smaller fragments");
     } else if (type == "stl") {
       const std::string file = resolve(files, t.str("file"));
@@ -655,7 +678,7 @@ Case parse_case(const std::string& text, const std::string& path) {
     if (tr > 0 && w.dt > tr) {
       std::ostringstream os;
       os << "time step " << w.dt << " s exceeds the Rayleigh step " << tr << " s of the smallest particle";
-      throw sim.error("dt", os.str(), "use dt <= " + std::to_string(0.2 * tr) + " s (20 % of T_R) or dt_fraction = 0.2");
+      throw sim.error("dt", os.str(), fmt::format("use dt <= {:.3g} s (20 % of T_R) or dt_fraction = 0.2", round_down(0.2 * tr, 3)));
     }
   } else {
     const double frac = sim.number("dt_fraction");
