@@ -156,6 +156,16 @@ TEST(Sweep, SummaryMatchesFreeFallAndTheMembersSeries) {
   const std::string svg = slurp(s.out + "/g.svg");
   EXPECT_NE(svg.find("<polyline"), std::string::npos);
   EXPECT_NE(svg.find("g1 thesis"), std::string::npos);
+  // the repeated member first: the shared run keeps the folder that holds it, nothing reruns
+  std::string text = slurp(s.file);
+  const std::string again = "  { name = \"g1-again\", value = [0, 0, \"-9.81 m/s^2\"] },\n";
+  text.erase(text.find(again), again.size());
+  text.insert(text.find("  { name = \"g1\""), again);
+  std::ofstream(s.file) << text;
+  const Result re = run("sweep " + s.file);
+  ASSERT_EQ(re.code, 0) << re.out;
+  EXPECT_EQ(re.out.find("start"), std::string::npos) << re.out;
+  EXPECT_EQ(read_csv(s.out + "/summary.csv")[0].at("run"), "g1");
 }
 
 TEST(Sweep, ResumesFromTheLastCheckpointWithTheSameSummary) {

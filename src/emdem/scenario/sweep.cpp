@@ -172,6 +172,7 @@ struct Family {
 
 struct Run {
   std::string name, dir, text;
+  std::vector<std::string> members;  // the members whose case this is, in file order
   enum class State { Pending, Finished, Failed } state = State::Pending;
 };
 
@@ -257,6 +258,7 @@ class Sweep {
     const std::string files =
         fs::absolute(fs::path(base).parent_path()).lexically_normal().lexically_relative(fs::absolute(fs::path(out_) / "x").lexically_normal()).string();
     std::map<std::string, std::size_t> run_of_text;
+    std::vector<toml::table> trees;  // each run's case, without its name
     std::set<std::string> names;
     for (const Section& fam_s : sw.tables("families")) {
       Family fam;
@@ -294,15 +296,11 @@ class Sweep {
         const std::string same = toml_text(tree);  // members with the same case share one run
         auto it = run_of_text.find(same);
         if (it == run_of_text.end()) {
-          Run r;
-          r.name = m.name;
-          r.dir = (fs::path(out_) / m.name).string();
-          set_key(tree, "simulation.name", toml::value<std::string>(m.name), sw.where("base"));
-          r.text = fmt::format("# emdem sweep {}: member {} of family {}, from {}\n", file, m.name, fam.name, base) +
-                   toml_text(tree);
           it = run_of_text.emplace(same, runs_.size()).first;
-          runs_.push_back(r);
+          runs_.emplace_back();
+          trees.push_back(tree);
         }
+        runs_[it->second].members.push_back(m.name);
         m.run = it->second;
         fam.members.push_back(members_.size());
         members_.push_back(m);
@@ -312,6 +310,26 @@ class Sweep {
     }
     sw.finish();
     if (members_.empty()) throw sw.error("families", "has no members", "add [[sweep.families]] with members = [...]");
+    // A shared run is named after the first of its members whose folder already holds it (so
+    // that reordering the file keeps finished runs), else after its first member.
+    for (std::size_t k = 0; k < runs_.size(); ++k) {
+      Run& r = runs_[k];
+      auto text_for = [&](const std::string& name) {
+        toml::table t = trees[k];
+        set_key(t, "simulation.name", toml::value<std::string>(name), sw.where("base"));
+        return fmt::format("# emdem sweep {}: {}, from {}\n", file, name, base) + toml_text(t);
+      };
+      r.name = r.members.front();
+      for (const std::string& name : r.members) {
+        std::string old;
+        if (read_file((fs::path(out_) / name / "case.toml").string(), old) && old == text_for(name)) {
+          r.name = name;
+          break;
+        }
+      }
+      r.dir = (fs::path(out_) / r.name).string();
+      r.text = text_for(r.name);
+    }
     for (Run& r : runs_) prepare(r);
   }
 
