@@ -101,6 +101,17 @@ TEST(Cli, UnknownKey) {
                {"interactions[0].frictoin", "unknown key", ":19:"});
 }
 
+// A misspelt required key is named as unknown, with the declared key it is nearest to, rather
+// than reported as the required key missing.
+TEST(Cli, MisspeltKeyNamesTheNearestOne) {
+  expect_error("misspelt_key", replace(kGood, "poisson_ratio = 0.23", "poisson_raito = 0.23"),
+               {"materials[0].poisson_raito", "unknown key", "did you mean 'poisson_ratio'"});
+  const Result r = run("check " + temp_file("misspelt2.toml", replace(kGood, "poisson_ratio = 0.23", "poisson_raito = 0.23")));
+  EXPECT_EQ(r.out.find("is missing"), std::string::npos) << r.out;
+  expect_error("far_key", replace(kGood, "restitution = 0.5", "restitution = 0.5\nstickiness = 0.2"),
+               {"interactions[0].stickiness", "unknown key", "check its spelling"});
+}
+
 TEST(Cli, NegativeRadius) {
   expect_error("negative_radius", replace(kGood, "radius = \"1 mm\"", "radius = \"-1 mm\""),
                {"particles[0].radius", "positive"});

@@ -65,6 +65,7 @@ TEST(Keys, DeclaredDefaultsReadBack) {
           case KeyKind::Direction: s.direction(d.key); break;
           case KeyKind::Quantities: s.quantities(d.key); break;
           case KeyKind::Vec3s: s.vec3s(d.key); break;
+          case KeyKind::Value: EXPECT_NE(s.raw(d.key), nullptr); break;
           case KeyKind::Strings:  // domain.periodic, three booleans, is read by its own code
           case KeyKind::Table:
           case KeyKind::Tables: continue;

@@ -1,5 +1,7 @@
 #include "emdem/util/keys.hpp"
 
+#include <algorithm>
+
 #include <map>
 #include <memory>
 
@@ -64,6 +66,41 @@ const KeyDecl* find_key(const KeyTable& t, const std::string& key) {
   if (t.inherits)
     if (const KeyTable* p = find_key_table(t.inherits)) return find_key(*p, key);
   return nullptr;
+}
+
+namespace {
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+void all_keys(const KeyTable& t, std::vector<const char*>& out) {
+  for (const KeyDecl& d : t.keys) out.push_back(d.key);
+  if (t.inherits)
+    if (const KeyTable* p = find_key_table(t.inherits)) all_keys(*p, out);
+}
+}  // namespace
+
+std::string nearest_key(const KeyTable& t, const std::string& key) {
+  std::vector<const char*> keys;
+  all_keys(t, keys);
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, key.size() / 3) + 1;
+  for (const char* k : keys) {
+    const std::size_t d = edit_distance(key, k);
+    if (d < best_d) best_d = d, best = k;
+  }
+  return best;
 }
 
 std::vector<const KeyTable*> key_tables() {

@@ -53,6 +53,9 @@ const KeyTable* find_key_table(const std::string& name);
 // A key of a table (its own or inherited), nullptr when not declared.
 const KeyDecl* find_key(const KeyTable& t, const std::string& key);
 std::vector<const KeyTable*> key_tables();
+// The declared key of t (or of the tables it inherits) nearest to `key` in spelling, within a
+// few edits; "" when none is that near.
+std::string nearest_key(const KeyTable& t, const std::string& key);
 
 // The range check of a declaration: empty when v is allowed, else "must be ..." text.
 std::string range_violation(const KeyDecl& d, double v);

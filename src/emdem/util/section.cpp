@@ -104,6 +104,9 @@ const toml::node* Section::node(const KeyDecl& d, bool computed) const {
       throw error(d.key, "internal: a computed default for a key declared without one", "declare def = \"=...\"");
     return nullptr;
   }
+  if (def.empty() && keys_ && t_)  // a misspelt key is the likelier mistake: name it first
+    for (const auto& [k, v] : *t_)
+      if (!find_key(*keys_, std::string(k.str()))) throw unknown(std::string(k.str()));
   if (def.empty())
     throw error(d.key, "is missing",
                 "add " + std::string(d.key) + " = ... to [" + (path_.empty() ? "top level" : path_) + "] (see docs/cases.md)");
@@ -294,12 +297,17 @@ std::vector<Section> Section::tables(const std::string& key) const {
   return out;
 }
 
+Error Section::unknown(const std::string& key) const {
+  const std::string near = keys_ ? nearest_key(*keys_, key) : "";
+  return error(key, "unknown key", near.empty() ? "remove it or check its spelling against docs/cases.md"
+                                                : "did you mean '" + near + "'? (docs/cases.md lists the keys)");
+}
+
 void Section::finish() const {
   if (!t_) return;
   for (const auto& [k, v] : *t_) {
     const std::string key(k.str());
-    if (!used_.count(key))
-      throw error(key, "unknown key", "remove it or check its spelling against docs/cases.md");
+    if (!used_.count(key)) throw unknown(key);
   }
 }
 

@@ -65,6 +65,7 @@ class Section {
   const toml::node* node(const KeyDecl& d, bool computed) const;
   double to_quantity(const toml::node& n, const Dim& dim, const std::string& key) const;
   double checked(const KeyDecl& d, double v) const;
+  Error unknown(const std::string& key) const;  // "unknown key", with the nearest declared one
   // A read through the declaration: the key's node converted, or `computed` (null: the
   // declared default) when the key is absent.
   template <class T>
