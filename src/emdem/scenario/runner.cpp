@@ -1,6 +1,7 @@
 #include "emdem/scenario/runner.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -23,15 +24,20 @@ namespace {
 class Progress {
  public:
   Progress(bool on, std::int64_t first, std::int64_t last)
-      : on_(on), tty_(isatty(fileno(stderr))), first_(first), last_(last), t0_(clock::now()), tl_(t0_) {}
+      : on_(on), tty_(isatty(fileno(stderr))), first_(first), last_(last), step_l_(first), tl_(clock::now()) {}
   void update(std::int64_t step, double sim_time, bool force = false) {
     if (!on_) return;
     const auto now = clock::now();
     const double since = std::chrono::duration<double>(now - tl_).count();
     if (!force && since < (tty_ ? 0.5 : 10.0)) return;
+    // the rate over the last half minute or so (an exponential average of the intervals'
+    // rates), so that the ETA follows a run whose speed changes between its stages
+    const double inst = since > 0 ? (step - step_l_) / since : 0;
+    const double keep = std::exp(-since / 30.0);
+    rate_ = rate_ > 0 ? keep * rate_ + (1 - keep) * inst : inst;
     tl_ = now;
-    const double el = std::chrono::duration<double>(now - t0_).count();
-    const double rate = el > 0 ? (step - first_) / el : 0;
+    step_l_ = step;
+    const double rate = rate_;
     const double eta = rate > 0 ? (last_ - step) / rate : 0;
     std::fprintf(stderr, "%sstep %lld/%lld  t = %.6g s  %.0f steps/s  ETA %.0f s%s", tty_ ? "\r" : "",
                  static_cast<long long>(step), static_cast<long long>(last_), sim_time, rate, eta, tty_ ? "   " : "\n");
@@ -42,8 +48,9 @@ class Progress {
  private:
   using clock = std::chrono::steady_clock;
   bool on_, tty_;
-  std::int64_t first_, last_;
-  clock::time_point t0_, tl_;
+  std::int64_t first_, last_, step_l_ = 0;
+  double rate_ = 0;  // steps per second, recent
+  clock::time_point tl_;
 };
 
 RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const RunOptions& opt) {
