@@ -2,6 +2,7 @@
 #pragma once
 #include <cstdio>
 #include <filesystem>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include <unistd.h>
+#include <zlib.h>
 
 #include "emdem/io/case.hpp"
 #include "emdem/util/files.hpp"
@@ -59,6 +61,58 @@ inline std::vector<std::map<std::string, double>> read_series(const std::string&
     rows.push_back(r);
   }
   return rows;
+}
+
+// The values of the DataArray `name` of a VTK XML file, written as text or appended raw
+// binary (a UInt64 byte count before each array), read independently of emdem's writer.
+inline std::vector<double> vtk_array(const std::string& path, const std::string& name) {
+  const std::string s = slurp(path);
+  std::vector<double> v;
+  const auto at = s.find("Name=\"" + name + "\"");
+  if (at == std::string::npos) return v;
+  const auto open = s.rfind('<', at), close = s.find('>', at);
+  const std::string tag = s.substr(open, close - open);
+  auto attr = [&](const std::string& key) {
+    const auto k = tag.find(key + "=\"");
+    return k == std::string::npos ? std::string() : tag.substr(k + key.size() + 2, tag.find('"', k + key.size() + 2) - k - key.size() - 2);
+  };
+  if (attr("format") == "ascii") {
+    std::stringstream in(s.substr(close + 1, s.find("</DataArray>", close) - close - 1));
+    for (double x; in >> x;) v.push_back(x);
+    return v;
+  }
+  const auto data = s.find('_', s.find("<AppendedData")) + 1 + std::stoull(attr("offset"));
+  std::string raw;
+  auto u64 = [&](std::size_t at) {
+    std::uint64_t x;
+    std::memcpy(&x, s.data() + at, 8);
+    return x;
+  };
+  if (s.find("compressor=\"vtkZLibDataCompressor\"") != std::string::npos) {
+    const std::uint64_t blocks = u64(data), block = u64(data + 8), last = u64(data + 16);
+    std::size_t at = data + 24 + 8 * blocks;
+    for (std::uint64_t b = 0; b < blocks; ++b) {
+      const std::uint64_t c = u64(data + 24 + 8 * b);
+      uLongf n = static_cast<uLongf>(b + 1 == blocks ? last : block);
+      std::string out(n, '\0');
+      uncompress(reinterpret_cast<Bytef*>(out.data()), &n, reinterpret_cast<const Bytef*>(s.data() + at), static_cast<uLong>(c));
+      raw += out.substr(0, n);
+      at += c;
+    }
+  } else {
+    raw = s.substr(data + 8, u64(data));
+  }
+  const std::string type = attr("type");
+  const std::size_t size = type == "Float64" || type == "Int64" ? 8 : type == "UInt8" ? 1 : 4;
+  for (std::size_t k = 0; k < raw.size() / size; ++k) {
+    const char* q = raw.data() + k * size;
+    if (type == "Float32") { float x; std::memcpy(&x, q, 4); v.push_back(x); }
+    else if (type == "Float64") { double x; std::memcpy(&x, q, 8); v.push_back(x); }
+    else if (type == "Int64") { std::int64_t x; std::memcpy(&x, q, 8); v.push_back(static_cast<double>(x)); }
+    else if (type == "Int32") { std::int32_t x; std::memcpy(&x, q, 4); v.push_back(x); }
+    else { v.push_back(static_cast<unsigned char>(*q)); }
+  }
+  return v;
 }
 
 // A number written so that it reads back exactly.

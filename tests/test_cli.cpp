@@ -332,19 +332,7 @@ TEST(Cli, FinalCsvStartsAnotherCase) {
   EXPECT_NE(chk.out.find("2 particles"), std::string::npos) << chk.out;
 }
 
-namespace {
-// The numbers of the DataArray `name` of a VTK XML file written in ASCII.
-std::vector<double> vtk_array(const std::string& path, const std::string& name) {
-  const std::string s = emdem::test::slurp(path);
-  const auto at = s.find("Name=\"" + name + "\"");
-  std::vector<double> v;
-  if (at == std::string::npos) return v;
-  const auto b = s.find('>', at) + 1, e = s.find("</DataArray>", b);
-  std::stringstream in(s.substr(b, e - b));
-  for (double x; in >> x;) v.push_back(x);
-  return v;
-}
-}  // namespace
+
 
 // Two glass spheres stacked on a floor, settled: the contact snapshot holds the one pair
 // branch, carrying the top sphere's weight m g; each sphere's compressive force is the sum of
@@ -364,18 +352,86 @@ TEST(Cli, ContactSnapshotsCarryNormalAndCompressiveForces) {
   const double mg = 2500 * 4.0 / 3.0 * std::numbers::pi * 1e-9 * 9.81;
   const std::string last = (dir / "contacts_000000000.vtp").string();
   ASSERT_TRUE(fs::exists(last));
-  EXPECT_TRUE(vtk_array(last, "normal_force_N").empty());  // apart at the start
+  EXPECT_TRUE(emdem::test::vtk_array(last, "normal_force_N").empty());  // apart at the start
   std::string snap;
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().filename().string().rfind("contacts_", 0) == 0 && e.path().string() > snap) snap = e.path().string();
-  const std::vector<double> fn = vtk_array(snap, "normal_force_N");
+  const std::vector<double> fn = emdem::test::vtk_array(snap, "normal_force_N");
   ASSERT_EQ(fn.size(), 1u);
   EXPECT_NEAR(fn[0], mg, 1e-3 * mg);
   const std::string parts = replace(snap, "contacts_", "particles_");
-  const std::vector<double> z = vtk_array(parts, "Points"), comp = vtk_array(parts, "compressive_force_N");
+  const std::vector<double> z = emdem::test::vtk_array(parts, "Points"),
+                            comp = emdem::test::vtk_array(parts, "compressive_force_N");
   ASSERT_EQ(comp.size(), 2u);
   const bool first_low = z[2] < z[5];
   EXPECT_NEAR(comp[first_low ? 0 : 1], 3 * mg, 1e-3 * mg);
   EXPECT_NEAR(comp[first_low ? 1 : 0], mg, 1e-3 * mg);
   EXPECT_NE(emdem::test::slurp((dir / "contacts.pvd").string()).find(fs::path(snap).filename().string()), std::string::npos);
+}
+
+// The same run written with vtk_format = "binary" and "ascii": every array of the particle,
+// wall and contact snapshots decodes to the same values (to Float32 rounding), and the binary
+// particle file is several times smaller.
+TEST(Cli, BinarySnapshotsHoldWhatAsciiOnesHold) {
+  std::string c = replace(std::string(kGood), "duration = \"20 us\"", "duration = \"0.2 ms\"");
+  c = replace(c, "positions = [[\"-1.01 mm\", 0, 0], [\"1.01 mm\", 0, 0]]",
+              "positions = [[\"-0.999 mm\", 0, 0], [\"0.999 mm\", 0, 0], [0, \"2.5 mm\", 0]]");
+  c += "\n[[walls]]\nname = \"floor\"\ntype = \"plane\"\nmaterial = \"glass\"\npoint = [0, 0, \"-0.999 mm\"]\nnormal = [0, 0, 1]\n";
+  std::string files[2];
+  for (int k = 0; k < 2; ++k) {
+    const fs::path dir = fs::temp_directory_path() / "emdem_tests" / (k ? "vtk_ascii" : "vtk_binary");
+    fs::remove_all(dir);
+    const std::string ck = c + "\n[output]\nvtk_interval = \"0.1 ms\"\nvtk_format = \"" + (k ? "ascii" : "binary") + "\"\n";
+    const Result r = run("run " + temp_file(k ? "vtk_ascii.toml" : "vtk_binary.toml", ck) + " --quiet --out " + dir.string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    files[k] = dir.string();
+  }
+  std::string last;  // the last snapshot's step, as in its name
+  for (const auto& e : fs::directory_iterator(files[0]))
+    if (e.path().filename().string().rfind("particles_", 0) == 0) last = std::max(last, e.path().filename().string().substr(10, 9));
+  for (const std::string& step : {std::string("000000000"), last}) {
+    const std::vector<std::pair<std::string, std::vector<std::string>>> checks = {
+        {"particles_" + step + ".vtp", {"Points", "radius", "id", "material", "cluster", "velocity", "angular_velocity",
+                                        "force", "compressive_force_N", "connectivity", "offsets"}},
+        {"walls_" + step + ".vtp", {"Points", "wall", "connectivity", "offsets"}},
+        {"contacts_" + step + ".vtp", {"Points", "normal_force_N", "connectivity", "offsets"}}};
+    for (const auto& [file, arrays] : checks)
+      for (const std::string& name : arrays) {
+        const auto b = emdem::test::vtk_array(files[0] + "/" + file, name), a = emdem::test::vtk_array(files[1] + "/" + file, name);
+        ASSERT_EQ(b.size(), a.size()) << file << " " << name;
+        if (step != last) {
+          EXPECT_FALSE(a.empty()) << file << " " << name;  // the pair touches at the start
+        }
+        for (std::size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(b[k], a[k], 1e-6 * std::fabs(a[k]) + 1e-30) << file << " " << name;
+      }
+  }
+  EXPECT_EQ(emdem::test::vtk_array(files[0] + "/contacts_000000000.vtp", "normal_force_N").size(), 1u);  // the pair
+}
+
+// A snapshot of 4000 beads: the binary particle file is at least four times smaller than the
+// text one (random positions and radii in Float32 do not compress), and decodes to the same radii.
+TEST(Cli, BinarySnapshotsAreSmall) {
+  std::string sizes[2];
+  std::uintmax_t bytes[2];
+  for (int k = 0; k < 2; ++k) {
+    const fs::path dir = fs::temp_directory_path() / "emdem_tests" / (k ? "vtk_size_ascii" : "vtk_size_binary");
+    fs::remove_all(dir);
+    const std::string c =
+        "[simulation]\nsteps = 1\ndt_fraction = 0.1\n[domain]\nmin = [0, 0, 0]\nmax = [0.04, 0.04, 0.12]\n"
+        "[[materials]]\nname = \"glass\"\nyoungs_modulus = \"63 GPa\"\npoisson_ratio = 0.23\ndensity = \"2500 kg/m^3\"\n"
+        "[[interactions]]\nmaterials = [\"glass\", \"glass\"]\nrestitution = 0.5\nfriction = 0.3\n"
+        "[[particles]]\nsource = \"insert\"\ncount = 4000\nmaterial = \"glass\"\n"
+        "region = { type = \"box\", min = [\"1 mm\", \"1 mm\", \"5 mm\"], max = [\"39 mm\", \"39 mm\", \"115 mm\"] }\n"
+        "diameter = { type = \"uniform\", min = \"1.6 mm\", max = \"2.4 mm\" }\nvelocity = [0, 0, \"-0.5 m/s\"]\n"
+        "[output]\nvtk_interval = \"1 s\"\nvtk_format = \"" + std::string(k ? "ascii" : "binary") + "\"\n";
+    const Result r = run("run " + temp_file(k ? "vtk_size_a.toml" : "vtk_size_b.toml", c) + " --quiet --out " + dir.string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    sizes[k] = (dir / "particles_000000000.vtp").string();
+    bytes[k] = fs::file_size(sizes[k]);
+  }
+  EXPECT_LT(4 * bytes[0], bytes[1]) << bytes[0] << " vs " << bytes[1];
+  const auto b = emdem::test::vtk_array(sizes[0], "radius"), a = emdem::test::vtk_array(sizes[1], "radius");
+  ASSERT_EQ(a.size(), 4000u);
+  ASSERT_EQ(b.size(), a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(b[k], a[k], 1e-6 * a[k]);
 }

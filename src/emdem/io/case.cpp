@@ -201,6 +201,7 @@ const KeyTable kOutput{"output", nullptr, {
     {"directory", K::String, d::none, "=out/NAME", "", "overridden by --out"},
     {"series_interval", K::Quantity, d::time, "=duration / 200", ">= 0", "rows of series.csv"},
     {"vtk_interval", K::Quantity, d::time, "=duration / 20", ">= 0", "VTK snapshots (0: none)"},
+    {"vtk_format", K::Choice, d::none, "\"binary\"", "binary | ascii", "snapshots as appended raw binary (Float32 values; ParaView reads both) or as text"},
     {"checkpoint_interval", K::Quantity, d::time, "=duration / 4", ">= 0", "checkpoints (0: only the final one)"},
     {"final_csv", K::Bool, d::none, "false", "", "also write particles_final.csv (x,y,z,radius,material), a packing to start another case from"},
 }};
@@ -724,6 +725,7 @@ Case parse_case(const std::string& text, const std::string& path) {
   const double total = c.steps * dtt;
   c.output.series_every = every(out, "series_interval", dtt, total / 200);
   c.output.vtk_every = every(out, "vtk_interval", dtt, total / 20);
+  c.output.vtk_format = out.choice("vtk_format") == "ascii" ? vtk::Format::Ascii : vtk::Format::Binary;
   c.output.checkpoint_every = every(out, "checkpoint_interval", dtt, total / 4);
   c.output.final_csv = out.boolean("final_csv");
   out.finish();

@@ -8,6 +8,7 @@
 #include "emdem/rigs/rig.hpp"
 #include "emdem/rigs/stages.hpp"
 #include "emdem/engine/world.hpp"
+#include "emdem/util/vtk_xml.hpp"
 
 namespace emdem {
 
@@ -17,6 +18,7 @@ struct OutputSettings {
   std::int64_t vtk_every = 0;        // 0 = no snapshots
   std::int64_t checkpoint_every = 0; // 0 = only at the end
   bool final_csv = false;            // particles_final.csv at the end (x,y,z,radius,material)
+  vtk::Format vtk_format = vtk::Format::Binary;
 };
 
 struct Case {

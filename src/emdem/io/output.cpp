@@ -193,46 +193,24 @@ void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* n
     for (std::size_t i = 0; i < n && i + 1 < wc.row.size(); ++i)
       for (std::uint32_t k = wc.row[i]; k < wc.row[i + 1]; ++k) compressive[i] += std::max(wc.fn[k], 0.0);
   }
-  std::string s = polydata_begin(p.x, fmt::format("NumberOfVerts=\"{}\"", n));
-  s += "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
-  {
-    std::string v;
-    for (double r : p.r) v += fmt::format("{:.9g} ", r);
-    data_array(s, "radius", 1, v);
-    v.clear();
-    for (auto id : p.id) v += fmt::format("{} ", id);
-    data_array(s, "id", 1, v, "Int64");
-    v.clear();
-    for (int m : p.mat) v += fmt::format("{} ", m);
-    data_array(s, "material", 1, v, "Int32");
-    v.clear();
-    for (int c : p.cluster) v += fmt::format("{} ", c);
-    data_array(s, "cluster", 1, v, "Int32");
-  }
-  data_array(s, "velocity", 3, vec_values(p.v));
-  data_array(s, "angular_velocity", 3, vec_values(p.w));
-  data_array(s, "force", 3, vec_values(p.f));
-  if (contacts) {
-    std::string v;
-    for (double x : compressive) v += fmt::format("{:.9g} ", x);
-    data_array(s, "compressive_force_N", 1, v);
-  }
+  vtk::PolyData pd(format_);
+  pd.points(p.x);
+  pd.point_data("radius", p.r);
+  pd.point_data("id", p.id);
+  pd.point_data("material", p.mat);
+  pd.point_data("cluster", p.cluster);
+  pd.point_data("velocity", p.v);
+  pd.point_data("angular_velocity", p.w);
+  pd.point_data("force", p.f);
+  if (contacts) pd.point_data("compressive_force_N", compressive);
   if (net && net->solved) {
-    std::string v;
-    for (double x : net->potential) v += fmt::format("{:.12g} ", x);
-    data_array(s, "potential_V", 1, v);
-    v.clear();
-    for (double x : net->particle_current) v += fmt::format("{:.9g} ", x);
-    data_array(s, "current_A", 1, v);
-    v.clear();
-    for (auto x : net->electroactive) v += fmt::format("{} ", static_cast<int>(x));
-    data_array(s, "electroactive", 1, v, "UInt8");
+    pd.point_data("potential_V", net->potential);
+    pd.point_data("current_A", net->particle_current);
+    pd.point_data("electroactive", net->electroactive);
   }
-  s += "      </PointData>\n";
-  verts_section(s, n);
-  polydata_end(s);
+  pd.verts(n);
   const std::string pname = fmt::format("particles_{:09d}.vtp", index);
-  atomic_write((fs::path(dir_) / pname).string(), s);
+  atomic_write((fs::path(dir_) / pname).string(), pd.str());
 
   std::vector<Vec3> pts;
   std::vector<std::array<int, 3>> tris;
@@ -241,9 +219,8 @@ void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* n
     wall_surface(w.walls[k], w.domain, pts, tris);
     owner.resize(tris.size(), static_cast<int>(k));
   }
-  const std::string ws = triangles_vtp(pts, tris, "wall", owner);
   const std::string wname = fmt::format("walls_{:09d}.vtp", index);
-  atomic_write((fs::path(dir_) / wname).string(), ws);
+  atomic_write((fs::path(dir_) / wname).string(), triangles_vtp(pts, tris, "wall", owner, format_));
 
   particles_.emplace_back(w.time, pname);
   walls_.emplace_back(w.time, wname);
@@ -260,12 +237,14 @@ void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* n
       fnv.push_back(w.bonds.fn[k]);
       ftv.push_back(norm(w.bonds.ft[k]));
     }
-    atomic_write((fs::path(dir_) / fmt::format("bonds_{:09d}.vtp", index)).string(),
-                 lines_vtp(ends, {{"normal_force_N", fnv}, {"shear_force_N", ftv}}));
+    const std::string bname = fmt::format("bonds_{:09d}.vtp", index);
+    atomic_write((fs::path(dir_) / bname).string(),
+                 lines_vtp(ends, {{"normal_force_N", fnv}, {"shear_force_N", ftv}}, format_));
+    bonds_.emplace_back(w.time, bname);
   }
   if (contacts) {
     const std::string cname = fmt::format("contacts_{:09d}.vtp", index);
-    atomic_write((fs::path(dir_) / cname).string(), lines_vtp(branch_ends, {{"normal_force_N", branch_fn}}));
+    atomic_write((fs::path(dir_) / cname).string(), lines_vtp(branch_ends, {{"normal_force_N", branch_fn}}, format_));
     contacts_.emplace_back(w.time, cname);
   }
   if (net && net->solved) {  // conducting contacts as lines with current and normal force
@@ -280,7 +259,7 @@ void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* n
     }
     const std::string bname = fmt::format("branches_{:09d}.vtp", index);
     atomic_write((fs::path(dir_) / bname).string(),
-                 lines_vtp(ends, {{"current_A", cur}, {"normal_force_N", fnv}, {"conductance_S", g}}));
+                 lines_vtp(ends, {{"current_A", cur}, {"normal_force_N", fnv}, {"conductance_S", g}}, format_));
     branches_.emplace_back(w.time, bname);
     atomic_write((fs::path(dir_) / fmt::format("electroactivity_{:09d}.csv", index)).string(), electroactivity_csv(w, *net));
   }
@@ -292,6 +271,7 @@ void VtkWriter::write_collections() {
   atomic_write((fs::path(dir_) / "walls.pvd").string(), pvd(walls_));
   if (!branches_.empty()) atomic_write((fs::path(dir_) / "branches.pvd").string(), pvd(branches_));
   if (!contacts_.empty()) atomic_write((fs::path(dir_) / "contacts.pvd").string(), pvd(contacts_));
+  if (!bonds_.empty()) atomic_write((fs::path(dir_) / "bonds.pvd").string(), pvd(bonds_));
 }
 
 void VtkWriter::resume(const World& w, std::int64_t up_to_step) {
@@ -299,6 +279,7 @@ void VtkWriter::resume(const World& w, std::int64_t up_to_step) {
   walls_.clear();
   branches_.clear();
   contacts_.clear();
+  bonds_.clear();
   std::vector<std::int64_t> steps;
   if (fs::exists(dir_))
     for (const auto& e : fs::directory_iterator(dir_)) {
@@ -316,6 +297,8 @@ void VtkWriter::resume(const World& w, std::int64_t up_to_step) {
     if (fs::exists(fs::path(dir_) / b)) branches_.emplace_back(st * w.dt, b);
     const std::string c = fmt::format("contacts_{:09d}.vtp", st);
     if (fs::exists(fs::path(dir_) / c)) contacts_.emplace_back(st * w.dt, c);
+    const std::string bo = fmt::format("bonds_{:09d}.vtp", st);
+    if (fs::exists(fs::path(dir_) / bo)) bonds_.emplace_back(st * w.dt, bo);
   }
   write_collections();
 }

@@ -46,7 +46,7 @@ class SeriesWriter {
 
 class VtkWriter {
  public:
-  explicit VtkWriter(std::string dir) : dir_(std::move(dir)) {}
+  VtkWriter(std::string dir, vtk::Format format) : dir_(std::move(dir)), format_(format) {}
   // Particles and walls; with the contacts also each particle's compressive force (the sum of
   // its contacts' normal forces) and the touching pairs as branch lines between centres with
   // their normal force (contacts_*.vtp); with a network result also node potentials and
@@ -59,7 +59,8 @@ class VtkWriter {
  private:
   void write_collections();
   std::string dir_;
-  std::vector<std::pair<double, std::string>> particles_, walls_, branches_, contacts_;
+  vtk::Format format_;
+  std::vector<std::pair<double, std::string>> particles_, walls_, branches_, contacts_, bonds_;
 };
 
 // Checkpoint: the case text, the full mechanical state and the neighbour data (with contact

@@ -76,7 +76,7 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
       throw Error("rig", fmt::format("gave {} values for its {} columns", rig.size(), rig_columns), "report this bug");
     series.write(w, s, netp, c.stages.current(), rig, c.stages.empty() ? nullptr : &named);
   };
-  VtkWriter vtk(dir);
+  VtkWriter vtk(dir, c.output.vtk_format);
   const ContactView contacts = s.contacts();
   series.open(resumed, w.step);
   if (resumed) {

@@ -298,6 +298,8 @@ std::vector<Section> Section::tables(const std::string& key) const {
 }
 
 Error Section::unknown(const std::string& key) const {
+  if (keys_ && find_key(*keys_, key))  // declared, but not read for what this table is
+    return error(key, "does not apply here", "remove it (docs/cases.md says where it applies)");
   const std::string near = keys_ ? nearest_key(*keys_, key) : "";
   return error(key, "unknown key", near.empty() ? "remove it or check its spelling against docs/cases.md"
                                                 : "did you mean '" + near + "'? (docs/cases.md lists the keys)");
