@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <sys/wait.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -114,6 +115,24 @@ inline std::vector<double> vtk_array(const std::string& path, const std::string&
   }
   return v;
 }
+
+#ifdef EMDEM_BIN
+struct CliResult {
+  int code;
+  std::string out;  // stdout and stderr together
+};
+
+// `emdem ARGS` as a user types it: the exit code and everything it printed.
+inline CliResult run(const std::string& args) {
+  const std::string cmd = std::string(EMDEM_BIN) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+#endif
 
 // A number written so that it reads back exactly.
 inline std::string fmt_num(double v) {

@@ -21,20 +21,8 @@ using emdem::test::temp_file;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(EMDEM_BIN) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
+using Result = emdem::test::CliResult;
+using emdem::test::run;
 
 // One glass sphere falling freely (nothing to hit) for 2 ms.
 const char* kBase = R"([simulation]

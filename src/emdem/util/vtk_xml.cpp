@@ -49,21 +49,16 @@ void sequential_cells(std::size_t n, std::size_t per, std::vector<std::int64_t>&
 }
 }  // namespace
 
-void PolyData::verts(std::size_t n) {
+void PolyData::sequential(int section, std::size_t n, std::size_t per) {
   n_cells_ = n;
   Array c{"connectivity", Type::I64, 1, {}, {}}, o{"offsets", Type::I64, 1, {}, {}};
-  sequential_cells(n, 1, c.i, o.i);
-  add(kVerts, std::move(c));
-  add(kVerts, std::move(o));
+  sequential_cells(n, per, c.i, o.i);
+  add(static_cast<Section>(section), std::move(c));
+  add(static_cast<Section>(section), std::move(o));
 }
 
-void PolyData::lines(std::size_t n) {
-  n_cells_ = n;
-  Array c{"connectivity", Type::I64, 1, {}, {}}, o{"offsets", Type::I64, 1, {}, {}};
-  sequential_cells(n, 2, c.i, o.i);
-  add(kLines, std::move(c));
-  add(kLines, std::move(o));
-}
+void PolyData::verts(std::size_t n) { sequential(kVerts, n, 1); }
+void PolyData::lines(std::size_t n) { sequential(kLines, n, 2); }
 
 void PolyData::polys(const std::vector<std::array<int, 3>>& tris) {
   n_cells_ = tris.size();

@@ -46,6 +46,7 @@ class PolyData {
   };
   enum Section { kPoints, kPointData, kCellData, kVerts, kLines, kPolys, kSections };
   void add(Section s, Array a);
+  void sequential(int section, std::size_t n, std::size_t per);  // cells of `per` consecutive points
   Format format_;
   std::size_t n_points_ = 0, n_cells_ = 0;
   std::vector<Array> arrays_[kSections];
