@@ -100,6 +100,11 @@ TEST(Cli, MisspeltKeyNamesTheNearestOne) {
                {"interactions[0].stickiness", "unknown key", "check its spelling"});
 }
 
+// series_interval = 0 would leave the run loop dividing by zero: refused at read.
+TEST(Cli, ZeroSeriesInterval) {
+  expect_error("zero_series", std::string(kGood) + "[output]\nseries_interval = 0\n", {"output.series_interval", "> 0"});
+}
+
 TEST(Cli, NegativeRadius) {
   expect_error("negative_radius", replace(kGood, "radius = \"1 mm\"", "radius = \"-1 mm\""),
                {"particles[0].radius", "positive"});

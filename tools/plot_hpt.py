@@ -76,9 +76,17 @@ def family_figure(rows, sweep, family, name, title, thesis_note):
     return True
 
 
+def lost(r):
+    """Fragments that left the domain (squeezed out of the nip and fallen off the specimens)."""
+    if r.get("particles_max", "") in ("", "nan"):
+        return "—"
+    return f"{float(r['particles_max']) - float(r['particles_final']):.0f}"
+
+
 def family_table(rows, family, sweep, extra=()):
     head = ["member", "value", "run", "CoT mean", "CoT max", "CoT at 0.4 mm", "fragments in bin (end)",
-            "broken bonds (end)", "ERF_avg [mm]", "inertial number (max)"] + [e[0] for e in extra] + ["run time [s]"]
+            "broken bonds (end)", "lost in the turn", "ERF_avg [mm]", "inertial number (max)"] + [e[0] for e in extra] + [
+            "run time [s]"]
     out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         if r["family"] != family:
@@ -86,9 +94,16 @@ def family_table(rows, family, sweep, extra=()):
         if r["status"] != "finished":
             out.append(f"| {r['member']} | {r['value']} | {r['status']} |" + " |" * (len(head) - 3))
             continue
+        if r["rows"] == "0":  # the rail never turned with fragments in the bin
+            all_rows = list(csv.DictReader(open(os.path.join(OUT, sweep, r["run"], "series.csv"))))
+            first, last = int(all_rows[0]["particles"]), int(all_rows[-1]["particles"])
+            out.append(f"| {r['member']} | {r['value']} | {r['run']} | failed: {first - last} of {first} fragments "
+                       f"left the domain during loading |" + " |" * (len(head) - 4))
+            continue
         secs = turning_seconds(sweep, r["run"])
         cells = [r["member"], r["value"], r["run"], num(r, "cot_mean"), num(r, "cot_max"), num(r, "cot_final"),
                  num(r, "fragments_in_bin_final", fmt="{:.0f}"), num(r, "broken_bonds_final", fmt="{:.0f}"),
+                 lost(r),
                  num(r, "erf_avg_m_final", 1e3, "{:.2f}"), num(r, "inertial_number_max", fmt="{:.2g}")]
         cells += [e[1](r) for e in extra]
         cells.append(f"{secs:.0f}" if secs else "—")
@@ -149,3 +164,27 @@ if rows:
     docs_blocks.generated(MD, "family_b", family_table(rows, "b", "table_3_2"))
     docs_blocks.generated(MD, "family_c", family_table(rows, "c", "table_3_2", (thesis_erf,)))
     docs_blocks.generated(MD, "family_d", family_table(rows, "d", "table_3_2", (thesis_cot, thesis_erf)))
+
+    def finals(family):
+        return [(r["member"], float(r["cot_final"])) for r in rows
+                if r["family"] == family and r["status"] == "finished" and r["cot_final"] not in ("", "nan")]
+
+    def spread(family):
+        f = finals(family)
+        if len(f) < 2:
+            return "not run yet"
+        lo, hi = min(f, key=lambda m: m[1]), max(f, key=lambda m: m[1])
+        return f"{len(f)} members: CoT at 0.4 mm from {lo[1]:.3f} ({lo[0]}) to {hi[1]:.3f} ({hi[0]})"
+
+    def listed(family):
+        f = finals(family)
+        return ", ".join(f"{v:.3f} ({m})" for m, v in f) if f else "not run yet"
+
+    stale = [r["member"] for r in rows if r["family"] == "c" and r["status"] == "finished" and r["cot_final"] in ("", "nan")]
+    claims = ["| thesis (ch. 3) | emdem (100 deg/s, CoT at the end of the 0.4 mm sweep) |", "|---|---|",
+              f"| CoT insensitive to bond strength 1e7-1e10 Pa (Fig. 3.5) | {spread('a')} |",
+              f"| bond stiffness matters more than strength (Fig. 3.7) | {spread('b')} |",
+              f"| CoT falls as grains grow, 0.83-2 mm (Fig. 3.9e) | {listed('c')}" +
+              (f"; {', '.join(stale)} failed (see below)" if stale else "") + " |",
+              f"| CoT about 0.30 / 0.21 / 0.15 with 4 / 8 / 16 grains (ch. 3.5) | {listed('d')} |"]
+    docs_blocks.generated(MD, "claims", "\n".join(claims))
