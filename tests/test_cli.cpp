@@ -105,6 +105,12 @@ TEST(Cli, ZeroSeriesInterval) {
   expect_error("zero_series", std::string(kGood) + "[output]\nseries_interval = 0\n", {"output.series_interval", "> 0"});
 }
 
+// A run that would do no step is refused, not run and reported as done.
+TEST(Cli, RunOfNoSteps) {
+  expect_error("no_steps", replace(kGood, "duration = \"20 us\"", "duration = \"1e-12 s\""), {"simulation.duration", "would do nothing"});
+  expect_error("zero_steps", replace(kGood, "duration = \"20 us\"", "steps = 0"), {"simulation.steps", "> 0"});
+}
+
 TEST(Cli, NegativeRadius) {
   expect_error("negative_radius", replace(kGood, "radius = \"1 mm\"", "radius = \"-1 mm\""),
                {"particles[0].radius", "positive"});

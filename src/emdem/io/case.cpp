@@ -48,7 +48,7 @@ const KeyTable kCase{"case", nullptr, {
 const KeyTable kSimulation{"simulation", nullptr, {
     {"name", K::String, d::none, "=file stem", "", "names the default output folder out/NAME"},
     {"duration", K::Quantity, d::time, "=(or steps)", "> 0", "simulated time"},
-    {"steps", K::Integer, d::none, "=(or duration)", ">= 0", "number of time steps (instead of duration)"},
+    {"steps", K::Integer, d::none, "=(or duration)", "> 0", "number of time steps (instead of duration)"},
     {"dt", K::Quantity, d::time, "=dt_fraction x T_R", "> 0", "time step; refused above the Rayleigh step T_R (eq. 2.3) of the smallest particle or the stability limit of the stiffest bond"},
     {"dt_fraction", K::Number, d::none, "0.2", "(0, 1]", "used when dt is absent: dt = fraction x T_R"},
     {"gravity", K::Vec3, d::acceleration, "[0, 0, -9.81]", "", "gravitational acceleration"},
@@ -707,7 +707,11 @@ Case parse_case(const std::string& text, const std::string& path) {
     c.steps = sim.integer("steps");
   } else {
     if (!sim.has("duration")) throw sim.error("duration", "is missing", "give duration = \"0.1 s\" or steps = 1000");
-    c.steps = static_cast<std::int64_t>(std::llround(sim.quantity("duration", 0.0) / (w.dt > 0 ? w.dt : 1)));
+    const double duration = sim.quantity("duration", 0.0);
+    c.steps = static_cast<std::int64_t>(std::llround(duration / (w.dt > 0 ? w.dt : 1)));
+    if (c.steps < 1)
+      throw sim.error("duration", fmt::format("{:.4g} s is less than one time step ({:.4g} s): the run would do nothing", duration, w.dt),
+                      fmt::format("give a duration of at least {:.4g} s", w.dt));
   }
   w.skin = sim.quantity("skin", 0.2 * rmax);
   require(w.skin > 0 || w.p.size() == 0, sim, "skin", "must be positive", "use e.g. 10 % of the largest diameter");
