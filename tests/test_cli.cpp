@@ -111,6 +111,12 @@ TEST(Cli, RunOfNoSteps) {
   expect_error("zero_steps", replace(kGood, "duration = \"20 us\"", "steps = 0"), {"simulation.steps", "> 0"});
 }
 
+// A name that would put out/NAME outside out/ is refused.
+TEST(Cli, NameOutsideTheOutputFolder) {
+  expect_error("bad_name", replace(kGood, "[simulation]\n", "[simulation]\nname = \"../../escape\"\n"),
+               {"simulation.name", "cannot name the output folder"});
+}
+
 TEST(Cli, NegativeRadius) {
   expect_error("negative_radius", replace(kGood, "radius = \"1 mm\"", "radius = \"-1 mm\""),
                {"particles[0].radius", "positive"});

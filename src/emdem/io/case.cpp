@@ -631,6 +631,9 @@ Case parse_case(const std::string& text, const std::string& path) {
   World& w = c.world;
   Section sim = top.sub("simulation");
   c.name = sim.str("name", std::filesystem::path(path).stem().string());
+  if (c.name.empty() || c.name.find_first_of("/\\") != std::string::npos || c.name == "." || c.name == "..")
+    throw sim.error("name", "'" + c.name + "' cannot name the output folder out/NAME",
+                    "use letters, digits, '.', '-' and '_' (set [output] directory for another place)");
   c.seed = static_cast<std::uint64_t>(sim.integer("seed"));
   const std::string files =
       resolve(std::filesystem::path(path).parent_path().string(), sim.str("file_directory", "."));
