@@ -56,6 +56,15 @@ target_link_libraries(emdem_lib INTERFACE emdem_scenario)
 
 add_executable(emdem apps/emdem/main.cpp)
 target_link_libraries(emdem PRIVATE emdem_lib CLI11::CLI11)
+# what `emdem --version` reports: the version, the commit the build came from and its flags
+execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE EMDEM_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT EMDEM_GIT)
+  set(EMDEM_GIT "unknown")
+endif()
+string(TOUPPER "${CMAKE_BUILD_TYPE}" EMDEM_BUILD_UPPER)
+target_compile_definitions(emdem PRIVATE EMDEM_VERSION="${PROJECT_VERSION}" EMDEM_GIT="${EMDEM_GIT}"
+  EMDEM_FLAGS="${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${EMDEM_BUILD_UPPER}} native=${EMDEM_NATIVE}")
 
 option(EMDEM_TESTS "Build the tests" ON)
 if(EMDEM_TESTS)

@@ -23,7 +23,15 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 512 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{"emdem: discrete element simulation of particles under load, with contact electrics"};
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
+  app.set_version_flag("--version",
+                       std::string("emdem ") + EMDEM_VERSION + " (commit " + EMDEM_GIT + ")\nbuild: " + EMDEM_FLAGS +
+#if defined(__AVX512F__)
+                           "\nAVX-512 paths: in"
+#else
+                           "\nAVX-512 paths: not in (the portable loops)"
+#endif
+  );
   auto* run = app.add_subcommand("run", "run a case file, or continue from a checkpoint");
   std::string case_file, restart, out;
   int threads = 0;
@@ -87,6 +95,7 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+    if (app.get_subcommands().empty()) throw CLI::RequiredError("a command (run, check, sweep, ...); see --help");
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
