@@ -144,6 +144,19 @@ if speed and any(r["status"] == "finished" for r in speed):
             d_end = float(r["cot_final"]) - float(ref["cot_final"])
             lines.append(f"\n{v} against 50 deg/s: CoT mean {d_mean:+.3f} ({100 * d_mean / float(ref['cot_mean']):+.1f} %), "
                          f"CoT at 0.4 mm {d_end:+.3f} ({100 * d_end / float(ref['cot_final']):+.1f} %).")
+    speeds = sorted((float(v.split()[0]), r) for v, r in done.items())
+    if len(speeds) >= 2:
+        xs = [x for x, _ in speeds]
+        for key, what in (("cot_final", "CoT at 0.4 mm"), ("cot_mean", "CoT mean over the sweep")):
+            ys = [float(r[key]) for _, r in speeds]
+            mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+            slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+            at1 = my + slope * (1 - mx)
+            at100 = my + slope * (100 - mx)
+            lines.append(f"\n{what}, fitted linearly in the speed: {at1:.3f} at 1 deg/s, {at100:.3f} at 100 deg/s "
+                         f"(+{at100 - at1:.3f}, {100 * (at100 - at1) / at1:+.1f} %).")
+        imax = max(float(r["inertial_number_max"]) for _, r in speeds)
+        lines.append(f"\nLargest inertial number of the layer: {imax:.2g} (at {speeds[-1][0]:g} deg/s).")
     docs_blocks.generated(MD, "speed", "\n".join(lines))
 
 rows = summary("table_3_2")

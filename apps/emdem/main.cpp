@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   CLI::App app{"emdem: discrete element simulation of particles under load, with contact electrics"};
   app.require_subcommand(0, 1);
   app.set_version_flag("--version",
-                       std::string("emdem ") + EMDEM_VERSION + " (commit " + EMDEM_GIT + ")\nbuild: " + EMDEM_FLAGS +
+                       std::string("emdem ") + EMDEM_VERSION + " (configured from commit " + EMDEM_GIT + ")\nbuild: " + EMDEM_FLAGS +
 #if defined(__AVX512F__)
                            "\nAVX-512 paths: in"
 #else
