@@ -9,6 +9,7 @@
 #include "emdem/pack/cluster.hpp"
 #include "emdem/core/error.hpp"
 #include "emdem/io/output.hpp"
+#include "emdem/scenario/runner.hpp"
 #include "helpers_sim.hpp"
 
 using namespace emdem;
@@ -323,4 +324,32 @@ TEST(Bonds, RestartIsBitIdentical) {
   EXPECT_EQ(c2.world.bonds.fn, full.w().bonds.fn);
   EXPECT_EQ(c2.world.p.cluster, full.w().p.cluster);
   EXPECT_EQ(c2.world.p.x, full.p().x);
+}
+
+// A bonded pair that flies out of the domain takes its bond with it: the series shows no
+// particle, no intact bond and no broken one (the bond did not fail).
+TEST(Bonds, BondsOfParticlesThatLeaveAreNotCountedAsBroken) {
+  const std::string frag = test::temp_file("leaving_pair.csv", "x,y,z,radius\n-0.0005,0,0,0.0005\n0.0005,0,0,0.0005\n");
+  const std::string c =
+      "[simulation]\nduration = \"2 ms\"\ndt = \"1e-7 s\"\ngravity = [0, 0, 0]\n"
+      "[domain]\nmin = [-0.003, -0.003, -0.003]\nmax = [0.003, 0.003, 0.003]\n"
+      "[[materials]]\nname = \"m\"\nyoungs_modulus = \"1 GPa\"\npoisson_ratio = 0.3\ndensity = \"2650 kg/m^3\"\n"
+      "[[interactions]]\nmaterials = [\"m\", \"m\"]\nrestitution = 0.5\nfriction = 0.5\n"
+      "[[clusters]]\nmaterial = \"m\"\ntemplate = { type = \"csv\", file = \"" + frag + "\" }\n"
+      "bond = { normal_stiffness = \"1e12 N/m^3\", tensile_strength = \"1e12 Pa\" }\npositions = [[0, 0, 0]]\n"
+      "velocity = [\"10 m/s\", 0, 0]\n"
+      "[output]\nseries_interval = \"0.1 ms\"\nvtk_interval = 0\n";
+  Case cs = test::make_case(c, "leaving_pair.toml");
+  ASSERT_EQ(cs.world.bonds.size(), 1u);
+  RunOptions opt;
+  opt.out_dir = (std::filesystem::temp_directory_path() / "emdem_tests" / "leaving_pair").string();
+  opt.progress = false;
+  opt.threads = 1;
+  run_case(cs, opt);
+  const auto rows = test::read_series(opt.out_dir + "/series.csv");
+  EXPECT_EQ(rows.front().at("bonds"), 1);
+  EXPECT_EQ(rows.back().at("particles"), 0);
+  EXPECT_EQ(rows.back().at("bonds"), 0);
+  EXPECT_EQ(rows.back().at("broken_bonds"), 0);
+  EXPECT_EQ(cs.world.bonds.lost_count(), 1u);
 }

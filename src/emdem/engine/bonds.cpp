@@ -12,7 +12,11 @@
 namespace emdem {
 
 std::size_t Bonds::broken_count() const {
-  return static_cast<std::size_t>(std::count(broken.begin(), broken.end(), std::uint8_t{1}));
+  return static_cast<std::size_t>(std::count(broken.begin(), broken.end(), kBroken));
+}
+
+std::size_t Bonds::lost_count() const {
+  return static_cast<std::size_t>(std::count(broken.begin(), broken.end(), kLost));
 }
 
 void Bonds::add(std::int64_t ia, std::int64_t ib, double radius, std::uint16_t param_index) {
@@ -86,9 +90,8 @@ std::size_t update_bond_range(Bonds& bonds, const BondIndex& idx, const Particle
     force_a[k] = torque_a[k] = torque_b[k] = Vec3{};
     if (bonds.broken[k]) continue;
     const std::uint32_t i = idx.slot_a[k], j = idx.slot_b[k];
-    if (i == UINT32_MAX || j == UINT32_MAX) {  // an end left the domain
-      bonds.broken[k] = 1;
-      ++newly_broken;
+    if (i == UINT32_MAX || j == UINT32_MAX) {  // an end left the domain: gone with it, not broken
+      bonds.broken[k] = Bonds::kLost;
       continue;
     }
     const BondParams& bp = bonds.params[bonds.param[k]];
@@ -114,7 +117,7 @@ std::size_t update_bond_range(Bonds& bonds, const BondIndex& idx, const Particle
     const double sigma = bonds.fn[k] / A + norm(bonds.mt[k]) * R / (0.5 * J);
     const double tau = norm(bonds.ft[k]) / A + std::fabs(bonds.mn[k]) * R / J;
     if (sigma > bp.sigma_max || tau > bp.tau_max) {
-      bonds.broken[k] = 1;
+      bonds.broken[k] = Bonds::kBroken;
       bonds.fn[k] = bonds.mn[k] = 0;
       bonds.ft[k] = bonds.mt[k] = Vec3{};
       ++newly_broken;

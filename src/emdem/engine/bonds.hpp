@@ -33,9 +33,11 @@ struct Bonds {
   std::vector<double> mn;          // twisting moment on a, along n
   std::vector<Vec3> ft;            // shear force on a
   std::vector<Vec3> mt;            // bending moment on a
-  std::vector<std::uint8_t> broken;
+  std::vector<std::uint8_t> broken;  // 0 intact, kBroken, or kLost (an end left the domain)
+  static constexpr std::uint8_t kBroken = 1, kLost = 2;
   std::size_t size() const { return a.size(); }
-  std::size_t broken_count() const;
+  std::size_t broken_count() const;  // broken by their stresses (eqs. 2.31, 2.32)
+  std::size_t lost_count() const;    // gone with a particle that left the domain
   void add(std::int64_t ia, std::int64_t ib, double radius, std::uint16_t param_index);
   // Elastic energy stored in the intact bonds, J.
   double stored_energy() const;

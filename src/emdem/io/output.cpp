@@ -75,7 +75,8 @@ void SeriesWriter::write(const World& w, const Stepper& s, const NetworkResult* 
                        wl.force.z, wl.torque.x, wl.torque.y, wl.torque.z, wl.disp.x, wl.disp.y, wl.disp.z);
   if (bonded_) {
     const std::size_t broken = w.bonds.broken_count();
-    row += fmt::format(",{},{},{}", w.bonds.size() - broken, broken, count_fragments(w.bonds, s.bond_index, w.p));
+    row += fmt::format(",{},{},{}", w.bonds.size() - broken - w.bonds.lost_count(), broken,
+                       count_fragments(w.bonds, s.bond_index, w.p));
   }
   if (electric_) {
     if (net && net->solved)
