@@ -51,14 +51,14 @@ def turning_seconds(sweep, run):
 
 
 def family_figure(rows, sweep, family, name, title, thesis_note):
-    members = [r for r in rows if r["family"] == family and r["status"] == "finished"]
+    members = [r for r in rows if r["family"] == family and r["status"] == "finished" and r["rows"] != "0"]
     if not members:
         return False
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
     for r in members:
         s = series(sweep, r["run"])
         x = [float(q["sweep_m"]) * 1e3 for q in s]
-        line, = ax1.plot(x, [float(q["cot"]) for q in s], label=f"{r['member']}: {r['value']}")
+        line, = ax1.plot(x, [float(q["cot"]) for q in s], label=f"{r['member']}: {shown(r['value'])}")
         ax2.plot(x, [float(q["fragments_in_bin"]) for q in s], color=line.get_color())
         if r.get("thesis_cot"):
             ax1.axhline(float(r["thesis_cot"]), color=line.get_color(), ls="--", lw=1)
@@ -74,6 +74,13 @@ def family_figure(rows, sweep, family, name, title, thesis_note):
     fig.savefig(os.path.join(DOCS, name), dpi=110)
     plt.close(fig)
     return True
+
+
+def shown(value):
+    """A member's value as the docs show it: a Voro-Pack template by its shape only."""
+    if value.startswith("{") and "shape = '" in value:
+        return value.split("shape = '")[1].split("'")[0].replace(";", ",")
+    return value
 
 
 def lost(r):
@@ -92,16 +99,16 @@ def family_table(rows, family, sweep, extra=()):
         if r["family"] != family:
             continue
         if r["status"] != "finished":
-            out.append(f"| {r['member']} | {r['value']} | {r['status']} |" + " |" * (len(head) - 3))
+            out.append(f"| {r['member']} | {shown(r['value'])} | {r['status']} |" + " |" * (len(head) - 3))
             continue
         if r["rows"] == "0":  # the rail never turned with fragments in the bin
             all_rows = list(csv.DictReader(open(os.path.join(OUT, sweep, r["run"], "series.csv"))))
             first, last = int(all_rows[0]["particles"]), int(all_rows[-1]["particles"])
-            out.append(f"| {r['member']} | {r['value']} | {r['run']} | failed: {first - last} of {first} fragments "
+            out.append(f"| {r['member']} | {shown(r['value'])} | {r['run']} | failed: {first - last} of {first} fragments "
                        f"left the domain during loading |" + " |" * (len(head) - 4))
             continue
         secs = turning_seconds(sweep, r["run"])
-        cells = [r["member"], r["value"], r["run"], num(r, "cot_mean"), num(r, "cot_max"), num(r, "cot_final"),
+        cells = [r["member"], shown(r["value"]), r["run"], num(r, "cot_mean"), num(r, "cot_max"), num(r, "cot_final"),
                  num(r, "fragments_in_bin_final", fmt="{:.0f}"), num(r, "broken_bonds_final", fmt="{:.0f}"),
                  lost(r),
                  num(r, "erf_avg_m_final", 1e3, "{:.2f}"), num(r, "inertial_number_max", fmt="{:.2g}")]
@@ -158,6 +165,13 @@ if speed and any(r["status"] == "finished" for r in speed):
         imax = max(float(r["inertial_number_max"]) for _, r in speeds)
         lines.append(f"\nLargest inertial number of the layer: {imax:.2g} (at {speeds[-1][0]:g} deg/s).")
     docs_blocks.generated(MD, "speed", "\n".join(lines))
+
+fsd = summary("fsd_shape")
+if fsd:
+    family_figure(fsd, "fsd_shape", "fsd", "fig_3_19_3_20.png", "Voro-Pack grains (thesis Figs. 3.19, 3.20, dashed)",
+                  "thesis: 0.37 (sphere), 0.35 / 0.39 / 0.39 (compact / elongated / flat)")
+    docs_blocks.generated(MD, "family_fsd", family_table(fsd, "fsd", "fsd_shape",
+                                                        (("thesis CoT", lambda r: num(r, "thesis_cot")),)))
 
 rows = summary("table_3_2")
 if rows:
