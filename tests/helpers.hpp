@@ -134,6 +134,20 @@ inline CliResult run(const std::string& args) {
 }
 #endif
 
+// Glass (thesis-independent test material) and its self-interaction, as case-file text.
+inline const std::string kGlass = R"([[materials]]
+name = "glass"
+youngs_modulus = "63 GPa"
+poisson_ratio = 0.23
+density = "2500 kg/m^3"
+
+[[interactions]]
+materials = ["glass", "glass"]
+restitution = 0.5
+friction = 0.3
+
+)";
+
 // A number written so that it reads back exactly.
 inline std::string fmt_num(double v) {
   char b[64];

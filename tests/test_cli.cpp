@@ -20,7 +20,7 @@ namespace {
 using Result = emdem::test::CliResult;
 using emdem::test::run;
 
-const char* kGood = R"([simulation]
+const std::string kGood = std::string(R"([simulation]
 duration = "20 us"
 dt_fraction = 0.1
 gravity = [0, 0, 0]
@@ -29,18 +29,7 @@ gravity = [0, 0, 0]
 min = [-0.01, -0.01, -0.01]
 max = [0.01, 0.01, 0.01]
 
-[[materials]]
-name = "glass"
-youngs_modulus = "63 GPa"
-poisson_ratio = 0.23
-density = "2500 kg/m^3"
-
-[[interactions]]
-materials = ["glass", "glass"]
-restitution = 0.5
-friction = 0.3
-
-[[particles]]
+)") + emdem::test::kGlass + R"([[particles]]
 source = "list"
 material = "glass"
 radius = "1 mm"

@@ -25,7 +25,7 @@ using Result = emdem::test::CliResult;
 using emdem::test::run;
 
 // One glass sphere falling freely (nothing to hit) for 2 ms.
-const char* kBase = R"([simulation]
+const std::string kBase = std::string(R"([simulation]
 duration = "2 ms"
 dt = "1 us"
 gravity = [0, 0, "-9.81 m/s^2"]
@@ -34,18 +34,7 @@ gravity = [0, 0, "-9.81 m/s^2"]
 min = [-1, -1, -1]
 max = [1, 1, 1]
 
-[[materials]]
-name = "glass"
-youngs_modulus = "63 GPa"
-poisson_ratio = 0.23
-density = "2500 kg/m^3"
-
-[[interactions]]
-materials = ["glass", "glass"]
-restitution = 0.5
-friction = 0.3
-
-[[particles]]
+)") + emdem::test::kGlass + R"([[particles]]
 source = "list"
 material = "glass"
 radius = "1 mm"
