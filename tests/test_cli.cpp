@@ -106,6 +106,12 @@ TEST(Cli, NameOutsideTheOutputFolder) {
                {"simulation.name", "cannot name the output folder"});
 }
 
+// A particle placed outside the domain is an error at load that names it.
+TEST(Cli, ParticleOutsideTheDomain) {
+  expect_error("outside", replace(kGood, "[\"1.01 mm\", 0, 0]]", "[\"11 mm\", 0, 0]]"),
+               {"domain.min", "particle 1", "starts outside the domain", "(0.011, 0, 0)"});
+}
+
 TEST(Cli, NegativeRadius) {
   expect_error("negative_radius", replace(kGood, "radius = \"1 mm\"", "radius = \"-1 mm\""),
                {"particles[0].radius", "positive"});

@@ -661,6 +661,14 @@ Case parse_case(const std::string& text, const std::string& path) {
   read_clusters(top, files, w, rng);
   read_walls(top, files, w);
 
+  // a particle outside the domain would be dropped at the first step, unseen
+  for (std::size_t i = 0; i < w.p.size(); ++i)
+    for (int a = 0; a < 3; ++a)
+      if (!w.domain.periodic[a] && !(w.p.x[i][a] >= w.domain.lo[a] && w.p.x[i][a] <= w.domain.hi[a]))
+        throw dom.error("min", fmt::format("particle {} (id {}) starts outside the domain, at ({:.6g}, {:.6g}, {:.6g}) m",
+                                           i, w.p.id[i], w.p.x[i].x, w.p.x[i].y, w.p.x[i].z),
+                        "move it inside [domain] min..max or enlarge the domain");
+
   // every material pair that can meet must be defined
   std::vector<bool> used(w.materials.size(), false), wall_used(w.materials.size(), false);
   for (int m : w.p.mat) used[m] = true;
