@@ -93,7 +93,7 @@ def lost(r):
 def family_table(rows, family, sweep, extra=()):
     head = ["member", "value", "run", "CoT mean", "CoT max", "CoT at 0.4 mm", "fragments in bin (end)",
             "broken bonds (end)", "lost in the turn", "ERF_avg [mm]", "inertial number (max)"] + [e[0] for e in extra] + [
-            "run time [s]"]
+            "run time of the last (re)start [s]"]
     out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         if r["family"] != family:
