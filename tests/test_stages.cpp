@@ -226,3 +226,32 @@ TEST(Stages, SnapshotsAtStageEnds) {
   }
   EXPECT_EQ(ends, 3);
 }
+
+// A stage that cannot end (an unreachable load) and gives up after 0.2 ms stops the run with an
+// error naming it, and leaves the series and a checkpoint at the step it gave up.
+TEST(Stages, AStageThatGivesUpStopsTheRunKeepingItsState) {
+  std::string c = kCase;
+  c.replace(c.find("until = { wall = \"top\", force = \"1 N\" }"), 39,
+            "until = { wall = \"top\", force = \"1e9 N\" }\ngive_up_after = \"0.2 ms\"");
+  Case cs = test::make_case(c, "stages_give_up.toml");
+  const std::string dir = (fs::temp_directory_path() / "emdem_tests" / "stages_give_up").string();
+  fs::remove_all(dir);
+  RunOptions opt;
+  opt.out_dir = dir;
+  opt.progress = false;
+  opt.threads = 1;
+  try {
+    run_case(cs, opt);
+    FAIL() << "the run should have stopped";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("stage 'approach' did not end within 0.0002 s"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("stages[0].give_up_after"), std::string::npos) << e.what();
+  }
+  const auto rows = test::read_series(dir + "/series.csv");
+  ASSERT_FALSE(rows.empty());
+  EXPECT_GE(rows.back().at("time_s"), 2e-4 - 1e-12);
+  EXPECT_LT(rows.back().at("time_s"), 2e-4 + 2 * cs.stages.check_every() * cs.world.dt);
+  char name[64];
+  std::snprintf(name, sizeof name, "/checkpoint_%09lld.bin", static_cast<long long>(rows.back().at("step")));
+  EXPECT_TRUE(fs::exists(dir + name)) << name;
+}

@@ -34,6 +34,7 @@ const KeyTable kStages{"stages", nullptr, {
     {"name", K::String, d::none, "=stageN", "", "shown in progress lines"},
     {"walls", K::Tables, d::none, "", "", "the motions this stage sets: wall and the keys of walls.motion"},
     {"until", K::Table, d::none, "", "", "the end condition: exactly one of time, force, pressure, displacement, rotation, steady, column"},
+    {"give_up_after", K::Quantity, d::time, "0", ">= 0", "stop the run with an error (and a checkpoint) when the stage has not ended this long after it began (0: never)"},
 }};
 const KeyTable kStageWalls{"stages.walls", "motion", {
     {"wall", K::String, d::none, "", "", "the wall's name"},
@@ -155,6 +156,8 @@ void Stages::read(const std::vector<Section>& tables, const World& w, double che
       }
     }
     u.finish();
+    st.give_up = s.quantity("give_up_after");
+    st.where = s.where("give_up_after");
     s.finish();
     stages_.push_back(std::move(st));
   }
@@ -241,7 +244,14 @@ void Stages::check_columns(const std::vector<std::string>& columns) const {
 
 bool Stages::check(World& w, const std::map<std::string, double>* columns) {
   if (empty() || finished()) return false;
-  if (!holds(w, columns)) return false;
+  if (!holds(w, columns)) {
+    const Stage& st = stages_[current_];
+    if (st.give_up > 0 && w.time - t0_ >= st.give_up)
+      throw Error(st.where, fmt::format("stage '{}' did not end within {:.4g} s of its start (t = {:.6g} s)", st.name,
+                                        st.give_up, w.time),
+                  "see the run's last series rows and snapshot for why (its checkpoint is written)");
+    return false;
+  }
   start(w, current_ + 1);
   return true;
 }

@@ -35,6 +35,8 @@ struct Stage {
   std::string name;
   std::vector<std::pair<int, WallMotion>> motions;  // wall index, its motion from the stage's start
   EndCondition until;
+  double give_up = 0;  // s after the stage's start; 0: never
+  std::string where;   // of give_up_after in the case file
 };
 
 class Stages {

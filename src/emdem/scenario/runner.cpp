@@ -117,7 +117,15 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
     solve_if(row || snap);
     if (row) write_row();
     if (snap) vtk.write(w, st, netp, &contacts);
-    if (check && c.stages.check(w, row ? &named : nullptr)) {
+    bool next_stage = false;
+    try {
+      next_stage = check && c.stages.check(w, row ? &named : nullptr);
+    } catch (const Error&) {  // a stage gave up: keep what the run has computed
+      if (!row) write_row();
+      checkpoint();
+      throw;
+    }
+    if (next_stage) {
       if (c.stages.finished()) {  // the last row and snapshot of the run
         if (!row) write_row();
         if (!snap && c.output.vtk_every > 0) vtk.write(w, st, netp, &contacts);
