@@ -620,13 +620,7 @@ Case parse_case(const std::string& text, const std::string& path) {
   Case c;
   c.path = path;
   c.text = text;
-  toml::table tbl;
-  try {
-    tbl = toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    throw Error(path + ":" + std::to_string(e.source().begin.line), std::string(e.description()),
-                "fix the TOML syntax");
-  }
+  const toml::table tbl = parse_toml(text, path);
   Section top(&tbl, "", path, 1);
   World& w = c.world;
   Section sim = top.sub("simulation");

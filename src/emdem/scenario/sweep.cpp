@@ -127,14 +127,6 @@ void set_key(toml::table& root, const std::string& key, const toml::node& value,
   }
 }
 
-toml::table parse_toml(const std::string& text, const std::string& path) {
-  try {
-    return toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    throw Error(path + ":" + std::to_string(e.source().begin.line), std::string(e.description()), "fix the TOML syntax");
-  }
-}
-
 std::string toml_text(const toml::table& t) {
   std::ostringstream os;
   os << t << "\n";

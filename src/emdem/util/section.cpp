@@ -49,6 +49,14 @@ std::vector<std::string> words(const std::string& range) {
 
 }  // namespace
 
+toml::table parse_toml(const std::string& text, const std::string& path) {
+  try {
+    return toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    throw Error(path + ":" + std::to_string(e.source().begin.line), std::string(e.description()), "fix the TOML syntax");
+  }
+}
+
 Section::Section(const toml::table* t, std::string path, std::string file, int line)
     : t_(t), path_(std::move(path)), file_(std::move(file)), line_(line), keys_(find_key_table(table_name(path_))) {}
 

@@ -18,6 +18,9 @@
 
 namespace emdem {
 
+// TOML text parsed, or an Error naming the file and line of the syntax error.
+toml::table parse_toml(const std::string& text, const std::string& path);
+
 class Section {
  public:
   // `path` is the table's place in the file ("materials[0]", "walls[1].motion"); its keys are
