@@ -446,6 +446,21 @@ void write_checkpoint(const std::string& path, const Case& c, const Stepper& s) 
   });
 }
 
+std::string checkpoint_path(const std::string& dir, std::int64_t step) {
+  return (fs::path(dir) / fmt::format("checkpoint_{:09d}.bin", step)).string();
+}
+
+std::string latest_checkpoint(const std::string& dir) {
+  std::string best;  // the step is zero-padded, so the latest name is the greatest
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("checkpoint_", 0) == 0 && e.path().extension() == ".bin" && n > fs::path(best).filename().string())
+      best = e.path().string();
+  }
+  return best;
+}
+
 Case read_checkpoint_case(const std::string& path) {
   In in = load(path);
   std::string cpath, text;

@@ -70,6 +70,10 @@ void write_checkpoint(const std::string& path, const Case& c, const Stepper& s);
 // Returns the case; the stepper must be constructed on the returned case's world afterwards,
 // so this is split in two calls.
 Case read_checkpoint_case(const std::string& path);
+// DIR/checkpoint_STEP.bin, the one name a run gives its checkpoints.
+std::string checkpoint_path(const std::string& dir, std::int64_t step);
+// The checkpoint of the latest step in dir, "" when there is none.
+std::string latest_checkpoint(const std::string& dir);
 void read_checkpoint_state(const std::string& path, Case& c, Stepper& s);
 
 }  // namespace emdem

@@ -92,7 +92,7 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   Progress prog(opt.progress, first, c.steps);
   const auto t0 = std::chrono::steady_clock::now();
   auto checkpoint = [&]() {
-    sum.last_checkpoint = (fs::path(dir) / fmt::format("checkpoint_{:09d}.bin", w.step)).string();
+    sum.last_checkpoint = checkpoint_path(dir, w.step);
     write_checkpoint(sum.last_checkpoint, c, s);
   };
   // the steps up to the next output (or at most kBatch) go to the stepper in one call

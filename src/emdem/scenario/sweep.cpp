@@ -21,6 +21,7 @@
 
 #include "emdem/core/error.hpp"
 #include "emdem/io/case.hpp"
+#include "emdem/io/output.hpp"
 #include "emdem/util/csv.hpp"
 #include "emdem/util/files.hpp"
 #include "emdem/util/section.hpp"
@@ -194,16 +195,6 @@ Series read_series(const std::string& path) {
   return s;
 }
 
-std::string latest_checkpoint(const std::string& dir) {
-  std::string best;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string n = e.path().filename().string();
-    if (n.rfind("checkpoint_", 0) == 0 && e.path().extension() == ".bin" && n > fs::path(best).filename().string())
-      best = e.path().string();
-  }
-  return best;
-}
 
 class Sweep {
  public:
