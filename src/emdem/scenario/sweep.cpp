@@ -399,7 +399,7 @@ class Sweep {
     }
   }
 
-  void write_summary() const {
+  void write_summary() {
     std::vector<std::string> thesis_keys;
     for (const Member& m : members_)
       for (const auto& [k, v] : m.thesis)
@@ -408,9 +408,11 @@ class Sweep {
     for (const std::string& c : columns_) csv += fmt::format(",{0}_mean,{0}_max,{0}_final", c);
     for (const std::string& k : thesis_keys) csv += ",thesis_" + k;
     csv += "\n";
-    std::map<std::size_t, Series> series;
+    // a finished run's series is read once, not again at every later member's end
+    std::map<std::size_t, Series>& series = series_;
     for (std::size_t k = 0; k < runs_.size(); ++k)
-      if (runs_[k].state == Run::State::Finished) series[k] = read_series((fs::path(runs_[k].dir) / "series.csv").string());
+      if (runs_[k].state == Run::State::Finished && !series.count(k))
+        series[k] = read_series((fs::path(runs_[k].dir) / "series.csv").string());
     auto window = [&](const Series& s) {
       std::vector<std::size_t> rows;
       const int wc = window_column_.empty() ? -1 : s.column(window_column_);
@@ -486,6 +488,7 @@ class Sweep {
   std::vector<Member> members_;
   std::vector<Family> families_;
   std::vector<Run> runs_;
+  std::map<std::size_t, Series> series_;  // of the finished runs, by run
 };
 
 }  // namespace
