@@ -16,6 +16,7 @@
 #include "emdem/io/case.hpp"
 #include "emdem/util/files.hpp"
 #include "emdem/engine/stepper.hpp"
+#include "emdem/scenario/runner.hpp"
 
 namespace emdem::test {
 
@@ -147,6 +148,17 @@ restitution = 0.5
 friction = 0.3
 
 )";
+
+// Options for a test run: one thread, no progress lines, output in a fresh folder
+// TMP/emdem_tests/NAME (emptied first).
+inline RunOptions quiet_run(const std::string& name) {
+  RunOptions opt;
+  opt.out_dir = (std::filesystem::temp_directory_path() / "emdem_tests" / name).string();
+  opt.progress = false;
+  opt.threads = 1;
+  std::filesystem::remove_all(opt.out_dir);
+  return opt;
+}
 
 // A number written so that it reads back exactly.
 inline std::string fmt_num(double v) {

@@ -341,10 +341,7 @@ TEST(Bonds, BondsOfParticlesThatLeaveAreNotCountedAsBroken) {
       "[output]\nseries_interval = \"0.1 ms\"\nvtk_interval = 0\n";
   Case cs = test::make_case(c, "leaving_pair.toml");
   ASSERT_EQ(cs.world.bonds.size(), 1u);
-  RunOptions opt;
-  opt.out_dir = (std::filesystem::temp_directory_path() / "emdem_tests" / "leaving_pair").string();
-  opt.progress = false;
-  opt.threads = 1;
+  RunOptions opt = test::quiet_run("leaving_pair");
   run_case(cs, opt);
   const auto rows = test::read_series(opt.out_dir + "/series.csv");
   EXPECT_EQ(rows.front().at("bonds"), 1);

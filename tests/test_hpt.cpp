@@ -109,11 +109,7 @@ TEST(Hpt, BondedPairHeldByTheWheelSlidesOnTheRail) {
       "until = { wall = \"rail\", rotation = \"0.01 rad\" }\n"
       "[output]\nseries_interval = \"0.1 ms\"\nvtk_interval = 0\n";
   Case cs = test::make_case(c, "hpt_pair.toml");
-  RunOptions opt;
-  opt.out_dir = (fs::temp_directory_path() / "emdem_tests" / "hpt_pair").string();
-  opt.progress = false;
-  opt.threads = 1;
-  fs::remove_all(opt.out_dir);
+  RunOptions opt = test::quiet_run("hpt_pair");
   run_case(cs, opt);
   ASSERT_TRUE(cs.stages.finished());
   const auto rows = test::read_series(opt.out_dir + "/series.csv");
@@ -164,11 +160,7 @@ TEST(Hpt, MonolayerOfFreeSpheresRollsWithCotEqualToRollingFriction) {
         "[rig]\ntype = \"hpt\"\nwheel = \"wheel\"\nrail = \"rail\"\n"
         "[output]\nseries_interval = \"0.05 ms\"\nvtk_interval = 0\ncheckpoint_interval = 0\n";
     Case cs = test::make_case(c, "hpt_monolayer.toml");
-    RunOptions opt;
-    opt.out_dir = (fs::temp_directory_path() / "emdem_tests" / "hpt_monolayer").string();
-    opt.progress = false;
-    opt.threads = 1;
-    fs::remove_all(opt.out_dir);
+    RunOptions opt = test::quiet_run("hpt_monolayer");
     run_case(cs, opt);
     const auto rows = test::read_series(opt.out_dir + "/series.csv");
     int checked = 0;

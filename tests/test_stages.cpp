@@ -208,12 +208,8 @@ TEST(Stages, SnapshotsAtStageEnds) {
   std::string c = kCase;
   c.replace(c.find("vtk_interval = 0"), 16, "vtk_interval = \"20 us\"");
   Case cs = test::make_case(c, "stages_vtk.toml");
-  const std::string dir = (fs::temp_directory_path() / "emdem_tests" / "stages_vtk").string();
-  fs::remove_all(dir);
-  RunOptions opt;
-  opt.out_dir = dir;
-  opt.progress = false;
-  opt.threads = 1;
+  RunOptions opt = test::quiet_run("stages_vtk");
+  const std::string dir = opt.out_dir;
   run_case(cs, opt);
   const auto rows = test::read_series(dir + "/series.csv");
   ASSERT_GT(rows.size(), 20u);
@@ -234,12 +230,8 @@ TEST(Stages, AStageThatGivesUpStopsTheRunKeepingItsState) {
   c.replace(c.find("until = { wall = \"top\", force = \"1 N\" }"), 39,
             "until = { wall = \"top\", force = \"1e9 N\" }\ngive_up_after = \"0.2 ms\"");
   Case cs = test::make_case(c, "stages_give_up.toml");
-  const std::string dir = (fs::temp_directory_path() / "emdem_tests" / "stages_give_up").string();
-  fs::remove_all(dir);
-  RunOptions opt;
-  opt.out_dir = dir;
-  opt.progress = false;
-  opt.threads = 1;
+  RunOptions opt = test::quiet_run("stages_give_up");
+  const std::string dir = opt.out_dir;
   try {
     run_case(cs, opt);
     FAIL() << "the run should have stopped";
