@@ -39,7 +39,7 @@ def num(row, key, scale=1.0, fmt="{:.3g}"):
     return fmt.format(float(v) * scale) if v not in ("", "nan") else "—"
 
 
-def turning_seconds(sweep, run):
+def run_seconds(sweep, run):
     """Wall time of the member's run from its log (the last 'done:' line)."""
     log = os.path.join(OUT, sweep, run, "log.txt")
     secs = None
@@ -107,7 +107,7 @@ def family_table(rows, family, sweep, extra=()):
             out.append(f"| {r['member']} | {shown(r['value'])} | {r['run']} | failed: {first - last} of {first} fragments "
                        f"left the domain during loading |" + " |" * (len(head) - 4))
             continue
-        secs = turning_seconds(sweep, r["run"])
+        secs = run_seconds(sweep, r["run"])
         cells = [r["member"], shown(r["value"]), r["run"], num(r, "cot_mean"), num(r, "cot_max"), num(r, "cot_final"),
                  num(r, "fragments_in_bin_final", fmt="{:.0f}"), num(r, "broken_bonds_final", fmt="{:.0f}"),
                  lost(r),
