@@ -14,6 +14,7 @@
 
 using namespace emdem;
 using namespace emdem::test;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -250,4 +251,48 @@ TEST(Network, ExportedSystemChecksIndependently) {
     bm >> b;
     EXPECT_NEAR(KV[k], b, 1e-9 * std::fabs(b) + 1e-12 * 1e3) << "row " << k;
   }
+}
+
+// `emdem network FILE --resistivity M=V`: the saved state re-solved with another resistivity.
+// Every term of eqs. 4.1-4.15 is linear in the resistivities, so with one material in the
+// network (particles and plates all "metal") tripling it triples the resistance exactly; the
+// unchanged solve equals the closed-form series sum of the same state.
+TEST(Network, ResistivityOverrideOnTheCommandLine) {
+  const std::string mats = "[[particles]]\nsource = \"list\"\nmaterial = \"metal\"\nradius = 1e-3";
+  const std::string text = chain_case(6, mats);
+  const fs::path dir = fs::temp_directory_path() / "emdem_tests" / "resistivity_override";
+  fs::create_directories(dir);
+  const std::string file = (dir / "chain.toml").string();
+  std::ofstream(file) << text;
+  auto resistance = [](const std::string& out) {
+    const auto at = out.find("resistance_ohm = ");
+    return at == std::string::npos ? NAN : std::stod(out.substr(at + 17));
+  };
+  const test::CliResult base = test::run("network " + file);
+  ASSERT_EQ(base.code, 0) << base.out;
+  EXPECT_NE(base.out.find("open_circuit = false"), std::string::npos) << base.out;
+  Sim s(text);
+  EXPECT_NEAR(resistance(base.out) / series_sum(s), 1.0, 1e-9);
+  const test::CliResult tripled = test::run("network " + file + " --resistivity \"metal=3e-8 ohm m\"");
+  ASSERT_EQ(tripled.code, 0) << tripled.out;
+  EXPECT_NEAR(resistance(tripled.out) / resistance(base.out), 3.0, 3e-12);
+  // a name the case does not have, and a value in the wrong unit: exit 2, naming the fix
+  const test::CliResult unknown = test::run("network " + file + " --resistivity \"metl=1e-8 ohm m\"");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.out.find("no material named 'metl'"), std::string::npos) << unknown.out;
+  EXPECT_NE(unknown.out.find("metal, silica"), std::string::npos) << unknown.out;
+  const test::CliResult unit = test::run("network " + file + " --resistivity \"metal=1e-8 ohm\"");
+  EXPECT_EQ(unit.code, 2);
+  EXPECT_NE(unit.out.find("--resistivity metal=1e-8 ohm"), std::string::npos) << unit.out;
+  EXPECT_EQ(test::run("network " + file + " --resistivity metal").code, 2);
+  // the right plate moved away: an open circuit is reported as such
+  const std::string right = fmt_num(1e-3 + 5 * 1.998e-3 + 0.999e-3);  // chain_case's right plate (n = 6)
+  std::string open = text;
+  ASSERT_NE(open.find("point = [" + right), std::string::npos);
+  open.replace(open.find("point = [" + right), 9 + right.size(), "point = [" + fmt_num(0.03));
+  std::ofstream(file) << open;
+  const test::CliResult o = test::run("network " + file);
+  ASSERT_EQ(o.code, 0) << o.out;
+  EXPECT_NE(o.out.find("open_circuit = true"), std::string::npos) << o.out;
+  EXPECT_TRUE(std::isinf(resistance(o.out)));
 }

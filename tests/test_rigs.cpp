@@ -70,9 +70,12 @@ void expect_rig_columns(const std::map<std::string, double>& r, double closed_at
 TEST(Rigs, SingleParticleCompressionMatchesEq421) {
   const auto rows = run_rig("rig_single_particle");
   const double es = e_star(199.5e9, 0.312, 129.8e9, 0.343);
-  int checked = 0;
+  int checked = 0, open = 0;
   double fmax = 0, fmin = 1e9;
   for (const auto& r : rows) {
+    // before the pads touch the ball there is no path: an open circuit, said as such
+    EXPECT_EQ(r.at("open_circuit"), std::isinf(r.at("resistance_ohm")) ? 1.0 : 0.0);
+    open += r.at("open_circuit") == 1.0;
     const double F = r.at("top_fz_N");
     if (F < 0.1) continue;
     if (!quasi_static(r)) continue;
@@ -86,6 +89,7 @@ TEST(Rigs, SingleParticleCompressionMatchesEq421) {
     ++checked;
   }
   EXPECT_GT(checked, 150);
+  EXPECT_GT(open, 0);
   EXPECT_LT(fmin, 1.0);    // the low-load end of the range ...
   EXPECT_GT(fmax, 195.0);  // ... and the high-load end are both covered
 }

@@ -58,6 +58,9 @@ int main(int argc, char** argv) {
   netcmd->add_option("--repeat", net_repeat, "solve this many times and report the fastest (as in a run)")
       ->check(CLI::PositiveNumber);
   netcmd->add_option("--solver", net_solver, "override the case's solver")->check(CLI::IsMember({"direct", "cg"}));
+  std::vector<std::string> net_resistivity;
+  netcmd->add_option("--resistivity", net_resistivity,
+                     "MATERIAL=VALUE: solve with this resistivity instead (repeatable), e.g. \"productD=1e-7 ohm m\"");
 
   auto* sweepcmd = app.add_subcommand("sweep", "run a family of cases made from one base case, resuming where it stopped");
   emdem::SweepOptions sw;
@@ -123,7 +126,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*sweepcmd) return emdem::sweep_command(sw);
-    if (*netcmd) return emdem::network_command(net_input, net_export, net_solver, net_repeat);
+    if (*netcmd) return emdem::network_command(net_input, net_export, net_solver, net_repeat, net_resistivity);
     if (*packcmd) {
       pk.opt.trim = pk_trim == "whole" ? emdem::VoroPackOptions::Trim::Whole : emdem::VoroPackOptions::Trim::Centre;
       pk.opt.match_volumes = !pk_plain;

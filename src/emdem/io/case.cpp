@@ -133,7 +133,7 @@ const KeyTable kClusters{"clusters", nullptr, {
     {"template", K::Table, d::none, "", "", "the grain's fragments (clusters.template)"},
     {"bond", K::Table, d::none, "", "", "bond parameters (clusters.bond)"},
     {"positions", K::Vec3s, d::length, "", "", "grain centres (or count and region)"},
-    {"count", K::Integer, d::none, "", "> 0", "number of grains placed at random in region"},
+    {"count", K::Integer, d::none, "", ">= 0", "number of grains placed at random in region (0: none, for a sweep member without this kind)"},
     {"region", K::Table, d::none, "", "", "with count: where"},
     {"max_attempts", K::Integer, d::none, "1000", "> 0", "with count: placement tries per grain"},
     {"velocity", K::Vec3, d::velocity, "[0, 0, 0]", "", "initial velocity"},

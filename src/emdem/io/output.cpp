@@ -32,7 +32,7 @@ std::vector<std::string> series_columns(const World& w, bool electric, bool stag
     for (const char* q : {"fx_N", "fy_N", "fz_N", "tx_Nm", "ty_Nm", "tz_Nm", "dx_m", "dy_m", "dz_m"}) c.push_back(wl.name + "_" + q);
   if (w.bonds.size() > 0) c.insert(c.end(), {"bonds", "broken_bonds", "fragments"});
   if (electric)
-    c.insert(c.end(), {"resistance_ohm", "current_A", "voltage_V", "conducting_particles", "branches", "kirchhoff_error"});
+    c.insert(c.end(), {"resistance_ohm", "current_A", "voltage_V", "conducting_particles", "branches", "kirchhoff_error", "open_circuit"});
   if (stages) c.push_back("stage");
   c.insert(c.end(), rig_columns.begin(), rig_columns.end());
   return c;
@@ -80,10 +80,10 @@ void SeriesWriter::write(const World& w, const Stepper& s, const NetworkResult* 
   }
   if (electric_) {
     if (net && net->solved)
-      row += fmt::format(",{:.12e},{:.12e},{:.12e},{},{},{:.3e}", net->resistance, net->current, net->voltage, net->active,
-                         net->branches.size(), net->kirchhoff_error);
+      row += fmt::format(",{:.12e},{:.12e},{:.12e},{},{},{:.3e},{}", net->resistance, net->current, net->voltage,
+                         net->active, net->branches.size(), net->kirchhoff_error, net->open ? 1 : 0);
     else
-      row += ",nan,nan,nan,0,0,nan";
+      row += ",nan,nan,nan,0,0,nan,nan";
   }
   if (stages_) row += fmt::format(",{}", stage);
   for (double v : rig_values) row += fmt::format(",{:.12e}", v);

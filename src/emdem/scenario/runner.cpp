@@ -7,10 +7,12 @@
 #include <map>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <omp.h>
 #include <unistd.h>
 
 #include "emdem/core/error.hpp"
+#include "emdem/core/units.hpp"
 #include "emdem/electric/network.hpp"
 #include "emdem/io/output.hpp"
 #include "emdem/engine/stepper.hpp"
@@ -172,11 +174,27 @@ RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt) {
   return loop(c, s, dir, true, opt);
 }
 
-int network_command(const std::string& input, const std::string& export_dir, const std::string& solver, int repeat) {
+int network_command(const std::string& input, const std::string& export_dir, const std::string& solver, int repeat,
+                    const std::vector<std::string>& resistivity) {
   const bool ckpt = fs::path(input).extension() == ".bin";
   Case c = ckpt ? read_checkpoint_case(input) : load_case(input);
   if (!c.electric.enabled)
     throw Error(input, "the case has no [electric] section", "add one naming source and sink electrodes (docs/cases.md)");
+  for (const std::string& kv : resistivity) {
+    const std::string where = "--resistivity " + kv;
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) throw Error(where, "expected MATERIAL=VALUE", "e.g. --resistivity \"productD=1e-7 ohm m\"");
+    const std::string name = kv.substr(0, eq);
+    const int m = c.world.materials.index(name);
+    if (m < 0) {
+      std::vector<std::string> names;
+      for (int k = 0; k < c.world.materials.size(); ++k) names.push_back(c.world.materials[k].name);
+      throw Error(where, "no material named '" + name + "'", "the case's materials are " + fmt::format("{}", fmt::join(names, ", ")));
+    }
+    const double rho = parse_in(kv.substr(eq + 1), dims::resistivity, where);
+    if (!(rho > 0) || !std::isfinite(rho)) throw Error(where, "resistivity must be positive and finite", "give e.g. \"1e-6 ohm m\"");
+    c.world.materials[m].resistivity = rho;
+  }
   Stepper s(c.world);
   if (ckpt) {
     read_checkpoint_state(input, c, s);
@@ -196,6 +214,7 @@ int network_command(const std::string& input, const std::string& export_dir, con
     secs = k == 0 ? t : std::min(secs, t);
     if (k == 0) first = t;
   }
+  fmt::print("open_circuit = {}\n", r.open);
   fmt::print("resistance_ohm = {:.15g}\ncurrent_A = {:.12g}\nvoltage_V = {:.12g}\nparticles = {}\n"
              "conducting_particles = {}\nbranches = {}\nkirchhoff_error = {:.3g}\nresidual = {:.3g}\n"
              "cg_iterations = {}\nsolve_seconds = {:.4f}\nfirst_solve_seconds = {:.4f}\n",

@@ -27,8 +27,11 @@ RunSummary run_case(Case& c, const RunOptions& opt);
 // Continues from a checkpoint written by run_case, bit-identically.
 RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt);
 // `emdem network`: solves the network of a case's initial state (or a checkpoint's state),
-// prints the result and optionally exports the reduced system. Returns the exit code.
+// prints the result and optionally exports the reduced system. `resistivity` entries
+// "MATERIAL=VALUE" (VALUE with its unit) replace that material's resistivity first: the
+// electrical model is one-way coupled, so a saved state can be re-solved for other
+// resistivities without re-running its mechanics. Returns the exit code.
 int network_command(const std::string& input, const std::string& export_dir, const std::string& solver = "",
-                    int repeat = 1);
+                    int repeat = 1, const std::vector<std::string>& resistivity = {});
 
 }  // namespace emdem

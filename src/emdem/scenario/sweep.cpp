@@ -52,6 +52,7 @@ const KeyTable kFamilies{"sweep.families", nullptr, {
     {"name", K::String, d::none, "", "", "names the family's plot, FAMILY.svg"},
     {"title", K::String, d::none, "=name", "", "the plot's title (the thesis figure it answers, say)"},
     {"key", K::String, d::none, "\"\"", "", "the case key each member's value sets (\"clusters[0].bond.tensile_strength\")"},
+    {"set", K::Table, d::none, "{}", "", "case keys set in every member of this family (after the sweep's set, before the member's)"},
     {"members", K::Tables, d::none, "", "", "the members: name, value, set, thesis"},
 }};
 const KeyTable kMembers{"sweep.families.members", nullptr, {
@@ -248,6 +249,7 @@ class Sweep {
       fam.name = fam_s.str("name");
       fam.title = fam_s.str("title", fam.name);
       const std::string key = fam_s.str("key");
+      const toml::node* family_set = fam_s.raw("set");
       for (const Section& ms : fam_s.tables("members")) {
         Member m;
         m.family = fam.name;
@@ -262,6 +264,7 @@ class Sweep {
           for (const auto& [sk, sv] : *set->as_table()) set_key(tree, std::string(sk.str()), sv, where.where(k));
         };
         apply(common, sw, "set");
+        apply(family_set, fam_s, "set");
         const toml::node* value = ms.raw("value");
         if (!key.empty() && !value) throw ms.error("value", "is missing", "give the value of " + key + " in this member");
         if (key.empty() && value) throw ms.error("value", "is given but the family has no key", "add key = \"...\" to the family, or use set");
