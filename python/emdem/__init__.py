@@ -1,0 +1,11 @@
+"""Readers for what emdem writes (series.csv, VTK snapshots and their .pvd collections, a
+sweep's summary.csv), as NumPy arrays. Use Debian's /usr/bin/python3 with python3-numpy:
+
+    import sys; sys.path.insert(0, "python")
+    import emdem
+    s = emdem.read_series("out/hpt_electric/series.csv")
+    s["time_s"], s["resistance_ohm"]          # columns keep their units in their names
+    snap = emdem.read_vtp("out/hpt_electric/particles_000025000.vtp")
+    snap["points"], snap["potential_V"]
+"""
+from .readers import Series, read_series, read_summary, read_vtp, read_pvd, latest_checkpoint  # noqa: F401

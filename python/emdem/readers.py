@@ -1,0 +1,150 @@
+"""Readers of emdem's output files into NumPy arrays (no copies beyond the decode)."""
+import csv
+import glob
+import os
+import re
+import struct
+import xml.etree.ElementTree as ET
+import zlib
+
+import numpy as np
+
+
+class Series(dict):
+    """The columns of a series.csv by name (time_s, resistance_ohm, ...), each a float array.
+    'inf' (an open circuit's resistance) and 'nan' (a value not defined on that row) read as
+    such. `names` keeps the file's column order."""
+
+    def __init__(self, names, columns):
+        super().__init__(zip(names, columns))
+        self.names = list(names)
+
+    @property
+    def rows(self):
+        return len(next(iter(self.values()))) if self else 0
+
+    def where(self, mask):
+        """The rows where mask holds, as a new Series."""
+        return Series(self.names, [self[n][mask] for n in self.names])
+
+
+def read_series(path):
+    """series.csv as a Series. A row is written whole or not at all, so every row is complete."""
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        names = next(reader)
+        data = [row for row in reader if len(row) == len(names)]
+    if not data:
+        return Series(names, [np.zeros(0) for _ in names])
+    table = np.array(data, dtype=float)
+    return Series(names, [table[:, k].copy() for k in range(len(names))])
+
+
+def read_summary(path):
+    """A sweep's summary.csv: one dict per member; numbers as floats, other fields as text,
+    empty fields (nothing finished yet) as None."""
+    out = []
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            rec = {}
+            for k, v in row.items():
+                if v == "":
+                    rec[k] = None
+                    continue
+                try:
+                    rec[k] = float(v)
+                except ValueError:
+                    rec[k] = v
+            out.append(rec)
+    return out
+
+
+_DTYPES = {"Float32": "<f4", "Float64": "<f8", "Int32": "<i4", "Int64": "<i8", "UInt8": "u1",
+           "UInt32": "<u4", "UInt64": "<u8", "Int8": "i1"}
+
+
+def _decode_appended(blob, offset, header, compressed):
+    """One array of an appended block: raw (a length then the bytes) or zlib (VTK's block table)."""
+    hsize = 8 if header == "UInt64" else 4
+    fmt = "<Q" if hsize == 8 else "<I"
+    at = offset
+    if not compressed:
+        (n,) = struct.unpack_from(fmt, blob, at)
+        return blob[at + hsize: at + hsize + n]
+    (nblocks,) = struct.unpack_from(fmt, blob, at)
+    sizes = struct.unpack_from("<" + fmt[1] * (nblocks + 2), blob, at + hsize)
+    comp = sizes[2:]
+    at += hsize * (3 + nblocks)
+    parts = []
+    for c in comp:
+        parts.append(zlib.decompress(blob[at: at + c]))
+        at += c
+    return b"".join(parts)
+
+
+def read_vtp(path):
+    """A PolyData snapshot (.vtp, ascii or appended binary, compressed or not) as a dict of
+    arrays: 'points' (n x 3), each point- and cell-data array by its name (n or n x k), and
+    'lines' (m x 2 point indices) where the file has line cells."""
+    raw = open(path, "rb").read()
+    cut = raw.find(b"<AppendedData")
+    if cut >= 0:
+        start = raw.index(b"_", cut) + 1
+        end = raw.rfind(b"</AppendedData>")
+        blob = raw[start:end]
+        while blob and blob[-1:] in (b"\n", b" "):
+            blob = blob[:-1]
+        xml_text = raw[:cut] + b"<AppendedData/></VTKFile>"
+    else:
+        blob = b""
+        xml_text = raw
+    root = ET.fromstring(xml_text)
+    header = root.get("header_type", "UInt32")
+    compressed = root.get("compressor") is not None
+
+    def array(el):
+        dtype = np.dtype(_DTYPES[el.get("type")])
+        k = int(el.get("NumberOfComponents", "1"))
+        if el.get("format") == "appended":
+            data = _decode_appended(blob, int(el.get("offset")), header, compressed)
+            a = np.frombuffer(data, dtype=dtype)
+        else:
+            a = np.array((el.text or "").split(), dtype=dtype)
+        return a.reshape(-1, k) if k > 1 else a
+
+    out = {}
+    piece = root.find("PolyData/Piece")
+    if piece is None:
+        raise ValueError(f"{path}: not a PolyData file")
+    pts = piece.find("Points/DataArray")
+    out["points"] = array(pts) if pts is not None else np.zeros((0, 3))
+    for group in ("PointData", "CellData"):
+        g = piece.find(group)
+        if g is None:
+            continue
+        for el in g.findall("DataArray"):
+            out[el.get("Name")] = array(el)
+    lines = piece.find("Lines")
+    if lines is not None:
+        conn = {el.get("Name"): array(el) for el in lines.findall("DataArray")}
+        if "connectivity" in conn:
+            out["lines"] = conn["connectivity"].reshape(-1, 2)
+    return out
+
+
+def read_pvd(path):
+    """A .pvd collection: (time, path of the snapshot) pairs in time order."""
+    root = ET.parse(path).getroot()
+    here = os.path.dirname(path)
+    items = [(float(d.get("timestep")), os.path.join(here, d.get("file"))) for d in root.iter("DataSet")]
+    return sorted(items)
+
+
+def latest_checkpoint(folder):
+    """The checkpoint_*.bin of the highest step in folder, or None."""
+    best, step = None, -1
+    for p in glob.glob(os.path.join(folder, "checkpoint_*.bin")):
+        m = re.search(r"checkpoint_(\d+)\.bin$", p)
+        if m and int(m.group(1)) > step:
+            best, step = p, int(m.group(1))
+    return best

@@ -1,0 +1,103 @@
+"""The readers against runs made here: a sphere in free fall (closed form z0 - g t^2 / 2 in its
+snapshots), the same snapshot written as text and as compressed binary (the same numbers),
+and the series' own bookkeeping (time = step x dt, kinetic energy m v^2 / 2 with v = g t)."""
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.dirname(HERE))
+import emdem  # noqa: E402
+
+EMDEM = os.environ.get("EMDEM_BIN", os.path.join(HERE, "..", "..", "build", "emdem"))
+
+CASE = """
+[simulation]
+name = "fall"
+duration = "2 ms"
+dt = "1e-6 s"
+gravity = [0, 0, "-9.81 m/s^2"]
+[domain]
+min = ["-5 mm", "-5 mm", "-50 mm"]
+max = ["5 mm", "5 mm", "5 mm"]
+[[materials]]
+name = "glass"
+youngs_modulus = "63 GPa"
+poisson_ratio = 0.23
+density = "2500 kg/m^3"
+[[interactions]]
+materials = ["glass", "glass"]
+restitution = 0.5
+friction = 0.3
+[[particles]]
+source = "list"
+material = "glass"
+radius = "1 mm"
+positions = [[0, 0, 0]]
+[output]
+series_interval = "0.1 ms"
+vtk_interval = "0.5 ms"
+vtk_format = "{fmt}"
+"""
+
+
+def run_case(tmp_path, fmt):
+    case = tmp_path / f"fall_{fmt}.toml"
+    case.write_text(CASE.format(fmt=fmt))
+    out = tmp_path / fmt
+    subprocess.run([EMDEM, "run", str(case), "--out", str(out), "--threads", "1", "--quiet"], check=True)
+    return out
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("readers")
+    return {fmt: run_case(tmp, fmt) for fmt in ("binary", "ascii")}
+
+
+def test_series_columns_and_closed_form(runs):
+    s = emdem.read_series(str(runs["binary"] / "series.csv"))
+    assert s.names[0] == "time_s" and "kinetic_energy_J" in s
+    assert s.rows == 21
+    np.testing.assert_allclose(s["time_s"], s["step"] * 1e-6, rtol=1e-9, atol=1e-15)
+    m = 2500 * 4 / 3 * math.pi * 1e-9
+    # velocity Verlet: v = g t exactly, so the kinetic energy is m (g t)^2 / 2
+    np.testing.assert_allclose(s["kinetic_energy_J"], 0.5 * m * (9.81 * s["time_s"]) ** 2, rtol=1e-6, atol=1e-18)
+    late = s.where(s["time_s"] > 1e-3)
+    assert late.rows == 10 and np.all(late["time_s"] > 1e-3)
+
+
+def test_snapshots_follow_free_fall(runs):
+    snaps = emdem.read_pvd(str(runs["binary"] / "particles.pvd"))
+    assert [round(t * 1e4) for t, _ in snaps] == [0, 5, 10, 15, 20]
+    for t, path in snaps:
+        v = emdem.read_vtp(path)
+        assert v["points"].shape == (1, 3) and v["radius"].shape == (1,)
+        # velocity Verlet is exact under constant acceleration: z = -g t^2 / 2 (Float32 in the file)
+        assert v["points"][0, 2] == pytest.approx(-0.5 * 9.81 * t * t, rel=1e-6, abs=1e-12)
+        assert v["velocity"][0, 2] == pytest.approx(-9.81 * t, rel=1e-6, abs=1e-12)
+        assert v["radius"][0] == pytest.approx(1e-3, rel=1e-7)
+
+
+def test_text_and_binary_snapshots_agree(runs):
+    for (tb, pb), (ta, pa) in zip(emdem.read_pvd(str(runs["binary"] / "particles.pvd")),
+                                  emdem.read_pvd(str(runs["ascii"] / "particles.pvd"))):
+        assert tb == ta
+        b, a = emdem.read_vtp(pb), emdem.read_vtp(pa)
+        assert sorted(a) == sorted(b)
+        for k in a:
+            np.testing.assert_allclose(np.asarray(a[k], float), np.asarray(b[k], float), rtol=1e-6, atol=1e-30)
+
+
+def test_latest_checkpoint_and_summary(runs, tmp_path):
+    assert emdem.latest_checkpoint(str(runs["binary"])).endswith("checkpoint_000002000.bin")
+    assert emdem.latest_checkpoint(str(tmp_path)) is None
+    p = tmp_path / "summary.csv"
+    p.write_text("family,member,rows,cot_mean,cot_final\nd,d.1,12,0.25,0.3\nd,d.2,0,,\n")
+    rows = emdem.read_summary(str(p))
+    assert rows[0] == {"family": "d", "member": "d.1", "rows": 12.0, "cot_mean": 0.25, "cot_final": 0.3}
+    assert rows[1]["cot_mean"] is None
