@@ -2,7 +2,8 @@
 // over the contact annulus is the annulus' uniform-pressure ERF, 2/3 (R_o^3 - R_i^3) /
 // (R_o^2 - R_i^2) = 7.29 mm; a bonded pair of fragments held by a high-friction wheel and
 // sliding on the turning rail gives CoT (eq. 3.2) = the rail's friction coefficient; a monolayer
-// of free spheres rolling between the specimens gives CoT = the rolling-friction coefficient.
+// of free spheres rolling between the specimens gives CoT = the rolling-friction coefficient and,
+// with current (ch. 4.5), the resistance of six equal wheel-sphere-rail paths in parallel.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -139,6 +140,7 @@ TEST(Hpt, BondedPairHeldByTheWheelSlidesOnTheRail) {
 // CoT (eq. 3.2) = mu_r, with ERF_avg = r0.
 TEST(Hpt, MonolayerOfFreeSpheresRollsWithCotEqualToRollingFriction) {
   const double r0 = 7e-3, R = 0.05e-3;
+  const double es = 1 / ((1 - 0.09) / 0.7e9 + (1 - 0.09) / 210e9);
   for (double mu_r : {0.005, 0.01}) {  // Table 3.1 has 0.01
     std::string pos;
     for (int k = 0; k < 6; ++k)
@@ -148,7 +150,9 @@ TEST(Hpt, MonolayerOfFreeSpheresRollsWithCotEqualToRollingFriction) {
         "[simulation]\nduration = \"6 ms\"\ndt = \"2e-8 s\"\ngravity = [0, 0, 0]\nskin = \"0.02 mm\"\n"
         "[domain]\nmin = [\"-11 mm\", \"-11 mm\", \"-0.5 mm\"]\nmax = [\"11 mm\", \"11 mm\", \"1 mm\"]\n"
         "[[materials]]\nname = \"sand\"\nyoungs_modulus = \"0.7 GPa\"\npoisson_ratio = 0.3\ndensity = \"2.65e4 kg/m^3\"\n"
+        "resistivity = \"1e-6 ohm m\"\n"
         "[[materials]]\nname = \"steel\"\nyoungs_modulus = \"210 GPa\"\npoisson_ratio = 0.3\ndensity = \"7850 kg/m^3\"\n"
+        "resistivity = \"1.7e-7 ohm m\"\n"
         "[[interactions]]\nmaterials = [\"sand\", \"sand\"]\nrestitution = 0.1\nfriction = 0.5\nrolling_friction = " + mr + "\n"
         "[[interactions]]\nmaterials = [\"sand\", \"steel\"]\nrestitution = 0.1\nfriction = 0.5\nrolling_friction = " + mr + "\n"
         "[[particles]]\nsource = \"list\"\nmaterial = \"sand\"\nradius = \"0.05 mm\"\npositions = [" + pos + "]\n"
@@ -158,6 +162,7 @@ TEST(Hpt, MonolayerOfFreeSpheresRollsWithCotEqualToRollingFriction) {
         "[[walls]]\nname = \"wheel\"\ntype = \"annulus\"\nmaterial = \"steel\"\ncenter = [0, 0, \"0.098 mm\"]\n"
         "normal = [0, 0, -1]\ninner_radius = \"5.25 mm\"\nouter_radius = \"9 mm\"\n"
         "[rig]\ntype = \"hpt\"\nwheel = \"wheel\"\nrail = \"rail\"\n"
+        "[electric]\nsource = \"wheel\"\nsink = \"rail\"\nmode = \"voltage\"\nvoltage = \"0.5 V\"\n"
         "[output]\nseries_interval = \"0.05 ms\"\nvtk_interval = 0\ncheckpoint_interval = 0\n";
     Case cs = test::make_case(c, "hpt_monolayer.toml");
     RunOptions opt = test::quiet_run("hpt_monolayer");
@@ -169,6 +174,13 @@ TEST(Hpt, MonolayerOfFreeSpheresRollsWithCotEqualToRollingFriction) {
       EXPECT_NEAR(r.at("cot"), mu_r, 1e-4 * mu_r) << "mu_r " << mu_r << ", t = " << r.at("time_s");
       EXPECT_NEAR(r.at("erf_avg_m") / r0, 1.0, 1e-6);
       EXPECT_EQ(r.at("fragments_in_bin"), 6);
+      // HPT with current: six equal paths wheel-sphere-rail in parallel, each two branches of
+      // eq. 4.15 at the load per sphere F = F_N / 6 (Hertz overlap from F, E* sand-steel)
+      const double F = r.at("normal_force_N") / 6;
+      const double d = std::pow(3 * F / (4 * es * std::sqrt(R)), 2.0 / 3.0);
+      const double r_iw = 1e-6 / (2 * M_PI * R) * std::log((2 * R - d) / d) + 0.5 * (1e-6 + 1.7e-7) * std::cbrt(es / (6 * F * R));
+      EXPECT_EQ(r.at("open_circuit"), 0.0);
+      EXPECT_NEAR(r.at("resistance_ohm") / (2 * r_iw / 6), 1.0, 1e-3) << "t = " << r.at("time_s");
       ++checked;
     }
     EXPECT_GT(checked, 50);

@@ -3,6 +3,7 @@
 // independently here from the measured wall force (Hertz overlap from the force).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "emdem/core/error.hpp"
+#include "emdem/electric/network.hpp"
 #include "emdem/io/case.hpp"
 #include "emdem/scenario/runner.hpp"
 #include "helpers.hpp"
@@ -127,4 +130,84 @@ TEST(Rigs, BeadChainMatchesSeriesSum) {
     ++checked;
   }
   EXPECT_GT(checked, 150);
+}
+
+// The compression test's slice (ch. 4.6.2): one steel ball pressed between base and piston in
+// a 3 mm x 3 mm periodic column. Its pressure is the load over the slice; the whole face's load
+// is that pressure times pressure_scale times the 35 mm face; the face's resistance is the
+// slice's (2 x eq. 4.15 at the load, from the closed form here) over the face's many slices in
+// parallel, times slice / face.
+TEST(Rigs, CompressionTestSliceScalesToTheFace) {
+  const std::string text = std::string(R"([simulation]
+steps = 1
+dt = 1e-9
+gravity = [0, 0, 0]
+[domain]
+min = [0, 0, "-1 mm"]
+max = ["3 mm", "3 mm", "3 mm"]
+periodic = [true, true, false]
+[[materials]]
+name = "steel"
+youngs_modulus = "200 GPa"
+poisson_ratio = 0.3
+density = "7800 kg/m^3"
+resistivity = "2e-7 ohm m"
+[[interactions]]
+materials = ["steel", "steel"]
+restitution = 0.5
+friction = 0.3
+[[particles]]
+source = "list"
+material = "steel"
+radius = "1 mm"
+positions = [["1.5 mm", "1.5 mm", "1 mm"]]
+[[walls]]
+name = "base"
+type = "plane"
+material = "steel"
+point = [0, 0, "0.001 mm"]
+normal = [0, 0, 1]
+[[walls]]
+name = "piston"
+type = "plane"
+material = "steel"
+point = [0, 0, "1.999 mm"]
+normal = [0, 0, -1]
+[electric]
+source = "piston"
+sink = "base"
+mode = "voltage"
+voltage = "0.5 V"
+[rig]
+type = "compression_test"
+piston = "piston"
+base = "base"
+piston_diameter = "35 mm"
+pressure_scale = 100
+)");
+  Case c = test::make_case(text, "compression_slice.toml");
+  Stepper s(c.world);
+  s.setup();
+  Network net(c.electric);
+  const NetworkResult r = net.solve(c.world, s.contacts());
+  ASSERT_FALSE(r.open);
+  const auto cols = c.rig->columns();
+  const auto v = c.rig->values({c.world, s.contacts(), &r});
+  auto col = [&](const char* name) { return v[std::find(cols.begin(), cols.end(), name) - cols.begin()]; };
+  const double es = e_star(200e9, 0.3, 200e9, 0.3), d = 1e-6;
+  const double F = 4.0 / 3.0 * es * std::sqrt(1e-3) * std::pow(d, 1.5);  // Hertz at 1 um overlap
+  const double slice = 9e-6, face = std::numbers::pi * 0.035 * 0.035 / 4;
+  EXPECT_NEAR(col("pressure_Pa") / (F / slice), 1.0, 1e-9);
+  EXPECT_NEAR(col("face_load_N") / (F / slice * 100 * face), 1.0, 1e-9);
+  EXPECT_NEAR(col("layer_height_m"), 1.998e-3, 1e-12);
+  EXPECT_NEAR(col("face_resistance_ohm") / (2 * r_pw(2e-7, 2e-7, 1e-3, es, F) * slice / face), 1.0, 1e-9);
+  // a slice needs the periodic column: a closed box is refused, naming the fix
+  std::string closed = text;
+  closed.replace(closed.find("periodic = [true, true, false]"), 30, "periodic = [false, false, false]");
+  try {
+    test::make_case(closed, "compression_closed.toml");
+    ADD_FAILURE() << "a non-periodic slice was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("periodic"), std::string::npos) << e.what();
+  }
 }
