@@ -28,6 +28,7 @@ emdem_test(test_models unit)
 emdem_test(test_keys unit)
 emdem_test(test_hpt e2e)
 emdem_test(test_sweep e2e)
+emdem_test(test_triaxial e2e)
 
 # The Python readers (python/emdem) under Debian's interpreter, with pytest, against runs of
 # the emdem just built.

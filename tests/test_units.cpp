@@ -15,6 +15,9 @@ TEST(Units, ConvertsToSI) {
   EXPECT_DOUBLE_EQ(parse_in("5.56e6 ohm m", dims::resistivity, "k"), 5.56e6);
   EXPECT_DOUBLE_EQ(parse_in("1e-3", dims::length, "k"), 1e-3);  // bare number is SI
   EXPECT_DOUBLE_EQ(parse_in("10 N/m^3", dims::stiffness_per_area, "k"), 10);
+  EXPECT_DOUBLE_EQ(parse_in("-0.05 1/s", dims::strain_rate, "k"), -0.05);  // a strain rate
+  EXPECT_DOUBLE_EQ(parse_in("0.2 /s", dims::strain_rate, "k"), 0.2);
+  EXPECT_DOUBLE_EQ(parse_in("3 1/ms", dims::strain_rate, "k"), 3000);
 }
 
 TEST(Units, RejectsWrongDimensionAndUnknownUnits) {

@@ -69,6 +69,7 @@ Quantity parse_quantity(const std::string& text, const std::string& where) {
   while (i < rest.size()) {
     const char c = rest[i];
     if (std::isspace(static_cast<unsigned char>(c)) || c == '*') { ++i; continue; }
+    if (c == '1' && i + 1 < rest.size() && rest[i + 1] == '/') { ++i; continue; }  // "1/s"
     if (c == '/') {
       if (sign < 0) throw Error(where, "unit '" + rest + "' has more than one '/'", "write e.g. kg/m^3 or m s^-2");
       sign = -1; ++i; continue;

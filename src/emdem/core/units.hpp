@@ -21,6 +21,7 @@ inline constexpr Dim time{{0, 0, 1, 0}};
 inline constexpr Dim velocity{{1, 0, -1, 0}};
 inline constexpr Dim acceleration{{1, 0, -2, 0}};
 inline constexpr Dim angular_velocity{{0, 0, -1, 0}};
+inline constexpr Dim strain_rate{{0, 0, -1, 0}};  // 1/s
 inline constexpr Dim force{{1, 1, -2, 0}};
 inline constexpr Dim torque{{2, 1, -2, 0}};
 inline constexpr Dim pressure{{-1, 1, -2, 0}};

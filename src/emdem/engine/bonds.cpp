@@ -100,7 +100,8 @@ std::size_t update_bond_range(Bonds& bonds, const BondIndex& idx, const Particle
     const Vec3 n = d / L;
     const double overlap = p.r[i] + p.r[j] - L;
     const double arm_i = p.r[i] - 0.5 * overlap, arm_j = p.r[j] - 0.5 * overlap;
-    const Vec3 v_rel = (p.v[j] + cross(p.w[j], n * (-arm_j))) - (p.v[i] + cross(p.w[i], n * arm_i));
+    const Vec3 v_rel = (p.v[j] + cross(p.w[j], n * (-arm_j))) - (p.v[i] + cross(p.w[i], n * arm_i)) +
+                       dom.affine_velocity(d);  // a deforming periodic cell (zero otherwise)
     const double vn = dot(v_rel, n);
     const Vec3 vt = v_rel - n * vn;
     const Vec3 w_rel = p.w[j] - p.w[i];

@@ -27,6 +27,7 @@ struct WallContacts {
 struct ContactView {
   const PairList& pairs;             // listed particle pairs (i, j), slots of World::p
   const std::vector<double>& pair_fn;  // elastic normal force of each listed pair, 0 when not touching
+  const std::vector<Vec3>& pair_force;  // whole contact force on i from j, where pair_fn > 0
   const WallContacts& walls;         // particle-wall candidates with their results
 };
 

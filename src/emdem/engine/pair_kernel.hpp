@@ -75,6 +75,7 @@ template <bool Periodic>
   g.r_star = ri * rj * (mi + mj) * d * inv;
   g.m_star = mi * mj * rs * d * inv;
   g.v_rel = (vi + cross(g.w_i, g.n * (-g.arm_i))) - (vj + cross(g.w_j, g.n * g.arm_j));
+  if constexpr (Periodic) g.v_rel += dom.affine_velocity(dx);  // a deforming cell (zero otherwise)
   return g;
 }
 

@@ -63,6 +63,7 @@ void Stepper::reset_pair_results() {
   touching_j_.resize(pairs.size());
   for (auto& a : sel_spring_) a.resize(pairs.size());
   pfn.assign(pairs.size(), 0.0);
+  pforce.assign(pairs.size(), Vec3{});
 }
 
 void Stepper::find_models() {
@@ -118,7 +119,8 @@ void Stepper::rebuild() {
   }
   double rmax = 0;
   for (std::uint32_t i : kept) rmax = std::max(rmax, p.r[i]);
-  grid_.setup(w_.domain, 2 * rmax + w_.skin, kept.size());
+  list_reach_ = 2 * rmax + w_.skin;
+  grid_.setup(w_.domain, list_reach_, kept.size());
   std::vector<Vec3> xs(kept.size());
   for (std::size_t k = 0; k < kept.size(); ++k) xs[k] = p.x[kept[k]];
   std::vector<std::uint32_t> perm = grid_.sort_order(xs);
@@ -143,6 +145,8 @@ void Stepper::rebuild() {
   x_ref = p.x;
   disp_bound_ = 0;
   wall_travel = 0;
+  cell_stretch = {1, 1, 1};
+  cell_strain = 0;
   reset_pair_results();
   ++rebuilds_;
 }
@@ -155,6 +159,9 @@ void Stepper::restore_derived() {
     throw Error("checkpoint", "its contact history does not fit the case's contact models",
                 "restart with the case (and build) that wrote the checkpoint");
   pairs.fill_first(w_.p.size());
+  double rmax = 0;
+  for (double r : w_.p.r) rmax = std::max(rmax, r);
+  list_reach_ = 2 * rmax + w_.skin;  // as the rebuild that made the stored list set it
   if (w_.bonds.size()) bond_index.build(w_.bonds, w_.p);
   build_chunks();
   reset_pair_results();
@@ -465,8 +472,11 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
       const std::size_t k = compact ? touching_[q] : q;
       const std::uint32_t i = pi[q], j = pj[q];
       const double fn = out.a[O::FN][o];
-      if (record) pfn[k] = fn;
       const Vec3 fk{out.a[O::FX][o], out.a[O::FY][o], out.a[O::FZ][o]};
+      if (record) {
+        pfn[k] = fn;
+        pforce[k] = fk;
+      }
       Vec3 ti{out.a[O::TIX][o], out.a[O::TIY][o], out.a[O::TIZ][o]};
       Vec3 tj{out.a[O::TJX][o], out.a[O::TJY][o], out.a[O::TJZ][o]};
       if (rolling && fn > 0) add_rolling(w_, i, j, fn, ti, tj);
@@ -603,6 +613,7 @@ void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
     }
     kick_drift(i0, i1, kick, drift, v2);
   }
+  if (drift && w_.domain.deforming()) carry_with_cell(i0, i1);
   if (drift) drift_max_[th].v2 = v2;
   particle_split_.add(th, omp_get_wtime() - t0);
 }
@@ -714,6 +725,7 @@ void Stepper::drift_pass(std::size_t th) {
   const double t0 = omp_get_wtime();
   double v2 = 0;
   kick_drift(particle_split_.begin(th), particle_split_.end(th), 0, true, v2);
+  if (w_.domain.deforming()) carry_with_cell(particle_split_.begin(th), particle_split_.end(th));
   drift_max_[th].v2 = v2;
   particle_split_.add(th, omp_get_wtime() - t0);
 }
@@ -723,9 +735,24 @@ void Stepper::displacement_pass(std::size_t th) {
   drift_max_[th].m2 = max_displacement2(particle_split_.begin(th), particle_split_.end(th));
 }
 
+void Stepper::carry_with_cell(std::size_t i0, std::size_t i1) {
+  const Vec3 c = w_.domain.centre(), f = w_.domain.stretch(w_.dt);
+  Vec3* x = w_.p.x.data();
+  for (std::size_t i = i0; i < i1; ++i) x[i] = c + Vec3{(x[i].x - c.x) * f.x, (x[i].y - c.y) * f.y, (x[i].z - c.z) * f.z};
+}
+
 double Stepper::max_displacement2(std::size_t i0, std::size_t i1) const {
   double m2 = 0;
-  for (std::size_t i = i0; i < i1; ++i) m2 = std::max(m2, norm2(w_.p.x[i] - x_ref[i]));
+  if (cell_stretch == Vec3{1, 1, 1}) {
+    for (std::size_t i = i0; i < i1; ++i) m2 = std::max(m2, norm2(w_.p.x[i] - x_ref[i]));
+    return m2;
+  }
+  // about the affine motion of a deforming cell
+  const Vec3 c = w_.domain.centre(), S = cell_stretch;
+  for (std::size_t i = i0; i < i1; ++i) {
+    const Vec3 r = x_ref[i] - c;
+    m2 = std::max(m2, norm2(w_.p.x[i] - (c + Vec3{r.x * S.x, r.y * S.y, r.z * S.z})));
+  }
   return m2;
 }
 
@@ -768,6 +795,16 @@ void Stepper::advance_walls() {
     wall.advance(dt);
     wall_travel += (norm(wall.vel) + std::fabs(wall.motion.angular_velocity) * extent_) * dt;
   }
+  Domain& d = w_.domain;
+  if (d.deforming()) {
+    const Vec3 f = d.stretch(dt);
+    cell_stretch = {cell_stretch.x * f.x, cell_stretch.y * f.y, cell_stretch.z * f.z};
+    const double rate = std::max({std::fabs(d.strain_rate.x), std::fabs(d.strain_rate.y), std::fabs(d.strain_rate.z)});
+    cell_strain += rate * dt;
+    // the particles move with the cell, the walls do not: the most a particle moves towards one
+    wall_travel += rate * 0.5 * norm(d.length()) * dt;
+    d.deform(dt);
+  }
   w_.time += dt;
   ++w_.step;
 }
@@ -809,6 +846,10 @@ std::int64_t Stepper::segment(std::int64_t n) {
   bond_tb.resize(nb);
   std::int64_t done = 0;
   bool rebuild_due = false, select_due = false;
+  // a deforming cell closes a pair at distance up to the listing reach by at most this per step
+  // (half to each side of it, as a particle's drift does)
+  const Vec3 sr = w_.domain.strain_rate;
+  const double cell_close = 0.5 * std::max({std::fabs(sr.x), std::fabs(sr.y), std::fabs(sr.z)}) * dt * list_reach_;
   double travel_out = 0, bound_out = 0;
 #pragma omp parallel num_threads(nt)
   {
@@ -825,19 +866,20 @@ std::int64_t Stepper::segment(std::int64_t n) {
       // selection (a pair left out, gap above the margin, cannot touch while twice that stays
       // below the margin) and since the rebuild (a bound on the displacement).
       const double drift = std::sqrt(v2) * dt;
-      travel += drift;
+      travel += drift + cell_close;
       bound += drift;
       const bool select = pending || 2 * travel >= select_margin();
       // A pair can close by twice the largest displacement, a wall contact by displacement +
       // wall travel: rebuild when either passes the skin. The displacement itself (a pass
       // over x and x_ref) only when the bound comes within 0.1 % of that; it replaces the bound.
-      if (std::max(2 * bound, bound + wall_travel) >= 0.999 * w_.skin) {
+      const double cell_gap = cell_strain * list_reach_;  // how far the cell's deformation closed pairs
+      if (std::max(2 * bound + cell_gap, bound + wall_travel) >= 0.999 * w_.skin) {
         displacement_pass(th);
         barrier_.wait(team);
         double m2 = 0;
         for (int t = 0; t < team; ++t) m2 = std::max(m2, drift_max_[t].m2);
         bound = std::sqrt(m2);
-        if (2 * bound > w_.skin || bound + wall_travel > w_.skin) {
+        if (2 * bound + cell_gap > w_.skin || bound + wall_travel > w_.skin) {
           if (th == 0) {
             rebuild_due = true;
             select_due = select;

@@ -55,15 +55,22 @@ class Stepper {
   }
   std::size_t lost_particles() const { return lost_; }
   // The contacts of the last force evaluation, for probes (network, analyses).
-  ContactView contacts() const { return {pairs, pfn, wc}; }
+  ContactView contacts() const { return {pairs, pfn, pforce, wc}; }
 
   // State carried by checkpoints.
   PairList pairs;
   WallContacts wc;
   std::vector<Vec3> x_ref;
   double wall_travel = 0;
-  // Elastic normal force of every listed pair at the last force evaluation (0 when not touching).
+  // Elastic normal force of every listed pair at the last force evaluation (0 when not touching),
+  // and the whole contact force on i from j (valid where pfn > 0).
   std::vector<double> pfn;
+  std::vector<Vec3> pforce;
+  // A deforming periodic cell since the last rebuild: the product of its steps' stretches (the
+  // affine map of x_ref, so that displacements are measured about the affine motion) and the
+  // sum of its largest strain rate times dt (pairs close by that times their distance).
+  Vec3 cell_stretch{1, 1, 1};
+  double cell_strain = 0;
   // Bonds: slot lookup (rebuilt with the neighbour list) and per-bond results.
   BondIndex bond_index;
   std::vector<Vec3> bond_f, bond_ta, bond_tb;
@@ -101,7 +108,9 @@ class Stepper {
   void chunk_pass(std::size_t th, bool select, bool record);
   void finish_pass(std::size_t th, double kick, bool drift);
   std::int64_t segment(std::int64_t n);  // up to n steps in one parallel region
-  void advance_walls();  // the walls' rigid motion over one step, the clock
+  void advance_walls();  // the walls' rigid motion and the cell's deformation over one step, the clock
+  void carry_with_cell(std::size_t i0, std::size_t i1);  // particles [i0, i1) mapped with one step of the cell's deformation
+  double list_reach_ = 0;  // the neighbour list's listing distance (largest diameter + skin)
   void servo();          // servo walls' velocities from their loads
   void wall_loads();  // wall forces and torques from the wall contacts' results
   void reset_pair_results();  // per-pair records (touching selection, normal force) sized to the pair list

@@ -309,7 +309,10 @@ void VtkWriter::resume(const World& w, std::int64_t up_to_step) {
 namespace {
 
 // Bump the last character whenever the checkpoint layout changes: an older file is then refused.
-constexpr char kMagic[8] = {'E', 'M', 'D', 'E', 'M', 'C', 'K', '4'};
+// Version 5 added the deforming cell (its strain rate, the stepper's stretch since the rebuild);
+// version 4 files, without them, are read as a cell at rest.
+constexpr char kMagic[8] = {'E', 'M', 'D', 'E', 'M', 'C', 'K', '5'};
+constexpr int kVersion = 5, kOldestVersion = 4;
 
 // Writes straight to the file: a copy of the whole checkpoint in memory first would cost
 // several times the write itself and double the peak memory of a large run.
@@ -335,6 +338,7 @@ struct In {
   std::string buf;
   std::size_t pos = 0;
   std::string path;
+  int version = kVersion;
   void need(std::size_t n) {
     if (pos + n > buf.size()) throw Error(path, "checkpoint is truncated or corrupt", "restart from an earlier checkpoint");
   }
@@ -366,8 +370,10 @@ In load(const std::string& path) {
   In in;
   in.path = path;
   if (!read_file(path, in.buf)) throw Error(path, "cannot open checkpoint", "give a checkpoint_*.bin file from an output directory");
-  if (in.buf.size() < 8 || std::memcmp(in.buf.data(), kMagic, 8) != 0)
+  const int version = in.buf.size() >= 8 ? in.buf[7] - '0' : -1;
+  if (in.buf.size() < 8 || std::memcmp(in.buf.data(), kMagic, 7) != 0 || version < kOldestVersion || version > kVersion)
     throw Error(path, "not an emdem checkpoint of this version", "give a checkpoint_*.bin written by this build of emdem run");
+  in.version = version;
   in.pos = 8;
   return in;
 }
@@ -376,12 +382,14 @@ In load(const std::string& path) {
 struct Writer {
   Out& o;
   static constexpr bool reading = false;
+  int version() const { return kVersion; }
   template <class T>
   void operator()(const T& v) { o.put(v); }
 };
 struct Reader {
   In& in;
   static constexpr bool reading = true;
+  int version() const { return in.version; }
   template <class T>
   void operator()(T& v) { in.get(v); }
 };
@@ -395,6 +403,7 @@ void domain_state(S& io, Domain& d) {
     io(b);
     p = b != 0;
   }
+  if (io.version() >= 5) io(d.strain_rate);
 }
 static_assert(sizeof(WallMotion) == 168, "a new WallMotion field must be saved here too");
 template <class S>
@@ -420,6 +429,7 @@ void state(S& io, Case& c, Stepper& s) {
   io(s.pairs.row); io(s.pairs.j); io(s.pairs.spring); io(s.pairs.hist);
   io(s.wc.row); io(s.wc.wall); io(s.wc.tri); io(s.wc.spring); io(s.wc.hist);
   io(s.x_ref); io(s.wall_travel); io(s.displacement_bound());
+  if (io.version() >= 5) { io(s.cell_stretch); io(s.cell_strain); }
   Bonds& b = w.bonds;
   io(b.a); io(b.b); io(b.param); io(b.rb); io(b.fn); io(b.mn); io(b.ft); io(b.mt); io(b.broken);
   io(p.cluster);

@@ -9,6 +9,7 @@ std::shared_ptr<Rig> make_contact_chain(const Section& s, const World& w);
 std::shared_ptr<Rig> make_piston_bed(const Section& s, const World& w);
 std::shared_ptr<Rig> make_hpt(const Section& s, const World& w);
 std::shared_ptr<Rig> make_compression_test(const Section& s, const World& w);
+std::shared_ptr<Rig> make_triaxial(const Section& s, const World& w);
 
 namespace {
 
@@ -23,6 +24,7 @@ const Entry kRigs[] = {
     {"piston_bed", make_piston_bed, false},       // thesis 4.4.2.2, 4.6.2: bed under a piston
     {"hpt", make_hpt, false},                     // thesis 3.2: high-pressure torsion, CoT (eqs. 3.1, 3.2)
     {"compression_test", make_compression_test, true},  // thesis 4.6.2: a slice of a piston face, R of the face
+    {"triaxial", make_triaxial, false},           // thesis 5.2: drained triaxial in a periodic cell, stress and fabric
 };
 
 const std::string kTypes = [] {

@@ -19,6 +19,7 @@ struct Probe {
   const World& world;
   ContactView contacts;
   const NetworkResult* network;  // null without an [electric] section or before a solve
+  int stage = -1;                 // the current stage's index (-1 without stages)
 };
 
 class Rig {

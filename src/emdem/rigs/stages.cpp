@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "emdem/engine/packing.hpp"
+
 namespace emdem {
 
 namespace {
@@ -33,8 +35,20 @@ const KeyTable kMotion{"motion", nullptr, {
 const KeyTable kStages{"stages", nullptr, {
     {"name", K::String, d::none, "=stageN", "", "shown in progress lines"},
     {"walls", K::Tables, d::none, "", "", "the motions this stage sets: wall and the keys of walls.motion"},
+    {"cell", K::Table, d::none, "", "", "a periodic cell's axes this stage drives: { x = {...}, y = {...}, z = {...} } (stages.cell.AXIS); the others keep their length"},
     {"until", K::Table, d::none, "", "", "the end condition: exactly one of time, force, pressure, displacement, rotation, steady, column"},
     {"give_up_after", K::Quantity, d::time, "0", ">= 0", "stop the run with an error (and a checkpoint) when the stage has not ended this long after it began (0: never)"},
+}};
+const KeyTable kCell{"stages.cell", nullptr, {
+    {"x", K::Table, d::none, "", "", "the x axis (stages.cell.axis)"},
+    {"y", K::Table, d::none, "", "", "the y axis (stages.cell.axis)"},
+    {"z", K::Table, d::none, "", "", "the z axis (stages.cell.axis)"},
+}};
+const KeyTable kCellAxis{"stages.cell.axis", nullptr, {
+    {"strain_rate", K::Quantity, d::strain_rate, "", "", "strain the axis at this rate (\"-0.05 1/s\": shortening)"},
+    {"stress", K::Quantity, d::pressure, "", "> 0", "hold the axis' normal stress (Love-Weber, compression positive) at this"},
+    {"max_rate", K::Quantity, d::strain_rate, "\"0.2 1/s\"", "> 0", "with stress: the largest strain rate (thesis ch. 5.2.2)"},
+    {"slow_within", K::Number, d::none, "0.1", "(0, 1]", "with stress: the rate falls linearly to zero within this fraction of the target"},
 }};
 const KeyTable kStageWalls{"stages.walls", "motion", {
     {"wall", K::String, d::none, "", "", "the wall's name"},
@@ -52,9 +66,11 @@ const KeyTable kUntil{"stages.until", nullptr, {
     {"column", K::String, d::none, "", "", "a series column (a rig's included) reaching at_least or at_most; checked at series rows"},
     {"at_least", K::Number, d::none, "", "", "with column: ends when the value rises to this"},
     {"at_most", K::Number, d::none, "", "", "with column: ends when the value falls to this"},
+    {"stress_within", K::Number, d::none, "", "(0, 1)", "every stress-held cell axis of the stage within this fraction of its target"},
 }};
 const KeyTableRegistrar kRegistered[] = {KeyTableRegistrar{kMotion}, KeyTableRegistrar{kStages},
-                                         KeyTableRegistrar{kStageWalls}, KeyTableRegistrar{kUntil}};
+                                         KeyTableRegistrar{kStageWalls}, KeyTableRegistrar{kUntil},
+                                         KeyTableRegistrar{kCell}, KeyTableRegistrar{kCellAxis}};
 
 }  // namespace
 
@@ -115,14 +131,46 @@ void Stages::read(const std::vector<Section>& tables, const World& w, double che
       // the stage's motion replaces the wall's; its axis defaults to the wall's
       st.motions.emplace_back(k, read_wall_motion(m, wall, wall.motion.axis));
     }
+    if (s.has("cell")) {
+      const Section cs = s.sub("cell");
+      const char* names[3] = {"x", "y", "z"};
+      for (int a = 0; a < 3; ++a) {
+        if (!cs.has(names[a])) continue;
+        if (!w.domain.periodic[a])
+          throw cs.error(names[a], "drives an axis that is not periodic", "set [domain] periodic = true on this axis");
+        const Section ax = cs.sub(names[a]).as(kCellAxis.name);
+        CellAxis& ca = st.cell[a];
+        if (ax.has("strain_rate") == ax.has("stress"))
+          throw ax.error("", "needs exactly one of strain_rate or stress", "e.g. { stress = \"100 kPa\" } or { strain_rate = \"-0.05 1/s\" }");
+        if (ax.has("strain_rate")) {
+          ca.mode = CellAxis::Mode::Rate;
+          ca.rate = ax.quantity("strain_rate");
+        } else {
+          ca.mode = CellAxis::Mode::Stress;
+          ca.stress = ax.quantity("stress");
+          ca.max_rate = ax.quantity("max_rate");
+          ca.slow_within = ax.number("slow_within");
+        }
+        ax.finish();
+        st.drives_cell = true;
+      }
+      cs.finish();
+    }
     Section u = s.sub("until");
     EndCondition& c = st.until;
     int given = 0;
-    for (const char* key : {"time", "force", "pressure", "displacement", "rotation", "steady", "column"}) given += u.has(key);
+    for (const char* key : {"time", "force", "pressure", "displacement", "rotation", "steady", "column", "stress_within"})
+      given += u.has(key);
     if (given != 1)
-      throw u.error("", "needs exactly one of time, force, pressure, displacement, rotation, steady, column",
+      throw u.error("", "needs exactly one of time, force, pressure, displacement, rotation, steady, column, stress_within",
                     "e.g. until = { wall = \"piston\", force = \"100 N\" } or until = { time = \"1 ms\" }");
-    if (u.has("time")) {
+    if (u.has("stress_within")) {
+      c.kind = EndCondition::Kind::CellStress;
+      c.value = u.number("stress_within");
+      bool any = false;
+      for (const CellAxis& ca : st.cell) any = any || ca.mode == CellAxis::Mode::Stress;
+      if (!any) throw u.error("stress_within", "the stage holds no cell axis at a stress", "add cell = { x = { stress = ... } } or use another condition");
+    } else if (u.has("time")) {
       c.kind = EndCondition::Kind::Time;
       c.value = u.quantity("time");
     } else if (u.has("column")) {
@@ -185,6 +233,24 @@ void Stages::start(World& w, int k) {
     wl.motion.ramp_start += t0_;  // a stage's ramp is timed from the stage's start
     if (!mo.servo) wl.vel = mo.velocity;
   }
+  // a stage that drives the cell sets every axis: its strain rates now, its stress-held axes
+  // from the first control (at rest until then); any other stage leaves the cell at rest
+  w.domain.strain_rate = Vec3{};
+  for (int a = 0; a < 3; ++a)
+    if (stages_[k].cell[a].mode == CellAxis::Mode::Rate) w.domain.strain_rate[a] = stages_[k].cell[a].rate;
+}
+
+void Stages::control_cell(World& w, const ContactView& contacts) {
+  if (!drives_cell()) return;
+  const PackingState ps = packing_state(w, contacts);
+  for (int a = 0; a < 3; ++a) {
+    cell_stress_[a] = ps.stress[a][a];
+    const CellAxis& ca = stages_[current_].cell[a];
+    if (ca.mode != CellAxis::Mode::Stress) continue;
+    // below the target the axis shortens (a negative rate), above it lengthens
+    const double err = (ca.stress - ps.stress[a][a]) / (ca.slow_within * ca.stress);
+    w.domain.strain_rate[a] = -ca.max_rate * std::clamp(err, -1.0, 1.0);
+  }
 }
 
 void Stages::begin(World& w) {
@@ -219,6 +285,14 @@ bool Stages::holds(const World& w, const std::map<std::string, double>* columns)
       if (!wl.motion.servo) return true;
       const double target = wl.target_at(w.time);
       return std::fabs(mean - target) <= c.value * target;
+    }
+    case EndCondition::Kind::CellStress: {
+      if (t <= 0) return false;  // not before the first control of the stage
+      for (int a = 0; a < 3; ++a) {
+        const CellAxis& ca = stages_[current_].cell[a];
+        if (ca.mode == CellAxis::Mode::Stress && std::fabs(cell_stress_[a] - ca.stress) > c.value * ca.stress) return false;
+      }
+      return true;
     }
     case EndCondition::Kind::Column: {
       if (!columns) return false;
@@ -280,6 +354,7 @@ std::string Stages::save() const {
   }
   put<std::uint64_t>(s, samples_.size());
   for (const auto& sm : samples_) put(s, sm);
+  put(s, cell_stress_);
   return s;
 }
 
@@ -298,6 +373,7 @@ void Stages::load(const std::string& bytes) {
   get(bytes, pos, n);
   samples_.assign(n, {});
   for (auto& sm : samples_) get(bytes, pos, sm);
+  if (pos < bytes.size()) get(bytes, pos, cell_stress_);  // absent in checkpoints of version 4
 }
 
 }  // namespace emdem

@@ -6,11 +6,13 @@
 // same steps.
 #pragma once
 #include <cstdint>
+#include <array>
 #include <initializer_list>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "emdem/engine/contacts.hpp"
 #include "emdem/engine/world.hpp"
 #include "emdem/util/section.hpp"
 
@@ -22,18 +24,31 @@ namespace emdem {
 WallMotion read_wall_motion(const Section& m, const Wall& wall, const Vec3& default_axis);
 
 struct EndCondition {
-  enum class Kind { Time, Force, Displacement, Rotation, Steady, Column } kind = Kind::Time;
+  enum class Kind { Time, Force, Displacement, Rotation, Steady, Column, CellStress } kind = Kind::Time;
   int wall = -1;
-  double value = 0;   // s, N, m, rad; Steady: the relative tolerance
+  double value = 0;   // s, N, m, rad; Steady, CellStress: the relative tolerance
   double window = 0;  // Steady: s
   std::string column; // Column: a series column name
   std::string where;  // Column: the case file's place of the key, for messages
   bool below = false; // Column: ends when the value falls to `value` or below (else rises to it)
 };
 
+// How a stage drives one axis of a periodic cell: at a strain rate, or to a stress with a
+// strain rate of at most max_rate that falls linearly to zero within slow_within x the target
+// (ch. 5.2.2). Axes a stage does not name keep their length.
+struct CellAxis {
+  enum class Mode { Keep, Rate, Stress } mode = Mode::Keep;
+  double rate = 0;          // 1/s (Rate), positive stretches
+  double stress = 0;        // Pa, compression positive (Stress)
+  double max_rate = 0;      // 1/s (Stress)
+  double slow_within = 0;   // (Stress)
+};
+
 struct Stage {
   std::string name;
   std::vector<std::pair<int, WallMotion>> motions;  // wall index, its motion from the stage's start
+  std::array<CellAxis, 3> cell{};                   // x, y, z
+  bool drives_cell = false;
   EndCondition until;
   double give_up = 0;  // s after the stage's start; 0: never
   std::string where;   // of give_up_after in the case file
@@ -58,6 +73,11 @@ class Stages {
   // Returns true when a stage ended.
   bool check(World& w, const std::map<std::string, double>* columns);
 
+  // At a check step: the strain rates of the current stage's cell axes, the stress-held ones
+  // from the packing's Love-Weber stress (a stage that names no cell axis leaves the cell alone).
+  void control_cell(World& w, const ContactView& contacts);
+  bool drives_cell() const { return !finished() && stages_[current_].drives_cell; }
+
   // Column conditions must name one of the series' columns: an error names the key otherwise.
   void check_columns(const std::vector<std::string>& columns) const;
 
@@ -78,6 +98,7 @@ class Stages {
     double time, load;
   };
   std::vector<Sample> samples_;  // Steady: the loads over the window
+  Vec3 cell_stress_{};           // the cell's normal stresses at the last control, Pa
 };
 
 // The index of the wall the key names, or an error naming the key; with `types`, the wall must

@@ -73,7 +73,7 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   std::map<std::string, double> named;
   auto write_row = [&]() {
     std::vector<double> rig;
-    if (c.rig) rig = c.rig->values({w, s.contacts(), netp && net.solved ? netp : nullptr});
+    if (c.rig) rig = c.rig->values({w, s.contacts(), netp && net.solved ? netp : nullptr, c.stages.empty() ? -1 : c.stages.current()});
     if (rig.size() != rig_columns)
       throw Error("rig", fmt::format("gave {} values for its {} columns", rig.size(), rig_columns), "report this bug");
     series.write(w, s, netp, c.stages.current(), rig, c.stages.empty() ? nullptr : &named);
@@ -120,6 +120,7 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
     if (row) write_row();
     if (snap) vtk.write(w, st, netp, &contacts);
     bool next_stage = false;
+    if (check) c.stages.control_cell(w, contacts);  // a stage's stress-held cell axes
     try {
       next_stage = check && c.stages.check(w, row ? &named : nullptr);
     } catch (const Error&) {  // a stage gave up: keep what the run has computed

@@ -1,0 +1,183 @@
+// The deforming periodic cell and the triaxial rig (thesis ch. 5.2): particles with no contacts
+// follow the cell's affine motion exactly; the Love-Weber stress and the fabric of a simple
+// cubic lattice equal their closed forms; a stress-held cell reaches and holds its target; a
+// restart in the middle of shearing ends bit-identically.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "emdem/engine/packing.hpp"
+#include "emdem/scenario/runner.hpp"
+#include "helpers.hpp"
+
+using namespace emdem;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSoft = R"([[materials]]
+name = "soft"
+youngs_modulus = "10 MPa"
+poisson_ratio = 0.23
+density = "2700 kg/m^3"
+
+[[interactions]]
+materials = ["soft", "soft"]
+restitution = 0.5
+friction = 0.15
+
+)";
+
+}  // namespace
+
+// Eight spheres at rest far apart in a cell strained along x, y and z at different rates: with
+// no contact their velocities (the fluctuations about the affine field) stay zero and their
+// positions are the affine map of the start, c + (x0 - c) prod(1 + rate dt), like the cell's.
+TEST(Cell, ParticlesWithoutContactsFollowTheAffineMotion) {
+  std::string pos;
+  for (int k = 0; k < 8; ++k)
+    pos += (k ? ", " : "") + test::fmt_vec(2e-3 + 5e-3 * (k & 1), 2e-3 + 5e-3 * ((k >> 1) & 1), 3e-3 + 4e-3 * (k >> 2));
+  const std::string c = "[simulation]\nduration = \"20 ms\"\ndt = \"1e-5 s\"\ngravity = [0, 0, 0]\n"
+                        "[domain]\nmin = [0, 0, 0]\nmax = [\"10 mm\", \"10 mm\", \"10 mm\"]\nperiodic = [true, true, true]\n" +
+                        kSoft +
+                        "[[particles]]\nsource = \"list\"\nmaterial = \"soft\"\nradius = \"0.5 mm\"\npositions = [" + pos + "]\n"
+                        "[[stages]]\nname = \"strain\"\ncell = { x = { strain_rate = \"0.5 1/s\" }, y = { strain_rate = \"-0.3 1/s\" }, "
+                        "z = { strain_rate = \"-1 1/s\" } }\nuntil = { time = \"20 ms\" }\n"
+                        "[output]\nseries_interval = \"1 ms\"\nvtk_interval = 0\ncheckpoint_interval = 0\nfinal_csv = true\n";
+  Case cs = test::make_case(c, "cell_affine.toml");
+  const std::vector<Vec3> x0 = cs.world.p.x;
+  RunOptions opt = test::quiet_run("cell_affine");
+  run_case(cs, opt);
+  const World& w = cs.world;
+  const double steps = 2000;
+  const Vec3 f{std::pow(1 + 0.5e-5, steps), std::pow(1 - 0.3e-5, steps), std::pow(1 - 1e-5, steps)};
+  const Vec3 L = w.domain.length();
+  EXPECT_NEAR(L.x / (10e-3 * f.x), 1.0, 1e-12);
+  EXPECT_NEAR(L.y / (10e-3 * f.y), 1.0, 1e-12);
+  EXPECT_NEAR(L.z / (10e-3 * f.z), 1.0, 1e-12);
+  const Vec3 c0{5e-3, 5e-3, 5e-3};
+  ASSERT_EQ(w.p.size(), 8u);
+  for (std::size_t i = 0; i < w.p.size(); ++i) {
+    const Vec3 a = x0[w.p.id[i] - 1] - c0;
+    const Vec3 expect = c0 + Vec3{a.x * f.x, a.y * f.y, a.z * f.z};
+    EXPECT_NEAR(norm(w.p.x[i] - expect), 0.0, 1e-15) << "particle " << w.p.id[i];
+    EXPECT_EQ(norm(w.p.v[i]), 0.0);
+  }
+}
+
+// A simple cubic lattice (3 x 3 x 3 spheres of radius r at spacing a = 2 r - delta, filling the
+// periodic box 3a): every sphere has six contacts of Hertz force F = 4/3 E* sqrt(r/2) delta^1.5,
+// each carried by one face a^2 of its cell, so sigma = F / a^2 on the diagonal and 0 off it;
+// the fabric tensor is I / 3, CN = 6, and the mean contact area is pi r_c^2 (eq. 4.3).
+TEST(Packing, LoveWeberStressOfASimpleCubicLatticeIsItsClosedForm) {
+  const double r = 1e-3, delta = 1e-6, a = 2 * r - delta;
+  std::string pos;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) pos += std::string(pos.empty() ? "" : ", ") + test::fmt_vec((i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a);
+  const std::string c = "[simulation]\nsteps = 1\ndt = 1e-9\ngravity = [0, 0, 0]\n[domain]\nmin = [0, 0, 0]\nmax = [" +
+                        test::fmt_vec(3 * a, 3 * a, 3 * a).substr(1) + "\nperiodic = [true, true, true]\n" + kSoft +
+                        "[[particles]]\nsource = \"list\"\nmaterial = \"soft\"\nradius = " + test::fmt_num(r) +
+                        "\npositions = [" + pos + "]\n";
+  Case cs = test::make_case(c, "lattice.toml");
+  Stepper s(cs.world);
+  s.setup();
+  const PackingState ps = packing_state(cs.world, s.contacts());
+  const double es = 10e6 / (2 * (1 - 0.23 * 0.23));
+  const double F = 4.0 / 3.0 * es * std::sqrt(r / 2) * std::pow(delta, 1.5);
+  ASSERT_EQ(ps.contacts, 81u);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_NEAR(ps.stress[i][j], i == j ? F / (a * a) : 0.0, 1e-9 * F / (a * a)) << i << j;
+      EXPECT_NEAR(ps.fabric[i][j], i == j ? 1.0 / 3 : 0.0, 1e-12) << i << j;
+    }
+  const double rc = std::cbrt(3 * F * (r / 2) / (4 * es));
+  EXPECT_NEAR(ps.mean_contact_area / (M_PI * rc * rc), 1.0, 1e-9);
+  EXPECT_NEAR(ps.void_ratio(), (27 * a * a * a - 27 * 4.0 / 3.0 * M_PI * r * r * r) / (27 * 4.0 / 3.0 * M_PI * r * r * r), 1e-12);
+}
+
+namespace {
+
+// 300 soft spheres (d 1.2-2.2 mm) placed without contacts, compressed isotropically to 100 kPa
+// by the stress servo, then held; then sheared (z at -2 /s, x and y held at 100 kPa).
+std::string servo_case(const std::string& extra_stage) {
+  return "[simulation]\nduration = \"1 s\"\ndt = \"1e-5 s\"\ngravity = [0, 0, 0]\nlocal_damping = 0.2\nseed = 4\n"
+         "stage_check_interval = \"0.1 ms\"\n"
+         "[domain]\nmin = [0, 0, 0]\nmax = [\"15 mm\", \"15 mm\", \"15 mm\"]\nperiodic = [true, true, true]\n" +
+         kSoft +
+         "[[particles]]\nsource = \"insert\"\nmaterial = \"soft\"\ncount = 300\n"
+         "diameter = { type = \"uniform\", min = \"1.2 mm\", max = \"2.2 mm\" }\n"
+         "region = { type = \"box\", min = [0, 0, 0], max = [\"15 mm\", \"15 mm\", \"15 mm\"] }\n"
+         "[[stages]]\nname = \"compress\"\n"
+         "cell = { x = { stress = \"100 kPa\", max_rate = \"5 1/s\" }, y = { stress = \"100 kPa\", max_rate = \"5 1/s\" }, "
+         "z = { stress = \"100 kPa\", max_rate = \"5 1/s\" } }\nuntil = { stress_within = 0.002 }\ngive_up_after = \"0.5 s\"\n"
+         "[[stages]]\nname = \"hold\"\n"
+         "cell = { x = { stress = \"100 kPa\", max_rate = \"5 1/s\" }, y = { stress = \"100 kPa\", max_rate = \"5 1/s\" }, "
+         "z = { stress = \"100 kPa\", max_rate = \"5 1/s\" } }\nuntil = { time = \"5 ms\" }\n" +
+         extra_stage +
+         "[rig]\ntype = \"triaxial\"\nstrain_from_stage = 2\n"
+         "[output]\nseries_interval = \"0.5 ms\"\nvtk_interval = 0\ncheckpoint_interval = \"2 ms\"\n";
+}
+
+const std::string kShear =
+    "[[stages]]\nname = \"shear\"\n"
+    "cell = { x = { stress = \"100 kPa\", max_rate = \"5 1/s\" }, y = { stress = \"100 kPa\", max_rate = \"5 1/s\" }, "
+    "z = { strain_rate = \"-2 1/s\" } }\nuntil = { column = \"axial_strain\", at_least = 0.02 }\n";
+
+}  // namespace
+
+// The servo reaches 100 kPa on every axis and holds it: over the hold stage p' stays within
+// 0.5 % of the target and q within 1 % of it (an isotropic state).
+TEST(Cell, StressServoHoldsTheSampleAt100kPa) {
+  Case cs = test::make_case(servo_case(""), "cell_servo.toml");
+  RunOptions opt = test::quiet_run("cell_servo");
+  run_case(cs, opt);
+  const auto rows = test::read_series(opt.out_dir + "/series.csv");
+  int held = 0;
+  for (const auto& r : rows) {
+    if (r.at("stage") != 1) continue;
+    EXPECT_NEAR(r.at("p_Pa") / 1e5, 1.0, 0.005) << "t = " << r.at("time_s");
+    EXPECT_LT(std::fabs(r.at("q_Pa")), 1e3) << "t = " << r.at("time_s");
+    EXPECT_GT(r.at("coordination_number"), 3.0);
+    ++held;
+  }
+  EXPECT_GE(held, 9);
+}
+
+// Shearing restarted from each checkpoint taken during the shear ends bit-identically with the
+// run that went straight through (the cell, its strain rates and the servo's state are in the
+// checkpoint).
+TEST(Cell, RestartInMidShearIsBitIdentical) {
+  const std::string text = servo_case(kShear);
+  Case cs = test::make_case(text, "cell_shear.toml");
+  RunOptions opt = test::quiet_run("cell_shear");
+  run_case(cs, opt);
+  const auto rows = test::read_series(opt.out_dir + "/series.csv");
+  ASSERT_GE(rows.back().at("axial_strain"), 0.02);
+  EXPECT_EQ(rows.back().at("stage"), 2);  // the shear's last row ends the run
+  std::vector<fs::path> cks;
+  for (const auto& e : fs::directory_iterator(opt.out_dir))
+    if (e.path().extension() == ".bin") cks.push_back(e.path());
+  std::sort(cks.begin(), cks.end());
+  const fs::path last = cks.back();
+  int restarted = 0;
+  for (const fs::path& ck : cks) {
+    if (ck == last) continue;
+    RunOptions o = test::quiet_run("cell_shear_restart");
+    fs::create_directories(o.out_dir);
+    fs::copy_file(opt.out_dir + "/series.csv", o.out_dir + "/series.csv");
+    // only checkpoints inside the shear (the series' row at that step is in stage 2)
+    const long long step = std::stoll(ck.stem().string().substr(11));
+    bool in_shear = false;
+    for (const auto& r : rows)
+      if (static_cast<long long>(r.at("step")) == step) in_shear = r.at("stage") == 2;
+    if (!in_shear) continue;
+    restart_run(ck.string(), o);
+    EXPECT_TRUE(test::slurp(o.out_dir + "/series.csv") == test::slurp(opt.out_dir + "/series.csv")) << "from " << ck;
+    EXPECT_TRUE(test::slurp(o.out_dir + "/" + last.filename().string()) == test::slurp(last.string())) << "from " << ck;
+    ++restarted;
+  }
+  EXPECT_GE(restarted, 1);
+}
