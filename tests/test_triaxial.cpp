@@ -121,8 +121,9 @@ std::string servo_case(const std::string& extra_stage) {
          "[output]\nseries_interval = \"0.5 ms\"\nvtk_interval = 0\ncheckpoint_interval = \"2 ms\"\n";
 }
 
+// the shear at the thesis' mu = 0.4 (prepared at 0.15): a restart must put the stage's friction back
 const std::string kShear =
-    "[[stages]]\nname = \"shear\"\n"
+    "[[stages]]\nname = \"shear\"\nfriction = 0.4\n"
     "cell = { x = { stress = \"100 kPa\", max_rate = \"5 1/s\" }, y = { stress = \"100 kPa\", max_rate = \"5 1/s\" }, "
     "z = { strain_rate = \"-2 1/s\" } }\nuntil = { column = \"axial_strain\", at_least = 0.02 }\n";
 
@@ -148,7 +149,7 @@ TEST(Cell, StressServoHoldsTheSampleAt100kPa) {
 
 // Shearing restarted from each checkpoint taken during the shear ends bit-identically with the
 // run that went straight through (the cell, its strain rates and the servo's state are in the
-// checkpoint).
+// checkpoint; the shear stage's friction is set again from the stages).
 TEST(Cell, RestartInMidShearIsBitIdentical) {
   const std::string text = servo_case(kShear);
   Case cs = test::make_case(text, "cell_shear.toml");

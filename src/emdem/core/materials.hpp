@@ -39,6 +39,11 @@ class MaterialTable {
   const Material& operator[](int i) const { return mats_[i]; }
   Material& operator[](int i) { return mats_[i]; }
   void set_pair(int a, int b, const PairParams& p);
+  // Every defined pair's sliding friction (a stage that changes it: thesis ch. 5's mu_pre, mu).
+  void set_friction(double mu) {
+    for (PairParams& p : pairs_)
+      if (p.defined) p.friction = mu;
+  }
   const PairParams& pair(int a, int b) const { return pairs_[a * size() + b]; }
   bool pair_defined(int a, int b) const { return pairs_[a * size() + b].defined; }
   // Computes the derived constants of every defined pair. Call after all materials and pairs.

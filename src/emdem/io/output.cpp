@@ -439,6 +439,7 @@ void state(S& io, Case& c, Stepper& s) {
   io(rig);
   if constexpr (S::reading) {
     c.stages.load(stages);
+    c.stages.resume(c.world);
     if (c.rig) c.rig->load(rig);
   }
 }

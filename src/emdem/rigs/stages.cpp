@@ -38,6 +38,7 @@ const KeyTable kStages{"stages", nullptr, {
     {"cell", K::Table, d::none, "", "", "a periodic cell's axes this stage drives: { x = {...}, y = {...}, z = {...} } (stages.cell.AXIS); the others keep their length"},
     {"until", K::Table, d::none, "", "", "the end condition: exactly one of time, force, pressure, displacement, rotation, steady, column"},
     {"give_up_after", K::Quantity, d::time, "0", ">= 0", "stop the run with an error (and a checkpoint) when the stage has not ended this long after it began (0: never)"},
+    {"friction", K::Number, d::none, "=unchanged", ">= 0", "every interaction's sliding friction from this stage on (thesis ch. 5: 0.15 to prepare, 0.4 to shear)"},
 }};
 const KeyTable kCell{"stages.cell", nullptr, {
     {"x", K::Table, d::none, "", "", "the x axis (stages.cell.axis)"},
@@ -204,6 +205,7 @@ void Stages::read(const std::vector<Section>& tables, const World& w, double che
       }
     }
     u.finish();
+    if (s.has("friction")) st.friction = s.number("friction");
     st.give_up = s.quantity("give_up_after");
     st.where = s.where("give_up_after");
     s.finish();
@@ -233,6 +235,7 @@ void Stages::start(World& w, int k) {
     wl.motion.ramp_start += t0_;  // a stage's ramp is timed from the stage's start
     if (!mo.servo) wl.vel = mo.velocity;
   }
+  if (stages_[k].friction >= 0) w.materials.set_friction(stages_[k].friction);
   // a stage that drives the cell sets every axis: its strain rates now, its stress-held axes
   // from the first control (at rest until then); any other stage leaves the cell at rest
   w.domain.strain_rate = Vec3{};
@@ -251,6 +254,11 @@ void Stages::control_cell(World& w, const ContactView& contacts) {
     const double err = (ca.stress - ps.stress[a][a]) / (ca.slow_within * ca.stress);
     w.domain.strain_rate[a] = -ca.max_rate * std::clamp(err, -1.0, 1.0);
   }
+}
+
+void Stages::resume(World& w) const {
+  for (int k = 0; k <= current_ && k < static_cast<int>(stages_.size()); ++k)
+    if (stages_[k].friction >= 0) w.materials.set_friction(stages_[k].friction);
 }
 
 void Stages::begin(World& w) {

@@ -49,6 +49,7 @@ struct Stage {
   std::vector<std::pair<int, WallMotion>> motions;  // wall index, its motion from the stage's start
   std::array<CellAxis, 3> cell{};                   // x, y, z
   bool drives_cell = false;
+  double friction = -1;  // >= 0: every interaction's sliding friction from this stage on
   EndCondition until;
   double give_up = 0;  // s after the stage's start; 0: never
   std::string where;   // of give_up_after in the case file
@@ -81,9 +82,11 @@ class Stages {
   // Column conditions must name one of the series' columns: an error names the key otherwise.
   void check_columns(const std::vector<std::string>& columns) const;
 
-  // The state that checkpoints carry.
+  // The state that checkpoints carry; after load, resume() puts back in the world what the
+  // stages so far set that the case alone does not give (a stage's friction).
   std::string save() const;
   void load(const std::string& bytes);
+  void resume(World& w) const;
 
  private:
   void start(World& w, int k);
