@@ -316,3 +316,128 @@ if single_lines:
     docs_blocks.generated(MD, "singles", "\n".join(
         f"- {lab}: final resistance {fmt_ohm(r)} ohm at Table 4.4's 4.31e-5 ohm m (re-solved on the last saved state)."
         for lab, r in single_lines))
+
+# --- The compression test (ch. 4.6.2): Figs. 4.23, 4.24 from emdem sweep cases/compression/table_4_5.toml
+COMP = os.path.join(args.out, "table_4_5")
+comp_path = os.path.join(COMP, "summary.csv")
+comp = {r["member"]: r for r in emdem.read_summary(comp_path)} if os.path.exists(comp_path) else {}
+C_PERCENT = {"c0": 0, "c5": 5, "c10": 10, "c20": 20, "c30": 30, "c50": 50, "c100": 100}
+SLICE4 = list(C_PERCENT)
+SLICE6 = [m + "-6mm" for m in ("c0", "c5", "c30", "c100")]
+MEASURED = {0: 55e3, 5: 220.0}  # ohm, Fig. 4.24 (text of ch. 4.6.2.4)
+
+
+def comp_done(m):
+    return m in comp and comp[m]["status"] == "finished"
+
+
+def comp_series(m):
+    return emdem.read_series(os.path.join(COMP, comp[m]["run"], "series.csv"))
+
+
+def comp_figure_path(name, members):
+    if all(comp_done(m) for m in members) or args.partial_to_docs:
+        os.makedirs(args.docs, exist_ok=True)
+        return os.path.join(args.docs, name)
+    d = os.path.join(COMP, "partial")
+    os.makedirs(d, exist_ok=True)
+    print(f"{name}: not every run has finished; written to {d}")
+    return os.path.join(d, name)
+
+
+if comp:
+    fig, ax = plt.subplots(figsize=(7.5, 4.6))
+    for m in SLICE4:
+        if not comp_done(m):
+            continue
+        s = comp_series(m)
+        ok = (s["open_circuit"] == 0) & (s["face_load_N"] > 0)
+        ax.plot(s["face_load_N"][ok] / 1e3, s["face_resistance_ohm"][ok], label=f"{C_PERCENT[m]} % Product D", lw=1.2)
+    ax.set_yscale("log")
+    ax.set_xlabel("load on the 35 mm piston face [kN] (model pressure x 100 x face)")
+    ax.set_ylabel("resistance piston-base [ohm]")
+    ax.set_title("Compression test, 4 mm slice (cf. thesis Fig. 4.23): ramp to 577 kN, then held", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(comp_figure_path("fig_4_23.png", SLICE4), dpi=110)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(6.5, 4.4))
+    for fam, lab, mk in ((SLICE4, "emdem, 4 mm slice", "o-"), (SLICE6, "emdem, 6 mm slice", "s--")):
+        pts = [(C_PERCENT[m.replace("-6mm", "")], comp[m]["face_resistance_ohm_final"]) for m in fam if comp_done(m)]
+        if pts:
+            ax.plot(*zip(*pts), mk, label=lab)
+    ax.plot(list(MEASURED), list(MEASURED.values()), "k*", ms=10, label="thesis, measured (55 kOhm, 220 Ohm)")
+    ax.set_yscale("log")
+    ax.set_xlabel("Product D [% of the mass]")
+    ax.set_ylabel("final resistance [ohm]")
+    ax.set_title("Compression test at 577 kN (cf. thesis Fig. 4.24)", fontsize=9)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(comp_figure_path("fig_4_24.png", SLICE4 + SLICE6), dpi=110)
+    plt.close(fig)
+
+    head = ["member", "Product D [% of mass]", "slice", "status", "particles", "final face load [kN]",
+            "layer height (end) [mm]", "final R of the face [ohm]", "measured [ohm]", "run time [s]"]
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for m in SLICE4 + SLICE6:
+        if m not in comp:
+            continue
+        r = comp[m]
+        pc = C_PERCENT[m.replace("-6mm", "")]
+        sl = "6 mm" if m.endswith("-6mm") else "4 mm"
+        if not comp_done(m):
+            out.append(f"| {m} | {pc} | {sl} | {r['status']} |" + " |" * (len(head) - 4))
+            continue
+        total = None
+        for line in open(os.path.join(COMP, r["run"], "log.txt")):
+            if line.startswith("done:"):
+                total = float(line.split(" in ")[1].split(" s")[0])
+        out.append("| " + " | ".join([
+            m, str(pc), sl, "finished", f"{r['particles_final']:.0f}", f"{r['face_load_N_final'] / 1e3:.0f}",
+            f"{r['layer_height_m_final'] * 1e3:.2f}", fmt_ohm(r["face_resistance_ohm_final"]),
+            fmt_ohm(MEASURED.get(pc, float("nan"))) if pc in MEASURED else "—",
+            f"{total:.0f}" if total else "—"]) + " |")
+    docs_blocks.generated(MD, "compression", "\n".join(out))
+
+
+# --- emdem beside the thesis: the numbers the explanations in the docs refer to --------------
+def final(m):
+    return rows[m]["resistance_ohm_final"] if finished(m) else None
+
+
+lines = []
+if finished("b0"):
+    g = gap("b0")
+    lines.append(f"- Silica alone (b0): emdem {fmt_ohm(final('b0'))} ohm; thesis about 58 kOhm. A solid silica slab "
+                 f"filling the {g * 1e3:.2f} mm gap over the annulus has {fmt_ohm(RHO['silica'] * g / ANNULUS)} ohm.")
+if finished("b6") and finished("b0"):
+    lines.append(f"- Product D alone (b6) at 1e-6 ohm m: {fmt_ohm(final('b6'))} ohm, {final('b6') / (RHO['conductive'] * gap('b6') / ANNULUS):.1f} "
+                 f"times its solid-slab bound; silica alone over Product D alone: {final('b0') / final('b6'):.2g} "
+                 f"(the resistivities' ratio is {RHO['silica'] / RHO['conductive']:.2g}).")
+if finished("b1") and finished("b0"):
+    lines.append(f"- 5 % Product D (b1) cuts the resistance of the silica alone by a factor {final('b0') / final('b1'):.2g}; "
+                 f"5 % Product B (a1) by {final('b0') / final('a1'):.2g}." if finished("a1") else "")
+for m, f in (("b1", "b1-fine"), ("b4", "b4-fine")):
+    if finished(m) and finished(f):
+        lines.append(f"- Reduction check, {m}: fragments two thirds the size give {fmt_ohm(final(f))} ohm against "
+                     f"{fmt_ohm(final(m))} ohm ({100 * (final(f) / final(m) - 1):+.0f} %).")
+if grid:
+    ms = [m for m in B_FAMILY if finished(m) and m != "b0"]
+    worst = max(grid[(m, 4.31e-5)] for m in ms)
+    lines.append(f"- Every Product D mixture of Table 4.6 at every resistivity of Table 4.7 stays below "
+                 f"{fmt_ohm(worst)} ohm (the largest: 5 % at 4.31e-5 ohm m), far below 10 ohm.")
+    if ("b1", 1e-2) in grid:
+        lines.append(f"- In emdem the 10 ohm contour lies between 0 and 5 % Product D below about 1e-2 ohm m: 5 % "
+                     f"reaches {fmt_ohm(grid[('b1', 1e-2)])} ohm at 1e-2 ohm m and {fmt_ohm(grid[('b1', 1e-1)])} ohm at 1e-1 ohm m.")
+if comp_done("c0"):
+    lines.append(f"- Compression test, silica alone: {fmt_ohm(comp['c0']['face_resistance_ohm_final'])} ohm over the face "
+                 f"(measured about 55 kOhm).")
+first_conducting = [m for m in SLICE4 if comp_done(m) and m != "c0" and
+                    comp[m]["face_resistance_ohm_final"] < 1e-3 * comp["c0"]["face_resistance_ohm_final"]] if comp_done("c0") else []
+if first_conducting:
+    m = first_conducting[0]
+    lines.append(f"- Compression test: in the 4 mm slice the Product D grains first connect piston to base at "
+                 f"{C_PERCENT[m]} % ({fmt_ohm(comp[m]['face_resistance_ohm_final'])} ohm); below that the layer "
+                 f"conducts through the silica.")
+docs_blocks.generated(MD, "comparison", "\n".join(x for x in lines if x))
