@@ -60,12 +60,14 @@ def series(m):
     return emdem.read_series(os.path.join(run_dir(m), "series.csv"))
 
 
-def figure_path(name, members):
-    """Where a figure goes: the docs when all its members finished (or when asked)."""
-    if all(finished(m) for m in members) or args.partial_to_docs:
+def figure_path(name, members, done=None, folder=None):
+    """Where a figure goes: the docs when all its members finished (or when asked), else the
+    sweep's partial/ folder."""
+    done = done or finished
+    if all(done(m) for m in members) or args.partial_to_docs:
         os.makedirs(args.docs, exist_ok=True)
         return os.path.join(args.docs, name)
-    d = os.path.join(SWEEP, "partial")
+    d = os.path.join(folder or SWEEP, "partial")
     os.makedirs(d, exist_ok=True)
     print(f"{name}: not every run has finished; written to {d}")
     return os.path.join(d, name)
@@ -113,10 +115,11 @@ def gap(m):
     return 2.01e-3 + s["wheel_dz_m"][-1] - s["rail_dz_m"][-1]
 
 
-def run_time(m):
-    """(seconds of the run, seconds of its outputs: network solves, snapshots and checkpoints)."""
+def run_time(folder):
+    """(seconds of the run in folder, seconds of its outputs: network solves, snapshots and
+    checkpoints), from its log.txt."""
     total = stepping = None
-    for line in open(os.path.join(run_dir(m), "log.txt")):
+    for line in open(os.path.join(folder, "log.txt")):
         if line.startswith("done:"):
             total = float(line.split(" in ")[1].split(" s")[0])
         if line.startswith("stepping:"):
@@ -273,7 +276,7 @@ head = ["member", "mixture", "status", "particles", "first closed path [ms]", "f
         "run time [s]", "outputs (network, snapshots, checkpoints) [% of the run]"]
 lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
 def run_cells(m):
-    total, outputs = run_time(m)
+    total, outputs = run_time(run_dir(m))
     if total is None:
         return ["—", "—"]
     return [f"{total:.0f}", f"{100 * outputs / total:.1f}" if outputs is not None else "—"]
@@ -335,16 +338,6 @@ def comp_series(m):
     return emdem.read_series(os.path.join(COMP, comp[m]["run"], "series.csv"))
 
 
-def comp_figure_path(name, members):
-    if all(comp_done(m) for m in members) or args.partial_to_docs:
-        os.makedirs(args.docs, exist_ok=True)
-        return os.path.join(args.docs, name)
-    d = os.path.join(COMP, "partial")
-    os.makedirs(d, exist_ok=True)
-    print(f"{name}: not every run has finished; written to {d}")
-    return os.path.join(d, name)
-
-
 if comp:
     fig, ax = plt.subplots(figsize=(7.5, 4.6))
     for m in SLICE4:
@@ -359,7 +352,7 @@ if comp:
     ax.set_title("Compression test, 4 mm slice (cf. thesis Fig. 4.23): ramp to 577 kN, then held", fontsize=9)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(comp_figure_path("fig_4_23.png", SLICE4), dpi=110)
+    fig.savefig(figure_path("fig_4_23.png", SLICE4, comp_done, COMP), dpi=110)
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(6.5, 4.4))
@@ -374,7 +367,7 @@ if comp:
     ax.set_title("Compression test at 577 kN (cf. thesis Fig. 4.24)", fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(comp_figure_path("fig_4_24.png", SLICE4 + SLICE6), dpi=110)
+    fig.savefig(figure_path("fig_4_24.png", SLICE4 + SLICE6, comp_done, COMP), dpi=110)
     plt.close(fig)
 
     head = ["member", "Product D [% of mass]", "slice", "status", "particles", "final face load [kN]",
@@ -389,10 +382,7 @@ if comp:
         if not comp_done(m):
             out.append(f"| {m} | {pc} | {sl} | {r['status']} |" + " |" * (len(head) - 4))
             continue
-        total = None
-        for line in open(os.path.join(COMP, r["run"], "log.txt")):
-            if line.startswith("done:"):
-                total = float(line.split(" in ")[1].split(" s")[0])
+        total = run_time(os.path.join(COMP, r["run"]))[0]
         out.append("| " + " | ".join([
             m, str(pc), sl, "finished", f"{r['particles_final']:.0f}", f"{r['face_load_N_final'] / 1e3:.0f}",
             f"{r['layer_height_m_final'] * 1e3:.2f}", fmt_ohm(r["face_resistance_ohm_final"]),
