@@ -296,3 +296,46 @@ TEST(Network, ResistivityOverrideOnTheCommandLine) {
   EXPECT_NE(o.out.find("open_circuit = true"), std::string::npos) << o.out;
   EXPECT_TRUE(std::isinf(resistance(o.out)));
 }
+
+// Electrodes on the faces of a periodic cell (thesis ch. 5): five touching spheres in a column
+// along z that closes on itself through the periodic boundary. The particles cut by the top
+// face form the source, those cut by the bottom face the sink. With the boundary along z
+// insulating, the current runs down the column through its four inner contacts in series
+// (R = 4 R_pp by eq. 4.11, the electrode particles held at their potentials); with it
+// conducting, the contact across the boundary joins source and sink directly in parallel
+// (R = R_pp 4 R_pp / 5 R_pp).
+TEST(Network, CellFaceElectrodesAndAnInsulatingBoundary) {
+  const double r = 1e-3, a = 1.998e-3;  // spacing: 2 um overlap per contact
+  std::string pos;
+  for (int k = 0; k < 5; ++k) pos += std::string(k ? ", " : "") + fmt_vec(5e-3, 5e-3, 0.5 * a + k * a);
+  auto text = [&](bool insulate) {
+    return "[simulation]\nsteps = 1\ndt = 1e-9\ngravity = [0, 0, 0]\n[domain]\nmin = [0, 0, 0]\nmax = [0.01, 0.01, " +
+           fmt_num(5 * a) + "]\nperiodic = [true, true, true]\n"
+           "[[materials]]\nname = \"metal\"\nyoungs_modulus = 2e11\npoisson_ratio = 0.3\ndensity = 7800\nresistivity = 1e-7\n"
+           "[[interactions]]\nmaterials = [\"metal\", \"metal\"]\nrestitution = 0.5\nfriction = 0.3\n"
+           "[[particles]]\nsource = \"list\"\nmaterial = \"metal\"\nradius = " + fmt_num(r) + "\npositions = [" + pos + "]\n"
+           "[electric]\nsource = \"top\"\nsink = \"bottom\"\nmode = \"voltage\"\nvoltage = \"0.5 V\"\n" +
+           (insulate ? "insulate_across = [\"z\"]\n" : "") +
+           "[[electric.particle_sets]]\nname = \"top\"\ncell_face = \"+z\"\n"
+           "[[electric.particle_sets]]\nname = \"bottom\"\ncell_face = \"-z\"\n";
+  };
+  Sim ins(text(true));
+  Network net(ins.c->electric);
+  const NetworkResult r1 = net.solve(ins.w(), ins.s->contacts());
+  ASSERT_FALSE(r1.open);
+  ASSERT_EQ(ins.s->pair_contacts(), 5u);
+  const double fn = ins.s->pfn[0] > 0 ? ins.s->pfn[0] : ins.s->pfn[1];
+  const double es = 2e11 / (2 * (1 - 0.09));
+  const double Rpp = branch_resistance_pp(1e-7, 1e-7, r, r, a, fn, es);
+  for (std::size_t k = 0; k < ins.s->pairs.size(); ++k)
+    if (ins.s->pfn[k] > 0) EXPECT_NEAR(ins.s->pfn[k] / fn, 1.0, 1e-9);  // five equal contacts
+  EXPECT_NEAR(r1.resistance / (4 * Rpp), 1.0, 1e-9);
+  Sim con(text(false));
+  Network net2(con.c->electric);
+  const NetworkResult r2 = net2.solve(con.w(), con.s->contacts());
+  EXPECT_NEAR(r2.resistance / (Rpp * 4 * Rpp / (5 * Rpp)), 1.0, 1e-9);
+  // only periodic axes can insulate
+  std::string bad = text(true);
+  bad.replace(bad.find("periodic = [true, true, true]"), 29, "periodic = [true, true, false]");
+  EXPECT_THROW(Sim s(bad), Error);
+}

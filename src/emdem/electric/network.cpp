@@ -23,6 +23,11 @@ namespace emdem {
 
 
 NetworkResult Network::solve(const World& w, const ContactView& st) {
+  const auto across_insulated = [&](const Vec3& raw, const Vec3& dx) {
+    for (int a = 0; a < 3; ++a)
+      if (s_.insulate_across[a] && raw[a] != dx[a]) return true;
+    return false;
+  };
   const Particles& p = w.p;
   const std::size_t n = p.size();
   const MaterialTable& mt = w.materials;
@@ -38,7 +43,7 @@ NetworkResult Network::solve(const World& w, const ContactView& st) {
     const Electrode& el = e == 0 ? s_.source : s_.sink;
     if (el.wall >= 0) continue;
     for (std::size_t i = 0; i < n; ++i)
-      if (el.region.contains(p.x[i])) {
+      if (el.contains(p.x[i], p.r[i], w.domain)) {
         if (fixed[i] != 0)
           throw Error("electric", "particle " + std::to_string(p.id[i]) + " lies in both electrode sets",
                       "make the source and sink regions disjoint");
@@ -58,7 +63,12 @@ NetworkResult Network::solve(const World& w, const ContactView& st) {
       continue;
     }
     const std::uint32_t i = st.pairs.i[k], j = st.pairs.j[k];
-    const double L = norm(w.domain.min_image(p.x[i] - p.x[j]));
+    const Vec3 raw = p.x[i] - p.x[j], dx = w.domain.min_image(raw);
+    if (across_insulated(raw, dx)) {  // a branch through an insulating face of the cell
+      g_pair_[k] = 0;
+      continue;
+    }
+    const double L = norm(dx);
     const double R = branch_resistance_pp(mt[p.mat[i]].resistivity, mt[p.mat[j]].resistivity, p.r[i], p.r[j], L, fn,
                                           mt.pair(p.mat[i], p.mat[j]).e_star);
     g_pair_[k] = 1.0 / R;

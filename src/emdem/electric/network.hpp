@@ -6,6 +6,7 @@
 // preconditioned CG with a warm start, refined in extended precision; every solve checks
 // its residual.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -21,7 +22,13 @@ namespace emdem {
 struct Electrode {
   std::string name;
   int wall = -1;          // a wall, or
-  Region region;          // the particles whose centres lie in this region (wall < 0)
+  Region region;          // the particles whose centres lie in this region (wall < 0), or
+  int face_axis = -1;     // the particles cut by a face of the (periodic) cell along this axis:
+  int face_side = 0;      // +1 the upper face (x + r above it), -1 the lower (x - r below it)
+  bool contains(const Vec3& x, double r, const Domain& d) const {
+    if (face_axis < 0) return region.contains(x);
+    return face_side > 0 ? x[face_axis] + r > d.hi[face_axis] : x[face_axis] - r < d.lo[face_axis];
+  }
 };
 
 struct ElectricSettings {
@@ -32,6 +39,7 @@ struct ElectricSettings {
   enum class Solver { Direct, CG } solver = Solver::Direct;
   double tolerance = 1e-12;  // CG relative residual
   std::int64_t every = 0;    // solve every N steps (0: at output times)
+  std::array<bool, 3> insulate_across{false, false, false};  // no branch across the periodic boundary of these axes
 };
 
 struct Branch {

@@ -191,11 +191,13 @@ const KeyTable kElectric{"electric", nullptr, {
     {"solver", K::Choice, d::none, "\"direct\"", "direct | cg", "sparse LDL^T, or incomplete-Cholesky CG warm-started (faster above ~20k particles, bench/RESULTS.md)"},
     {"tolerance", K::Number, d::none, "1e-12", "(0, 1)", "CG relative residual"},
     {"interval", K::Quantity, d::time, "0", ">= 0", "solve this often (0: at every output)"},
-    {"particle_sets", K::Tables, d::none, "", "", "electrodes made of particles: name and region"},
+    {"particle_sets", K::Tables, d::none, "", "", "electrodes made of particles: name and region or cell_face"},
+    {"insulate_across", K::Strings, d::none, "[]", "\"x\", \"y\", \"z\"", "periodic axes no branch may cross (the faces between the electrodes of a periodic cell, thesis ch. 5)"},
 }};
 const KeyTable kParticleSets{"electric.particle_sets", nullptr, {
     {"name", K::String, d::none, "", "", "the electrode's name"},
     {"region", K::Table, d::none, "", "", "the particles whose centres lie in it"},
+    {"cell_face", K::Choice, d::none, "", "+x | -x | +y | -y | +z | -z", "instead of region: the particles cut by this face of the cell (it moves with a deforming cell)"},
 }};
 const KeyTable kOutput{"output", nullptr, {
     {"directory", K::String, d::none, "=out/NAME", "", "overridden by --out"},
@@ -575,10 +577,20 @@ void read_electric(const Section& top, Case& c) {
   Section e = top.sub("electric");
   ElectricSettings& es = c.electric;
   es.enabled = true;
-  std::vector<std::pair<std::string, Region>> sets;
+  std::vector<std::pair<std::string, Electrode>> sets;
   for (const Section& ps : e.tables("particle_sets")) {
-    const std::string name = ps.str("name");
-    sets.emplace_back(name, read_region(ps.sub("region")));
+    Electrode el;
+    el.name = ps.str("name");
+    if (ps.has("region") == ps.has("cell_face"))
+      throw ps.error("region", "needs exactly one of region or cell_face", "e.g. cell_face = \"+z\" in a periodic cell");
+    if (ps.has("region")) {
+      el.region = read_region(ps.sub("region"));
+    } else {
+      const std::string f = ps.choice("cell_face");
+      el.face_axis = f[1] - 'x';
+      el.face_side = f[0] == '+' ? 1 : -1;
+    }
+    sets.emplace_back(el.name, el);
     ps.finish();
   }
   auto electrode = [&](const std::string& key) {
@@ -591,7 +603,7 @@ void read_electric(const Section& top, Case& c) {
       if (it == sets.end())
         throw e.error(key, "'" + el.name + "' is neither a wall nor a particle set",
                       "name a [[walls]] entry or an [[electric.particle_sets]] entry");
-      el.region = it->second;
+      el = it->second;
     }
     return el;
   };
@@ -605,6 +617,13 @@ void read_electric(const Section& top, Case& c) {
   es.tolerance = e.number("tolerance");
   const double iv = e.quantity("interval");
   es.every = iv > 0 ? std::max<std::int64_t>(1, std::llround(iv / c.world.dt)) : 0;
+  for (const std::string& ax : e.strings("insulate_across")) {
+    if (ax != "x" && ax != "y" && ax != "z") throw e.error("insulate_across", "'" + ax + "' is not an axis", "give \"x\", \"y\" or \"z\"");
+    const int a = ax[0] - 'x';
+    if (!c.world.domain.periodic[a])
+      throw e.error("insulate_across", "axis " + ax + " is not periodic", "name periodic axes only (a wall insulates by itself)");
+    es.insulate_across[a] = true;
+  }
   e.finish();
 }
 
