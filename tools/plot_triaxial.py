@@ -67,14 +67,17 @@ if curves:
     panels = (("fig_5_5.png", (("q_over_p", "q/p' (eq. 5.9)"), ("volumetric_strain", "volumetric strain (dilation > 0)"))),
               ("fig_5_6.png", (("coordination_number", "coordination number CN"), ("void_ratio", "void ratio e"),
                                ("mean_contact_area_m2", "mean contact area A [m^2]"))),
-              ("fig_5_11_5_12.png", (("anisotropy_a", "anisotropy a (eq. 5.8)"), ("a_times_A", "a x A [m^2]"))))
+              ("fig_5_11_5_12.png", (("anisotropy_a", "anisotropy a (eq. 5.8)"), ("a_times_A", "a x A [m^2]"))),
+              ("fig_5_8.png", (("resistance_ohm", "bulk resistance [ohm]"),)))
     for fname, cols in panels:
-        fig, axes = plt.subplots(1, len(cols), figsize=(4.6 * len(cols), 3.8))
-        for ax, (col, label) in zip(axes, cols):
+        fig, axes = plt.subplots(1, len(cols), figsize=(4.6 * len(cols), 3.8), squeeze=False)
+        for ax, (col, label) in zip(axes[0], cols):
             for name, sh, _ in curves:
                 ax.plot(100 * sh["axial_strain"], sh[col], label=name)
             ax.set_xlabel("axial strain [%]")
             ax.set_ylabel(label)
+            if col == "resistance_ohm":
+                ax.set_yscale("log")
             ax.legend(fontsize=8)
         fig.suptitle(f"Drained triaxial compression, 3,000 spheres (cf. thesis {fname[4:-4].replace('_', '.').replace('.5.', ', 5.')})",
                      fontsize=9)
@@ -82,6 +85,7 @@ if curves:
         fig.savefig(path_for(fname), dpi=110)
         plt.close(fig)
     qs = [f"- {name}: q/p' {sh['q_over_p'].max():.3f} at most, {sh['q_over_p'][-1]:.3f} at {100 * sh['axial_strain'][-1]:.1f} % "
-          f"axial strain; a {sh['anisotropy_a'][-1]:.3f} there; largest inertial number {sh['inertial_number'].max():.2g}, "
+          f"axial strain; a {sh['anisotropy_a'][-1]:.3f} there; bulk resistance {sh['resistance_ohm'][0]:.3g} ohm at the start "
+          f"of the shear, {sh['resistance_ohm'][-1]:.3g} ohm at the end; largest inertial number {sh['inertial_number'].max():.2g}, "
           f"largest unbalanced-force ratio {sh['unbalanced_force_ratio'].max():.2g}." for name, sh, _ in curves]
     docs_blocks.generated(MD, "shear", "\n".join(qs))
