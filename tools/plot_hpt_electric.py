@@ -430,4 +430,10 @@ if first_conducting:
     lines.append(f"- Compression test: in the 4 mm slice the Product D grains first connect piston to base at "
                  f"{C_PERCENT[m]} % ({fmt_ohm(comp[m]['face_resistance_ohm_final'])} ohm); below that the layer "
                  f"conducts through the silica.")
+for m in SLICE6:
+    base = m.replace("-6mm", "")
+    if comp_done(m) and comp_done(base):
+        a, b = comp[base]["face_resistance_ohm_final"], comp[m]["face_resistance_ohm_final"]
+        lines.append(f"- Slice check, {C_PERCENT[base]} % Product D: the 6 mm slice gives {fmt_ohm(b)} ohm against the "
+                     f"4 mm slice's {fmt_ohm(a)} ohm ({100 * (b / a - 1):+.0f} %).")
 docs_blocks.generated(MD, "comparison", "\n".join(x for x in lines if x))
