@@ -117,6 +117,17 @@ TEST(Cli, NegativeRadius) {
                {"particles[0].radius", "positive"});
 }
 
+// Bare TOML inf and nan, and a quantity beyond the range of a double, are refused where they are
+// read (a quantity, a plain number, a vector component), naming the key.
+TEST(Cli, NonFiniteNumbers) {
+  expect_error("inf_radius", replace(kGood, "radius = \"1 mm\"", "radius = inf"), {"particles[0].radius", "not a finite number"});
+  expect_error("nan_poisson", replace(kGood, "poisson_ratio = 0.23", "poisson_ratio = nan"),
+               {"materials[0].poisson_ratio", "not a finite number"});
+  expect_error("nan_gravity", replace(kGood, "gravity = [0, 0, 0]", "gravity = [0, nan, 0]"), {"simulation.gravity", "not a finite number"});
+  expect_error("huge_density", replace(kGood, "density = \"2500 kg/m^3\"", "density = \"1e300 kg/mm^3\""),
+               {"materials[0].density", "not a finite number"});
+}
+
 TEST(Cli, PoissonRatioAtHalf) {
   expect_error("poisson", replace(kGood, "poisson_ratio = 0.23", "poisson_ratio = 0.5"),
                {"materials[0].poisson_ratio", "0.5"});

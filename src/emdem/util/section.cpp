@@ -125,11 +125,20 @@ const toml::node* Section::node(const KeyDecl& d, bool computed) const {
 }
 
 double Section::to_quantity(const toml::node& n, const Dim& dim, const std::string& key) const {
-  if (auto v = n.value<double>()) {
-    if (n.is_number()) return *v;
+  double v = 0;
+  if (n.is_number()) {
+    v = *n.value<double>();
+  } else if (auto str = n.value<std::string>()) {
+    v = parse_in(*str, dim, where(key));
+  } else {
+    throw error(key, "must be a number or a quantity string", "write e.g. 0.002 or \"2 mm\" (unit of " + dim.str() + ")");
   }
-  if (auto s = n.value<std::string>()) return parse_in(*s, dim, where(key));
-  throw error(key, "must be a number or a quantity string", "write e.g. 0.002 or \"2 mm\" (unit of " + dim.str() + ")");
+  return finite(key, v);
+}
+
+double Section::finite(const std::string& key, double v) const {
+  if (!std::isfinite(v)) throw error(key, "is not a finite number (inf, nan or beyond the range of a double)", "give a finite value");
+  return v;
 }
 
 double Section::checked(const KeyDecl& d, double v) const {
@@ -151,7 +160,7 @@ double Section::as_quantity(const toml::node& n, const KeyDecl& d) const { retur
 
 double Section::as_number(const toml::node& n, const KeyDecl& d) const {
   if (!n.is_number()) throw error(d.key, "must be a plain number", "write e.g. 0.5");
-  return checked(d, *n.value<double>());
+  return checked(d, finite(d.key, *n.value<double>()));
 }
 
 bool Section::as_bool(const toml::node& n, const KeyDecl& d) const {

@@ -66,6 +66,7 @@ class Section {
   // The key's node, or the declared default's (parsed from its text), or null for a computed
   // default; a missing required key is an error.
   const toml::node* node(const KeyDecl& d, bool computed) const;
+  double finite(const std::string& key, double v) const;  // v, or an error naming the key when not finite
   double to_quantity(const toml::node& n, const Dim& dim, const std::string& key) const;
   double checked(const KeyDecl& d, double v) const;
   Error unknown(const std::string& key) const;  // "unknown key", with the nearest declared one
