@@ -258,7 +258,8 @@ def side_view(ax, m, title):
 
 shown = [m for m in ("b0", "b1", "b3", "b6") if finished(m)]
 if shown:
-    fig, axes = plt.subplots(len(shown), 1, figsize=(10, 1.5 * len(shown) + 0.9), squeeze=False)
+    fig, axes = plt.subplots(len(shown), 1, figsize=(10, 1.9 * len(shown) + 0.9), squeeze=False)
+    fig.subplots_adjust(hspace=0.65)
     for ax, m in zip(axes[:, 0], shown):
         sc = side_view(ax, m, f"{m}: {PERCENT[m]} % Product D" if PERCENT[m] else "b0: silica alone")
         ax.set_ylabel("z [mm]", fontsize=8)
