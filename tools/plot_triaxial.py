@@ -42,13 +42,17 @@ for name, folder in runs:
         continue
     s = emdem.read_series(path)
     shear = s.where(s["stage"] >= SHEAR_STAGE)
-    if shear.rows == 0:
+    held = s.where(s["stage"] == SHEAR_STAGE - 1)  # the sample at p'0: the last row before the shear
+    if held.rows == 0:
         table.append(f"| {name} | emdem | | | | | | | preparing |")
         continue
-    done = shear["axial_strain"][-1] >= END_STRAIN * (1 - 1e-9)
-    table.append(f"| {name} | emdem | {shear['void_ratio'][0]:.3f} | {shear['coordination_number'][0]:.2f} | "
-                 f"{shear['phi_v'][0]:.3f} | {shear['phi_h'][0]:.3f} | {shear['anisotropy_a'][0]:.3f} | "
-                 f"{100 * shear['axial_strain'][-1]:.1f} % | {'finished' if done else 'shearing'} |")
+    done = shear.rows > 0 and shear["axial_strain"][-1] >= END_STRAIN * (1 - 1e-9)
+    reached = f"{100 * shear['axial_strain'][-1]:.1f} %" if shear.rows else "0 %"
+    table.append(f"| {name} | emdem (p' = {held['p_Pa'][-1] / 1e3:.2f} kPa) | {held['void_ratio'][-1]:.3f} | "
+                 f"{held['coordination_number'][-1]:.2f} | {held['phi_v'][-1]:.3f} | {held['phi_h'][-1]:.3f} | "
+                 f"{held['anisotropy_a'][-1]:.3f} | {reached} | {'finished' if done else 'shearing'} |")
+    if shear.rows == 0:
+        continue
     curves.append((name, shear, done))
 docs_blocks.generated(MD, "samples", "\n".join(table))
 
