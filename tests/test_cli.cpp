@@ -1,6 +1,7 @@
 // The command line as a user meets it: shipped cases run, restarts continue exactly, and bad
 // input gives a one-line error naming the file, line and key, with a non-zero exit.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <sys/wait.h>
 
@@ -136,6 +137,25 @@ TEST(Cli, PoissonRatioAtHalf) {
 TEST(Cli, UnreadableStl) {
   expect_error("bad_stl", std::string(kGood) + "[[walls]]\ntype = \"mesh\"\nmaterial = \"glass\"\nfile = \"no_such_mesh.stl\"\n",
                {"no_such_mesh.stl", "cannot open"});
+}
+
+// A folder given as a mesh, and a FIFO given as a particle file, are refused before anything
+// reads them (a FIFO would block the read for ever), naming the path.
+TEST(Cli, FolderAndPipeAsInputFiles) {
+  const fs::path dir = fs::path(temp_file("probe.txt", "")).parent_path();  // where the cases go
+  fs::create_directories(dir / "a_folder.stl");
+  expect_error("folder_stl", std::string(kGood) + "[[walls]]\ntype = \"mesh\"\nmaterial = \"glass\"\nfile = \"a_folder.stl\"\n",
+               {"a_folder.stl", "not a regular file"});
+  const fs::path fifo = dir / "a_pipe.csv";
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string c = replace(kGood, "source = \"list\"", "source = \"csv\"\nfile = \"a_pipe.csv\"");
+  c = replace(c, "radius = \"1 mm\"\npositions = [[\"-1.01 mm\", 0, 0], [\"1.01 mm\", 0, 0]]\n", "");
+  const Result r = run("check " + temp_file("pipe_csv.toml", c));  // would block on the read without the check
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("a_pipe.csv"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not a regular file"), std::string::npos) << r.out;
+  fs::remove(fifo);
 }
 
 TEST(Cli, TimeStepAboveRayleigh) {

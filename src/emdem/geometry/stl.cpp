@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "emdem/core/error.hpp"
+#include "emdem/util/files.hpp"
 
 namespace emdem {
 
@@ -44,8 +45,8 @@ Mesh read_ascii(const std::string& path, const std::string& text) {
 }  // namespace
 
 Mesh read_stl(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error(path, "cannot open STL file", "check the path (relative paths are taken from the case file's folder)");
+  std::ifstream f = open_input(path, "cannot open STL file", "check the path (relative paths are taken from the case file's folder)",
+                               std::ios::binary);
   std::string data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   Mesh m;
   bool binary_ok = false;

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "emdem/core/error.hpp"
+#include "emdem/util/files.hpp"
 #include "emdem/util/csv.hpp"
 #include "emdem/util/particle_files.hpp"
 
@@ -79,8 +80,7 @@ std::vector<Fragment> read_cluster_csv(const std::string& path, double scale) {
 }
 
 FragmentPairs read_fragment_pairs_csv(const std::string& path, std::size_t count) {
-  std::ifstream f(path);
-  if (!f) throw Error(path, "cannot open the bond pairs file", "check the path (relative to the case file)");
+  std::ifstream f = open_input(path, "cannot open the bond pairs file", "check the path (relative to the case file)");
   std::string line;
   std::getline(f, line);
   if (line.rfind("i,j", 0) != 0) throw Error(path + ":1", "header must be i,j", "write the pairs as emdem pack does (OUT_bonds.csv)");

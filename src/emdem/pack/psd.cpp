@@ -5,13 +5,13 @@
 #include <fstream>
 
 #include "emdem/core/error.hpp"
+#include "emdem/util/files.hpp"
 #include "emdem/util/csv.hpp"
 
 namespace emdem {
 
 Psd read_psd_csv(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw Error(path, "cannot open size distribution file", "check the path");
+  std::ifstream f = open_input(path, "cannot open size distribution file", "check the path");
   std::string line;
   std::getline(f, line);
   const char sep = line.find('\t') != std::string::npos ? '\t' : ',';

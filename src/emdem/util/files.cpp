@@ -1,5 +1,7 @@
 #include "emdem/util/files.hpp"
 
+#include <filesystem>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -30,7 +32,19 @@ void atomic_write(const std::string& path, const std::string& content) {
   atomic_write(path, [&](std::ostream& f) { f.write(content.data(), static_cast<std::streamsize>(content.size())); });
 }
 
+std::ifstream open_input(const std::string& path, const std::string& what, const std::string& fix,
+                         std::ios::openmode mode) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw Error(path, what + ": not a regular file (a folder, a pipe or a device)", fix);
+  std::ifstream f(path, mode);
+  if (!f) throw Error(path, what, fix);
+  return f;
+}
+
 bool read_file(const std::string& path, std::string& out) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
   std::ifstream f(path, std::ios::binary);
   if (!f) return false;
   out.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());

@@ -5,14 +5,14 @@
 #include <sstream>
 
 #include "emdem/core/error.hpp"
+#include "emdem/util/files.hpp"
 #include "emdem/util/csv.hpp"
 
 namespace emdem {
 
 
 std::vector<ParticleRecord> read_particle_csv(const std::string& path, double scale) {
-  std::ifstream f(path);
-  if (!f) throw Error(path, "cannot open particle CSV", "check the path (relative to the case file)");
+  std::ifstream f = open_input(path, "cannot open particle CSV", "check the path (relative to the case file)");
   std::string line;
   if (!std::getline(f, line)) throw Error(path + ":1", "empty file", "write a header x,y,z,radius[,material]");
   const auto head = split_fields(line);
@@ -45,8 +45,7 @@ std::vector<ParticleRecord> read_particle_csv(const std::string& path, double sc
 }
 
 std::vector<ParticleRecord> read_lammps_data(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw Error(path, "cannot open LAMMPS data file", "check the path (relative to the case file)");
+  std::ifstream f = open_input(path, "cannot open LAMMPS data file", "check the path (relative to the case file)");
   std::string line;
   long long natoms = -1;
   int ln = 0;
