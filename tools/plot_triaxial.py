@@ -91,5 +91,7 @@ if curves:
     qs = [f"- {name}: q/p' {sh['q_over_p'].max():.3f} at most, {sh['q_over_p'][-1]:.3f} at {100 * sh['axial_strain'][-1]:.1f} % "
           f"axial strain; a {sh['anisotropy_a'][-1]:.3f} there; bulk resistance {sh['resistance_ohm'][0]:.3g} ohm at the start "
           f"of the shear, {sh['resistance_ohm'][-1]:.3g} ohm at the end; largest inertial number {sh['inertial_number'].max():.2g}, "
-          f"largest unbalanced-force ratio {sh['unbalanced_force_ratio'].max():.2g}." for name, sh, _ in curves]
+          f"largest unbalanced-force ratio {sh['unbalanced_force_ratio'].max():.2g}; lateral stress "
+          f"{(0.5 * (sh['sigma_x_Pa'] + sh['sigma_y_Pa'])).mean() / 1e3:.2f} kPa on average (held at 100 kPa)."
+          for name, sh, _ in curves]
     docs_blocks.generated(MD, "shear", "\n".join(qs))
