@@ -5,12 +5,9 @@
 #include <cmath>
 #include <numbers>
 
-namespace emdem {
+#include "emdem/model/hertz_mindlin.hpp"  // hertz_contact_radius (eq. 4.3)
 
-// Hertz contact radius r_c = (3 f_n r* / (4 E*))^(1/3) (4.3).
-inline double hertz_contact_radius(double fn, double r_star, double e_star) {
-  return std::cbrt(3.0 * fn * r_star / (4.0 * e_star));
-}
+namespace emdem {
 
 // Holm constriction resistance of a circular contact R_c = (rho_i + rho_j) / (4 r_c) (4.2);
 // with (4.3) this is the second form of (4.4) (its first form has a sign typo in the exponent).

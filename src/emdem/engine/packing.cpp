@@ -3,34 +3,52 @@
 #include <cmath>
 #include <numbers>
 
+#include "emdem/model/hertz_mindlin.hpp"
+
 namespace emdem {
+
+namespace {
+double box_volume(const World& w) {
+  const Vec3 L = w.domain.length();
+  return L.x * L.y * L.z;
+}
+}  // namespace
+
+Tensor contact_stress(const World& w, const ContactView& c) {
+  Tensor s{};
+  const Particles& p = w.p;
+  for (std::size_t k = 0; k < c.pairs.size(); ++k) {
+    if (c.pair_fn[k] <= 0) continue;
+    const Vec3 l = w.domain.min_image(p.x[c.pairs.i[k]] - p.x[c.pairs.j[k]]);  // branch from j to i
+    const Vec3& f = c.pair_force[k];  // on i from j: along +l when compressive
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) s[a][b] += f[a] * l[b];
+  }
+  const double v = box_volume(w);
+  for (auto& row : s)
+    for (double& x : row) x /= v;
+  return s;
+}
 
 PackingState packing_state(const World& w, const ContactView& c) {
   PackingState s;
   const Particles& p = w.p;
-  const Vec3 L = w.domain.length();
-  s.volume = L.x * L.y * L.z;
+  s.volume = box_volume(w);
+  s.stress = contact_stress(w, c);
   for (std::size_t i = 0; i < p.size(); ++i) s.solids += 4.0 / 3.0 * std::numbers::pi * p.r[i] * p.r[i] * p.r[i];
   double area = 0;
   for (std::size_t k = 0; k < c.pairs.size(); ++k) {
     const double fn = c.pair_fn[k];
     if (fn <= 0) continue;
     const std::uint32_t i = c.pairs.i[k], j = c.pairs.j[k];
-    const Vec3 l = w.domain.min_image(p.x[i] - p.x[j]);  // branch from j to i
+    const Vec3 l = w.domain.min_image(p.x[i] - p.x[j]);
     const Vec3 n = l / norm(l);
-    const Vec3& f = c.pair_force[k];                      // on i from j: along +l when compressive
     for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) {
-        s.stress[a][b] += f[a] * l[b];
-        s.fabric[a][b] += n[a] * n[b];
-      }
-    const double r_star = p.r[i] * p.r[j] / (p.r[i] + p.r[j]);
-    const double rc = std::cbrt(3.0 * fn * r_star / (4.0 * w.materials.pair(p.mat[i], p.mat[j]).e_star));
+      for (int b = 0; b < 3; ++b) s.fabric[a][b] += n[a] * n[b];
+    const double rc = hertz_contact_radius(fn, p.r[i] * p.r[j] / (p.r[i] + p.r[j]), w.materials.pair(p.mat[i], p.mat[j]).e_star);
     area += std::numbers::pi * rc * rc;
     ++s.contacts;
   }
-  for (auto& row : s.stress)
-    for (double& v : row) v /= s.volume;
   if (s.contacts) {
     for (auto& row : s.fabric)
       for (double& v : row) v /= static_cast<double>(s.contacts);

@@ -24,5 +24,7 @@ struct PackingState {
 
 // The state of the particle pairs in the box (walls and bonds are not counted).
 PackingState packing_state(const World& w, const ContactView& c);
+// Its Love-Weber stress alone (what a stress-held cell reads at every stage check).
+Tensor contact_stress(const World& w, const ContactView& c);
 
 }  // namespace emdem

@@ -38,6 +38,12 @@ inline void hertz_normal(double e_star, double a, double delta, double& fn, doub
   fn = (2.0 / 3.0) * sn * delta;
 }
 
+// The Hertz contact radius from the normal force, r_c = (3 f_n R* / (4 E*))^(1/3) (eq. 4.3; the
+// same a as above, written through f_n): what the electrical model and the packing measures use.
+inline double hertz_contact_radius(double fn, double r_star, double e_star) {
+  return std::cbrt(3.0 * fn * r_star / (4.0 * e_star));
+}
+
 // Mindlin no-slip tangential spring with Coulomb limit mu * fn_limit. `spring` is the stored
 // tangential displacement of i relative to j; it is rotated into the current tangent plane
 // (length kept), advanced by v_t dt and rescaled when the contact slides. S_t = 8 G* a

@@ -245,13 +245,13 @@ void Stages::start(World& w, int k) {
 
 void Stages::control_cell(World& w, const ContactView& contacts) {
   if (!drives_cell()) return;
-  const PackingState ps = packing_state(w, contacts);
+  const Tensor stress = contact_stress(w, contacts);
   for (int a = 0; a < 3; ++a) {
-    cell_stress_[a] = ps.stress[a][a];
+    cell_stress_[a] = stress[a][a];
     const CellAxis& ca = stages_[current_].cell[a];
     if (ca.mode != CellAxis::Mode::Stress) continue;
     // below the target the axis shortens (a negative rate), above it lengthens
-    const double err = (ca.stress - ps.stress[a][a]) / (ca.slow_within * ca.stress);
+    const double err = (ca.stress - stress[a][a]) / (ca.slow_within * ca.stress);
     w.domain.strain_rate[a] = -ca.max_rate * std::clamp(err, -1.0, 1.0);
   }
 }
