@@ -11,7 +11,9 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python"))
 import docs_blocks  # noqa: E402
+import emdem  # noqa: E402
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -37,17 +39,6 @@ def series(sweep, run):
 def num(row, key, scale=1.0, fmt="{:.3g}"):
     v = row.get(key, "")
     return fmt.format(float(v) * scale) if v not in ("", "nan") else "—"
-
-
-def run_seconds(sweep, run):
-    """Wall time of the member's run from its log (the last 'done:' line)."""
-    log = os.path.join(OUT, sweep, run, "log.txt")
-    secs = None
-    if os.path.exists(log):
-        for line in open(log):
-            if line.startswith("done:"):
-                secs = float(line.split(" in ")[1].split(" s")[0])
-    return secs
 
 
 def family_figure(rows, sweep, family, name, title, thesis_note):
@@ -107,7 +98,7 @@ def family_table(rows, family, sweep, extra=()):
             out.append(f"| {r['member']} | {shown(r['value'])} | {r['run']} | failed: {first - last} of {first} fragments "
                        f"left the domain during loading |" + " |" * (len(head) - 4))
             continue
-        secs = run_seconds(sweep, r["run"])
+        secs = emdem.read_run_log(os.path.join(OUT, sweep, r["run"]))[0]
         cells = [r["member"], shown(r["value"]), r["run"], num(r, "cot_mean"), num(r, "cot_max"), num(r, "cot_final"),
                  num(r, "fragments_in_bin_final", fmt="{:.0f}"), num(r, "broken_bonds_final", fmt="{:.0f}"),
                  lost(r),

@@ -74,7 +74,8 @@ def figure_path(name, members, done=None, folder=None):
 
 
 def network(ckpt, resistivity=None):
-    """(open, resistance) of a saved state, optionally with Product D's resistivity replaced."""
+    """(open, resistance) of a saved state, optionally with both conductive products' resistivity
+    replaced (a case holds at most one of them)."""
     cmd = [args.emdem, "network", ckpt]
     if resistivity is not None:
         cmd += ["--resistivity", f"productD={resistivity} ohm m", "--resistivity", f"productB={resistivity} ohm m"]
@@ -113,18 +114,6 @@ def gap(m):
     """Wheel-rail distance at the end of the run (m)."""
     s = series(m)
     return 2.01e-3 + s["wheel_dz_m"][-1] - s["rail_dz_m"][-1]
-
-
-def run_time(folder):
-    """(seconds of the run in folder, seconds of its outputs: network solves, snapshots and
-    checkpoints), from its log.txt."""
-    total = stepping = None
-    for line in open(os.path.join(folder, "log.txt")):
-        if line.startswith("done:"):
-            total = float(line.split(" in ")[1].split(" s")[0])
-        if line.startswith("stepping:"):
-            stepping = float(line.split()[1])
-    return total, (total - stepping if total is not None and stepping is not None else None)
 
 
 def fmt_ohm(v):
@@ -277,7 +266,7 @@ head = ["member", "mixture", "status", "particles", "first closed path [ms]", "f
         "run time [s]", "outputs (network, snapshots, checkpoints) [% of the run]"]
 lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
 def run_cells(m):
-    total, outputs = run_time(run_dir(m))
+    total, outputs = emdem.read_run_log(run_dir(m))
     if total is None:
         return ["—", "—"]
     return [f"{total:.0f}", f"{100 * outputs / total:.1f}" if outputs is not None else "—"]
@@ -383,7 +372,7 @@ if comp:
         if not comp_done(m):
             out.append(f"| {m} | {pc} | {sl} | {r['status']} |" + " |" * (len(head) - 4))
             continue
-        total = run_time(os.path.join(COMP, r["run"]))[0]
+        total = emdem.read_run_log(os.path.join(COMP, r["run"]))[0]
         out.append("| " + " | ".join([
             m, str(pc), sl, "finished", f"{r['particles_final']:.0f}", f"{r['face_load_N_final'] / 1e3:.0f}",
             f"{r['layer_height_m_final'] * 1e3:.2f}", fmt_ohm(r["face_resistance_ohm_final"]),

@@ -8,4 +8,4 @@ sweep's summary.csv), as NumPy arrays. Use Debian's /usr/bin/python3 with python
     snap = emdem.read_vtp("out/hpt_electric/particles_000025000.vtp")
     snap["points"], snap["potential_V"]
 """
-from .readers import Series, read_series, read_summary, read_vtp, read_pvd, latest_checkpoint  # noqa: F401
+from .readers import Series, read_series, read_summary, read_vtp, read_pvd, read_run_log, latest_checkpoint  # noqa: F401

@@ -140,6 +140,22 @@ def read_pvd(path):
     return sorted(items)
 
 
+def read_run_log(folder):
+    """(seconds of the last (re)start's run, seconds of its outputs: network solves, snapshots and
+    checkpoints) from the `done:` and `stepping:` lines of folder/log.txt (a sweep member's log);
+    None where the log lacks the line or the file."""
+    total = stepping = None
+    path = os.path.join(folder, "log.txt")
+    if not os.path.exists(path):
+        return None, None
+    for line in open(path):
+        if line.startswith("done:"):
+            total = float(line.split(" in ")[1].split(" s")[0])
+        elif line.startswith("stepping:"):
+            stepping = float(line.split()[1])
+    return total, (total - stepping if total is not None and stepping is not None else None)
+
+
 def latest_checkpoint(folder):
     """The checkpoint_*.bin of the highest step in folder, or None."""
     best, step = None, -1

@@ -101,3 +101,11 @@ def test_latest_checkpoint_and_summary(runs, tmp_path):
     rows = emdem.read_summary(str(p))
     assert rows[0] == {"family": "d", "member": "d.1", "rows": 12.0, "cot_mean": 0.25, "cot_final": 0.3}
     assert rows[1]["cot_mean"] is None
+
+
+def test_run_log(tmp_path):
+    # the two lines emdem run prints at the end of a run, as a sweep member's log.txt holds them
+    (tmp_path / "log.txt").write_text("step 100/100  t = 1 s\ndone: 100 steps in 12.5 s (8e+06 particle-steps/s)\n"
+                                      "stepping: 12.0 s, outputs and checkpoints the rest\n")
+    assert emdem.read_run_log(str(tmp_path)) == (12.5, 0.5)
+    assert emdem.read_run_log(str(tmp_path / "absent")) == (None, None)
