@@ -577,7 +577,7 @@ void read_electric(const Section& top, Case& c) {
   Section e = top.sub("electric");
   ElectricSettings& es = c.electric;
   es.enabled = true;
-  std::vector<std::pair<std::string, Electrode>> sets;
+  std::vector<Electrode> sets;
   for (const Section& ps : e.tables("particle_sets")) {
     Electrode el;
     el.name = ps.str("name");
@@ -590,7 +590,7 @@ void read_electric(const Section& top, Case& c) {
       el.face_axis = f[1] - 'x';
       el.face_side = f[0] == '+' ? 1 : -1;
     }
-    sets.emplace_back(el.name, el);
+    sets.push_back(el);
     ps.finish();
   }
   auto electrode = [&](const std::string& key) {
@@ -599,11 +599,11 @@ void read_electric(const Section& top, Case& c) {
     for (std::size_t k = 0; k < c.world.walls.size(); ++k)
       if (c.world.walls[k].name == el.name) el.wall = static_cast<int>(k);
     if (el.wall < 0) {
-      auto it = std::find_if(sets.begin(), sets.end(), [&](const auto& s2) { return s2.first == el.name; });
+      auto it = std::find_if(sets.begin(), sets.end(), [&](const Electrode& s2) { return s2.name == el.name; });
       if (it == sets.end())
         throw e.error(key, "'" + el.name + "' is neither a wall nor a particle set",
                       "name a [[walls]] entry or an [[electric.particle_sets]] entry");
-      el = it->second;
+      el = *it;
     }
     return el;
   };
