@@ -11,6 +11,8 @@
 #include <map>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "emdem/scenario/runner.hpp"
 #include "helpers.hpp"
 
@@ -246,4 +248,77 @@ TEST(Stages, AStageThatGivesUpStopsTheRunKeepingItsState) {
   char name[64];
   std::snprintf(name, sizeof name, "/checkpoint_%09lld.bin", static_cast<long long>(rows.back().at("step")));
   EXPECT_TRUE(fs::exists(dir + name)) << name;
+}
+
+// [output] snapshots_at: a snapshot at the first row of the turn stage (its first value, time 0,
+// is passed at once) and at the first rows whose time reaches the later values
+// (two of them within one row share its snapshot; one is never reached); the record lists
+// each value with its row, and a restart from inside the turn gives the same record.
+TEST(Stages, SnapshotsAtValuesOfAColumn) {
+  const std::string base = (fs::temp_directory_path() / "emdem_tests").string();
+  const StagedRun full = run_fresh(base + "/stages_at_probe");  // where the turn begins
+  std::size_t turn0 = 0;
+  while (full.rows[turn0].at("stage") < 2) ++turn0;
+  const double t0 = full.rows[turn0].at("time_s");
+  const double t1 = t0 + 0.31e-3, t2 = t1 + 1e-6;  // rows every 20 us: t1 and t2 fall between the same two
+  std::string c = kCase;
+  c.replace(c.find("checkpoint_interval"), 0,
+            fmt::format("snapshots_at = {{ column = \"time_s\", values = [0, {:.9g}, {:.9g}, 9], stage = \"turn\" }}\n", t1, t2));
+  const std::string dir = base + "/stages_at";
+  fs::remove_all(dir);
+  Case cs = test::make_case(c, "stages_at.toml");
+  RunOptions opt;
+  opt.out_dir = dir;
+  opt.progress = false;
+  opt.threads = 1;
+  run_case(cs, opt);
+  const auto rows = test::read_series(dir + "/series.csv");
+  const auto at = test::read_series(dir + "/snapshots_at.csv");
+  ASSERT_EQ(at.size(), 3u);
+  std::size_t k1 = turn0;
+  while (rows[k1].at("time_s") < t1) ++k1;
+  const double want[3] = {rows[turn0].at("step"), rows[k1].at("step"), rows[k1].at("step")};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(at[k].at("step"), want[k]) << "value " << k;
+    char name[64];
+    std::snprintf(name, sizeof name, "/particles_%09lld.vtp", static_cast<long long>(want[k]));
+    EXPECT_TRUE(fs::exists(dir + name)) << name;
+  }
+  EXPECT_EQ(at[1].at("value"), t1);
+  EXPECT_GE(at[1].at("time_s"), t1);
+  // restarted from the checkpoint after the first snapshot and before the second
+  std::vector<fs::path> cks;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".bin") cks.push_back(e.path());
+  std::sort(cks.begin(), cks.end());
+  fs::path mid;
+  for (const auto& p : cks) {
+    const double st = std::atof(p.stem().string().substr(11).c_str());
+    if (st >= want[0] && st < want[1]) mid = p;
+  }
+  ASSERT_FALSE(mid.empty()) << "no checkpoint between the snapshots";
+  const std::string dir2 = base + "/stages_at_restart";
+  fs::remove_all(dir2);
+  fs::create_directories(dir2);
+  for (const char* f : {"series.csv", "snapshots_at.csv"}) fs::copy_file(dir + "/" + f, dir2 + "/" + f);
+  opt.out_dir = dir2;
+  restart_run(mid.string(), opt);
+  EXPECT_EQ(test::slurp(dir2 + "/snapshots_at.csv"), test::slurp(dir + "/snapshots_at.csv"));
+  // a column the series does not have, values out of order, an unknown stage: errors naming the key
+  auto error_of = [&](const std::string& from, const std::string& to) {
+    std::string s = c;
+    s.replace(s.find(from), from.size(), to);
+    try {
+      test::make_case(s, "bad_at.toml");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::string e = error_of("column = \"time_s\"", "column = \"time\"");
+  EXPECT_NE(e.find("output.snapshots_at.column"), std::string::npos) << e;
+  e = error_of("values = [0,", "values = [1, 0,");
+  EXPECT_NE(e.find("ascending"), std::string::npos) << e;
+  e = error_of("stage = \"turn\"", "stage = \"twist\"");
+  EXPECT_NE(e.find("no stage is named"), std::string::npos) << e;
 }

@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <limits>
 #include <numbers>
 #include <unordered_map>
@@ -206,6 +207,12 @@ const KeyTable kOutput{"output", nullptr, {
     {"vtk_format", K::Choice, d::none, "\"binary\"", "binary | ascii", "snapshots as zlib-compressed appended binary (Float32 values; ParaView reads both) or as text"},
     {"checkpoint_interval", K::Quantity, d::time, "=duration / 4", ">= 0", "checkpoints (0: only the final one)"},
     {"final_csv", K::Bool, d::none, "false", "", "also write particles_final.csv (x,y,z,radius,material), a packing to start another case from"},
+    {"snapshots_at", K::Table, d::none, "{}", "", "snapshots also where a series column reaches given values (e.g. an axial strain)"},
+}};
+const KeyTable kSnapshotsAt{"output.snapshots_at", nullptr, {
+    {"column", K::String, d::none, "", "", "a column of series.csv"},
+    {"values", K::Quantities, d::none, "", "", "ascending: a snapshot at the first row whose column reaches each value"},
+    {"stage", K::String, d::none, "\"\"", "", "only from the stage of this name on (any stage when empty)"},
 }};
 const KeyTableRegistrar kRegistered[] = {
     KeyTableRegistrar{kCase},      KeyTableRegistrar{kSimulation}, KeyTableRegistrar{kDomain},
@@ -213,6 +220,7 @@ const KeyTableRegistrar kRegistered[] = {
     KeyTableRegistrar{kParticles}, KeyTableRegistrar{kRegion},     KeyTableRegistrar{kDiameter},
     KeyTableRegistrar{kClusters},  KeyTableRegistrar{kTemplate},   KeyTableRegistrar{kBond},
     KeyTableRegistrar{kWalls},     KeyTableRegistrar{kElectric},   KeyTableRegistrar{kParticleSets},
+    KeyTableRegistrar{kSnapshotsAt},
     KeyTableRegistrar{kOutput}};
 
 // v rounded down to `digits` significant digits: a suggested limit that, printed, still holds.
@@ -756,6 +764,23 @@ Case parse_case(const std::string& text, const std::string& path) {
   c.output.vtk_format = out.choice("vtk_format") == "ascii" ? vtk::Format::Ascii : vtk::Format::Binary;
   c.output.checkpoint_every = every(out, "checkpoint_interval", dtt, total / 4);
   c.output.final_csv = out.boolean("final_csv");
+  if (out.has("snapshots_at")) {
+    const Section sa = out.sub("snapshots_at").as(kSnapshotsAt.name);
+    auto& at = c.output.snapshots_at;
+    at.where = sa.where("column");
+    at.column = sa.str("column");
+    at.values = sa.quantities("values");
+    at.stage = sa.str("stage");
+    sa.finish();
+    const auto cols = series_columns(w, c.electric.enabled, !c.stages.empty(), c.rig ? c.rig->columns() : std::vector<std::string>{});
+    if (std::find(cols.begin(), cols.end(), at.column) == cols.end())
+      throw sa.error("column", "'" + at.column + "' is not a column of this case's series.csv",
+                     "name one of " + fmt::format("{}", fmt::join(cols, ", ")));
+    if (at.values.empty() || !std::is_sorted(at.values.begin(), at.values.end()))
+      throw sa.error("values", "must be a non-empty list in ascending order", "sort the values, e.g. [0, 0.01, 0.05]");
+    if (!at.stage.empty() && c.stages.index_of(at.stage) < 0)
+      throw sa.error("stage", "no stage is named '" + at.stage + "'", "name one of the case's [[stages]]");
+  }
   out.finish();
   top.finish();
   return c;

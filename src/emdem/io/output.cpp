@@ -275,6 +275,38 @@ void VtkWriter::write_collections() {
   if (!bonds_.empty()) atomic_write((fs::path(dir_) / "bonds.pvd").string(), pvd(bonds_));
 }
 
+SnapshotsAt::SnapshotsAt(const std::string& dir, const OutputSettings::SnapshotsAt& s, int from_stage)
+    : path_((fs::path(dir) / "snapshots_at.csv").string()), s_(s), from_stage_(from_stage) {}
+
+void SnapshotsAt::open(bool resume, std::int64_t up_to_step) {
+  if (!active()) return;
+  text_ = "value,step,time_s," + s_.column + "\n";
+  next_ = 0;
+  if (resume) {
+    std::ifstream f(path_);
+    std::string line;
+    std::getline(f, line);  // the header
+    while (std::getline(f, line) && next_ < s_.values.size()) {
+      const auto c1 = line.find(',');
+      if (c1 == std::string::npos) continue;
+      if (std::atoll(line.substr(c1 + 1).c_str()) > up_to_step) break;
+      text_ += line + "\n";
+      ++next_;
+    }
+  }
+  atomic_write(path_, text_);
+}
+
+bool SnapshotsAt::due(const World& w, int stage, const std::map<std::string, double>& row) {
+  if (next_ >= s_.values.size() || stage < from_stage_) return false;
+  const auto it = row.find(s_.column);
+  if (it == row.end() || !(it->second >= s_.values[next_])) return false;
+  for (; next_ < s_.values.size() && it->second >= s_.values[next_]; ++next_)
+    text_ += fmt::format("{:.9g},{},{:.9e},{:.12e}\n", s_.values[next_], w.step, w.time, it->second);
+  atomic_write(path_, text_);
+  return true;
+}
+
 void VtkWriter::resume(const World& w, std::int64_t up_to_step) {
   particles_.clear();
   walls_.clear();

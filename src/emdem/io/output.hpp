@@ -63,6 +63,26 @@ class VtkWriter {
   std::vector<std::pair<double, std::string>> particles_, walls_, branches_, contacts_, bonds_;
 };
 
+// The snapshots a case asks for where a series column reaches given values ([output]
+// snapshots_at), and their record snapshots_at.csv: each value with the step, time and column
+// value of its snapshot (values a single row passes share that row's snapshot).
+class SnapshotsAt {
+ public:
+  SnapshotsAt(const std::string& dir, const OutputSettings::SnapshotsAt& s, int from_stage);
+  bool active() const { return !s_.values.empty(); }
+  // Starts a new record, or (restart) keeps the entries up to and including `up_to_step`.
+  void open(bool resume, std::int64_t up_to_step);
+  // Whether the row just written (its values by column name) calls for a snapshot; records it.
+  bool due(const World& w, int stage, const std::map<std::string, double>& row);
+
+ private:
+  std::string path_;
+  OutputSettings::SnapshotsAt s_;
+  int from_stage_;
+  std::size_t next_ = 0;
+  std::string text_;
+};
+
 // Checkpoint: the case text, the full mechanical state and the neighbour data (with contact
 // history), so a restarted run is bit-identical to an uninterrupted one.
 void write_checkpoint(const std::string& path, const Case& c, const Stepper& s);

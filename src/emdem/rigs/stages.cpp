@@ -218,6 +218,12 @@ const std::string& Stages::name() const {
   return finished() ? done : stages_[current_].name;
 }
 
+int Stages::index_of(const std::string& name) const {
+  for (std::size_t k = 0; k < stages_.size(); ++k)
+    if (stages_[k].name == name) return static_cast<int>(k);
+  return -1;
+}
+
 void Stages::start(World& w, int k) {
   current_ = k;
   t0_ = w.time;

@@ -63,6 +63,7 @@ class Stages {
   bool finished() const { return !empty() && current_ >= static_cast<int>(stages_.size()); }
   int current() const { return current_; }
   const std::string& name() const;  // of the current stage ("done" after the last)
+  int index_of(const std::string& name) const;  // the first stage of that name, or -1
   std::int64_t check_every() const { return check_every_; }
   std::size_t size() const { return stages_.size(); }
 

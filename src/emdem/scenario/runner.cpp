@@ -71,22 +71,26 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   // a series row, with the rig's columns (and by column name, for the stages' conditions)
   const std::size_t rig_columns = c.rig ? c.rig->columns().size() : 0;
   std::map<std::string, double> named;
+  const auto& at = c.output.snapshots_at;
+  SnapshotsAt snaps_at(dir, at, at.stage.empty() ? 0 : c.stages.index_of(at.stage));
   auto write_row = [&]() {
     std::vector<double> rig;
     if (c.rig) rig = c.rig->values({w, s.contacts(), netp && net.solved ? netp : nullptr, c.stages.empty() ? -1 : c.stages.current()});
     if (rig.size() != rig_columns)
       throw Error("rig", fmt::format("gave {} values for its {} columns", rig.size(), rig_columns), "report this bug");
-    series.write(w, s, netp, c.stages.current(), rig, c.stages.empty() ? nullptr : &named);
+    series.write(w, s, netp, c.stages.current(), rig, c.stages.empty() && !snaps_at.active() ? nullptr : &named);
   };
   VtkWriter vtk(dir, c.output.vtk_format);
   const ContactView contacts = s.contacts();
   series.open(resumed, w.step);
+  snaps_at.open(resumed, w.step);
   if (resumed) {
     vtk.resume(w, w.step);
   } else {
     solve_if(true);
     write_row();
-    if (c.output.vtk_every > 0) vtk.write(w, w.step, netp, &contacts);
+    const bool at_due = snaps_at.active() && snaps_at.due(w, c.stages.current(), named);
+    if (c.output.vtk_every > 0 || at_due) vtk.write(w, w.step, netp, &contacts);
   }
   RunSummary sum;
   sum.out_dir = dir;
@@ -115,9 +119,10 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
     const auto st = w.step;
     const bool check = !c.stages.empty() && st % c.stages.check_every() == 0;
     const bool row = st % c.output.series_every == 0 || st == c.steps;
-    const bool snap = c.output.vtk_every > 0 && (st % c.output.vtk_every == 0 || st == c.steps);
+    bool snap = c.output.vtk_every > 0 && (st % c.output.vtk_every == 0 || st == c.steps);
     solve_if(row || snap);
     if (row) write_row();
+    if (row && snaps_at.active() && snaps_at.due(w, c.stages.current(), named)) snap = true;
     if (snap) vtk.write(w, st, netp, &contacts);
     bool next_stage = false;
     if (check) c.stages.control_cell(w, contacts);  // a stage's stress-held cell axes
