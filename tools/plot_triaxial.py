@@ -1,11 +1,14 @@
 #!/usr/bin/python3
 """The figures and tables of docs/triaxial.md from the outputs of
-    build/emdem run cases/triaxial_iso.toml
+    build/emdem sweep cases/triaxial/samples.toml     (out/samples/Iso, Ver, Hor)
 Run
     /usr/bin/python3 tools/plot_triaxial.py [--out OUT] [--docs DOCS] [--partial-to-docs]
-Table 5.2's sample properties at p'0 (the first row of the shear stage) and the drained
-responses against axial strain (Figs. 5.5, 5.6, 5.11, 5.12). A run that has not reached the end
-of its shear writes its figures to OUT/triaxial_iso/partial/ unless --partial-to-docs."""
+Table 5.2's sample properties at p'0 (the last row before the shear), the drained responses
+against axial strain (Figs. 5.5, 5.6, 5.8, 5.9, 5.11, 5.12), the rose diagrams of contact-normal
+density coloured by the mean branch current (Fig. 5.10) and the normal-force chains (Fig. 5.7)
+from the snapshots the runs write at the strains of those figures. Where a sample's run is
+missing, Iso falls back to out/triaxial_iso (the shipped case). Figures of a run that has not
+reached the end of its shear go to OUT/samples/partial/ unless --partial-to-docs."""
 import argparse
 import os
 import sys
@@ -15,9 +18,12 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "python"))
 import docs_blocks  # noqa: E402
 import emdem  # noqa: E402
+import emdem.fabric as fabric  # noqa: E402
+import numpy as np  # noqa: E402
 import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
 
 ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 ap.add_argument("--out", default="out")
@@ -27,22 +33,23 @@ args = ap.parse_args()
 MD = os.path.join(os.path.dirname(os.path.abspath(args.docs)), "triaxial.md")
 THESIS = {"Iso": (0.644, 4.69, 0.333, 0.333, -0.002), "Ver": (0.643, 4.68, 0.351, 0.324, 0.097),
           "Hor": (0.645, 4.69, 0.316, 0.342, -0.098)}  # Table 5.2: e0, CN0, Phi_v0, Phi_h0, a0
-SHEAR_STAGE = 2
+# each sample's run folders (the first that exists) and the index of its shear stage
+RUNS = [("Iso", ("samples/Iso", "triaxial_iso"), 2), ("Ver", ("samples/Ver",), 3), ("Hor", ("samples/Hor",), 3)]
 END_STRAIN = 0.45
+COLOURS = {"Iso": "tab:blue", "Ver": "tab:red", "Hor": "tab:green"}
 
-runs = [("Iso", "triaxial_iso")]
 table = ["| sample | source | e0 | CN0 | Phi_v0 | Phi_h0 | a0 | axial strain reached | status |", "|---|---|---|---|---|---|---|---|---|"]
-curves = []
-for name, folder in runs:
-    path = os.path.join(args.out, folder, "series.csv")
+curves = []  # (name, shear rows, finished, run folder)
+for name, folders, shear_stage in RUNS:
     t = THESIS[name]
     table.append(f"| {name} | thesis (Table 5.2) | {t[0]:.3f} | {t[1]:.2f} | {t[2]:.3f} | {t[3]:.3f} | {t[4]:.3f} | 45 % | |")
-    if not os.path.exists(path):
+    folder = next((os.path.join(args.out, f) for f in folders if os.path.exists(os.path.join(args.out, f, "series.csv"))), None)
+    if folder is None:
         table.append(f"| {name} | emdem | | | | | | | not run |")
         continue
-    s = emdem.read_series(path)
-    shear = s.where(s["stage"] >= SHEAR_STAGE)
-    held = s.where(s["stage"] == SHEAR_STAGE - 1)  # the sample at p'0: the last row before the shear
+    s = emdem.read_series(os.path.join(folder, "series.csv"))
+    shear = s.where(s["stage"] >= shear_stage)
+    held = s.where(s["stage"] == shear_stage - 1)  # the sample at p'0: the last row before the shear
     if held.rows == 0:
         table.append(f"| {name} | emdem | | | | | | | preparing |")
         continue
@@ -51,47 +58,189 @@ for name, folder in runs:
     table.append(f"| {name} | emdem (p' = {held['p_Pa'][-1] / 1e3:.2f} kPa) | {held['void_ratio'][-1]:.3f} | "
                  f"{held['coordination_number'][-1]:.2f} | {held['phi_v'][-1]:.3f} | {held['phi_h'][-1]:.3f} | "
                  f"{held['anisotropy_a'][-1]:.3f} | {reached} | {'finished' if done else 'shearing'} |")
-    if shear.rows == 0:
-        continue
-    curves.append((name, shear, done))
+    if shear.rows > 0:
+        curves.append((name, shear, done, folder))
 docs_blocks.generated(MD, "samples", "\n".join(table))
 
+finished = bool(curves) and all(d for _, _, d, _ in curves) and len(curves) == len(RUNS)
 
-def path_for(name):
-    if all(d for _, _, d in curves) or args.partial_to_docs:
+
+def path_for(fname):
+    if finished or args.partial_to_docs:
         os.makedirs(args.docs, exist_ok=True)
-        return os.path.join(args.docs, name)
-    d = os.path.join(args.out, "triaxial_iso", "partial")
+        return os.path.join(args.docs, fname)
+    d = os.path.join(args.out, "samples", "partial")
     os.makedirs(d, exist_ok=True)
-    print(f"{name}: the shear has not finished; written to {d}")
-    return os.path.join(d, name)
+    print(f"{fname}: not every sample has finished its shear; written to {d}")
+    return os.path.join(d, fname)
+
+
+def title(fig, which):
+    fig.suptitle(f"Drained triaxial compression, 3,000 spheres (cf. thesis Fig. {which})", fontsize=9)
+    fig.tight_layout()
+
+
+LABELS = {"q_over_p": "q/p' (eq. 5.9)", "volumetric_strain": "volumetric strain (dilation > 0)",
+          "coordination_number": "coordination number CN", "void_ratio": "void ratio e",
+          "mean_contact_area_m2": "mean contact area A [m^2]", "anisotropy_a": "anisotropy a (eq. 5.8)",
+          "a_times_A": "a x A [m^2]", "resistance_ohm": "bulk resistance [ohm]", "axial_strain": "axial strain [%]"}
+
+
+def plot_against(fname, which, pairs):
+    """Panels of y against x (x 'axial_strain' in percent), every sample on each."""
+    fig, axes = plt.subplots(1, len(pairs), figsize=(4.4 * len(pairs), 3.7), squeeze=False)
+    for ax, (xcol, ycol, small) in zip(axes[0], pairs):
+        for name, sh, _, _ in curves:
+            x = 100 * sh[xcol] if xcol == "axial_strain" else sh[xcol]
+            y = 100 * sh[ycol] if ycol == "axial_strain" else sh[ycol]
+            keep = x <= small if small else np.ones(len(x), bool)
+            ax.plot(x[keep], y[keep], color=COLOURS[name], label=name, lw=1.2)
+        ax.set_xlabel(LABELS[xcol] + (f" (to {small:g} %)" if small else ""))
+        ax.set_ylabel(LABELS[ycol])
+        for col, setter in ((xcol, ax.set_xscale), (ycol, ax.set_yscale)):
+            if col == "resistance_ohm":
+                setter("log")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=8, loc="best")
+    title(fig, which)
+    fig.savefig(path_for(fname), dpi=110)
+    plt.close(fig)
+
+
+def snapshots(folder):
+    """The run's snapshots at chosen strains: [(strain asked, strain at the row, step)]."""
+    path = os.path.join(folder, "snapshots_at.csv")
+    if not os.path.exists(path):
+        return []
+    at = emdem.read_series(path)
+    return [(at["value"][k], at["axial_strain"][k], int(at["step"][k])) for k in range(at.rows)]
+
+
+def rose_figure(name, folder):
+    snaps = [s for s in snapshots(folder) if os.path.exists(os.path.join(folder, f"branches_{s[2]:09d}.vtp"))]
+    if not snaps:
+        return None
+    cols = 5
+    rows = (len(snaps) + cols - 1) // cols
+    fig = plt.figure(figsize=(3.0 * cols, 3.1 * rows + 0.6))
+    data = []
+    for asked, got, step in snaps:
+        contacts = emdem.read_vtp(os.path.join(folder, f"contacts_{step:09d}.vtp"))
+        branches = emdem.read_vtp(os.path.join(folder, f"branches_{step:09d}.vtp"))
+        centres, density, _ = fabric.rose(fabric.branch_directions(contacts))
+        _, _, current = fabric.rose(fabric.branch_directions(branches), values=np.abs(branches["current_A"]))
+        data.append((asked, got, centres, density, current))
+    hi = max(np.nanmax(c) for *_, c in data)
+    norm = matplotlib.colors.Normalize(vmin=0, vmax=hi)
+    cmap = plt.get_cmap("viridis")
+    rmax = max(d.max() for _, _, _, d, _ in data)
+    width = 2 * np.pi / len(data[0][2])
+    for k, (asked, got, centres, density, current) in enumerate(data):
+        ax = fig.add_subplot(rows, cols, k + 1, projection="polar")
+        ax.bar(centres, density, width=width, color=cmap(norm(np.nan_to_num(current))), edgecolor="k", lw=0.3)
+        ax.set_ylim(0, rmax * 1.05)
+        ax.set_yticklabels([])
+        ax.set_xticks(np.radians([0, 45, 90, 135, 180, 225, 270, 315]))
+        ax.tick_params(labelsize=6)
+        ax.set_title(f"axial strain {100 * got:.2f} %", fontsize=8)
+    sm = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
+    fig.colorbar(sm, ax=fig.axes, shrink=0.6, label="mean branch current [A]")
+    fig.suptitle(f"{name}: contact-normal density in vertical planes (bar length, 1/rad; 90 deg vertical), "
+                 f"coloured by the mean branch current (cf. thesis Fig. 5.10)", fontsize=9)
+    fname = f"fig_5_10_{name.lower()}.png"
+    fig.savefig(path_for(fname), dpi=100)
+    plt.close(fig)
+    return fname, data
+
+
+def chains_figure(name, folder, strains=(0, 0.01, 0.05, 0.11)):
+    """Normal-force chains in a vertical slab through the middle of the cell (Fig. 5.7)."""
+    snaps = {round(a, 6): (g, st) for a, g, st in snapshots(folder)
+             if os.path.exists(os.path.join(folder, f"contacts_{st:09d}.vtp"))}
+    chosen = [(s, snaps[round(s, 6)]) for s in strains if round(s, 6) in snaps]
+    if not chosen:
+        return None
+    fig, axes = plt.subplots(1, len(chosen), figsize=(3.4 * len(chosen), 3.8), squeeze=False)
+    for ax, (_, (got, step)) in zip(axes[0], chosen):
+        c = emdem.read_vtp(os.path.join(folder, f"contacts_{step:09d}.vtp"))
+        p = np.asarray(c["points"], dtype=float)
+        a, b = p[c["lines"][:, 0]], p[c["lines"][:, 1]]
+        fn = np.asarray(c["normal_force_N"], dtype=float)
+        y0 = 0.5 * (p[:, 1].min() + p[:, 1].max())
+        slab = np.abs(0.5 * (a[:, 1] + b[:, 1]) - y0) < 2.5e-3  # about one grain either side
+        mean = fn.mean()
+        segs = np.stack([a[slab][:, [0, 2]], b[slab][:, [0, 2]]], axis=1) * 1e3
+        lc = LineCollection(segs, linewidths=0.3 + 1.2 * fn[slab] / mean, cmap="inferno_r",
+                            norm=matplotlib.colors.Normalize(0, 4 * mean))
+        lc.set_array(fn[slab])
+        ax.add_collection(lc)
+        ax.set_aspect("equal")
+        ax.autoscale()
+        ax.set_xlabel("x [mm]")
+        ax.set_ylabel("z [mm]")
+        ax.set_title(f"axial strain {100 * got:.2f} %", fontsize=8)
+    fig.suptitle(f"{name}: contact normal forces in a 5 mm slab at mid-y (width and colour: the force; cf. thesis Fig. 5.7)",
+                 fontsize=9)
+    fig.tight_layout()
+    fig.colorbar(lc, ax=list(axes[0]), shrink=0.8, label="normal force [N]")
+    fname = f"fig_5_7_{name.lower()}.png"
+    fig.savefig(path_for(fname), dpi=110)
+    plt.close(fig)
+    return fname
 
 
 if curves:
-    panels = (("fig_5_5.png", (("q_over_p", "q/p' (eq. 5.9)"), ("volumetric_strain", "volumetric strain (dilation > 0)"))),
-              ("fig_5_6.png", (("coordination_number", "coordination number CN"), ("void_ratio", "void ratio e"),
-                               ("mean_contact_area_m2", "mean contact area A [m^2]"))),
-              ("fig_5_11_5_12.png", (("anisotropy_a", "anisotropy a (eq. 5.8)"), ("a_times_A", "a x A [m^2]"))),
-              ("fig_5_8.png", (("resistance_ohm", "bulk resistance [ohm]"),)))
-    for fname, cols in panels:
-        fig, axes = plt.subplots(1, len(cols), figsize=(4.6 * len(cols), 3.8), squeeze=False)
-        for ax, (col, label) in zip(axes[0], cols):
-            for name, sh, _ in curves:
-                ax.plot(100 * sh["axial_strain"], sh[col], label=name)
-            ax.set_xlabel("axial strain [%]")
-            ax.set_ylabel(label)
-            if col == "resistance_ohm":
-                ax.set_yscale("log")
-            ax.legend(fontsize=8)
-        fig.suptitle(f"Drained triaxial compression, 3,000 spheres (cf. thesis {fname[4:-4].replace('_', '.').replace('.5.', ', 5.')})",
-                     fontsize=9)
-        fig.tight_layout()
-        fig.savefig(path_for(fname), dpi=110)
-        plt.close(fig)
-    qs = [f"- {name}: q/p' {sh['q_over_p'].max():.3f} at most, {sh['q_over_p'][-1]:.3f} at {100 * sh['axial_strain'][-1]:.1f} % "
-          f"axial strain; a {sh['anisotropy_a'][-1]:.3f} there; bulk resistance {sh['resistance_ohm'][0]:.3g} ohm at the start "
-          f"of the shear, {sh['resistance_ohm'][-1]:.3g} ohm at the end; largest inertial number {sh['inertial_number'].max():.2g}, "
-          f"largest unbalanced-force ratio {sh['unbalanced_force_ratio'].max():.2g}; lateral stress "
-          f"{(0.5 * (sh['sigma_x_Pa'] + sh['sigma_y_Pa'])).mean() / 1e3:.2f} kPa on average (held at 100 kPa)."
-          for name, sh, _ in curves]
-    docs_blocks.generated(MD, "shear", "\n".join(qs))
+    plot_against("fig_5_5.png", "5.5", [("axial_strain", "q_over_p", None), ("axial_strain", "q_over_p", 2),
+                                        ("axial_strain", "volumetric_strain", None), ("axial_strain", "volumetric_strain", 2)])
+    plot_against("fig_5_6.png", "5.6", [("axial_strain", "coordination_number", None), ("axial_strain", "void_ratio", None),
+                                        ("axial_strain", "mean_contact_area_m2", None)])
+    plot_against("fig_5_8.png", "5.8", [("axial_strain", "resistance_ohm", None), ("axial_strain", "resistance_ohm", 2),
+                                        ("resistance_ohm", "q_over_p", None), ("resistance_ohm", "volumetric_strain", None)])
+    plot_against("fig_5_9.png", "5.9", [("resistance_ohm", "coordination_number", None), ("resistance_ohm", "void_ratio", None),
+                                        ("resistance_ohm", "mean_contact_area_m2", None)])
+    plot_against("fig_5_11.png", "5.11", [("axial_strain", "anisotropy_a", None), ("q_over_p", "anisotropy_a", None),
+                                          ("resistance_ohm", "anisotropy_a", None)])
+    plot_against("fig_5_12.png", "5.12", [("axial_strain", "a_times_A", None), ("q_over_p", "a_times_A", None),
+                                          ("resistance_ohm", "a_times_A", None)])
+    lines = []
+    for name, sh, _, folder in curves:
+        ea = sh["axial_strain"]
+        k11 = int(np.searchsorted(ea, 0.11))
+        peak = int(np.argmax(sh["q_over_p"]))
+        lines.append(
+            f"- {name}: q/p' {sh['q_over_p'][peak]:.3f} at most (at {100 * ea[peak]:.1f} %), {sh['q_over_p'][-1]:.3f} at "
+            f"{100 * ea[-1]:.1f} %; volumetric strain {sh['volumetric_strain'][min(k11, sh.rows - 1)]:+.4f} at 11 % and "
+            f"{sh['volumetric_strain'][-1]:+.4f} at the end; a {sh['anisotropy_a'][0]:.3f} at the start, "
+            f"{sh['anisotropy_a'][min(k11, sh.rows - 1)]:.3f} at 11 %, {sh['anisotropy_a'][-1]:.3f} at the end; bulk resistance "
+            f"{sh['resistance_ohm'][0]:.3g} ohm at the start, {sh['resistance_ohm'][min(k11, sh.rows - 1)]:.3g} at 11 %, "
+            f"{sh['resistance_ohm'][-1]:.3g} at the end; largest inertial number {sh['inertial_number'].max():.2g}, largest "
+            f"unbalanced-force ratio {sh['unbalanced_force_ratio'].max():.2g}; lateral stress "
+            f"{(0.5 * (sh['sigma_x_Pa'] + sh['sigma_y_Pa'])).mean() / 1e3:.2f} kPa on average (held at 100 kPa).")
+    if len(curves) > 1:
+        ends = [sh for _, sh, d, _ in curves if d]
+        if len(ends) == len(curves):
+            q = [sh["q_over_p"][-1] for sh in ends]
+            r = [sh["resistance_ohm"][-1] for sh in ends]
+            lines.append(f"- At 45 %: q/p' spans {min(q):.3f}-{max(q):.3f} ({100 * (max(q) - min(q)) / np.mean(q):.1f} % of the mean), "
+                         f"bulk resistance {min(r):.3g}-{max(r):.3g} ohm (a factor {max(r) / min(r):.2f}).")
+    docs_blocks.generated(MD, "shear", "\n".join(lines))
+    roses = []
+    for name, _, _, folder in curves:
+        got = rose_figure(name, folder)
+        if got:
+            fname, data = got
+            # the share of contact normals within 45 deg of the vertical, and the current there
+            # over the current in the horizontal sectors, at each strain
+            row = []
+            for asked, strain, centres, density, current in data:
+                deg = np.degrees(centres) % 180
+                vert = (deg >= 45) & (deg < 135)
+                share = density[vert].sum() / density.sum()
+                ratio = np.nanmean(current[vert]) / np.nanmean(current[~vert])
+                row.append(f"{100 * strain:.2f} %: {100 * share:.1f} % / {ratio:.2f}")
+            roses.append(f"- {name} ([figure](triaxial/{fname})): " + "; ".join(row))
+        chains_figure(name, folder)
+    if roses:
+        docs_blocks.generated(MD, "roses", "At each strain: the share of contact normals within 45 degrees of the vertical "
+                              "(isotropic: 50 %) / the mean branch current in those sectors over that in the others.\n\n"
+                              + "\n".join(roses))

@@ -7,5 +7,8 @@ sweep's summary.csv), as NumPy arrays. Use Debian's /usr/bin/python3 with python
     s["time_s"], s["resistance_ohm"]          # columns keep their units in their names
     snap = emdem.read_vtp("out/hpt_electric/particles_000025000.vtp")
     snap["points"], snap["potential_V"]
+
+emdem.fabric has the rose diagram of contact directions (thesis Fig. 5.10).
 """
 from .readers import Series, read_series, read_summary, read_vtp, read_pvd, read_run_log, latest_checkpoint  # noqa: F401
+from . import fabric  # noqa: F401,E402
