@@ -466,3 +466,43 @@ TEST(Cli, BinarySnapshotsAreSmall) {
   ASSERT_EQ(b.size(), a.size());
   for (std::size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(b[k], a[k], 1e-6 * a[k]);
 }
+
+// emdem export --format lammps: two overlapping glass spheres at rest in a periodic cell, read
+// by LAMMPS, give its atoms, their mass and the virial stress of one Hertz contact in closed
+// form, sigma_xx = F d / V with F = 4/3 E* sqrt(R*) delta^1.5 (eq. 2.11): the box, positions,
+// radii and densities went over exactly.
+TEST(Cli, ExportToLammpsKeepsTheState) {
+  const fs::path dir = fs::temp_directory_path() / "emdem_tests" / "export_lmp";
+  fs::create_directories(dir);
+  std::string c = replace(kGood, "positions = [[\"-1.01 mm\", 0, 0], [\"1.01 mm\", 0, 0]]", "positions = [[\"-0.999 mm\", 0, 0], [\"0.999 mm\", 0, 0]]");
+  c = replace(c, "max = [0.01, 0.01, 0.01]", "max = [0.01, 0.01, 0.01]\nperiodic = [true, true, true]");
+  const Result r = run("export " + temp_file("export_lmp.toml", c) + " --out " + (dir / "p.data").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  {
+    std::ifstream f(dir / "p.data");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    EXPECT_NE(ss.str().find("2 atoms"), std::string::npos) << ss.str();
+    EXPECT_NE(ss.str().find("-0.01 0.01 xlo xhi"), std::string::npos) << ss.str();
+  }
+  if (!fs::exists("/usr/bin/lmp")) GTEST_SKIP() << "LAMMPS (lmp) not installed: the file's contents checked only";
+  const std::string in = temp_file("export_lmp.in",
+      "units si\natom_style sphere\nboundary p p p\ncomm_modify vel yes\nread_data " + (dir / "p.data").string() +
+      "\npair_style granular\npair_coeff * * hertz/material 63e9 0.5 0.23 tangential linear_nohistory 1.0 0.3\n"
+      "compute pv all pressure NULL virial\nthermo_style custom step c_pv[1]\nrun 0\n"
+      "print \"ATOMS $(atoms) MASS $(mass(all):%.12e) PXX $(c_pv[1]:%.12e)\"\n");
+  FILE* p = popen(("cd " + dir.string() + " && /usr/bin/lmp -in " + in + " -log none 2>&1").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t k = fread(buf, 1, sizeof buf, p)) out.append(buf, k);
+  ASSERT_EQ(pclose(p), 0) << out;
+  const auto at = out.find("ATOMS ");
+  ASSERT_NE(at, std::string::npos) << out;
+  EXPECT_EQ(std::stoi(out.substr(at + 6)), 2);
+  const double r0 = 1e-3, m = 2500 * 4.0 / 3.0 * std::numbers::pi * r0 * r0 * r0;
+  EXPECT_NEAR(std::stod(out.substr(out.find("MASS ", at) + 5)) / (2 * m), 1.0, 1e-12);
+  const double e_star = 63e9 / (2 * (1 - 0.23 * 0.23)), d = 1.998e-3, delta = 2 * r0 - d;
+  const double f = 4.0 / 3.0 * e_star * std::sqrt(0.5 * r0) * std::pow(delta, 1.5);
+  // LAMMPS' pressure is compressive-positive: a repulsive contact gives a positive p_xx
+  EXPECT_NEAR(std::stod(out.substr(out.find("PXX ", at) + 4)) / (f * d / 8e-6), 1.0, 1e-9);
+}

@@ -62,6 +62,12 @@ int main(int argc, char** argv) {
   netcmd->add_option("--resistivity", net_resistivity,
                      "MATERIAL=VALUE: solve with this resistivity instead (repeatable), e.g. \"productD=1e-7 ohm m\"");
 
+  auto* exportcmd = app.add_subcommand("export", "write the particles of a case's initial state or of a checkpoint for another code");
+  std::string ex_input, ex_format = "lammps", ex_out;
+  exportcmd->add_option("input", ex_input, "case file (TOML) or checkpoint_*.bin")->required();
+  exportcmd->add_option("--format", ex_format, "lammps (a data file, atom_style sphere) or csv (x,y,z,radius,material)")
+      ->check(CLI::IsMember({"lammps", "csv"}));
+  exportcmd->add_option("--out", ex_out, "the file to write")->required();
   auto* sweepcmd = app.add_subcommand("sweep", "run a family of cases made from one base case, resuming where it stopped");
   emdem::SweepOptions sw;
   sweepcmd->add_option("file", sw.file, "sweep file (TOML, docs/cases.md: sweep files)")->required();
@@ -126,6 +132,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*sweepcmd) return emdem::sweep_command(sw);
+    if (*exportcmd) return emdem::export_command(ex_input, ex_format, ex_out);
     if (*netcmd) return emdem::network_command(net_input, net_export, net_solver, net_repeat, net_resistivity);
     if (*packcmd) {
       pk.opt.trim = pk_trim == "whole" ? emdem::VoroPackOptions::Trim::Whole : emdem::VoroPackOptions::Trim::Centre;

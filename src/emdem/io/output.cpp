@@ -170,6 +170,28 @@ void write_particles_csv(const std::string& path, const World& w) {
   atomic_write(path, s);
 }
 
+void write_particles_lammps(const std::string& path, const World& w, const std::string& comment) {
+  const Particles& p = w.p;
+  const Domain& d = w.domain;
+  std::string s = fmt::format("LAMMPS data file from emdem: {}\n\n{} atoms\n{} atom types\n\n", comment, p.size(),
+                              std::max(1, w.materials.size()));
+  const char* ax[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) s += fmt::format("{:.17g} {:.17g} {}lo {}hi\n", d.lo[a], d.hi[a], ax[a], ax[a]);
+  s += "\nAtoms # sphere\n\n";
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    Vec3 x = p.x[i];
+    d.wrap(x);
+    const double vol = 4.0 / 3.0 * std::numbers::pi * p.r[i] * p.r[i] * p.r[i];
+    s += fmt::format("{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, p.mat[i] + 1, 2 * p.r[i], p.m[i] / vol, x.x,
+                     x.y, x.z);
+  }
+  s += "\nVelocities\n\n";
+  for (std::size_t i = 0; i < p.size(); ++i)
+    s += fmt::format("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, p.v[i].x, p.v[i].y, p.v[i].z, p.w[i].x,
+                     p.w[i].y, p.w[i].z);
+  atomic_write(path, s);
+}
+
 void VtkWriter::write(const World& w, std::int64_t index, const NetworkResult* net, const ContactView* contacts) {
   const Particles& p = w.p;
   const std::size_t n = p.size();

@@ -16,6 +16,10 @@ namespace emdem {
 // The particles as CSV x,y,z,radius,material (m; material names), readable by [[particles]]
 // source = "csv": a settled packing reused as the start of another case.
 void write_particles_csv(const std::string& path, const World& w);
+// The particles as a LAMMPS data file (atom_style sphere: one atom type per material, diameter,
+// density, position inside the cell, velocity and angular velocity; the domain as the box), so a
+// state can be continued in LAMMPS. Contact history (tangential springs) and bonds are not carried.
+void write_particles_lammps(const std::string& path, const World& w, const std::string& comment);
 
 // The columns of series.csv, in order, with their units.
 std::vector<std::string> series_columns(const World& w, bool electric, bool stages,

@@ -140,7 +140,9 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
       }
       if (opt.progress) std::fprintf(stderr, "stage '%s' from t = %.6g s\n", c.stages.name().c_str(), w.time);
     }
-    if ((c.output.checkpoint_every > 0 && st % c.output.checkpoint_every == 0) || st == c.steps || c.stages.finished())
+    // a checkpoint also where a stage begins: the state a stage starts from (to continue it
+    // otherwise, or to hand it to another code)
+    if ((c.output.checkpoint_every > 0 && st % c.output.checkpoint_every == 0) || st == c.steps || next_stage)
       checkpoint();
     prog.update(st, w.time);
   }
@@ -178,6 +180,20 @@ RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt) {
   const std::string dir =
       prepare_dir(opt.out_dir.empty() ? fs::path(checkpoint).parent_path().string() : opt.out_dir);
   return loop(c, s, dir, true, opt);
+}
+
+int export_command(const std::string& input, const std::string& format, const std::string& out) {
+  const bool ckpt = fs::path(input).extension() == ".bin";
+  Case c = ckpt ? read_checkpoint_case(input) : load_case(input);
+  if (ckpt) {
+    Stepper s(c.world);
+    read_checkpoint_state(input, c, s);
+  }
+  const std::string what = fmt::format("{} at step {} (t = {:.9g} s)", input, c.world.step, c.world.time);
+  if (format == "lammps") write_particles_lammps(out, c.world, what);
+  else write_particles_csv(out, c.world);
+  fmt::print("{}: {} particles of {}\n", out, c.world.p.size(), what);
+  return 0;
 }
 
 int network_command(const std::string& input, const std::string& export_dir, const std::string& solver, int repeat,

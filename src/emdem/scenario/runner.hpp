@@ -31,6 +31,9 @@ RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt);
 // "MATERIAL=VALUE" (VALUE with its unit) replace that material's resistivity first: the
 // electrical model is one-way coupled, so a saved state can be re-solved for other
 // resistivities without re-running its mechanics. Returns the exit code.
+// `emdem export`: the particles of a case's initial state or of a checkpoint as a LAMMPS data
+// file ("lammps") or as particles CSV ("csv").
+int export_command(const std::string& input, const std::string& format, const std::string& out);
 int network_command(const std::string& input, const std::string& export_dir, const std::string& solver = "",
                     int repeat = 1, const std::vector<std::string>& resistivity = {});
 

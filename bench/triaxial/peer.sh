@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The triaxial peer check of thesis ch. 5 (issue: drained triaxial): emdem's Iso sample at p'0
+# sheared by LAMMPS (GRANULAR Hertz-Mindlin, fix deform, lateral stress by a barostat), beside
+# emdem's own shear of the same sample. Needs a finished (or far enough) emdem run:
+#   build/emdem sweep cases/triaxial/samples.toml     (or build/emdem run cases/triaxial_iso.toml)
+# Usage: bench/triaxial/peer.sh [RUN_DIR] [STRAIN] [RANKS]   (defaults out/samples/Iso 0.2 1)
+# Writes bench/triaxial/peer_comparison.png and prints the comparison (also in
+# bench/triaxial/last_comparison.md).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+run=${1:-out/samples/Iso}
+strain=${2:-0.2}
+ranks=${3:-1}
+scripts/bootstrap.sh lammps openmpi-bin >/dev/null
+tmp=$(mktemp -d)
+ck=$(/usr/bin/python3 bench/triaxial/compare.py --shear-checkpoint "$run")
+build/emdem export "$ck" --out "$tmp/p0.data"
+start=$(date +%s.%N)
+(cd "$tmp" && mpirun --allow-run-as-root --oversubscribe -np "$ranks" lmp -in "$OLDPWD/bench/triaxial/in.triaxial" \
+  -var data p0.data -var strain "$strain" -var hold 2500 -log log.lammps > lmp.out 2>&1)
+end=$(date +%s.%N)
+cp "$tmp/log.lammps" bench/triaxial/last_log.lammps
+/usr/bin/python3 bench/triaxial/compare.py --run "$run" --lammps "$tmp/log.lammps" --strain "$strain" \
+  --seconds "$(awk -v a="$start" -v b="$end" 'BEGIN{print b - a}')" --ranks "$ranks" | tee bench/triaxial/last_comparison.md
