@@ -506,3 +506,27 @@ TEST(Cli, ExportToLammpsKeepsTheState) {
   // LAMMPS' pressure is compressive-positive: a repulsive contact gives a positive p_xx
   EXPECT_NEAR(std::stod(out.substr(out.find("PXX ", at) + 4)) / (f * d / 8e-6), 1.0, 1e-9);
 }
+
+// The watchdog: a state gone wrong stops the run with a one-line error naming the step and the
+// particles, and a non-zero exit, instead of running on (or writing rows of it).
+TEST(Cli, WatchdogStopsABlowUp) {
+  auto expect_stop = [](const std::string& name, const std::string& text, const std::vector<std::string>& needles) {
+    const std::string out = (fs::temp_directory_path() / "emdem_tests" / name).string();
+    const Result r = run("run " + temp_file(name + ".toml", text) + " --quiet --out " + out);
+    EXPECT_NE(r.code, 0) << r.out;
+    for (const auto& n : needles) EXPECT_NE(r.out.find(n), std::string::npos) << "missing '" << n << "' in: " << r.out;
+    EXPECT_EQ(r.out.find("error"), r.out.rfind("error")) << "one error line: " << r.out;
+  };
+  // two spheres placed 90 % into each other: stopped at the first row, before any is written
+  expect_stop("overlap_90", replace(kGood, "positions = [[\"-1.01 mm\", 0, 0], [\"1.01 mm\", 0, 0]]", "positions = [[\"-0.55 mm\", 0, 0], [\"0.55 mm\", 0, 0]]"),
+              {"step 0", "overlap by 0.9 of the smaller radius", "max_overlap = 0.75"});
+  // a sphere thrown at 1e4 m/s crosses the skin many times over in one step
+  expect_stop("too_fast", std::string(kGood) + "[[particles]]\nsource = \"insert\"\nmaterial = \"glass\"\ncount = 1\n"
+                                               "region = { type = \"box\", min = [\"-3 mm\", \"3 mm\", \"-3 mm\"], max = [\"3 mm\", \"8 mm\", \"3 mm\"] }\n"
+                                               "diameter = { type = \"fixed\", value = \"2 mm\" }\nvelocity = [\"1e4 m/s\", 0, 0]\n",
+              {"moves at 1e+04 m/s", "of the skin in one step", "blew up"});
+  // what the contact law is meant to take runs as before
+  const Result ok = run("run " + temp_file("overlap_ok.toml", kGood) + " --quiet --out " +
+                        (fs::temp_directory_path() / "emdem_tests" / "overlap_ok").string());
+  EXPECT_EQ(ok.code, 0) << ok.out;
+}

@@ -206,3 +206,27 @@ if rows:
               (f"; {', '.join(stale)} failed (see below)" if stale else "") + " |",
               f"| CoT about 0.30 / 0.21 / 0.15 with 4 / 8 / 16 grains (ch. 3.5) | {listed('d')} |"]
     docs_blocks.generated(MD, "claims", "\n".join(claims))
+
+# How far the scaled sand's contacts overlap at the end of the turn (the last snapshot of each
+# finished Table 3.2 member): the fragment pairs' overlap over the smaller radius.
+import glob  # noqa: E402
+import numpy as np  # noqa: E402
+import emdem.fabric as fabric  # noqa: E402
+if rows:
+    over = []
+    for r in rows:
+        run = os.path.join(OUT, "table_3_2", r["member"])
+        snaps = sorted(glob.glob(os.path.join(run, "contacts_*.vtp")))
+        if r["status"] != "finished" or not snaps:
+            continue
+        parts = snaps[-1].replace("contacts_", "particles_")
+        f = fabric.overlaps(emdem.read_vtp(parts), emdem.read_vtp(snaps[-1]))
+        if len(f):
+            over.append((r["member"], np.median(f), np.percentile(f, 90), f.max()))
+    if over:
+        worst = max(over, key=lambda o: o[3])
+        c2 = next((o for o in over if o[0] == "c.2"), worst)
+        docs_blocks.generated(MD, "overlaps",
+                              f"In the last snapshot of c.2 the fragment pairs overlap by {c2[1]:.2f} of the smaller radius "
+                              f"(median), {c2[2]:.2f} (90th percentile) and {c2[3]:.2f} at most; over the {len(over)} finished "
+                              f"members of Table 3.2 the largest is {worst[3]:.2f} ({worst[0]}).")

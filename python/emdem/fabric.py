@@ -45,3 +45,21 @@ def rose(directions, bins=36, values=None, planes=("xz", "yz")):
         with np.errstate(invalid="ignore", divide="ignore"):
             mean = np.where(counts > 0, sums / np.maximum(counts, 1), np.nan)
     return centres, density, mean
+
+
+def overlaps(particles, contacts):
+    """Each contact branch's overlap r_a + r_b - |branch| over the smaller radius, from a
+    particles_*.vtp and the contacts_*.vtp of the same step (its lines' ends are particle
+    centres, or a centre and its periodic image). Returns an array, one value per branch."""
+    x = np.asarray(particles["points"], dtype=float)
+    r = np.asarray(particles["radius"], dtype=float)
+    slot = {tuple(v): k for k, v in enumerate(np.asarray(particles["points"]).tolist())}
+    p = np.asarray(contacts["points"])
+    lines = np.asarray(contacts["lines"])
+    a = np.array([slot[tuple(p[i].tolist())] for i in lines[:, 0]], dtype=int)
+    # the second end may be an image: its particle is the one whose radius closes the branch
+    b = np.array([slot.get(tuple(p[i].tolist()), -1) for i in lines[:, 1]], dtype=int)
+    length = np.linalg.norm(p[lines[:, 1]].astype(float) - p[lines[:, 0]].astype(float), axis=1)
+    if np.any(b < 0):
+        raise ValueError("a branch ends at a periodic image; give its radii another way")
+    return (r[a] + r[b] - length) / np.minimum(r[a], r[b])

@@ -91,9 +91,7 @@ def read_vtp(path):
     if cut >= 0:
         start = raw.index(b"_", cut) + 1
         end = raw.rfind(b"</AppendedData>")
-        blob = raw[start:end]
-        while blob and blob[-1:] in (b"\n", b" "):
-            blob = blob[:-1]
+        blob = raw[start:end]  # every array's length is in its own header: trailing bytes are never read
         xml_text = raw[:cut] + b"<AppendedData/></VTKFile>"
     else:
         blob = b""

@@ -54,3 +54,13 @@ def test_branch_directions_point_from_first_to_second_point():
     snap = {"points": np.array([[0, 0, 0], [0, 0, 2], [1, 1, 1], [2, 1, 1]], dtype=np.float32),
             "lines": np.array([[0, 1], [2, 3]])}
     assert np.allclose(fabric.branch_directions(snap), [[0, 0, 1], [1, 0, 0]])
+
+
+def test_overlaps_of_two_spheres():
+    parts = {"points": np.array([[0, 0, 0], [1.5, 0, 0], [5, 5, 5]], dtype=np.float32),
+             "radius": np.array([1.0, 0.5, 1.0], dtype=np.float32)}
+    contacts = {"points": np.array([[0, 0, 0], [1.5, 0, 0]], dtype=np.float32), "lines": np.array([[0, 1]])}
+    assert np.allclose(fabric.overlaps(parts, contacts), [(1.0 + 0.5 - 1.5) / 0.5])
+    contacts["points"][1, 0] = 1.2
+    parts["points"][1, 0] = 1.2
+    assert np.allclose(fabric.overlaps(parts, contacts), [(1.5 - 1.2) / 0.5])

@@ -109,3 +109,26 @@ def test_run_log(tmp_path):
                                       "stepping: 12.0 s, outputs and checkpoints the rest\n")
     assert emdem.read_run_log(str(tmp_path)) == (12.5, 0.5)
     assert emdem.read_run_log(str(tmp_path / "absent")) == (None, None)
+
+
+def test_compressed_array_ending_in_a_newline_byte(tmp_path):
+    """A compressed block whose last byte is a newline or a space (as often as 1 in 128) is read
+    whole: the bytes of the appended block are not trimmed as if they were text."""
+    import struct
+    import zlib
+    rng = np.random.default_rng(5)
+    while True:
+        values = rng.normal(size=12).astype("<f4")
+        comp = zlib.compress(values.tobytes(), 1)
+        if comp[-1:] in (b"\n", b" "):
+            break
+    head = struct.pack("<QQQQ", 1, 1 << 16, values.nbytes, len(comp))
+    xml = ('<?xml version="1.0"?>\n<VTKFile type="PolyData" version="1.0" byte_order="LittleEndian" '
+           'header_type="UInt64" compressor="vtkZLibDataCompressor">\n <PolyData>\n  <Piece NumberOfPoints="4" '
+           'NumberOfVerts="0" NumberOfLines="0" NumberOfStrips="0" NumberOfPolys="0">\n   <Points>\n    '
+           '<DataArray type="Float32" NumberOfComponents="3" format="appended" offset="0"/>\n   </Points>\n'
+           '  </Piece>\n </PolyData>\n  <AppendedData encoding="raw">\n   _').encode()
+    path = tmp_path / "newline.vtp"
+    path.write_bytes(xml + head + comp + b"\n  </AppendedData>\n</VTKFile>\n")
+    got = emdem.read_vtp(str(path))["points"]
+    assert np.array_equal(got.ravel(), values)

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include <fmt/format.h>
 #include <omp.h>
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -845,7 +846,7 @@ std::int64_t Stepper::segment(std::int64_t n) {
   bond_ta.resize(nb);
   bond_tb.resize(nb);
   std::int64_t done = 0;
-  bool rebuild_due = false, select_due = false;
+  bool rebuild_due = false, select_due = false, blew_up = false;
   // a deforming cell closes a pair at distance up to the listing reach by at most this per step
   // (half to each side of it, as a particle's drift does)
   const Vec3 sr = w_.domain.strain_rate;
@@ -866,6 +867,13 @@ std::int64_t Stepper::segment(std::int64_t n) {
       // selection (a pair left out, gap above the margin, cannot touch while twice that stays
       // below the margin) and since the rebuild (a bound on the displacement).
       const double drift = std::sqrt(v2) * dt;
+      if (!(drift < 0.5 * w_.skin)) {  // the watchdog: a blow-up the neighbour list cannot follow
+        if (th == 0) {
+          blew_up = true;
+          done = k;
+        }
+        break;
+      }
       travel += drift + cell_close;
       bound += drift;
       const bool select = pending || 2 * travel >= select_margin();
@@ -916,6 +924,16 @@ std::int64_t Stepper::segment(std::int64_t n) {
       if (last) break;
     }
   }
+  if (blew_up) {
+    const Particles& p = w_.p;
+    std::size_t fast = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!(norm2(p.v[i]) <= norm2(p.v[fast]))) fast = i;
+    throw Error(fmt::format("step {} (t = {:.6g} s)", w_.step, w_.time),
+                fmt::format("particle {} moves at {:.3g} m/s, {:.3g} of the skin in one step: the run blew up", p.id[fast],
+                            norm(p.v[fast]), norm(p.v[fast]) * dt / w_.skin),
+                "lower dt, or look for the overlap or load that launched it; the outputs up to the last row are kept");
+  }
   select_travel_ = travel_out;
   disp_bound_ = bound_out;  // 0 after a rebuild (below)
   if (!rebuild_due || done > 0) select_ = false;  // a chunk pass selected, if it was pending
@@ -943,6 +961,42 @@ double Stepper::translational_energy() const {
   double e = 0;
   for (std::size_t i = 0; i < p.size(); ++i) e += 0.5 * p.m[i] * norm2(p.v[i]);
   return e;
+}
+
+void Stepper::watch() const {
+  const Particles& p = w_.p;
+  const std::string at = fmt::format("step {} (t = {:.6g} s)", w_.step, w_.time);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!std::isfinite(norm2(p.x[i]) + norm2(p.v[i]) + norm2(p.w[i])))
+      throw Error(at, fmt::format("particle {} has a non-finite position or velocity: the run blew up", p.id[i]),
+                  "look for a non-finite input (gravity, a wall motion) or lower dt; the outputs up to the last row are kept");
+  double worst = 0;
+  std::string who;
+  for (std::size_t i = 0; i < p.size() && i + 1 < pairs.row.size(); ++i)
+    for (std::uint32_t k = pairs.row[i]; k < pairs.row[i + 1]; ++k) {
+      if (!(pfn[k] > 0)) continue;
+      const std::uint32_t j = pairs.j[k];
+      const double f = (p.r[i] + p.r[j] - norm(w_.domain.min_image(p.x[i] - p.x[j]))) / std::min(p.r[i], p.r[j]);
+      if (f > worst) {
+        worst = f;
+        who = fmt::format("particles {} and {} overlap", p.id[i], p.id[j]);
+      }
+    }
+  // a wall contact's overlap from its Hertz force, f = 4/3 E* sqrt(r) delta^1.5
+  for (std::size_t i = 0; i < p.size() && i + 1 < wc.row.size(); ++i)
+    for (std::uint32_t q = wc.row[i]; q < wc.row[i + 1]; ++q) {
+      if (!(wc.fn[q] > 0)) continue;
+      const Wall& wall = w_.walls[wc.wall[q]];
+      const double e_star = w_.materials.pair(p.mat[i], wall.material).e_star;
+      const double f = std::pow(3 * wc.fn[q] / (4 * e_star * std::sqrt(p.r[i])), 2.0 / 3.0) / p.r[i];
+      if (f > worst) {
+        worst = f;
+        who = fmt::format("particle {} overlaps wall '{}'", p.id[i], wall.name);
+      }
+    }
+  if (worst > w_.max_overlap)
+    throw Error(at, fmt::format("{} by {:.3g} of the smaller radius, above max_overlap = {:g}: the contact law does not hold there", who, worst, w_.max_overlap),
+                "lower dt or the loads and speeds that press them together, or raise [simulation] max_overlap if such overlaps are meant");
 }
 
 double Stepper::kinetic_energy() const {

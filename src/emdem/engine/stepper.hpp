@@ -39,6 +39,11 @@ class Stepper {
   std::size_t pair_contacts() const;   // touching particle pairs
   std::size_t wall_contacts() const;   // touching particle-wall contacts
   double kinetic_energy() const;       // translational + rotational, J
+  // The watchdog at an output: throws an Error naming the step and a particle when the state
+  // has a non-finite position or velocity, or a contact overlaps more than World::max_overlap
+  // of its smaller radius. (Every step also stops when a particle would cross half the skin in
+  // one step: a blow-up the neighbour list cannot follow.)
+  void watch() const;
   double translational_energy() const; // sum of m v^2 / 2, J
   std::int64_t rebuild_count() const { return rebuilds_; }
   // Pairs whose surfaces are closer than this fraction of the skin are selected for the force

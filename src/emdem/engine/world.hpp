@@ -23,6 +23,7 @@ struct World {
   std::int64_t step = 0;
   double skin = 0;           // m, Verlet skin
   double local_damping = 0;  // Cundall non-viscous damping coefficient (0 = off)
+  double max_overlap = 0.75; // the watchdog stops a run with an overlap above this fraction of the smaller radius
 
   // Smallest Rayleigh step over the particles present (eq. 2.3), 0 when there are none.
   double rayleigh_step() const;

@@ -56,6 +56,7 @@ const KeyTable kSimulation{"simulation", nullptr, {
     {"seed", K::Integer, d::none, "1", ">= 0", "random insertion and orientations"},
     {"skin", K::Quantity, d::length, "=0.2 x largest radius", "> 0", "Verlet skin; the list is rebuilt when a particle has moved half of it"},
     {"local_damping", K::Number, d::none, "0", "[0, 1)", "Cundall non-viscous damping coefficient (0.2 in thesis ch. 5)"},
+    {"max_overlap", K::Number, d::none, "0.75", "(0, 2]", "the run stops when a contact overlaps more than this fraction of its smaller radius (a wall's: of the particle's)"},
     {"stage_check_interval", K::Quantity, d::time, "=100 x dt", "> 0", "how often the [[stages]] end conditions are checked (rounded to whole steps)"},
     {"file_directory", K::String, d::none, "=the case file's folder", "", "where relative file names in the case start, itself relative to the case file (emdem sweep sets it to the base case's folder)"},
 }};
@@ -660,6 +661,7 @@ Case parse_case(const std::string& text, const std::string& path) {
       resolve(std::filesystem::path(path).parent_path().string(), sim.str("file_directory", "."));
   w.gravity = sim.vec3("gravity");
   w.local_damping = sim.number("local_damping");
+  w.max_overlap = sim.number("max_overlap");
 
   Section dom = top.sub("domain");
   w.domain.lo = dom.vec3("min");

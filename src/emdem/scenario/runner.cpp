@@ -74,6 +74,7 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   const auto& at = c.output.snapshots_at;
   SnapshotsAt snaps_at(dir, at, at.stage.empty() ? 0 : c.stages.index_of(at.stage));
   auto write_row = [&]() {
+    s.watch();  // a state gone wrong stops the run here, before a row of it is written
     std::vector<double> rig;
     if (c.rig) rig = c.rig->values({w, s.contacts(), netp && net.solved ? netp : nullptr, c.stages.empty() ? -1 : c.stages.current()});
     if (rig.size() != rig_columns)
