@@ -29,6 +29,7 @@ emdem_test(test_keys unit)
 emdem_test(test_hpt e2e)
 emdem_test(test_sweep e2e)
 emdem_test(test_triaxial e2e)
+emdem_test(test_files unit)
 
 # The Python readers (python/emdem) under Debian's interpreter, with pytest, against runs of
 # the emdem just built.

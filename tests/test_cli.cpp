@@ -530,3 +530,40 @@ TEST(Cli, WatchdogStopsABlowUp) {
                         (fs::temp_directory_path() / "emdem_tests" / "overlap_ok").string());
   EXPECT_EQ(ok.code, 0) << ok.out;
 }
+
+// A damaged checkpoint is refused with a clear error, never read on: a single bit flipped
+// anywhere (40 places spread over the file), a byte appended, the end cut off.
+TEST(Cli, DamagedCheckpointsAreRefused) {
+  const fs::path base = fs::temp_directory_path() / "emdem_tests";
+  const std::string a = (base / "ck_damage").string();
+  fs::remove_all(a);
+  Result r = run("run " + std::string(EMDEM_SOURCE_DIR) + "/cases/collision_pair.toml --quiet --out " + a);
+  ASSERT_EQ(r.code, 0) << r.out;
+  fs::path ck;
+  for (const auto& e : fs::directory_iterator(a))
+    if (e.path().extension() == ".bin") ck = e.path();
+  std::string bytes;
+  {
+    std::ifstream f(ck, std::ios::binary);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    bytes = ss.str();
+  }
+  ASSERT_GT(bytes.size(), 100u);
+  auto refused = [&](const std::string& content, const std::string& what) {
+    const std::string path = (base / "ck_damaged.bin").string();
+    std::ofstream(path, std::ios::binary) << content;
+    const Result rr = run("run --restart " + path + " --quiet --out " + (base / "ck_damaged_out").string());
+    EXPECT_NE(rr.code, 0) << what << ": " << rr.out;
+    EXPECT_NE(rr.out.find("ck_damaged.bin"), std::string::npos) << what << ": " << rr.out;
+    EXPECT_NE(rr.out.find("checkpoint"), std::string::npos) << what << ": " << rr.out;
+  };
+  for (int k = 0; k < 40; ++k) {
+    std::string d = bytes;
+    const std::size_t at = k * (bytes.size() - 1) / 39;
+    d[at] = static_cast<char>(d[at] ^ (1 << (k % 8)));
+    refused(d, "bit " + std::to_string(k % 8) + " of byte " + std::to_string(at));
+  }
+  refused(bytes + "x", "a byte appended");
+  refused(bytes.substr(0, bytes.size() - 7), "the end cut off");
+}

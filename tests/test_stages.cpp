@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "emdem/io/output.hpp"
 #include "emdem/scenario/runner.hpp"
 #include "helpers.hpp"
 
@@ -321,4 +322,37 @@ TEST(Stages, SnapshotsAtValuesOfAColumn) {
   EXPECT_NE(e.find("ascending"), std::string::npos) << e;
   e = error_of("stage = \"turn\"", "stage = \"twist\"");
   EXPECT_NE(e.find("no stage is named"), std::string::npos) << e;
+}
+
+// A checkpoint whose checksum is right but whose state does not fit together (a file made by
+// hand, or by another build) is refused before the stepper uses it: a listed pair that names a
+// particle slot beyond the particles, a wall contact naming a wall the case does not have.
+TEST(Stages, InconsistentCheckpointStateIsRefused) {
+  const std::string base = (fs::temp_directory_path() / "emdem_tests").string();
+  const StagedRun full = run_fresh(base + "/stages_inconsistent");
+  std::vector<fs::path> cks;
+  for (const auto& e : fs::directory_iterator(base + "/stages_inconsistent"))
+    if (e.path().extension() == ".bin") cks.push_back(e.path());
+  std::sort(cks.begin(), cks.end());
+  ASSERT_FALSE(cks.empty());
+  auto refused = [&](auto spoil, const std::string& needle) {
+    Case c = read_checkpoint_case(cks.front().string());
+    Stepper s(c.world);
+    read_checkpoint_state(cks.front().string(), c, s);
+    spoil(s);
+    const std::string bad = base + "/stages_inconsistent.bin";
+    write_checkpoint(bad, c, s);
+    try {
+      Case c2 = read_checkpoint_case(bad);
+      Stepper s2(c2.world);
+      read_checkpoint_state(bad, c2, s2);
+      ADD_FAILURE() << "read without an error (" << needle << ")";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  refused([](Stepper& s) { s.pairs.j.push_back(1000000), s.pairs.spring.push_back({}), ++s.pairs.row.back(); },
+          "names particle slot 1000000");
+  refused([](Stepper& s) { s.wc.wall.push_back(7), s.wc.tri.push_back(-1), s.wc.spring.push_back({}), ++s.wc.row.back(); },
+          "names wall 7");
 }

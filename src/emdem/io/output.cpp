@@ -10,6 +10,8 @@
 #include <sstream>
 #include <unordered_map>
 
+#include <zlib.h>
+
 #include <fmt/format.h>
 
 #include "emdem/core/error.hpp"
@@ -364,15 +366,29 @@ namespace {
 
 // Bump the last character whenever the checkpoint layout changes: an older file is then refused.
 // Version 5 added the deforming cell (its strain rate, the stepper's stretch since the rebuild);
-// version 4 files, without them, are read as a cell at rest.
-constexpr char kMagic[8] = {'E', 'M', 'D', 'E', 'M', 'C', 'K', '5'};
-constexpr int kVersion = 5, kOldestVersion = 4;
+// version 4 files, without them, are read as a cell at rest. Version 6 added the trailer: the
+// file's length and the CRC-32 of every byte before the trailer, checked before anything is read.
+constexpr char kMagic[8] = {'E', 'M', 'D', 'E', 'M', 'C', 'K', '6'};
+constexpr char kTrailer[8] = {'E', 'M', 'D', 'E', 'M', 'E', 'N', 'D'};
+constexpr std::size_t kTrailerSize = 8 + 8 + 4;  // mark, length before the trailer, CRC-32
+constexpr int kVersion = 6, kOldestVersion = 4;
 
 // Writes straight to the file: a copy of the whole checkpoint in memory first would cost
-// several times the write itself and double the peak memory of a large run.
+// several times the write itself and double the peak memory of a large run. Keeps the CRC-32
+// and the length of what it wrote, for the trailer.
 struct Out {
   std::ostream& f;
-  void bytes(const void* p, std::size_t n) { f.write(static_cast<const char*>(p), static_cast<std::streamsize>(n)); }
+  uLong crc = crc32(0L, Z_NULL, 0);
+  std::uint64_t length = 0;
+  void bytes(const void* p, std::size_t n) {
+    f.write(static_cast<const char*>(p), static_cast<std::streamsize>(n));
+    for (std::size_t at = 0; at < n;) {  // crc32 takes at most a uInt of bytes at once
+      const uInt k = static_cast<uInt>(std::min<std::size_t>(n - at, 1u << 30));
+      crc = crc32(crc, static_cast<const Bytef*>(p) + at, k);
+      at += k;
+    }
+    length += n;
+  }
   template <class T>
   void put(const T& v) {
     bytes(&v, sizeof(T));
@@ -413,9 +429,9 @@ struct In {
   void get(std::vector<T>& v) {
     std::uint64_t n;
     get(n);
-    need(n * sizeof(T));
+    if (n > (buf.size() - pos) / sizeof(T)) need(buf.size() + 1);  // a length beyond the file (no overflow)
     v.resize(n);
-    std::memcpy(v.data(), buf.data() + pos, n * sizeof(T));
+    if (n) std::memcpy(v.data(), buf.data() + pos, n * sizeof(T));
     pos += n * sizeof(T);
   }
 };
@@ -429,7 +445,66 @@ In load(const std::string& path) {
     throw Error(path, "not an emdem checkpoint of this version", "give a checkpoint_*.bin written by this build of emdem run");
   in.version = version;
   in.pos = 8;
+  if (version >= 6) {  // the trailer: the length and CRC-32 of everything before it
+    const std::size_t n = in.buf.size();
+    std::uint64_t length = 0;
+    std::uint32_t crc = 0;
+    if (n >= 8 + kTrailerSize) {
+      std::memcpy(&length, in.buf.data() + n - 12, 8);
+      std::memcpy(&crc, in.buf.data() + n - 4, 4);
+    }
+    if (n < 8 + kTrailerSize || std::memcmp(in.buf.data() + n - kTrailerSize, kTrailer, 8) != 0 || length != n - kTrailerSize)
+      throw Error(path, "checkpoint is truncated or has bytes after its end", "restart from an earlier checkpoint");
+    uLong c = crc32(0L, Z_NULL, 0);
+    for (std::size_t at = 0; at < length;) {
+      const uInt k = static_cast<uInt>(std::min<std::size_t>(length - at, 1u << 30));
+      c = crc32(c, reinterpret_cast<const Bytef*>(in.buf.data()) + at, k);
+      at += k;
+    }
+    if (static_cast<std::uint32_t>(c) != crc)
+      throw Error(path, "checkpoint is corrupt (its checksum does not match its contents)", "restart from an earlier checkpoint");
+    in.buf.resize(length);  // the state ends where the trailer begins
+  }
   return in;
+}
+
+// The stored state must fit together before the stepper touches it: every per-particle array
+// one entry per particle, every index inside what it points to.
+void check_state(const Case& c, const Stepper& s, const std::string& path) {
+  const World& w = c.world;
+  const Particles& p = w.p;
+  const std::size_t n = p.x.size();
+  auto bad = [&](const std::string& what) {
+    return Error(path, "checkpoint is inconsistent: " + what, "restart from an earlier checkpoint, with the case that wrote it");
+  };
+  for (std::size_t k : {p.v.size(), p.w.size(), p.f.size(), p.t.size(), p.r.size(), p.m.size(), p.inv_m.size(),
+                        p.inv_i.size(), p.mat.size(), p.id.size(), p.cluster.size(), s.x_ref.size()})
+    if (k != n) throw bad("particle arrays of different lengths");
+  for (std::size_t i = 0; i < n; ++i)
+    if (p.mat[i] < 0 || p.mat[i] >= w.materials.size() || !(p.r[i] > 0) || !(p.m[i] > 0))
+      throw bad(fmt::format("particle {} has material {} or radius {} or mass {}", p.id[i], p.mat[i], p.r[i], p.m[i]));
+  auto rows = [&](const std::vector<std::uint32_t>& row, std::size_t entries, const char* what) {
+    if (row.size() != n + 1 || row.front() != 0 || row.back() != entries || !std::is_sorted(row.begin(), row.end()))
+      throw bad(std::string("the ") + what + " rows do not match the particles");
+  };
+  rows(s.pairs.row, s.pairs.j.size(), "pair list");
+  if (s.pairs.spring.size() != s.pairs.j.size()) throw bad("pair springs of another length");
+  for (std::uint32_t j : s.pairs.j)
+    if (j >= n) throw bad(fmt::format("a listed pair names particle slot {} of {}", j, n));
+  rows(s.wc.row, s.wc.wall.size(), "wall contact");
+  if (s.wc.tri.size() != s.wc.wall.size() || s.wc.spring.size() != s.wc.wall.size()) throw bad("wall contact arrays of different lengths");
+  for (std::size_t q = 0; q < s.wc.wall.size(); ++q) {
+    if (s.wc.wall[q] >= w.walls.size()) throw bad(fmt::format("a wall contact names wall {} of {}", s.wc.wall[q], w.walls.size()));
+    const Wall& wl = w.walls[s.wc.wall[q]];
+    const std::int32_t t = s.wc.tri[q];
+    if (wl.type == WallType::Mesh ? (t < 0 || static_cast<std::size_t>(t) >= wl.mesh.tris.size()) : t != -1)
+      throw bad(fmt::format("a wall contact names triangle {} of wall '{}'", t, wl.name));
+  }
+  const Bonds& b = w.bonds;
+  for (std::size_t k : {b.b.size(), b.param.size(), b.rb.size(), b.fn.size(), b.mn.size(), b.ft.size(), b.mt.size(), b.broken.size()})
+    if (k != b.a.size()) throw bad("bond arrays of different lengths");
+  for (std::uint16_t q : b.param)
+    if (q >= b.params.size()) throw bad(fmt::format("a bond names parameter set {} of {}", q, b.params.size()));
 }
 
 // The two directions of state(): every field goes through io(field).
@@ -508,6 +583,11 @@ void write_checkpoint(const std::string& path, const Case& c, const Stepper& s) 
     o.put(c.text);
     Writer put{o};
     state(put, const_cast<Case&>(c), const_cast<Stepper&>(s));
+    const std::uint64_t length = o.length;
+    const std::uint32_t crc = static_cast<std::uint32_t>(o.crc);
+    f.write(kTrailer, 8);
+    f.write(reinterpret_cast<const char*>(&length), 8);
+    f.write(reinterpret_cast<const char*>(&crc), 4);
   });
 }
 
@@ -541,6 +621,9 @@ void read_checkpoint_state(const std::string& path, Case& c, Stepper& s) {
   in.get(text);
   Reader get{in};
   state(get, c, s);
+  if (in.pos != in.buf.size())
+    throw Error(path, fmt::format("checkpoint has {} bytes after its state", in.buf.size() - in.pos), "restart from an earlier checkpoint");
+  check_state(c, s, path);
   s.restore_derived();
 }
 

@@ -17,15 +17,30 @@ namespace emdem {
 
 void atomic_write(const std::string& path, const std::function<void(std::ostream&)>& fill) {
   const std::string tmp = path + ".tmp";
+  bool written = false;
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f) throw Error(path, "cannot write output file", "check that the output directory is writable");
-    fill(f);
+    try {
+      fill(f);
+    } catch (...) {
+      f.close();
+      std::remove(tmp.c_str());
+      throw;
+    }
     f.flush();
-    if (!f) throw Error(path, "write failed", "check free disk space");
+    f.close();
+    written = !f.fail();
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw Error(path, std::string("cannot rename temporary file: ") + std::strerror(errno), "check permissions");
+  if (!written) {  // a full disk (or a file size limit): the old file stays, the partial one goes
+    std::remove(tmp.c_str());
+    throw Error(path, "write failed; the previous version of the file is kept", "check free disk space");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw Error(path, "cannot rename temporary file: " + why, "check permissions");
+  }
 }
 
 void atomic_write(const std::string& path, const std::string& content) {
@@ -54,9 +69,24 @@ bool read_file(const std::string& path, std::string& out) {
 void append_row(const std::string& path, const std::string& row) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND);
   if (fd < 0) throw Error(path, "cannot append to the file", "check the output directory");
-  const ssize_t n = ::write(fd, row.data(), row.size());
+  const off_t before = ::lseek(fd, 0, SEEK_END);
+  std::size_t done = 0;
+  int err = 0;
+  while (done < row.size()) {
+    const ssize_t n = ::write(fd, row.data() + done, row.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      err = n < 0 ? errno : ENOSPC;
+      break;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  // a row is whole or absent: what a full disk let through is cut off again
+  if (done < row.size() && before >= 0 && ::ftruncate(fd, before) != 0) err = errno;
   ::close(fd);
-  if (n != static_cast<ssize_t>(row.size())) throw Error(path, "short write", "check free disk space");
+  if (done < row.size())
+    throw Error(path, std::string("cannot append a row (") + std::strerror(err) + "); the rows before it are kept",
+                "free disk space, then restart from the last checkpoint");
 }
 
 }  // namespace emdem
