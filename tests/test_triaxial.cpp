@@ -182,3 +182,66 @@ TEST(Cell, RestartInMidShearIsBitIdentical) {
   }
   EXPECT_GE(restarted, 1);
 }
+
+// Probes ([[probes]]): a region probe over 2 x 2 x 2 cells of a 4 x 4 x 4 simple cubic lattice
+// (placed so that 8 centres and 24 contact points lie inside and no point on its faces) gives
+// the lattice's closed forms: sigma = F / a^2 on the diagonal, CN = 6, solid fraction
+// (4/3) pi r^3 / a^3; a particle probe follows one sphere of it at rest.
+TEST(Probes, RegionProbeOfALatticeIsItsClosedForm) {
+  const double r = 1e-3, delta = 1e-6, a = 2 * r - delta;
+  std::string pos;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k) pos += std::string(pos.empty() ? "" : ", ") + test::fmt_vec((i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a);
+  const std::string lo = test::fmt_vec(1.25 * a, 1.25 * a, 1.25 * a), hi = test::fmt_vec(3.25 * a, 3.25 * a, 3.25 * a);
+  const std::string c = "[simulation]\nsteps = 2\ndt = 1e-9\ngravity = [0, 0, 0]\n[domain]\nmin = [0, 0, 0]\nmax = [" +
+                        test::fmt_vec(4 * a, 4 * a, 4 * a).substr(1) + "\nperiodic = [true, true, true]\n" + kSoft +
+                        "[[particles]]\nsource = \"list\"\nmaterial = \"soft\"\nradius = " + test::fmt_num(r) +
+                        "\npositions = [" + pos + "]\n[[probes]]\nname = \"core\"\ntype = \"region\"\n"
+                        "region = { type = \"box\", min = " + lo + ", max = " + hi + " }\n"
+                        "[[probes]]\nname = \"p22\"\ntype = \"particle\"\nid = 22\n[output]\nseries_interval = 1e-9\n";
+  Case cs = test::make_case(c, "probe_lattice.toml");
+  RunOptions opt = test::quiet_run("probe_lattice");
+  run_case(cs, opt);
+  const auto rows = test::read_series(opt.out_dir + "/series.csv");
+  ASSERT_FALSE(rows.empty());
+  const auto& row = rows.front();
+  const double es = 10e6 / (2 * (1 - 0.23 * 0.23));
+  const double F = 4.0 / 3.0 * es * std::sqrt(r / 2) * std::pow(delta, 1.5);
+  EXPECT_EQ(row.at("core_particles"), 8);
+  EXPECT_NEAR(row.at("core_coordination_number"), 6.0, 1e-12);
+  EXPECT_NEAR(row.at("core_solid_fraction"), 4.0 / 3.0 * M_PI * r * r * r / (a * a * a), 1e-12);
+  for (const char* col : {"core_sigma_xx_Pa", "core_sigma_yy_Pa", "core_sigma_zz_Pa", "core_mean_stress_Pa"})
+    EXPECT_NEAR(row.at(col) / (F / (a * a)), 1.0, 1e-9) << col;
+  // particle 22 (ids from 1, in the order listed) is the sphere at lattice (1, 1, 1): at rest,
+  // the six contact forces cancel
+  for (const char* q : {"x_m", "y_m", "z_m"}) EXPECT_NEAR(row.at(std::string("p22_") + q), 1.5 * a, 1e-15) << q;
+  for (const char* q : {"vx_m_per_s", "fx_N", "fz_N"}) EXPECT_NEAR(row.at(std::string("p22_") + q), 0.0, 1e-9 * F) << q;
+}
+
+// A particle probe on a sphere in free fall: z = z0 - g t^2 / 2, v_z = -g t, f_z = -m g.
+TEST(Probes, ParticleProbeFollowsFreeFall) {
+  const std::string c = "[simulation]\nduration = \"2 ms\"\ndt = \"1e-6 s\"\ngravity = [0, 0, \"-9.81 m/s^2\"]\n"
+                        "[domain]\nmin = [\"-5 mm\", \"-5 mm\", \"-50 mm\"]\nmax = [\"5 mm\", \"5 mm\", \"5 mm\"]\n" + kSoft +
+                        "[[particles]]\nsource = \"list\"\nmaterial = \"soft\"\nradius = \"1 mm\"\npositions = [[0, 0, 0]]\n"
+                        "[[probes]]\nname = \"ball\"\ntype = \"particle\"\nid = 1\n[output]\nseries_interval = \"0.1 ms\"\n";
+  Case cs = test::make_case(c, "probe_fall.toml");
+  const double m = cs.world.p.m[0];
+  RunOptions opt = test::quiet_run("probe_fall");
+  run_case(cs, opt);
+  const auto rows = test::read_series(opt.out_dir + "/series.csv");
+  ASSERT_GE(rows.size(), 20u);
+  for (const auto& row : rows) {
+    const double t = row.at("time_s");
+    EXPECT_NEAR(row.at("ball_z_m"), -0.5 * 9.81 * t * t, 1e-12) << t;
+    EXPECT_NEAR(row.at("ball_vz_m_per_s"), -9.81 * t, 1e-9) << t;
+    EXPECT_NEAR(row.at("ball_fz_N"), -m * 9.81, 1e-9 * m * 9.81) << t;
+  }
+  // a probe on a particle the case does not make is refused when the case is read
+  try {
+    test::make_case(c.substr(0, c.find("id = 1")) + "id = 5\n", "probe_bad.toml");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("probes[0].id"), std::string::npos) << e.what();
+  }
+}

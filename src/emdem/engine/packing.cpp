@@ -30,6 +30,36 @@ Tensor contact_stress(const World& w, const ContactView& c) {
   return s;
 }
 
+RegionState region_state(const World& w, const ContactView& c, const Region& region) {
+  RegionState s;
+  const Particles& p = w.p;
+  double solids = 0;
+  std::size_t ends = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (region.contains(p.x[i])) {
+      ++s.particles;
+      solids += 4.0 / 3.0 * std::numbers::pi * p.r[i] * p.r[i] * p.r[i];
+    }
+  for (std::size_t k = 0; k < c.pairs.size(); ++k) {
+    if (c.pair_fn[k] <= 0) continue;
+    const std::uint32_t i = c.pairs.i[k], j = c.pairs.j[k];
+    ends += region.contains(p.x[i]) + region.contains(p.x[j]);
+    const Vec3 l = w.domain.min_image(p.x[i] - p.x[j]);  // branch from j to i
+    const double d = norm(l), delta = p.r[i] + p.r[j] - d;
+    const Vec3 point = p.x[j] + l * ((p.r[j] - 0.5 * delta) / d);  // on the branch, as the contact law places it
+    if (!region.contains(point)) continue;
+    const Vec3& f = c.pair_force[k];
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) s.stress[a][b] += f[a] * l[b];
+  }
+  const double v = region.volume();
+  for (auto& row : s.stress)
+    for (double& x : row) x /= v;
+  s.solid_fraction = solids / v;
+  s.coordination_number = s.particles ? static_cast<double>(ends) / static_cast<double>(s.particles) : 0;
+  return s;
+}
+
 PackingState packing_state(const World& w, const ContactView& c) {
   PackingState s;
   const Particles& p = w.p;

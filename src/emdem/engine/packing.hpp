@@ -7,6 +7,7 @@
 
 #include "emdem/engine/contacts.hpp"
 #include "emdem/engine/world.hpp"
+#include "emdem/geometry/insertion.hpp"
 
 namespace emdem {
 
@@ -26,5 +27,17 @@ struct PackingState {
 PackingState packing_state(const World& w, const ContactView& c);
 // Its Love-Weber stress alone (what a stress-held cell reads at every stage check).
 Tensor contact_stress(const World& w, const ContactView& c);
+
+// Averages over a region (a probe): the particles whose centres lie in it, their volume over
+// the region's (solid fraction), their mean number of touching particle contacts (each contact
+// counted at each end inside), and the Love-Weber stress of the pair contacts whose contact
+// point lies in it over the region's volume.
+struct RegionState {
+  std::size_t particles = 0;
+  double solid_fraction = 0;
+  double coordination_number = 0;
+  Tensor stress{};  // Pa, compression positive
+};
+RegionState region_state(const World& w, const ContactView& c, const Region& region);
 
 }  // namespace emdem

@@ -32,6 +32,11 @@ void Region::bounds(Vec3& l, Vec3& h) const {
   h = {base.x + radius, base.y + radius, base.z + height};
 }
 
+double Region::volume() const {
+  if (kind == Kind::Box) return (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
+  return std::numbers::pi * (radius * radius - inner_radius * inner_radius) * height;
+}
+
 double SizeDistribution::sample(Rng& rng) const {
   switch (kind) {
     case Kind::Fixed: return d0;

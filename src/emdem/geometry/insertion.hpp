@@ -18,6 +18,7 @@ struct Region {
   bool contains(const Vec3& c) const { return contains_sphere(c, 0.0); }
   Vec3 sample(Rng& rng) const;  // uniform point inside
   void bounds(Vec3& lo_out, Vec3& hi_out) const;
+  double volume() const;
 };
 
 struct SizeDistribution {

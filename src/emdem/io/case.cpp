@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -44,6 +45,7 @@ const KeyTable kCase{"case", nullptr, {
     {"stages", K::Tables, d::none, "", "", "a test procedure in steps"},
     {"electric", K::Table, d::none, "", "", "the contact resistor network (absent: none)"},
     {"rig", K::Table, d::none, "", "", "a rig's own measurements (absent: none)"},
+    {"probes", K::Tables, d::none, "", "", "series columns that follow a particle or average over a region"},
     {"output", K::Table, d::none, "{}", "", "output intervals and folder"},
 }};
 const KeyTable kSimulation{"simulation", nullptr, {
@@ -210,6 +212,12 @@ const KeyTable kOutput{"output", nullptr, {
     {"final_csv", K::Bool, d::none, "false", "", "also write particles_final.csv (x,y,z,radius,material), a packing to start another case from"},
     {"snapshots_at", K::Table, d::none, "{}", "", "snapshots also where a series column reaches given values (e.g. an axial strain)"},
 }};
+const KeyTable kProbes{"probes", nullptr, {
+    {"name", K::String, d::none, "", "", "the prefix of the probe's columns"},
+    {"type", K::Choice, d::none, "", "particle | region", "one particle, or the averages over a region"},
+    {"id", K::Integer, d::none, "", ">= 0", "particle: its id (the order the case creates particles in, from 1; the id column of the snapshots)"},
+    {"region", K::Table, d::none, "", "", "region: a region table (box or cylinder)"},
+}};
 const KeyTable kSnapshotsAt{"output.snapshots_at", nullptr, {
     {"column", K::String, d::none, "", "", "a column of series.csv"},
     {"values", K::Quantities, d::none, "", "", "ascending: a snapshot at the first row whose column reaches each value"},
@@ -221,7 +229,7 @@ const KeyTableRegistrar kRegistered[] = {
     KeyTableRegistrar{kParticles}, KeyTableRegistrar{kRegion},     KeyTableRegistrar{kDiameter},
     KeyTableRegistrar{kClusters},  KeyTableRegistrar{kTemplate},   KeyTableRegistrar{kBond},
     KeyTableRegistrar{kWalls},     KeyTableRegistrar{kElectric},   KeyTableRegistrar{kParticleSets},
-    KeyTableRegistrar{kSnapshotsAt},
+    KeyTableRegistrar{kSnapshotsAt}, KeyTableRegistrar{kProbes},
     KeyTableRegistrar{kOutput}};
 
 // v rounded down to `digits` significant digits: a suggested limit that, printed, still holds.
@@ -755,8 +763,31 @@ Case parse_case(const std::string& text, const std::string& path) {
   read_electric(top, c);
   c.stages.read(top.tables("stages"), w, check);
   if (top.has("rig")) c.rig = make_rig(top.sub("rig"), w, c.electric.enabled);
+  std::set<std::string> probe_names;
+  for (const Section& ps : top.tables("probes")) {
+    const Section s = ps.as(kProbes.name);
+    SeriesProbe pr;
+    pr.name = s.str("name");
+    if (pr.name.empty() || pr.name.find_first_of(", \"\n") != std::string::npos || !probe_names.insert(pr.name).second)
+      throw s.error("name", "'" + pr.name + "' cannot name a probe (empty, repeated, or with a comma, a space or a quote)",
+                    "give each probe a name of its own, e.g. \"top_grain\"");
+    if (s.choice("type") == "particle") {
+      pr.id = s.integer("id");
+      if (std::find(w.p.id.begin(), w.p.id.end(), pr.id) == w.p.id.end())
+        throw s.error("id", fmt::format("no particle has id {} (the case makes ids {} to {})", pr.id,
+                                        w.p.size() ? *std::min_element(w.p.id.begin(), w.p.id.end()) : 0,
+                                        w.p.size() ? *std::max_element(w.p.id.begin(), w.p.id.end()) : 0),
+                      "give the id of a particle the case creates");
+    } else {
+      pr.kind = SeriesProbe::Kind::Region;
+      if (!s.has("region")) throw s.error("region", "a region probe needs a region", "add region = { type = \"box\", min = [...], max = [...] }");
+      pr.region = read_region(s.sub("region"));
+    }
+    s.finish();
+    c.probes.push_back(pr);
+  }
   c.stages.check_columns(series_columns(w, c.electric.enabled, !c.stages.empty(),
-                                        c.rig ? c.rig->columns() : std::vector<std::string>{}));
+                                        c.rig ? c.rig->columns() : std::vector<std::string>{}, c.probes));
   Section out = top.sub("output");
   c.output.directory = out.str("directory", "out/" + c.name);
   const double dtt = w.dt > 0 ? w.dt : 1;
@@ -774,7 +805,7 @@ Case parse_case(const std::string& text, const std::string& path) {
     at.values = sa.quantities("values");
     at.stage = sa.str("stage");
     sa.finish();
-    const auto cols = series_columns(w, c.electric.enabled, !c.stages.empty(), c.rig ? c.rig->columns() : std::vector<std::string>{});
+    const auto cols = series_columns(w, c.electric.enabled, !c.stages.empty(), c.rig ? c.rig->columns() : std::vector<std::string>{}, c.probes);
     if (std::find(cols.begin(), cols.end(), at.column) == cols.end())
       throw sa.error("column", "'" + at.column + "' is not a column of this case's series.csv",
                      "name one of " + fmt::format("{}", fmt::join(cols, ", ")));

@@ -28,6 +28,16 @@ struct OutputSettings {
   } snapshots_at;
 };
 
+// A probe: columns of series.csv that follow one particle (position, velocity, resultant
+// force) or the averages over a region (particles, solid fraction, coordination number,
+// Love-Weber stress; engine/packing.hpp).
+struct SeriesProbe {
+  std::string name;
+  enum class Kind { Particle, Region } kind = Kind::Particle;
+  std::int64_t id = -1;  // Particle
+  Region region;         // Region
+};
+
 struct Case {
   std::string path;   // file the case came from
   std::string text;   // its full text (stored in checkpoints)
@@ -39,6 +49,7 @@ struct Case {
   ElectricSettings electric;
   Stages stages;              // [[stages]], empty when the walls keep their motions
   std::shared_ptr<Rig> rig;   // [rig], null when none
+  std::vector<SeriesProbe> probes;  // [[probes]]
 };
 
 // Reads and validates a case file and builds its world (a restart rebuilds it from the text

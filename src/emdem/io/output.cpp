@@ -17,6 +17,7 @@
 #include "emdem/core/error.hpp"
 #include "emdem/util/csv.hpp"
 #include "emdem/util/files.hpp"
+#include "emdem/engine/packing.hpp"
 #include "emdem/util/vtk_xml.hpp"
 
 namespace emdem {
@@ -27,7 +28,8 @@ using namespace vtk;
 // ---------------------------------------------------------------------------------- series
 
 std::vector<std::string> series_columns(const World& w, bool electric, bool stages,
-                                        const std::vector<std::string>& rig_columns) {
+                                        const std::vector<std::string>& rig_columns,
+                                        const std::vector<SeriesProbe>& probes) {
   std::vector<std::string> c = {"time_s", "step", "kinetic_energy_J", "translational_energy_J", "contacts",
                                 "pair_contacts", "wall_contacts", "particles"};
   for (const Wall& wl : w.walls)
@@ -37,13 +39,21 @@ std::vector<std::string> series_columns(const World& w, bool electric, bool stag
     c.insert(c.end(), {"resistance_ohm", "current_A", "voltage_V", "conducting_particles", "branches", "kirchhoff_error", "open_circuit"});
   if (stages) c.push_back("stage");
   c.insert(c.end(), rig_columns.begin(), rig_columns.end());
+  for (const SeriesProbe& pr : probes) {
+    const std::vector<std::string> q =
+        pr.kind == SeriesProbe::Kind::Particle
+            ? std::vector<std::string>{"x_m", "y_m", "z_m", "vx_m_per_s", "vy_m_per_s", "vz_m_per_s", "fx_N", "fy_N", "fz_N"}
+            : std::vector<std::string>{"particles", "solid_fraction", "coordination_number", "mean_stress_Pa",
+                                       "sigma_xx_Pa", "sigma_yy_Pa", "sigma_zz_Pa"};
+    for (const std::string& s : q) c.push_back(pr.name + "_" + s);
+  }
   return c;
 }
 
 SeriesWriter::SeriesWriter(std::string path, const World& w, bool electric, bool stages,
-                           const std::vector<std::string>& rig_columns)
+                           const std::vector<std::string>& rig_columns, std::vector<SeriesProbe> probes)
     : path_(std::move(path)), electric_(electric), stages_(stages), bonded_(w.bonds.size() > 0),
-      names_(series_columns(w, electric, stages, rig_columns)) {
+      probes_(std::move(probes)), names_(series_columns(w, electric, stages, rig_columns, probes_)) {
   for (const std::string& n : names_) header_ += (header_.empty() ? "" : ",") + n;
   header_ += "\n";
 }
@@ -89,6 +99,22 @@ void SeriesWriter::write(const World& w, const Stepper& s, const NetworkResult* 
   }
   if (stages_) row += fmt::format(",{}", stage);
   for (double v : rig_values) row += fmt::format(",{:.12e}", v);
+  for (const SeriesProbe& pr : probes_) {
+    if (pr.kind == SeriesProbe::Kind::Particle) {
+      const auto it = std::find(w.p.id.begin(), w.p.id.end(), pr.id);
+      if (it == w.p.id.end()) {  // it left the domain
+        row += ",nan,nan,nan,nan,nan,nan,nan,nan,nan";
+        continue;
+      }
+      const std::size_t i = static_cast<std::size_t>(it - w.p.id.begin());
+      for (const Vec3& v : {w.p.x[i], w.p.v[i], w.p.f[i]}) row += fmt::format(",{:.12e},{:.12e},{:.12e}", v.x, v.y, v.z);
+    } else {
+      const RegionState r = region_state(w, s.contacts(), pr.region);
+      const double p = (r.stress[0][0] + r.stress[1][1] + r.stress[2][2]) / 3;
+      row += fmt::format(",{},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e}", r.particles, r.solid_fraction, r.coordination_number,
+                         p, r.stress[0][0], r.stress[1][1], r.stress[2][2]);
+    }
+  }
   if (named) {
     const std::vector<std::string> fields = split_fields(row);
     named->clear();

@@ -23,7 +23,8 @@ void write_particles_lammps(const std::string& path, const World& w, const std::
 
 // The columns of series.csv, in order, with their units.
 std::vector<std::string> series_columns(const World& w, bool electric, bool stages,
-                                        const std::vector<std::string>& rig_columns);
+                                        const std::vector<std::string>& rig_columns,
+                                        const std::vector<SeriesProbe>& probes = {});
 
 // series.csv: one row per output, appended with a single write per row so a killed run keeps
 // every complete row. Columns are named with their units.
@@ -32,7 +33,7 @@ class SeriesWriter {
   // With electric = true the rows carry the network columns (resistance_ohm, current_A, ...);
   // with stages a `stage` column (the stage running, from 0); then the rig's own columns.
   SeriesWriter(std::string path, const World& w, bool electric = false, bool stages = false,
-               const std::vector<std::string>& rig_columns = {});
+               const std::vector<std::string>& rig_columns = {}, std::vector<SeriesProbe> probes = {});
   // Starts a new file, or (restart) keeps the rows up to and including `up_to_step`.
   void open(bool resume, std::int64_t up_to_step);
   // Appends a row; with `named`, also gives its values by column name (what stage conditions
@@ -44,6 +45,7 @@ class SeriesWriter {
  private:
   std::string path_;
   bool electric_, stages_, bonded_;
+  std::vector<SeriesProbe> probes_;
   std::vector<std::string> names_;
   std::string header_;
 };

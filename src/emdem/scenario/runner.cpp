@@ -58,7 +58,7 @@ class Progress {
 RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const RunOptions& opt) {
   World& w = c.world;
   SeriesWriter series((fs::path(dir) / "series.csv").string(), w, c.electric.enabled, !c.stages.empty(),
-                      c.rig ? c.rig->columns() : std::vector<std::string>{});
+                      c.rig ? c.rig->columns() : std::vector<std::string>{}, c.probes);
   Network network(c.electric);
   NetworkResult net;
   // the network is solved every `every` steps, or at output times when that is 0
