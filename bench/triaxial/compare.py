@@ -15,6 +15,8 @@ import tomllib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "python"))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "tools"))
+import docs_blocks  # noqa: E402
 import emdem  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -26,6 +28,8 @@ ap.add_argument("--strain", type=float, default=0.2)
 ap.add_argument("--seconds", type=float, default=float("nan"))
 ap.add_argument("--ranks", type=int, default=1)
 ap.add_argument("--shear-stage", default="shear")
+ap.add_argument("--same-footing", help="emdem's run of the exported sample set up as LAMMPS' (peer.sh)")
+ap.add_argument("--emdem-seconds", type=float, default=float("nan"))
 args = ap.parse_args()
 
 
@@ -37,9 +41,9 @@ def shear_index(run):
     return names.index(args.shear_stage)
 
 
-def shear_rows(run):
+def shear_rows(run, index=None):
     s = emdem.read_series(os.path.join(run, "series.csv"))
-    return s.where(s["stage"] >= shear_index(run))
+    return s.where(s["stage"] >= (shear_index(run) if index is None else index))
 
 
 if args.shear_checkpoint:
@@ -78,49 +82,83 @@ lmp_p = (pxx + pyy + pzz) / 3
 lmp_qp = (pzz - 0.5 * (pxx + pyy)) / lmp_p
 lmp_cn = sh[:, col["c_ncs"]] / 3000.0
 
-e = shear_rows(args.run)
-keep = e["axial_strain"] <= args.strain + 1e-9
-em_ea, em_qp, em_ev, em_cn = (e[c][keep] for c in ("axial_strain", "q_over_p", "volumetric_strain", "coordination_number"))
+COLS = ("axial_strain", "q_over_p", "volumetric_strain", "coordination_number")
+
+
+def curves(rows):
+    keep = rows["axial_strain"] <= args.strain + 1e-9
+    return tuple(rows[c][keep] for c in COLS)
+
+
+em_ea, em_qp, em_ev, em_cn = curves(shear_rows(args.run))
+runs = [("emdem, the case (local damping 0.2)", (em_ea, em_qp, em_ev, em_cn))]
+if args.same_footing:
+    runs.insert(0, ("emdem, as LAMMPS (exported sample, no local damping)", curves(shear_rows(args.same_footing, 1))))
 
 # the differences on LAMMPS' rows from 1 % strain on (below it both rise steeply from 0)
 grid = (lmp_ea >= 0.01) & (lmp_ea <= args.strain)
-qi = np.interp(lmp_ea[grid], em_ea, em_qp)
-vi = np.interp(lmp_ea[grid], em_ea, em_ev)
-dq = lmp_qp[grid] - qi
-rel_q = np.abs(dq) / np.abs(qi)
-scale_v = max(np.abs(em_ev).max(), np.abs(lmp_ev[grid]).max())
-dv = lmp_ev[grid] - vi
+
+
+def differences(c):
+    ea, qp, ev, _ = c
+    qi = np.interp(lmp_ea[grid], ea, qp)
+    vi = np.interp(lmp_ea[grid], ea, ev)
+    dq = lmp_qp[grid] - qi
+    scale_v = max(np.abs(ev).max(), np.abs(lmp_ev[grid]).max())
+    return dq, np.abs(dq) / np.abs(qi), lmp_ev[grid] - vi, scale_v
 
 
 def at(x, y, s):
     return float(np.interp(s, x, y))
 
 
-lines = [f"| axial strain | q/p' emdem | q/p' LAMMPS | volumetric strain emdem | volumetric strain LAMMPS | CN emdem | CN LAMMPS |",
-         "|---|---|---|---|---|---|---|"]
+head = "| axial strain | " + " | ".join(f"q/p' {n}" for n, _ in runs) + " | q/p' LAMMPS | " + \
+       " | ".join(f"vol. strain {n.split(',')[1].split('(')[0].strip()}" for n, _ in runs) + " | vol. strain LAMMPS | CN (emdem's runs) | CN LAMMPS |"
+lines = [head, "|" + "---|" * (2 * len(runs) + 5)]
 for s in (0.005, 0.01, 0.02, 0.05, 0.1, 0.15, 0.2):
     if s <= args.strain + 1e-9:
-        lines.append(f"| {100 * s:g} % | {at(em_ea, em_qp, s):.3f} | {at(lmp_ea, lmp_qp, s):.3f} | {at(em_ea, em_ev, s):+.4f} | "
-                     f"{at(lmp_ea, lmp_ev, s):+.4f} | {at(em_ea, em_cn, s):.2f} | {at(lmp_ea, lmp_cn, s):.2f} |")
+        lines.append(f"| {100 * s:g} % | " + " | ".join(f"{at(c[0], c[1], s):.3f}" for _, c in runs) + f" | {at(lmp_ea, lmp_qp, s):.3f} | "
+                     + " | ".join(f"{at(c[0], c[2], s):+.4f}" for _, c in runs) + f" | {at(lmp_ea, lmp_ev, s):+.4f} | "
+                     + " / ".join(f"{at(c[0], c[3], s):.2f}" for _, c in runs) + f" | {at(lmp_ea, lmp_cn, s):.2f} |")
+report = lines + [""]
+
+
+def say(text):
+    print(text)
+    report.append(text)
+
+
 print("\n".join(lines))
 print()
-print(f"- q/p' from 1 % to {100 * args.strain:g} % axial strain: LAMMPS - emdem {dq.mean():+.3f} on average; "
-      f"|difference| / emdem {100 * rel_q.mean():.1f} % on average, {100 * rel_q.max():.1f} % at most.")
-print(f"- volumetric strain: LAMMPS - emdem {dv.mean():+.4f} on average, {np.abs(dv).max():.4f} at most "
-      f"({100 * np.abs(dv).max() / scale_v:.0f} % of the largest |volumetric strain|).")
-print(f"- mean lateral stress in LAMMPS' shear: {0.5 * (pxx + pyy).mean() / 1e3:.2f} kPa (held at 100 kPa).")
+for n, c in runs:
+    dq, rel_q, dv, scale_v = differences(c)
+    say(f"- LAMMPS against {n}, from 1 % to {100 * args.strain:g} % axial strain: q/p' LAMMPS - emdem {dq.mean():+.3f} on average, "
+        f"|difference| / emdem {100 * rel_q.mean():.1f} % on average and {100 * rel_q.max():.1f} % at most; volumetric strain "
+        f"{dv.mean():+.4f} on average, {np.abs(dv).max():.4f} at most ({100 * np.abs(dv).max() / scale_v:.0f} % of the largest |volumetric strain|).")
+say(f"- mean lateral stress in LAMMPS' shear: {0.5 * (pxx + pyy).mean() / 1e3:.2f} kPa (held at 100 kPa).")
 if not math.isnan(args.seconds):
-    print(f"- LAMMPS run: {args.seconds:.0f} s on {args.ranks} rank(s) for {int(sh[-1, 0])} steps of 3000 spheres "
-          f"({3000 * sh[-1, 0] / args.seconds:.3g} particle-steps/s, including the hold).")
+    say(f"- LAMMPS run: {args.seconds:.0f} s on {args.ranks} rank(s) for {int(sh[-1, 0])} steps of 3000 spheres "
+        f"({3000 * sh[-1, 0] / args.seconds:.3g} particle-steps/s, including the hold).")
+if args.same_footing and not math.isnan(args.emdem_seconds):
+    steps = shear_rows(args.same_footing, 0)["step"][-1]
+    say(f"- emdem's run of the same: {args.emdem_seconds:.0f} s on {args.ranks} thread(s) for {int(steps)} steps "
+        f"({3000 * steps / args.emdem_seconds:.3g} particle-steps/s; both runs shared the machine with other runs, "
+        f"so the times are not a benchmark).")
+
+for md, block in ((os.path.join(HERE, "..", "..", "docs", "triaxial.md"), "peer"),
+                  (os.path.join(HERE, "..", "RESULTS.md"), "peer_triaxial")):
+    if os.path.exists(md) and f"<!-- generated:{block} -->" in open(md).read():
+        docs_blocks.generated(md, block, "\n".join(report))
 
 import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
-for ax, (ey, ly_, lab) in zip(axes, ((em_qp, lmp_qp, "q/p'"), (em_ev, lmp_ev, "volumetric strain (dilation > 0)"),
-                                       (em_cn, lmp_cn, "coordination number"))):
-    ax.plot(100 * em_ea, ey, label="emdem (local damping 0.2)", color="tab:blue")
-    ax.plot(100 * lmp_ea, ly_, label="LAMMPS GRANULAR (no local damping)", color="tab:orange", ls="--")
+for ax, (k, ly_, lab) in zip(axes, ((1, lmp_qp, "q/p'"), (2, lmp_ev, "volumetric strain (dilation > 0)"),
+                                     (3, lmp_cn, "coordination number"))):
+    for (n, c), colour in zip(runs, ("tab:blue", "tab:green")):
+        ax.plot(100 * c[0], c[k], label=n, color=colour, lw=1.0)
+    ax.plot(100 * lmp_ea, ly_, label="LAMMPS GRANULAR (no local damping)", color="tab:orange", ls="--", lw=1.0)
     ax.set_xlabel("axial strain [%]")
     ax.set_ylabel(lab)
     ax.grid(alpha=0.3)

@@ -20,5 +20,14 @@ start=$(date +%s.%N)
   -var data p0.data -var strain "$strain" -var hold 2500 -log log.lammps > lmp.out 2>&1)
 end=$(date +%s.%N)
 cp "$tmp/log.lammps" bench/triaxial/last_log.lammps
+# emdem on the same footing as LAMMPS: the exported sample, no local damping, the same hold
+bench/triaxial/fill_case.sh bench/triaxial/emdem_peer.toml.in "$tmp/p0.data" "$strain" > "$tmp/emdem_peer.toml"
+estart=$(date +%s.%N)
+build/emdem run "$tmp/emdem_peer.toml" --threads "$ranks" --quiet --out "$tmp/emdem_peer" > "$tmp/emdem_peer.log"
+eend=$(date +%s.%N)
+mkdir -p out
+rm -rf out/triaxial_peer_emdem && cp -r "$tmp/emdem_peer" out/triaxial_peer_emdem
 /usr/bin/python3 bench/triaxial/compare.py --run "$run" --lammps "$tmp/log.lammps" --strain "$strain" \
-  --seconds "$(awk -v a="$start" -v b="$end" 'BEGIN{print b - a}')" --ranks "$ranks" | tee bench/triaxial/last_comparison.md
+  --seconds "$(awk -v a="$start" -v b="$end" 'BEGIN{print b - a}')" --ranks "$ranks" \
+  --same-footing out/triaxial_peer_emdem --emdem-seconds "$(awk -v a="$estart" -v b="$eend" 'BEGIN{print b - a}')" \
+  | tee bench/triaxial/last_comparison.md

@@ -126,9 +126,10 @@ void compute_pairs(const PairInputs& in_ref, double* const spring[3], const Pair
   double* __restrict sy = spring[1];
   double* __restrict sz = spring[2];
   using Out = PairOutputs;
+  const CellImage cell(dom);
 #pragma GCC ivdep
   for (std::size_t o = 0; o < n; ++o) {
-    const ContactGeom g = pair_geometry<Periodic>(*in, o, dom);
+    const ContactGeom g = pair_geometry<Periodic>(*in, o, cell);
     Vec3 s{sx[o], sy[o], sz[o]};
     const ContactOut r = hertz_mindlin(table[in->pp[o]], g, dt, s);
     sx[o] = s.x; sy[o] = s.y; sz[o] = s.z;

@@ -502,6 +502,7 @@ template <bool Periodic>
 void Stepper::extended_models(const PairInputs& in, PairOutputs& out, std::size_t b0, std::size_t b1, bool compact) {
   using O = PairOutputs;
   const PairParams* table = &w_.materials.pair(0, 0);
+  const CellImage cell(w_.domain);
   for_each_extended_model([&]<class M>(int row) {
     if (!(models_ & (1u << row))) return;
     for (std::size_t q = b0; q < b1; ++q) {
@@ -509,7 +510,7 @@ void Stepper::extended_models(const PairInputs& in, PairOutputs& out, std::size_
       const PairParams& pp = table[in.pp[o]];
       if (pp.model != row) continue;
       const std::size_t k = compact ? touching_[q] : q;
-      const ContactGeom g = pair_geometry<Periodic>(in, o, w_.domain);
+      const ContactGeom g = pair_geometry<Periodic>(in, o, cell);
       Vec3 f{out.a[O::FX][o], out.a[O::FY][o], out.a[O::FZ][o]};
       Vec3 ti{out.a[O::TIX][o], out.a[O::TIY][o], out.a[O::TIZ][o]};
       Vec3 tj{out.a[O::TJX][o], out.a[O::TJY][o], out.a[O::TJZ][o]};

@@ -53,6 +53,7 @@ std::vector<ParticleRecord> read_lammps_data(const std::string& path) {
   bool in_atoms = false;
   while (std::getline(f, line)) {
     ++ln;
+    if (ln == 1) continue;  // the title line, whatever it says
     const std::string body = line.substr(0, line.find('#'));
     std::istringstream ls(body);
     if (!in_atoms) {
