@@ -53,6 +53,15 @@ void expect_error(const std::string& name, const std::string& text, const std::v
   EXPECT_LE(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
 }
 
+// LAMMPS (/usr/bin/lmp) on an input file, run in `dir`: its exit status and output.
+Result run_lammps(const fs::path& dir, const std::string& input) {
+  FILE* p = popen(("cd " + dir.string() + " && /usr/bin/lmp -in " + input + " -log none 2>&1").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t k = fread(buf, 1, sizeof buf, p)) out.append(buf, k);
+  return {pclose(p), out};
+}
+
 std::string last_line(const std::string& file) {
   std::ifstream f(file);
   std::string line, last;
@@ -329,11 +338,9 @@ TEST(Cli, PackLammpsFilesReadByLammps) {
   const std::string in = temp_file("pack_lmp.in", "units si\natom_style sphere\nboundary f f f\nread_data " + (dir / "g.data").string() +
                                                       "\nmolecule grain " + (dir / "g.mol").string() +
                                                       "\nprint \"ATOMS $(atoms) MASS $(mass(all):%.9e)\"\n");
-  FILE* p = popen(("cd " + dir.string() + " && /usr/bin/lmp -in " + in + " -log none 2>&1").c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t k = fread(buf, 1, sizeof buf, p)) out.append(buf, k);
-  ASSERT_EQ(pclose(p), 0) << out;
+  const Result lmp = run_lammps(dir, in);
+  const std::string& out = lmp.out;
+  ASSERT_EQ(lmp.code, 0) << out;
   const auto at = out.find("ATOMS ");
   ASSERT_NE(at, std::string::npos) << out;
   EXPECT_EQ(std::stoi(out.substr(at + 6)), n);
@@ -491,11 +498,9 @@ TEST(Cli, ExportToLammpsKeepsTheState) {
       "\npair_style granular\npair_coeff * * hertz/material 63e9 0.5 0.23 tangential linear_nohistory 1.0 0.3\n"
       "compute pv all pressure NULL virial\nthermo_style custom step c_pv[1]\nrun 0\n"
       "print \"ATOMS $(atoms) MASS $(mass(all):%.12e) PXX $(c_pv[1]:%.12e)\"\n");
-  FILE* p = popen(("cd " + dir.string() + " && /usr/bin/lmp -in " + in + " -log none 2>&1").c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t k = fread(buf, 1, sizeof buf, p)) out.append(buf, k);
-  ASSERT_EQ(pclose(p), 0) << out;
+  const Result lmp = run_lammps(dir, in);
+  const std::string& out = lmp.out;
+  ASSERT_EQ(lmp.code, 0) << out;
   const auto at = out.find("ATOMS ");
   ASSERT_NE(at, std::string::npos) << out;
   EXPECT_EQ(std::stoi(out.substr(at + 6)), 2);

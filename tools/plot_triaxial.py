@@ -10,6 +10,7 @@ from the snapshots the runs write at the strains of those figures. Where a sampl
 missing, Iso falls back to out/triaxial_iso (the shipped case). Figures of a run that has not
 reached the end of its shear go to OUT/samples/partial/ unless --partial-to-docs."""
 import argparse
+import math
 import os
 import sys
 
@@ -244,3 +245,45 @@ if curves:
         docs_blocks.generated(MD, "roses", "At each strain: the share of contact normals within 45 degrees of the vertical "
                               "(isotropic: 50 %) / the mean branch current in those sectors over that in the others.\n\n"
                               + "\n".join(roses))
+
+# The speed-up check: Iso sheared at 1 /s (cases/triaxial/rate_check.toml) beside 0.5 /s.
+fast_path = os.path.join(args.out, "rate_check", "Iso-1", "series.csv")
+iso = next((c for c in curves if c[0] == "Iso"), None)
+if iso and os.path.exists(fast_path):
+    f = emdem.read_series(fast_path)
+    fast = f.where(f["stage"] >= 2)
+    slow = iso[1]
+    if fast.rows > 1:
+        top = min(fast["axial_strain"][-1], slow["axial_strain"][-1])
+        fig, axes = plt.subplots(1, 3, figsize=(13, 3.7))
+        for ax, col in zip(axes, ("q_over_p", "volumetric_strain", "resistance_ohm")):
+            ax.plot(100 * slow["axial_strain"], slow[col], label="0.5 /s (the cases)", lw=1.0)
+            ax.plot(100 * fast["axial_strain"], fast[col], label="1 /s", lw=1.0, ls="--")
+            ax.set_xlabel(LABELS["axial_strain"])
+            ax.set_ylabel(LABELS[col])
+            if col == "resistance_ohm":
+                ax.set_yscale("log")
+            ax.grid(alpha=0.3, which="both")
+            ax.legend(fontsize=8)
+        title(fig, "5.5 and 5.8, Iso at two axial strain rates")
+        fig.savefig(path_for("rate_check.png") if fast["axial_strain"][-1] >= END_STRAIN * (1 - 1e-9) or args.partial_to_docs
+                    else os.path.join(args.out, "rate_check", "rate_check.png"), dpi=110)
+        plt.close(fig)
+        grid = np.linspace(0.01, top, 200)
+
+        def mean_rel(col, log=False):
+            a = np.interp(grid, slow["axial_strain"], slow[col])
+            b = np.interp(grid, fast["axial_strain"], fast[col])
+            return np.mean(np.abs(np.log(b / a))) if log else np.mean(np.abs(b - a) / np.abs(a))
+
+        lines = [f"From 1 % to {100 * top:.1f} % axial strain, 1 /s against 0.5 /s: q/p' differs by "
+                 f"{100 * mean_rel('q_over_p'):.1f} % on average, the bulk resistance by a factor "
+                 f"{math.exp(mean_rel('resistance_ohm', log=True)):.2f} on average (geometric); the largest inertial number "
+                 f"{fast['inertial_number'].max():.2g} at 1 /s and {slow['inertial_number'].max():.2g} at 0.5 /s."]
+        for s_ in (0.05, 0.1, 0.2, 0.3, 0.45):
+            if s_ <= top + 1e-9:
+                lines.append(f"- at {100 * s_:g} %: q/p' {np.interp(s_, slow['axial_strain'], slow['q_over_p']):.3f} (0.5 /s) and "
+                             f"{np.interp(s_, fast['axial_strain'], fast['q_over_p']):.3f} (1 /s); bulk resistance "
+                             f"{np.interp(s_, slow['axial_strain'], slow['resistance_ohm']):.3g} and "
+                             f"{np.interp(s_, fast['axial_strain'], fast['resistance_ohm']):.3g} ohm")
+        docs_blocks.generated(MD, "rate", "\n".join(lines))
