@@ -530,6 +530,12 @@ TEST(Cli, WatchdogStopsABlowUp) {
                                                "region = { type = \"box\", min = [\"-3 mm\", \"3 mm\", \"-3 mm\"], max = [\"3 mm\", \"8 mm\", \"3 mm\"] }\n"
                                                "diameter = { type = \"fixed\", value = \"2 mm\" }\nvelocity = [\"1e4 m/s\", 0, 0]\n",
               {"moves at 1e+04 m/s", "of the skin in one step", "blew up"});
+  // --max-overlap raises the bound for one run (a checkpoint's case cannot be edited)
+  const std::string c80 = replace(kGood, "positions = [[\"-1.01 mm\", 0, 0], [\"1.01 mm\", 0, 0]]", "positions = [[\"-0.6 mm\", 0, 0], [\"0.6 mm\", 0, 0]]");
+  expect_stop("overlap_80", c80, {"overlap by 0.8 of the smaller radius"});
+  const Result raised = run("run " + temp_file("overlap_80.toml", c80) + " --max-overlap 0.9 --quiet --out " +
+                            (fs::temp_directory_path() / "emdem_tests" / "overlap_80_raised").string());
+  EXPECT_EQ(raised.code, 0) << raised.out;
   // what the contact law is meant to take runs as before
   const Result ok = run("run " + temp_file("overlap_ok.toml", kGood) + " --quiet --out " +
                         (fs::temp_directory_path() / "emdem_tests" / "overlap_ok").string());

@@ -41,6 +41,11 @@ int main(int argc, char** argv) {
   run->add_option("--out", out, "output directory (default: the case's output.directory)");
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "no progress lines");
+  double max_overlap = 0;
+  run->add_option("--max-overlap", max_overlap,
+                  "the watchdog's overlap bound (fraction of the smaller radius) instead of the case's: to continue a "
+                  "checkpoint written before the case set one")
+      ->check(CLI::PositiveNumber);
   auto* check = app.add_subcommand("check", "read and validate a case file without running it");
   std::string check_file;
   check->add_option("case", check_file, "case file (TOML)")->required();
@@ -143,6 +148,7 @@ int main(int argc, char** argv) {
     opt.out_dir = out;
     opt.threads = threads;
     opt.progress = !quiet;
+    opt.max_overlap = max_overlap;
     emdem::RunSummary s;
     if (!restart.empty()) {
       if (!case_file.empty()) throw emdem::Error("command line", "give either a case file or --restart, not both", "drop one");

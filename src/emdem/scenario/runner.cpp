@@ -166,6 +166,7 @@ std::string prepare_dir(const std::string& d) {
 
 RunSummary run_case(Case& c, const RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  if (opt.max_overlap > 0) c.world.max_overlap = opt.max_overlap;
   const std::string dir = prepare_dir(opt.out_dir.empty() ? c.output.directory : opt.out_dir);
   c.stages.begin(c.world);  // the first stage's wall motions, before the stepper reads them
   Stepper s(c.world);
@@ -176,6 +177,7 @@ RunSummary run_case(Case& c, const RunOptions& opt) {
 RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   Case c = read_checkpoint_case(checkpoint);
+  if (opt.max_overlap > 0) c.world.max_overlap = opt.max_overlap;
   Stepper s(c.world);
   read_checkpoint_state(checkpoint, c, s);
   const std::string dir =

@@ -10,6 +10,7 @@ struct RunOptions {
   std::string out_dir;   // overrides the case's output.directory when not empty
   int threads = 0;       // 0 = OpenMP default
   bool progress = true;  // progress lines on stderr
+  double max_overlap = 0;  // > 0: the watchdog's bound instead of the case's (a restart of a run from before the bound)
 };
 
 struct RunSummary {
