@@ -23,7 +23,7 @@ import numpy as np  # noqa: E402
 ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 ap.add_argument("--shear-checkpoint")
 ap.add_argument("--run")
-ap.add_argument("--lammps")
+ap.add_argument("--lammps", action="append", default=[], help="LABEL=LOG of a LAMMPS run (repeatable)")
 ap.add_argument("--strain", type=float, default=0.2)
 ap.add_argument("--seconds", type=float, default=float("nan"))
 ap.add_argument("--ranks", type=int, default=1)
@@ -56,70 +56,76 @@ if args.shear_checkpoint:
     print(os.path.join(run, f"checkpoint_{before[-1]:09d}.bin"))
     sys.exit(0)
 
-# LAMMPS thermo: the last run block (the shear)
-blocks, cur, cols = [], None, None
-for line in open(args.lammps):
-    if line.startswith("Step "):
-        cols = line.split()
-        cur = []
-        blocks.append(cur)
-    elif cur is not None and line.startswith("Loop time"):
-        cur = None
-    elif cur is not None:
-        parts = line.split()
-        if len(parts) == len(cols):
-            try:
-                cur.append([float(v) for v in parts])
-            except ValueError:
-                pass
-sh = np.array(blocks[-1])
-col = {c: k for k, c in enumerate(cols)}
-lx, ly, lz = sh[:, col["Lx"]], sh[:, col["Ly"]], sh[:, col["Lz"]]
-pxx, pyy, pzz = sh[:, col["c_pv[1]"]], sh[:, col["c_pv[2]"]], sh[:, col["c_pv[3]"]]
-lmp_ea = 1 - lz / lz[0]
-lmp_ev = lx * ly * lz / (lx[0] * ly[0] * lz[0]) - 1
-lmp_p = (pxx + pyy + pzz) / 3
-lmp_qp = (pzz - 0.5 * (pxx + pyy)) / lmp_p
-lmp_cn = sh[:, col["c_ncs"]] / 3000.0
-
 COLS = ("axial_strain", "q_over_p", "volumetric_strain", "coordination_number")
 
 
-def curves(rows):
+def lammps_curves(path):
+    """The shear (the log's last run block) as axial strain, q/p', volumetric strain and CN."""
+    blocks, cur, cols = [], None, None
+    for line in open(path):
+        if line.startswith("Step "):
+            cols = line.split()
+            cur = []
+            blocks.append(cur)
+        elif cur is not None and line.startswith("Loop time"):
+            cur = None
+        elif cur is not None:
+            parts = line.split()
+            if len(parts) == len(cols):
+                try:
+                    cur.append([float(v) for v in parts])
+                except ValueError:
+                    pass
+    sh = np.array(blocks[-1])
+    col = {c: k for k, c in enumerate(cols)}
+    lx, ly, lz = sh[:, col["Lx"]], sh[:, col["Ly"]], sh[:, col["Lz"]]
+    pxx, pyy, pzz = sh[:, col["c_pv[1]"]], sh[:, col["c_pv[2]"]], sh[:, col["c_pv[3]"]]
+    p = (pxx + pyy + pzz) / 3
+    curves = (1 - lz / lz[0], (pzz - 0.5 * (pxx + pyy)) / p, lx * ly * lz / (lx[0] * ly[0] * lz[0]) - 1, sh[:, col["c_ncs"]] / 3000.0)
+    return curves, 0.5 * (pxx + pyy).mean(), int(sh[-1, 0])
+
+
+def emdem_curves(rows):
     keep = rows["axial_strain"] <= args.strain + 1e-9
     return tuple(rows[c][keep] for c in COLS)
 
 
-em_ea, em_qp, em_ev, em_cn = curves(shear_rows(args.run))
-runs = [("emdem, the case (local damping 0.2)", (em_ea, em_qp, em_ev, em_cn))]
+runs = []  # (label, curves, is LAMMPS)
 if args.same_footing:
-    runs.insert(0, ("emdem, as LAMMPS (exported sample, no local damping)", curves(shear_rows(args.same_footing, 1))))
-
-# the differences on LAMMPS' rows from 1 % strain on (below it both rise steeply from 0)
-grid = (lmp_ea >= 0.01) & (lmp_ea <= args.strain)
+    runs.append(("emdem as LAMMPS (exported sample, no local damping)", emdem_curves(shear_rows(args.same_footing, 1)), False))
+runs.append(("emdem, the case (local damping 0.2)", emdem_curves(shear_rows(args.run)), False))
+lateral, lmp_steps = {}, 0
+for spec in args.lammps:
+    label, _, path = spec.rpartition("=")
+    label = label or "LAMMPS"
+    c, lateral[label], lmp_steps = lammps_curves(path)
+    runs.append((label, c, True))
+ref_label, ref = runs[0][0], runs[0][1]
 
 
 def differences(c):
+    """c against the reference run on c's rows from 1 % strain on (below it both rise steeply)."""
     ea, qp, ev, _ = c
-    qi = np.interp(lmp_ea[grid], ea, qp)
-    vi = np.interp(lmp_ea[grid], ea, ev)
-    dq = lmp_qp[grid] - qi
-    scale_v = max(np.abs(ev).max(), np.abs(lmp_ev[grid]).max())
-    return dq, np.abs(dq) / np.abs(qi), lmp_ev[grid] - vi, scale_v
+    grid = (ea >= 0.01) & (ea <= args.strain)
+    qi = np.interp(ea[grid], ref[0], ref[1])
+    vi = np.interp(ea[grid], ref[0], ref[2])
+    dq = qp[grid] - qi
+    scale_v = max(np.abs(ref[2]).max(), np.abs(ev[grid]).max())
+    return dq, np.abs(dq) / np.abs(qi), ev[grid] - vi, scale_v
 
 
 def at(x, y, s):
     return float(np.interp(s, x, y))
 
 
-head = "| axial strain | " + " | ".join(f"q/p' {n}" for n, _ in runs) + " | q/p' LAMMPS | " + \
-       " | ".join(f"vol. strain {n.split(',')[1].split('(')[0].strip()}" for n, _ in runs) + " | vol. strain LAMMPS | CN (emdem's runs) | CN LAMMPS |"
-lines = [head, "|" + "---|" * (2 * len(runs) + 5)]
+short = [n.split(" (")[0] for n, _, _ in runs]
+lines = ["| axial strain | " + " | ".join(f"q/p' {n}" for n in short) + " | " + " | ".join(f"vol. strain {n}" for n in short) +
+         " | CN " + " / ".join(short) + " |", "|" + "---|" * (2 * len(runs) + 2)]
 for s in (0.005, 0.01, 0.02, 0.05, 0.1, 0.15, 0.2):
     if s <= args.strain + 1e-9:
-        lines.append(f"| {100 * s:g} % | " + " | ".join(f"{at(c[0], c[1], s):.3f}" for _, c in runs) + f" | {at(lmp_ea, lmp_qp, s):.3f} | "
-                     + " | ".join(f"{at(c[0], c[2], s):+.4f}" for _, c in runs) + f" | {at(lmp_ea, lmp_ev, s):+.4f} | "
-                     + " / ".join(f"{at(c[0], c[3], s):.2f}" for _, c in runs) + f" | {at(lmp_ea, lmp_cn, s):.2f} |")
+        lines.append(f"| {100 * s:g} % | " + " | ".join(f"{at(c[0], c[1], s):.3f}" for _, c, _ in runs) + " | "
+                     + " | ".join(f"{at(c[0], c[2], s):+.4f}" for _, c, _ in runs) + " | "
+                     + " / ".join(f"{at(c[0], c[3], s):.2f}" for _, c, _ in runs) + " |")
 report = lines + [""]
 
 
@@ -130,15 +136,16 @@ def say(text):
 
 print("\n".join(lines))
 print()
-for n, c in runs:
+for n, c, _ in runs[1:]:
     dq, rel_q, dv, scale_v = differences(c)
-    say(f"- LAMMPS against {n}, from 1 % to {100 * args.strain:g} % axial strain: q/p' LAMMPS - emdem {dq.mean():+.3f} on average, "
-        f"|difference| / emdem {100 * rel_q.mean():.1f} % on average and {100 * rel_q.max():.1f} % at most; volumetric strain "
+    say(f"- {n} against {ref_label}, from 1 % to {100 * args.strain:g} % axial strain: q/p' {dq.mean():+.3f} on average, "
+        f"|difference| / reference {100 * rel_q.mean():.1f} % on average and {100 * rel_q.max():.1f} % at most; volumetric strain "
         f"{dv.mean():+.4f} on average, {np.abs(dv).max():.4f} at most ({100 * np.abs(dv).max() / scale_v:.0f} % of the largest |volumetric strain|).")
-say(f"- mean lateral stress in LAMMPS' shear: {0.5 * (pxx + pyy).mean() / 1e3:.2f} kPa (held at 100 kPa).")
+for n, v in lateral.items():
+    say(f"- mean lateral stress in {n}'s shear: {v / 1e3:.2f} kPa (held at 100 kPa).")
 if not math.isnan(args.seconds):
-    say(f"- LAMMPS run: {args.seconds:.0f} s on {args.ranks} rank(s) for {int(sh[-1, 0])} steps of 3000 spheres "
-        f"({3000 * sh[-1, 0] / args.seconds:.3g} particle-steps/s, including the hold).")
+    say(f"- LAMMPS run: {args.seconds:.0f} s on {args.ranks} rank(s) for {lmp_steps} steps of 3000 spheres "
+        f"({3000 * lmp_steps / args.seconds:.3g} particle-steps/s, including the hold).")
 if args.same_footing and not math.isnan(args.emdem_seconds):
     steps = shear_rows(args.same_footing, 0)["step"][-1]
     say(f"- emdem's run of the same: {args.emdem_seconds:.0f} s on {args.ranks} thread(s) for {int(steps)} steps "
@@ -154,15 +161,14 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
-for ax, (k, ly_, lab) in zip(axes, ((1, lmp_qp, "q/p'"), (2, lmp_ev, "volumetric strain (dilation > 0)"),
-                                     (3, lmp_cn, "coordination number"))):
-    for (n, c), colour in zip(runs, ("tab:blue", "tab:green")):
-        ax.plot(100 * c[0], c[k], label=n, color=colour, lw=1.0)
-    ax.plot(100 * lmp_ea, ly_, label="LAMMPS GRANULAR (no local damping)", color="tab:orange", ls="--", lw=1.0)
+styles = [("tab:blue", "-"), ("tab:green", "-"), ("tab:orange", "--"), ("tab:red", ":")]
+for ax, (k, lab) in zip(axes, ((1, "q/p'"), (2, "volumetric strain (dilation > 0)"), (3, "coordination number"))):
+    for (n, c, _), (colour, ls) in zip(runs, styles):
+        ax.plot(100 * c[0], c[k], label=n, color=colour, ls=ls, lw=1.0)
     ax.set_xlabel("axial strain [%]")
     ax.set_ylabel(lab)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7)
 fig.suptitle("The Iso sample (3,000 spheres) sheared from the same p'0 state by emdem and by LAMMPS", fontsize=9)
 fig.tight_layout()
 fig.savefig(os.path.join(HERE, "peer_comparison.png"), dpi=110)

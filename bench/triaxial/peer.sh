@@ -5,7 +5,8 @@
 #   build/emdem sweep cases/triaxial/samples.toml     (or build/emdem run cases/triaxial_iso.toml)
 # Usage: bench/triaxial/peer.sh [RUN_DIR] [STRAIN] [RANKS]   (defaults out/samples/Iso 0.2 1)
 # Writes bench/triaxial/peer_comparison.png and prints the comparison (also in
-# bench/triaxial/last_comparison.md).
+# bench/triaxial/last_comparison.md and the generated blocks of docs/triaxial.md and
+# bench/RESULTS.md). The times of these runs are not a benchmark: bench/triaxial/speed.sh is.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 run=${1:-out/samples/Iso}
@@ -15,19 +16,21 @@ scripts/bootstrap.sh lammps openmpi-bin >/dev/null
 tmp=$(mktemp -d)
 ck=$(/usr/bin/python3 bench/triaxial/compare.py --shear-checkpoint "$run")
 build/emdem export "$ck" --out "$tmp/p0.data"
-start=$(date +%s.%N)
-(cd "$tmp" && mpirun --allow-run-as-root --oversubscribe -np "$ranks" lmp -in "$OLDPWD/bench/triaxial/in.triaxial" \
-  -var data p0.data -var strain "$strain" -var hold 2500 -log log.lammps > lmp.out 2>&1)
-end=$(date +%s.%N)
-cp "$tmp/log.lammps" bench/triaxial/last_log.lammps
+# LAMMPS twice, side by side: the deformation by remapping the positions (remap x) and by the
+# atoms' own affine velocities (remap v; in.triaxial says what differs)
+for remap in x v; do
+  mkdir -p "$tmp/$remap"
+  (cd "$tmp/$remap" && mpirun --allow-run-as-root --oversubscribe -np "$ranks" lmp -in "$OLDPWD/bench/triaxial/in.triaxial" \
+    -var data ../p0.data -var strain "$strain" -var hold 2500 -var remap "$remap" -log log.lammps > lmp.out 2>&1) &
+done
+wait
+cp "$tmp/x/log.lammps" bench/triaxial/last_log.lammps
+cp "$tmp/v/log.lammps" bench/triaxial/last_log_remap_v.lammps
 # emdem on the same footing as LAMMPS: the exported sample, no local damping, the same hold
 bench/triaxial/fill_case.sh bench/triaxial/emdem_peer.toml.in "$tmp/p0.data" "$strain" > "$tmp/emdem_peer.toml"
-estart=$(date +%s.%N)
 build/emdem run "$tmp/emdem_peer.toml" --threads "$ranks" --quiet --out "$tmp/emdem_peer" > "$tmp/emdem_peer.log"
-eend=$(date +%s.%N)
 mkdir -p out
 rm -rf out/triaxial_peer_emdem && cp -r "$tmp/emdem_peer" out/triaxial_peer_emdem
-/usr/bin/python3 bench/triaxial/compare.py --run "$run" --lammps "$tmp/log.lammps" --strain "$strain" \
-  --seconds "$(awk -v a="$start" -v b="$end" 'BEGIN{print b - a}')" --ranks "$ranks" \
-  --same-footing out/triaxial_peer_emdem --emdem-seconds "$(awk -v a="$estart" -v b="$eend" 'BEGIN{print b - a}')" \
-  | tee bench/triaxial/last_comparison.md
+/usr/bin/python3 bench/triaxial/compare.py --run "$run" --strain "$strain" \
+  --lammps "LAMMPS (remap x)=$tmp/x/log.lammps" --lammps "LAMMPS (remap v)=$tmp/v/log.lammps" \
+  --same-footing out/triaxial_peer_emdem | tee bench/triaxial/last_comparison.md
