@@ -147,6 +147,27 @@ TEST(Cell, StressServoHoldsTheSampleAt100kPa) {
   EXPECT_GE(held, 9);
 }
 
+// At a low target (1 kPa, the Ver and Hor preparations) the servo's gain, max_rate over
+// slow_within x target, is large against the packing's stiffness: checked every 0.1 ms it swings
+// from one side of the target to the other and creeps (the stage gives up); checked ten times as
+// often it gets there and holds it.
+TEST(Cell, StressServoReachesALowTarget) {
+  std::string c = servo_case("");
+  for (std::size_t at; (at = c.find("100 kPa")) != std::string::npos;) c.replace(at, 7, "1 kPa");
+  c.replace(c.find("stage_check_interval = \"0.1 ms\""), 31, "stage_check_interval = \"0.01 ms\"");
+  Case cs = test::make_case(c, "cell_servo_low.toml");
+  RunOptions opt = test::quiet_run("cell_servo_low");
+  run_case(cs, opt);  // the compression stage gives up (an error) after 0.5 s if it never gets there
+  const auto rows = test::read_series(opt.out_dir + "/series.csv");
+  int held = 0;
+  for (const auto& r : rows) {
+    if (r.at("stage") != 1) continue;
+    EXPECT_NEAR(r.at("p_Pa") / 1e3, 1.0, 0.02) << "t = " << r.at("time_s");
+    ++held;
+  }
+  EXPECT_GE(held, 9);
+}
+
 // Shearing restarted from each checkpoint taken during the shear ends bit-identically with the
 // run that went straight through (the cell, its strain rates and the servo's state are in the
 // checkpoint; the shear stage's friction is set again from the stages).

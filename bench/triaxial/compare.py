@@ -118,7 +118,7 @@ def at(x, y, s):
     return float(np.interp(s, x, y))
 
 
-short = [n.split(" (")[0] for n, _, _ in runs]
+short = [n if lmp else n.split(" (")[0] for n, _, lmp in runs]
 lines = ["| axial strain | " + " | ".join(f"q/p' {n}" for n in short) + " | " + " | ".join(f"vol. strain {n}" for n in short) +
          " | CN " + " / ".join(short) + " |", "|" + "---|" * (2 * len(runs) + 2)]
 for s in (0.005, 0.01, 0.02, 0.05, 0.1, 0.15, 0.2):
