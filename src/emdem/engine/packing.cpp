@@ -30,23 +30,6 @@ Tensor contact_stress(const World& w, const ContactView& c) {
   return s;
 }
 
-Vec3 affine_stiffness(const World& w, const ContactView& c) {
-  Vec3 k{};
-  const Particles& p = w.p;
-  for (std::size_t q = 0; q < c.pairs.size(); ++q) {
-    const double fn = c.pair_fn[q];
-    if (fn <= 0) continue;
-    const std::uint32_t i = c.pairs.i[q], j = c.pairs.j[q];
-    const Vec3 l = w.domain.min_image(p.x[i] - p.x[j]);
-    const double d2 = norm2(l);
-    const double e_star = w.materials.pair(p.mat[i], p.mat[j]).e_star;
-    const double sn = 2 * e_star * hertz_contact_radius(fn, p.r[i] * p.r[j] / (p.r[i] + p.r[j]), e_star);
-    for (int a = 0; a < 3; ++a) k[a] += sn * l[a] * l[a] * l[a] * l[a] / d2;  // S_n n_a^4 d^2
-  }
-  const double v = box_volume(w);
-  return k / v;
-}
-
 RegionState region_state(const World& w, const ContactView& c, const Region& region) {
   RegionState s;
   const Particles& p = w.p;

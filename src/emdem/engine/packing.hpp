@@ -28,12 +28,6 @@ PackingState packing_state(const World& w, const ContactView& c);
 // Its Love-Weber stress alone (what a stress-held cell reads at every stage check).
 Tensor contact_stress(const World& w, const ContactView& c);
 
-// The cell's affine stiffness along each axis: the rate at which sigma_aa grows per unit of
-// shortening of axis a if every contact followed the affine motion, (1/V) sum S_n n_a^4 d^2
-// over the touching pairs (S_n = 2 E* r_c, eq. 2.11; d the branch length). The true response
-// is softer (the particles rearrange), so it bounds how fast a stress servo may strain an axis.
-Vec3 affine_stiffness(const World& w, const ContactView& c);
-
 // Averages over a region (a probe): the particles whose centres lie in it, their volume over
 // the region's (solid fraction), their mean number of touching particle contacts (each contact
 // counted at each end inside), and the Love-Weber stress of the pair contacts whose contact
