@@ -578,3 +578,12 @@ TEST(Cli, DamagedCheckpointsAreRefused) {
   refused(bytes + "x", "a byte appended");
   refused(bytes.substr(0, bytes.size() - 7), "the end cut off");
 }
+
+// A system error on a path (an output folder that cannot be made) is a one-line error naming the
+// path, exit 2, like any other bad input.
+TEST(Cli, UnwritableOutputFolder) {
+  const Result r = run("run " + temp_file("unwritable.toml", kGood) + " --quiet --out /proc/emdem_no_such_folder");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("/proc/emdem_no_such_folder"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("error"), r.out.rfind("error")) << "one error line: " << r.out;
+}

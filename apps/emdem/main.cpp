@@ -4,6 +4,8 @@
 #include <malloc.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <new>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -170,8 +172,16 @@ int main(int argc, char** argv) {
   } catch (const emdem::Error& e) {
     std::fprintf(stderr, "emdem: error: %s\n", e.what());
     return 2;
+  } catch (const std::filesystem::filesystem_error& e) {  // a system error on a path: the user's to fix
+    const std::string path = e.path1().empty() ? std::string("a file") : e.path1().string();
+    std::fprintf(stderr, "emdem: error: %s: %s (fix: check that the path exists and that its folder is writable)\n",
+                 path.c_str(), e.code().message().c_str());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "emdem: error: out of memory (fix: a smaller case, or a machine with more memory)\n");
+    return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "emdem: error: %s\n", e.what());
+    std::fprintf(stderr, "emdem: internal error: %s (fix: report it with the case file)\n", e.what());
     return 3;
   }
 }
