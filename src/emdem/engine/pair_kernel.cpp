@@ -126,7 +126,7 @@ void compute_pairs(const PairInputs& in_ref, double* const spring[3], const Pair
   double* __restrict sy = spring[1];
   double* __restrict sz = spring[2];
   using Out = PairOutputs;
-  const CellImage cell(dom);
+  const Domain cell = dom;  // a local copy: the loop reads the cell without aliasing the outputs
 #pragma GCC ivdep
   for (std::size_t o = 0; o < n; ++o) {
     const ContactGeom g = pair_geometry<Periodic>(*in, o, cell);

@@ -52,29 +52,9 @@ void gather_pairs(const PairSource& s, std::size_t q0, std::size_t n, PairInputs
 void gather_pairs_portable(const PairSource& s, std::size_t q0, std::size_t n, PairInputs& in);
 bool gather_pairs_vectorised();  // whether gather_pairs uses the transposing form
 
-// The periodic cell as the kernel reads it, copied out of the Domain before a loop: the minimum
-// image and the affine velocity are then arithmetic on loop constants with selects, which the
-// compiler vectorises (through the Domain's members it did not). The same numbers as
-// Domain::min_image and Domain::affine_velocity.
-struct CellImage {
-  double length[3], strain_rate[3];
-  bool periodic[3];
-  explicit CellImage(const Domain& d)
-      : length{d.hi.x - d.lo.x, d.hi.y - d.lo.y, d.hi.z - d.lo.z},
-        strain_rate{d.strain_rate.x, d.strain_rate.y, d.strain_rate.z},
-        periodic{d.periodic[0], d.periodic[1], d.periodic[2]} {}
-  [[gnu::always_inline]] double image(double d, int a) const {
-    return periodic[a] ? d - length[a] * std::nearbyint(d / length[a]) : d;
-  }
-  [[gnu::always_inline]] Vec3 min_image(const Vec3& d) const { return {image(d.x, 0), image(d.y, 1), image(d.z, 2)}; }
-  [[gnu::always_inline]] Vec3 affine_velocity(const Vec3& d) const {
-    return {strain_rate[0] * d.x, strain_rate[1] * d.y, strain_rate[2] * d.z};
-  }
-};
-
 // The contact geometry and kinematics of pair o of a block (delta = 0 when not touching).
 template <bool Periodic>
-[[gnu::always_inline]] inline ContactGeom pair_geometry(const PairInputs& in, std::size_t o, const CellImage& cell) {
+[[gnu::always_inline]] inline ContactGeom pair_geometry(const PairInputs& in, std::size_t o, const Domain& cell) {
   using In = PairInputs;
   Vec3 dx{in.a[In::DX][o], in.a[In::DY][o], in.a[In::DZ][o]};
   if constexpr (Periodic) dx = cell.min_image(dx);

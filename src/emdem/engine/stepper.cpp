@@ -502,7 +502,7 @@ template <bool Periodic>
 void Stepper::extended_models(const PairInputs& in, PairOutputs& out, std::size_t b0, std::size_t b1, bool compact) {
   using O = PairOutputs;
   const PairParams* table = &w_.materials.pair(0, 0);
-  const CellImage cell(w_.domain);
+  const Domain& cell = w_.domain;
   for_each_extended_model([&]<class M>(int row) {
     if (!(models_ & (1u << row))) return;
     for (std::size_t q = b0; q < b1; ++q) {
