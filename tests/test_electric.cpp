@@ -328,7 +328,9 @@ TEST(Network, CellFaceElectrodesAndAnInsulatingBoundary) {
   const double es = 2e11 / (2 * (1 - 0.09));
   const double Rpp = branch_resistance_pp(1e-7, 1e-7, r, r, a, fn, es);
   for (std::size_t k = 0; k < ins.s->pairs.size(); ++k)
-    if (ins.s->pfn[k] > 0) EXPECT_NEAR(ins.s->pfn[k] / fn, 1.0, 1e-9);  // five equal contacts
+    if (ins.s->pfn[k] > 0) {
+      EXPECT_NEAR(ins.s->pfn[k] / fn, 1.0, 1e-9);  // five equal contacts
+    }
   EXPECT_NEAR(r1.resistance / (4 * Rpp), 1.0, 1e-9);
   Sim con(text(false));
   Network net2(con.c->electric);

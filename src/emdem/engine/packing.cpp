@@ -12,22 +12,29 @@ double box_volume(const World& w) {
   const Vec3 L = w.domain.length();
   return L.x * L.y * L.z;
 }
-}  // namespace
 
-Tensor contact_stress(const World& w, const ContactView& c) {
+// The Love-Weber stress (1/V) sum f_i l_j over the touching pairs k for which keep(k, l) holds
+// (l the branch from j to i).
+template <class Keep>
+Tensor love_weber(const World& w, const ContactView& c, double volume, Keep keep) {
   Tensor s{};
   const Particles& p = w.p;
   for (std::size_t k = 0; k < c.pairs.size(); ++k) {
     if (c.pair_fn[k] <= 0) continue;
-    const Vec3 l = w.domain.min_image(p.x[c.pairs.i[k]] - p.x[c.pairs.j[k]]);  // branch from j to i
+    const Vec3 l = w.domain.min_image(p.x[c.pairs.i[k]] - p.x[c.pairs.j[k]]);
+    if (!keep(k, l)) continue;
     const Vec3& f = c.pair_force[k];  // on i from j: along +l when compressive
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) s[a][b] += f[a] * l[b];
   }
-  const double v = box_volume(w);
   for (auto& row : s)
-    for (double& x : row) x /= v;
+    for (double& x : row) x /= volume;
   return s;
+}
+}  // namespace
+
+Tensor contact_stress(const World& w, const ContactView& c) {
+  return love_weber(w, c, box_volume(w), [](std::size_t, const Vec3&) { return true; });
 }
 
 RegionState region_state(const World& w, const ContactView& c, const Region& region) {
@@ -40,21 +47,14 @@ RegionState region_state(const World& w, const ContactView& c, const Region& reg
       ++s.particles;
       solids += 4.0 / 3.0 * std::numbers::pi * p.r[i] * p.r[i] * p.r[i];
     }
-  for (std::size_t k = 0; k < c.pairs.size(); ++k) {
-    if (c.pair_fn[k] <= 0) continue;
-    const std::uint32_t i = c.pairs.i[k], j = c.pairs.j[k];
-    ends += region.contains(p.x[i]) + region.contains(p.x[j]);
-    const Vec3 l = w.domain.min_image(p.x[i] - p.x[j]);  // branch from j to i
-    const double d = norm(l), delta = p.r[i] + p.r[j] - d;
-    const Vec3 point = p.x[j] + l * ((p.r[j] - 0.5 * delta) / d);  // on the branch, as the contact law places it
-    if (!region.contains(point)) continue;
-    const Vec3& f = c.pair_force[k];
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) s.stress[a][b] += f[a] * l[b];
-  }
+  for (std::size_t k = 0; k < c.pairs.size(); ++k)
+    if (c.pair_fn[k] > 0) ends += region.contains(p.x[c.pairs.i[k]]) + region.contains(p.x[c.pairs.j[k]]);
   const double v = region.volume();
-  for (auto& row : s.stress)
-    for (double& x : row) x /= v;
+  s.stress = love_weber(w, c, v, [&](std::size_t k, const Vec3& l) {
+    const std::uint32_t i = c.pairs.i[k], j = c.pairs.j[k];
+    const double d = norm(l), delta = p.r[i] + p.r[j] - d;
+    return region.contains(p.x[j] + l * ((p.r[j] - 0.5 * delta) / d));  // the contact point, as the contact law places it
+  });
   s.solid_fraction = solids / v;
   s.coordination_number = s.particles ? static_cast<double>(ends) / static_cast<double>(s.particles) : 0;
   return s;

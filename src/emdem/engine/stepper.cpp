@@ -502,7 +502,6 @@ template <bool Periodic>
 void Stepper::extended_models(const PairInputs& in, PairOutputs& out, std::size_t b0, std::size_t b1, bool compact) {
   using O = PairOutputs;
   const PairParams* table = &w_.materials.pair(0, 0);
-  const Domain& cell = w_.domain;
   for_each_extended_model([&]<class M>(int row) {
     if (!(models_ & (1u << row))) return;
     for (std::size_t q = b0; q < b1; ++q) {
@@ -510,7 +509,7 @@ void Stepper::extended_models(const PairInputs& in, PairOutputs& out, std::size_
       const PairParams& pp = table[in.pp[o]];
       if (pp.model != row) continue;
       const std::size_t k = compact ? touching_[q] : q;
-      const ContactGeom g = pair_geometry<Periodic>(in, o, cell);
+      const ContactGeom g = pair_geometry<Periodic>(in, o, w_.domain);
       Vec3 f{out.a[O::FX][o], out.a[O::FY][o], out.a[O::FZ][o]};
       Vec3 ti{out.a[O::TIX][o], out.a[O::TIY][o], out.a[O::TIZ][o]};
       Vec3 tj{out.a[O::TJX][o], out.a[O::TJY][o], out.a[O::TJZ][o]};
@@ -983,13 +982,13 @@ void Stepper::watch() const {
         who = fmt::format("particles {} and {} overlap", p.id[i], p.id[j]);
       }
     }
-  // a wall contact's overlap from its Hertz force, f = 4/3 E* sqrt(r) delta^1.5
+  // a wall contact's overlap from its Hertz force: delta = r_c^2 / R* with R* = r (eq. 4.3)
   for (std::size_t i = 0; i < p.size() && i + 1 < wc.row.size(); ++i)
     for (std::uint32_t q = wc.row[i]; q < wc.row[i + 1]; ++q) {
       if (!(wc.fn[q] > 0)) continue;
       const Wall& wall = w_.walls[wc.wall[q]];
-      const double e_star = w_.materials.pair(p.mat[i], wall.material).e_star;
-      const double f = std::pow(3 * wc.fn[q] / (4 * e_star * std::sqrt(p.r[i])), 2.0 / 3.0) / p.r[i];
+      const double rc = hertz_contact_radius(wc.fn[q], p.r[i], w_.materials.pair(p.mat[i], wall.material).e_star);
+      const double f = rc * rc / (p.r[i] * p.r[i]);
       if (f > worst) {
         worst = f;
         who = fmt::format("particle {} overlaps wall '{}'", p.id[i], wall.name);

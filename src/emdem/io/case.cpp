@@ -786,8 +786,9 @@ Case parse_case(const std::string& text, const std::string& path) {
     s.finish();
     c.probes.push_back(pr);
   }
-  c.stages.check_columns(series_columns(w, c.electric.enabled, !c.stages.empty(),
-                                        c.rig ? c.rig->columns() : std::vector<std::string>{}, c.probes));
+  const std::vector<std::string> columns =
+      series_columns(w, c.electric.enabled, !c.stages.empty(), c.rig ? c.rig->columns() : std::vector<std::string>{}, c.probes);
+  c.stages.check_columns(columns);
   Section out = top.sub("output");
   c.output.directory = out.str("directory", "out/" + c.name);
   const double dtt = w.dt > 0 ? w.dt : 1;
@@ -800,15 +801,13 @@ Case parse_case(const std::string& text, const std::string& path) {
   if (out.has("snapshots_at")) {
     const Section sa = out.sub("snapshots_at").as(kSnapshotsAt.name);
     auto& at = c.output.snapshots_at;
-    at.where = sa.where("column");
     at.column = sa.str("column");
     at.values = sa.quantities("values");
     at.stage = sa.str("stage");
     sa.finish();
-    const auto cols = series_columns(w, c.electric.enabled, !c.stages.empty(), c.rig ? c.rig->columns() : std::vector<std::string>{}, c.probes);
-    if (std::find(cols.begin(), cols.end(), at.column) == cols.end())
+    if (std::find(columns.begin(), columns.end(), at.column) == columns.end())
       throw sa.error("column", "'" + at.column + "' is not a column of this case's series.csv",
-                     "name one of " + fmt::format("{}", fmt::join(cols, ", ")));
+                     "name one of " + fmt::format("{}", fmt::join(columns, ", ")));
     if (at.values.empty() || !std::is_sorted(at.values.begin(), at.values.end()))
       throw sa.error("values", "must be a non-empty list in ascending order", "sort the values, e.g. [0, 0.01, 0.05]");
     if (!at.stage.empty() && c.stages.index_of(at.stage) < 0)

@@ -23,7 +23,7 @@ struct OutputSettings {
   // `column` reaches each of `values` (ascending), from the stage named `stage` on (any stage
   // when empty).
   struct SnapshotsAt {
-    std::string column, stage, where;
+    std::string column, stage;
     std::vector<double> values;
   } snapshots_at;
 };

@@ -399,6 +399,16 @@ constexpr char kTrailer[8] = {'E', 'M', 'D', 'E', 'M', 'E', 'N', 'D'};
 constexpr std::size_t kTrailerSize = 8 + 8 + 4;  // mark, length before the trailer, CRC-32
 constexpr int kVersion = 6, kOldestVersion = 4;
 
+// The CRC-32 of n bytes continued from crc (zlib takes at most a uInt of bytes at once).
+uLong crc32_of(uLong crc, const void* p, std::size_t n) {
+  for (std::size_t at = 0; at < n;) {
+    const uInt k = static_cast<uInt>(std::min<std::size_t>(n - at, 1u << 30));
+    crc = crc32(crc, static_cast<const Bytef*>(p) + at, k);
+    at += k;
+  }
+  return crc;
+}
+
 // Writes straight to the file: a copy of the whole checkpoint in memory first would cost
 // several times the write itself and double the peak memory of a large run. Keeps the CRC-32
 // and the length of what it wrote, for the trailer.
@@ -408,11 +418,7 @@ struct Out {
   std::uint64_t length = 0;
   void bytes(const void* p, std::size_t n) {
     f.write(static_cast<const char*>(p), static_cast<std::streamsize>(n));
-    for (std::size_t at = 0; at < n;) {  // crc32 takes at most a uInt of bytes at once
-      const uInt k = static_cast<uInt>(std::min<std::size_t>(n - at, 1u << 30));
-      crc = crc32(crc, static_cast<const Bytef*>(p) + at, k);
-      at += k;
-    }
+    crc = crc32_of(crc, p, n);
     length += n;
   }
   template <class T>
@@ -481,13 +487,7 @@ In load(const std::string& path) {
     }
     if (n < 8 + kTrailerSize || std::memcmp(in.buf.data() + n - kTrailerSize, kTrailer, 8) != 0 || length != n - kTrailerSize)
       throw Error(path, "checkpoint is truncated or has bytes after its end", "restart from an earlier checkpoint");
-    uLong c = crc32(0L, Z_NULL, 0);
-    for (std::size_t at = 0; at < length;) {
-      const uInt k = static_cast<uInt>(std::min<std::size_t>(length - at, 1u << 30));
-      c = crc32(c, reinterpret_cast<const Bytef*>(in.buf.data()) + at, k);
-      at += k;
-    }
-    if (static_cast<std::uint32_t>(c) != crc)
+    if (static_cast<std::uint32_t>(crc32_of(crc32(0L, Z_NULL, 0), in.buf.data(), length)) != crc)
       throw Error(path, "checkpoint is corrupt (its checksum does not match its contents)", "restart from an earlier checkpoint");
     in.buf.resize(length);  // the state ends where the trailer begins
   }
