@@ -60,6 +60,13 @@ def series(m):
     return emdem.read_series(os.path.join(run_dir(m), "series.csv"))
 
 
+def save(fig, *where):
+    """A finished figure laid out and written where figure_path(*where) says."""
+    fig.tight_layout()
+    fig.savefig(figure_path(*where), dpi=110)
+    plt.close(fig)
+
+
 def figure_path(name, members, done=None, folder=None):
     """Where a figure goes: the docs when all its members finished (or when asked), else the
     sweep's partial/ folder."""
@@ -148,9 +155,7 @@ if any(finished(m) for m, _ in singles):
     ax.set_title("Single materials (cf. thesis Fig. 4.16); dot: first closed path, dotted: the rail starts to turn",
                  fontsize=9)
     ax.legend(fontsize=7, loc="center right")
-    fig.tight_layout()
-    fig.savefig(figure_path("fig_4_16.png", [m for m, _ in singles]), dpi=110)
-    plt.close(fig)
+    save(fig, "fig_4_16.png", [m for m, _ in singles])
 
 # --- Fig. 4.32: the mixtures, R against time ------------------------------------------------------
 fig, axes = plt.subplots(1, 2, figsize=(12, 4.4), sharey=True)
@@ -164,9 +169,7 @@ for ax, fam, name in ((axes[0], A_FAMILY, "Product B"), (axes[1], B_FAMILY, "Pro
     ax.set_title(f"{name} + silica by volume (cf. thesis Fig. 4.32)", fontsize=9)
     ax.legend(fontsize=7, loc="upper right")
 axes[0].set_ylabel("resistance wheel-rail [ohm]")
-fig.tight_layout()
-fig.savefig(figure_path("fig_4_32.png", A_FAMILY + B_FAMILY), dpi=110)
-plt.close(fig)
+save(fig, "fig_4_32.png", A_FAMILY + B_FAMILY)
 
 # --- Fig. 4.33: final resistance against the conductive fraction --------------------------------
 fig, ax = plt.subplots(figsize=(6.5, 4.4))
@@ -181,9 +184,7 @@ ax.set_xlabel("conductive grains [% of the volume]")
 ax.set_ylabel("final resistance [ohm]")
 ax.set_title("Final resistance by mixture (cf. thesis Fig. 4.33), 1e-6 ohm m", fontsize=9)
 ax.legend(fontsize=8)
-fig.tight_layout()
-fig.savefig(figure_path("fig_4_33.png", A_FAMILY + B_FAMILY), dpi=110)
-plt.close(fig)
+save(fig, "fig_4_33.png", A_FAMILY + B_FAMILY)
 
 # --- Fig. 4.35: resistivity x fraction, re-solved on the saved final states --------------------
 t0 = time.monotonic()
@@ -219,9 +220,7 @@ if len(members) >= 2:
     ax.set_xlabel("Product D [% of the volume]")
     ax.set_ylabel("Product D resistivity [ohm m]")
     ax.set_title("Resistance by resistivity and fraction (cf. thesis Fig. 4.35)", fontsize=9, loc="left", pad=14)
-    fig.tight_layout()
-    fig.savefig(figure_path("fig_4_35.png", B_FAMILY), dpi=110)
-    plt.close(fig)
+    save(fig, "fig_4_35.png", B_FAMILY)
 
 
 # --- Fig. 4.15 / 4.30: potential in the layer, unrolled side view of a quarter of the annulus ----
@@ -341,9 +340,7 @@ if comp:
     ax.set_ylabel("resistance piston-base [ohm]")
     ax.set_title("Compression test, 4 mm slice (cf. thesis Fig. 4.23): ramp to 577 kN, then held", fontsize=9)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(figure_path("fig_4_23.png", SLICE4, comp_done, COMP), dpi=110)
-    plt.close(fig)
+    save(fig, "fig_4_23.png", SLICE4, comp_done, COMP)
 
     fig, ax = plt.subplots(figsize=(6.5, 4.4))
     for fam, lab, mk in ((SLICE4, "emdem, 4 mm slice", "o-"), (SLICE6, "emdem, 6 mm slice", "s--")):
@@ -356,9 +353,7 @@ if comp:
     ax.set_ylabel("final resistance [ohm]")
     ax.set_title("Compression test at 577 kN (cf. thesis Fig. 4.24)", fontsize=9)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(figure_path("fig_4_24.png", SLICE4 + SLICE6, comp_done, COMP), dpi=110)
-    plt.close(fig)
+    save(fig, "fig_4_24.png", SLICE4 + SLICE6, comp_done, COMP)
 
     head = ["member", "Product D [% of mass]", "slice", "status", "particles", "final face load [kN]",
             "layer height (end) [mm]", "final R of the face [ohm]", "measured [ohm]", "run time [s]"]
