@@ -7,7 +7,6 @@
 """
 import argparse
 import glob
-import math
 import os
 import re
 import sys
@@ -25,11 +24,8 @@ ap.add_argument("--shear-checkpoint")
 ap.add_argument("--run")
 ap.add_argument("--lammps", action="append", default=[], help="LABEL=LOG of a LAMMPS run (repeatable)")
 ap.add_argument("--strain", type=float, default=0.2)
-ap.add_argument("--seconds", type=float, default=float("nan"))
-ap.add_argument("--ranks", type=int, default=1)
 ap.add_argument("--shear-stage", default="shear")
 ap.add_argument("--same-footing", help="emdem's run of the exported sample set up as LAMMPS' (peer.sh)")
-ap.add_argument("--emdem-seconds", type=float, default=float("nan"))
 args = ap.parse_args()
 
 
@@ -60,7 +56,8 @@ COLS = ("axial_strain", "q_over_p", "volumetric_strain", "coordination_number")
 
 
 def lammps_curves(path):
-    """The shear (the log's last run block) as axial strain, q/p', volumetric strain and CN."""
+    """The shear (the log's last run block) as axial strain, q/p', volumetric strain and CN, and
+    the mean lateral stress."""
     blocks, cur, cols = [], None, None
     for line in open(path):
         if line.startswith("Step "):
@@ -82,7 +79,7 @@ def lammps_curves(path):
     pxx, pyy, pzz = sh[:, col["c_pv[1]"]], sh[:, col["c_pv[2]"]], sh[:, col["c_pv[3]"]]
     p = (pxx + pyy + pzz) / 3
     curves = (1 - lz / lz[0], (pzz - 0.5 * (pxx + pyy)) / p, lx * ly * lz / (lx[0] * ly[0] * lz[0]) - 1, sh[:, col["c_ncs"]] / 3000.0)
-    return curves, 0.5 * (pxx + pyy).mean(), int(sh[-1, 0])
+    return curves, 0.5 * (pxx + pyy).mean()
 
 
 def emdem_curves(rows):
@@ -94,11 +91,11 @@ runs = []  # (label, curves, is LAMMPS)
 if args.same_footing:
     runs.append(("emdem as LAMMPS (exported sample, no local damping)", emdem_curves(shear_rows(args.same_footing, 1)), False))
 runs.append(("emdem, the case (local damping 0.2)", emdem_curves(shear_rows(args.run)), False))
-lateral, lmp_steps = {}, 0
+lateral = {}
 for spec in args.lammps:
     label, _, path = spec.rpartition("=")
     label = label or "LAMMPS"
-    c, lateral[label], lmp_steps = lammps_curves(path)
+    c, lateral[label] = lammps_curves(path)
     runs.append((label, c, True))
 ref_label, ref = runs[0][0], runs[0][1]
 
@@ -143,15 +140,6 @@ for n, c, _ in runs[1:]:
         f"{dv.mean():+.4f} on average, {np.abs(dv).max():.4f} at most ({100 * np.abs(dv).max() / scale_v:.0f} % of the largest |volumetric strain|).")
 for n, v in lateral.items():
     say(f"- mean lateral stress in {n}'s shear: {v / 1e3:.2f} kPa (held at 100 kPa).")
-if not math.isnan(args.seconds):
-    say(f"- LAMMPS run: {args.seconds:.0f} s on {args.ranks} rank(s) for {lmp_steps} steps of 3000 spheres "
-        f"({3000 * lmp_steps / args.seconds:.3g} particle-steps/s, including the hold).")
-if args.same_footing and not math.isnan(args.emdem_seconds):
-    steps = shear_rows(args.same_footing, 0)["step"][-1]
-    say(f"- emdem's run of the same: {args.emdem_seconds:.0f} s on {args.ranks} thread(s) for {int(steps)} steps "
-        f"({3000 * steps / args.emdem_seconds:.3g} particle-steps/s; both runs shared the machine with other runs, "
-        f"so the times are not a benchmark).")
-
 for md, block in ((os.path.join(HERE, "..", "..", "docs", "triaxial.md"), "peer"),
                   (os.path.join(HERE, "..", "RESULTS.md"), "peer_triaxial")):
     if os.path.exists(md) and f"<!-- generated:{block} -->" in open(md).read():
