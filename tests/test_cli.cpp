@@ -529,7 +529,7 @@ TEST(Cli, WatchdogStopsABlowUp) {
   expect_stop("too_fast", std::string(kGood) + "[[particles]]\nsource = \"insert\"\nmaterial = \"glass\"\ncount = 1\n"
                                                "region = { type = \"box\", min = [\"-3 mm\", \"3 mm\", \"-3 mm\"], max = [\"3 mm\", \"8 mm\", \"3 mm\"] }\n"
                                                "diameter = { type = \"fixed\", value = \"2 mm\" }\nvelocity = [\"1e4 m/s\", 0, 0]\n",
-              {"moves at 1e+04 m/s", "of the skin in one step", "blew up"});
+              {"moves at 1e+04 m/s", "of the skin (at its largest) in one step", "blew up"});
   // --max-overlap raises the bound for one run (a checkpoint's case cannot be edited)
   const std::string c80 = replace(kGood, "positions = [[\"-1.01 mm\", 0, 0], [\"1.01 mm\", 0, 0]]", "positions = [[\"-0.6 mm\", 0, 0], [\"0.6 mm\", 0, 0]]");
   expect_stop("overlap_80", c80, {"overlap by 0.8 of the smaller radius"});

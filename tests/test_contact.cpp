@@ -24,9 +24,9 @@ std::string material_block(double E, double nu, double e, double mu, double mur,
          "\nfriction = " + fmt_num(mu) + "\nrolling_friction = " + fmt_num(mur) + "\nrolling_model = \"" + model + "\"\n";
 }
 
-std::string sim_block(double dt_fraction, double g) {
+std::string sim_block(double dt_fraction, double g, double skin = 1e-4) {
   return "[simulation]\nsteps = 1\ndt_fraction = " + fmt_num(dt_fraction) + "\ngravity = [0, 0, " + fmt_num(g) +
-         "]\nskin = 1e-4\n[domain]\nmin = [-0.5, -0.5, -0.5]\nmax = [0.5, 0.5, 0.5]\n";
+         "]\nskin = " + fmt_num(skin) + "\n[domain]\nmin = [-0.5, -0.5, -0.5]\nmax = [0.5, 0.5, 0.5]\n";
 }
 
 std::string two_spheres(double v) {
@@ -51,8 +51,10 @@ struct Collision {
   double v_after = 0, duration = 0, max_overlap = 0, ke_before = 0, ke_after = 0;
 };
 
-Collision collide_pair(double E, double nu, double e, double v, double dt_fraction) {
-  Sim sim(sim_block(dt_fraction, 0) + material_block(E, nu, e, 0.0, 0.0) + two_spheres(v));
+Collision collide_pair(double E, double nu, double e, double v, double dt_fraction, double skin = 1e-4,
+                       double* skin_in_flight = nullptr) {
+  Sim sim(sim_block(dt_fraction, 0, skin) + material_block(E, nu, e, 0.0, 0.0) + two_spheres(v));
+  if (skin_in_flight) *skin_in_flight = sim.s->skin();
   Collision c;
   c.ke_before = sim.s->kinetic_energy();
   bool touched = false;
@@ -116,6 +118,21 @@ TEST_P(Restitution, ParticleWall) {
   }
   ASSERT_TRUE(touched);
   EXPECT_NEAR(sim.p().v[0].z / v, e, 0.01 * e);
+}
+
+// Spheres that close by more than the case's skin in one step (a fragment shot out of a
+// squeezed layer) get a list with a larger skin: the impact is met as with an ample skin, the
+// same rebound to the last digits, instead of a missed contact or a stopped run.
+TEST(FastParticle, ListFollowsItWithALargerSkin) {
+  const double v = 1.0, thin = 1e-8;  // each sphere moves about one thin skin per step
+  double in_flight = 0;
+  const Collision fast = collide_pair(7e10, 0.3, 0.5, v, 0.02, thin, &in_flight);
+  const Collision ample = collide_pair(7e10, 0.3, 0.5, v, 0.02);
+  EXPECT_GT(in_flight, 4 * thin);
+  EXPECT_GT(fast.duration, 0);
+  EXPECT_NEAR(fast.v_after / v, 0.5, 0.005);
+  EXPECT_NEAR(fast.v_after, ample.v_after, 1e-12 * v);
+  EXPECT_NEAR(fast.max_overlap, ample.max_overlap, 1e-12 * ample.max_overlap);
 }
 
 INSTANTIATE_TEST_SUITE_P(Coefficients, Restitution, ::testing::Values(0.3, 0.5, 0.8, 0.95));

@@ -100,7 +100,29 @@ void Stepper::compute_extent() {
     }
 }
 
+double Stepper::largest_skin() const {
+  double rmax = 0;
+  for (double r : w_.p.r) rmax = std::max(rmax, r);
+  // a diameter, and no more than a periodic box holds with one image of each neighbour
+  double cap = 2 * rmax;
+  const Vec3 L = w_.domain.length();
+  for (int a = 0; a < 3; ++a)
+    if (w_.domain.periodic[a]) cap = std::min(cap, 0.5 * L[a] - 2 * rmax);
+  return std::max(w_.skin, cap);
+}
+
+// The case's skin while every particle moves less than a quarter of it per step; else eight
+// times the largest step (the next enlargement is then due at twice this speed), up to
+// largest_skin().
+void Stepper::choose_skin() {
+  double v2 = 0;
+  for (const Vec3& v : w_.p.v) v2 = std::max(v2, norm2(v));
+  const double step = std::sqrt(v2) * w_.dt;
+  skin_ = 4 * step < w_.skin ? w_.skin : std::min(8 * step, largest_skin());
+}
+
 void Stepper::setup() {
+  skin_ = w_.skin;
   compute_extent();
   find_models();
   for (Wall& wall : w_.walls)
@@ -120,7 +142,8 @@ void Stepper::rebuild() {
   }
   double rmax = 0;
   for (std::uint32_t i : kept) rmax = std::max(rmax, p.r[i]);
-  list_reach_ = 2 * rmax + w_.skin;
+  choose_skin();
+  list_reach_ = 2 * rmax + skin_;
   grid_.setup(w_.domain, list_reach_, kept.size());
   std::vector<Vec3> xs(kept.size());
   for (std::size_t k = 0; k < kept.size(); ++k) xs[k] = p.x[kept[k]];
@@ -132,7 +155,7 @@ void Stepper::rebuild() {
 
   PairList old = std::move(pairs);
   pairs = PairList{};
-  build_pairs(grid_, p, w_.domain, w_.skin, pairs);
+  build_pairs(grid_, p, w_.domain, skin_, pairs);
   pairs.history_width = hist_w_;
   pairs.hist.assign(pairs.size() * hist_w_, 0.0);
   const int nm = w_.materials.size();
@@ -162,7 +185,7 @@ void Stepper::restore_derived() {
   pairs.fill_first(w_.p.size());
   double rmax = 0;
   for (double r : w_.p.r) rmax = std::max(rmax, r);
-  list_reach_ = 2 * rmax + w_.skin;  // as the rebuild that made the stored list set it
+  list_reach_ = 2 * rmax + skin_;  // as the rebuild that made the stored list set it
   if (w_.bonds.size()) bond_index.build(w_.bonds, w_.p);
   build_chunks();
   reset_pair_results();
@@ -183,7 +206,7 @@ void Stepper::build_wall_contacts(const std::vector<std::uint32_t>& perm, std::s
   std::vector<std::vector<Entry>> rows(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const double reach = p.r[i] + w_.skin;
+    const double reach = p.r[i] + skin_;
     WallHit hit;
     for (std::size_t wi = 0; wi < w_.walls.size(); ++wi) {
       const Wall& wall = w_.walls[wi];
@@ -852,6 +875,7 @@ std::int64_t Stepper::segment(std::int64_t n) {
   const Vec3 sr = w_.domain.strain_rate;
   const double cell_close = 0.5 * std::max({std::fabs(sr.x), std::fabs(sr.y), std::fabs(sr.z)}) * dt * list_reach_;
   double travel_out = 0, bound_out = 0;
+  const double skin_cap = largest_skin();
 #pragma omp parallel num_threads(nt)
   {
     const std::size_t th = omp_get_thread_num();
@@ -867,13 +891,16 @@ std::int64_t Stepper::segment(std::int64_t n) {
       // selection (a pair left out, gap above the margin, cannot touch while twice that stays
       // below the margin) and since the rebuild (a bound on the displacement).
       const double drift = std::sqrt(v2) * dt;
-      if (!(drift < 0.5 * w_.skin)) {  // the watchdog: a blow-up the neighbour list cannot follow
+      if (!(drift < 0.5 * skin_) && !(skin_ < skin_cap)) {  // the watchdog: a blow-up the list cannot follow
         if (th == 0) {
           blew_up = true;
           done = k;
         }
         break;
       }
+      // a particle this fast (up to half the skin per step: no pair missed yet) gets a list with
+      // a larger skin, built now
+      const bool enlarge = drift >= 0.25 * skin_ && skin_ < skin_cap;
       travel += drift + cell_close;
       bound += drift;
       const bool select = pending || 2 * travel >= select_margin();
@@ -881,13 +908,13 @@ std::int64_t Stepper::segment(std::int64_t n) {
       // wall travel: rebuild when either passes the skin. The displacement itself (a pass
       // over x and x_ref) only when the bound comes within 0.1 % of that; it replaces the bound.
       const double cell_gap = cell_strain * list_reach_;  // how far the cell's deformation closed pairs
-      if (std::max(2 * bound + cell_gap, bound + wall_travel) >= 0.999 * w_.skin) {
+      if (enlarge || std::max(2 * bound + cell_gap, bound + wall_travel) >= 0.999 * skin_) {
         displacement_pass(th);
         barrier_.wait(team);
         double m2 = 0;
         for (int t = 0; t < team; ++t) m2 = std::max(m2, drift_max_[t].m2);
         bound = std::sqrt(m2);
-        if (2 * bound + cell_gap > w_.skin || bound + wall_travel > w_.skin) {
+        if (enlarge || 2 * bound + cell_gap > skin_ || bound + wall_travel > skin_) {
           if (th == 0) {
             rebuild_due = true;
             select_due = select;
@@ -930,8 +957,9 @@ std::int64_t Stepper::segment(std::int64_t n) {
     for (std::size_t i = 0; i < p.size(); ++i)
       if (!(norm2(p.v[i]) <= norm2(p.v[fast]))) fast = i;
     throw Error(fmt::format("step {} (t = {:.6g} s)", w_.step, w_.time),
-                fmt::format("particle {} moves at {:.3g} m/s, {:.3g} of the skin in one step: the run blew up", p.id[fast],
-                            norm(p.v[fast]), norm(p.v[fast]) * dt / w_.skin),
+                fmt::format("particle {} moves at {:.3g} m/s, {:.3g} of the skin (at its largest) in one "
+                            "step: the run blew up", p.id[fast],
+                            norm(p.v[fast]), norm(p.v[fast]) * dt / skin_),
                 "lower dt, or look for the overlap or load that launched it; the outputs up to the last row are kept");
   }
   select_travel_ = travel_out;

@@ -42,7 +42,7 @@ class Stepper {
   // The watchdog at an output: throws an Error naming the step and a particle when the state
   // has a non-finite position or velocity, or a contact overlaps more than World::max_overlap
   // of its smaller radius. (Every step also stops when a particle would cross half the skin in
-  // one step: a blow-up the neighbour list cannot follow.)
+  // one step with the skin at its largest: a blow-up the neighbour list cannot follow.)
   void watch() const;
   double translational_energy() const; // sum of m v^2 / 2, J
   std::int64_t rebuild_count() const { return rebuilds_; }
@@ -82,6 +82,12 @@ class Stepper {
   // The bound on any particle's displacement since the last rebuild, which decides when the
   // next one is due: checkpoints carry it, so a restarted run rebuilds at the same steps.
   double& displacement_bound() { return disp_bound_; }
+  // The skin of the current neighbour list: the case's, or larger while a particle moves a
+  // quarter of the case's skin or more in one step (a fragment shot out of a squeezed layer),
+  // so that the list still follows it (largest_skin()); checkpoints carry it.
+  double& skin() { return skin_; }
+  double skin() const { return skin_; }
+  double largest_skin() const;
   // After restoring `pairs`, `wc`, `x_ref` (and the bound) from a checkpoint: rebuild the
   // derived indexes.
   void restore_derived();
@@ -161,7 +167,9 @@ class Stepper {
   bool select_ = true;
   double select_travel_ = 0;  // bound on any particle's travel since the last selection, m
   double select_fraction_ = 0.1;  // margin, as a fraction of the skin (only speed depends on it)
-  double select_margin() const { return select_fraction_ * w_.skin; }
+  double select_margin() const { return select_fraction_ * skin_; }
+  double skin_ = 0;  // the current list's skin (see skin())
+  void choose_skin();  // skin_ for a new list, from the particles' largest speed
   void evaluate(double kick, bool select);  // compute_forces, selecting anew or not
 };
 

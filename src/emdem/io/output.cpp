@@ -394,10 +394,11 @@ namespace {
 // Version 5 added the deforming cell (its strain rate, the stepper's stretch since the rebuild);
 // version 4 files, without them, are read as a cell at rest. Version 6 added the trailer: the
 // file's length and the CRC-32 of every byte before the trailer, checked before anything is read.
-constexpr char kMagic[8] = {'E', 'M', 'D', 'E', 'M', 'C', 'K', '6'};
+// Version 7 added the skin of the stored neighbour list (older files: the case's).
+constexpr char kMagic[8] = {'E', 'M', 'D', 'E', 'M', 'C', 'K', '7'};
 constexpr char kTrailer[8] = {'E', 'M', 'D', 'E', 'M', 'E', 'N', 'D'};
 constexpr std::size_t kTrailerSize = 8 + 8 + 4;  // mark, length before the trailer, CRC-32
-constexpr int kVersion = 6, kOldestVersion = 4;
+constexpr int kVersion = 7, kOldestVersion = 4;
 
 // The CRC-32 of n bytes continued from crc (zlib takes at most a uInt of bytes at once).
 uLong crc32_of(uLong crc, const void* p, std::size_t n) {
@@ -526,6 +527,8 @@ void check_state(const Case& c, const Stepper& s, const std::string& path) {
     if (wl.type == WallType::Mesh ? (t < 0 || static_cast<std::size_t>(t) >= wl.mesh.tris.size()) : t != -1)
       throw bad(fmt::format("a wall contact names triangle {} of wall '{}'", t, wl.name));
   }
+  if (!(s.skin() >= w.skin && s.skin() <= s.largest_skin()))
+    throw bad(fmt::format("its neighbour list's skin {} m is outside [{}, {}] m", s.skin(), w.skin, s.largest_skin()));
   const Bonds& b = w.bonds;
   for (std::size_t k : {b.b.size(), b.param.size(), b.rb.size(), b.fn.size(), b.mn.size(), b.ft.size(), b.mt.size(), b.broken.size()})
     if (k != b.a.size()) throw bad("bond arrays of different lengths");
@@ -585,6 +588,8 @@ void state(S& io, Case& c, Stepper& s) {
   io(s.wc.row); io(s.wc.wall); io(s.wc.tri); io(s.wc.spring); io(s.wc.hist);
   io(s.x_ref); io(s.wall_travel); io(s.displacement_bound());
   if (io.version() >= 5) { io(s.cell_stretch); io(s.cell_strain); }
+  if (io.version() >= 7) io(s.skin());
+  else s.skin() = w.skin;
   Bonds& b = w.bonds;
   io(b.a); io(b.b); io(b.param); io(b.rb); io(b.fn); io(b.mn); io(b.ft); io(b.mt); io(b.broken);
   io(p.cluster);
