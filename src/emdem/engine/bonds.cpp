@@ -51,12 +51,15 @@ void BondIndex::build(const Bonds& bonds, const Particles& p) {
   const std::size_t nb = bonds.size();
   slot_a.resize(nb);
   slot_b.resize(nb);
+  param.assign(bonds.param.begin(), bonds.param.end());
+  intact.resize(nb);
   row.assign(p.size() + 1, 0);
   for (std::size_t k = 0; k < nb; ++k) {
     const auto a = bonds.a[k] <= max_id ? slot_of[bonds.a[k]] : UINT32_MAX;
     const auto b = bonds.b[k] <= max_id ? slot_of[bonds.b[k]] : UINT32_MAX;
     slot_a[k] = a;
     slot_b[k] = b;
+    intact[k] = !bonds.broken[k] && a != UINT32_MAX && b != UINT32_MAX;
     if (bonds.broken[k] || a == UINT32_MAX || b == UINT32_MAX) continue;  // broken, or an end was lost
     ++row[a + 1];
     ++row[b + 1];
@@ -72,67 +75,114 @@ void BondIndex::build(const Bonds& bonds, const Particles& p) {
 }
 
 namespace {
-inline Vec3 in_plane(const Vec3& v, const Vec3& n) {
-  // rotate v into the plane normal to n keeping its length
+// a or b by component (a select the vectoriser takes, where ?: on a struct is a branch)
+[[gnu::always_inline]] inline Vec3 select(bool c, const Vec3& a, const Vec3& b) {
+  return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z};
+}
+
+// v rotated into the plane normal to n, its length kept (zero when v lies along n); written
+// with selects only, so that the bond loop vectorises
+[[gnu::always_inline]] inline Vec3 in_plane(const Vec3& v, const Vec3& n) {
   const double m2 = norm2(v);
-  if (m2 == 0) return v;
   const Vec3 q = v - n * dot(v, n);
   const double q2 = norm2(q);
-  return q2 > 0 ? q * std::sqrt(m2 / q2) : Vec3{};
+  const double keep = q2 > 0 ? std::sqrt(m2 / (q2 > 0 ? q2 : 1.0)) : 0.0;
+  return select(m2 == 0, v, q * keep);
+}
+
+// Bonds [k0, k1) in one flat loop without branches (vectorised by the compiler): every bond is
+// computed, and what a broken one keeps is chosen by selects; the flags it reads and writes
+// are words (idx.intact), so that a vector holds eight bonds. Bonds that break, and those whose
+// end has left the domain, are marked in Bonds::broken afterwards.
+template <bool Periodic>
+std::size_t bond_loop(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom_ref, double dt,
+                      Vec3* __restrict force_a, Vec3* __restrict torque_a, Vec3* __restrict torque_b, std::size_t k0,
+                      std::size_t k1) {
+  const Domain dom = dom_ref;  // a local copy: the loop reads the cell without aliasing the outputs
+  const Vec3* __restrict x = p.x.data();
+  const Vec3* __restrict v = p.v.data();
+  const Vec3* __restrict w = p.w.data();
+  const double* __restrict r = p.r.data();
+  const std::uint32_t* __restrict sa = idx.slot_a.data();
+  const std::uint32_t* __restrict sb = idx.slot_b.data();
+  const std::int32_t* __restrict param = idx.param.data();
+  std::int32_t* __restrict intact = idx.intact.data();
+  const BondParams* __restrict params = bonds.params.data();
+  const double* __restrict rb = bonds.rb.data();
+  double* __restrict fn = bonds.fn.data();
+  double* __restrict mn = bonds.mn.data();
+  Vec3* __restrict ft = bonds.ft.data();
+  Vec3* __restrict mt = bonds.mt.data();
+  std::int32_t newly_broken = 0;
+#pragma GCC ivdep
+  for (std::size_t k = k0; k < k1; ++k) {
+    const bool live = intact[k] != 0;
+    const std::uint32_t i = live ? sa[k] : 0, j = live ? sb[k] : 0;  // slot 0 exists: p is not empty
+    const BondParams& bp = params[param[k]];
+    const Vec3 d = dom.min_image(x[j] - x[i]);
+    const double L = std::sqrt(norm2(d)) + 1e-300;
+    const Vec3 n = d / L;
+    const double overlap = r[i] + r[j] - L;
+    const double arm_i = r[i] - 0.5 * overlap, arm_j = r[j] - 0.5 * overlap;
+    Vec3 v_rel = (v[j] + cross(w[j], n * (-arm_j))) - (v[i] + cross(w[i], n * arm_i));
+    if constexpr (Periodic) v_rel += dom.affine_velocity(d);  // a deforming periodic cell
+    const double vn = dot(v_rel, n);
+    const Vec3 vt = v_rel - n * vn;
+    const Vec3 w_rel = w[j] - w[i];
+    const double wn = dot(w_rel, n);
+    const Vec3 wt = w_rel - n * wn;
+    const double R = rb[k];
+    const double A = std::numbers::pi * R * R, J = 0.5 * A * R * R;
+    // increments (2.27-2.30), signs as forces and moments on the a end
+    const double fn1 = fn[k] + bp.kn * A * vn * dt;
+    const Vec3 ft1 = in_plane(ft[k], n) + vt * (bp.kt * A * dt);
+    const double mn1 = mn[k] + bp.kt * J * wn * dt;
+    const Vec3 mt1 = in_plane(mt[k], n) + wt * (bp.kn * 0.5 * J * dt);
+    // breakage (2.31, 2.32): tension positive
+    const double sigma = fn1 / A + std::sqrt(norm2(mt1)) * R / (0.5 * J);
+    const double tau = std::sqrt(norm2(ft1)) / A + std::fabs(mn1) * R / J;
+    const bool breaks = live & ((sigma > bp.sigma_max) | (tau > bp.tau_max));  // | and &: no branch
+    const bool carries = live & !breaks;
+    newly_broken += breaks;
+    intact[k] = carries;
+    // a bond that does not carry load keeps zero forces (a broken one: zero from now on)
+    const Vec3 zero{};
+    fn[k] = carries ? fn1 : 0.0;
+    mn[k] = carries ? mn1 : 0.0;
+    const Vec3 ft2 = select(carries, ft1, zero), mt2 = select(carries, mt1, zero);
+    ft[k].x = ft2.x; ft[k].y = ft2.y; ft[k].z = ft2.z;
+    mt[k].x = mt2.x; mt[k].y = mt2.y; mt[k].z = mt2.z;
+    const Vec3 nxf = cross(n, ft1);
+    const Vec3 fa = select(carries, n * fn1 + ft1, zero);
+    const Vec3 ta = select(carries, n * mn1 + mt1 + nxf * arm_i, zero);
+    const Vec3 tb = select(carries, -(n * mn1) - mt1 + nxf * arm_j, zero);
+    force_a[k].x = fa.x; force_a[k].y = fa.y; force_a[k].z = fa.z;
+    torque_a[k].x = ta.x; torque_a[k].y = ta.y; torque_a[k].z = ta.z;
+    torque_b[k].x = tb.x; torque_b[k].y = tb.y; torque_b[k].z = tb.z;
+  }
+  if (newly_broken > 0)
+    for (std::size_t k = k0; k < k1; ++k)
+      if (!intact[k] && !bonds.broken[k] && sa[k] != UINT32_MAX && sb[k] != UINT32_MAX) bonds.broken[k] = Bonds::kBroken;
+  return static_cast<std::size_t>(newly_broken);
 }
 }  // namespace
 
-std::size_t update_bond_range(Bonds& bonds, const BondIndex& idx, const Particles& p, const Domain& dom, double dt,
+std::size_t update_bond_range(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom, double dt,
                               std::vector<Vec3>& force_a, std::vector<Vec3>& torque_a, std::vector<Vec3>& torque_b,
                               std::size_t k0, std::size_t k1) {
-  std::size_t newly_broken = 0;
-  for (std::size_t k = k0; k < k1; ++k) {
-    force_a[k] = torque_a[k] = torque_b[k] = Vec3{};
-    if (bonds.broken[k]) continue;
-    const std::uint32_t i = idx.slot_a[k], j = idx.slot_b[k];
-    if (i == UINT32_MAX || j == UINT32_MAX) {  // an end left the domain: gone with it, not broken
-      bonds.broken[k] = Bonds::kLost;
-      continue;
-    }
-    const BondParams& bp = bonds.params[bonds.param[k]];
-    const Vec3 d = dom.min_image(p.x[j] - p.x[i]);
-    const double L = norm(d);
-    const Vec3 n = d / L;
-    const double overlap = p.r[i] + p.r[j] - L;
-    const double arm_i = p.r[i] - 0.5 * overlap, arm_j = p.r[j] - 0.5 * overlap;
-    const Vec3 v_rel = (p.v[j] + cross(p.w[j], n * (-arm_j))) - (p.v[i] + cross(p.w[i], n * arm_i)) +
-                       dom.affine_velocity(d);  // a deforming periodic cell (zero otherwise)
-    const double vn = dot(v_rel, n);
-    const Vec3 vt = v_rel - n * vn;
-    const Vec3 w_rel = p.w[j] - p.w[i];
-    const double wn = dot(w_rel, n);
-    const Vec3 wt = w_rel - n * wn;
-    const double R = bonds.rb[k];
-    const double A = std::numbers::pi * R * R, J = 0.5 * A * R * R;
-    // increments (2.27-2.30), signs as forces and moments on the a end
-    bonds.fn[k] += bp.kn * A * vn * dt;
-    bonds.ft[k] = in_plane(bonds.ft[k], n) + vt * (bp.kt * A * dt);
-    bonds.mn[k] += bp.kt * J * wn * dt;
-    bonds.mt[k] = in_plane(bonds.mt[k], n) + wt * (bp.kn * 0.5 * J * dt);
-    // breakage (2.31, 2.32): tension positive
-    const double sigma = bonds.fn[k] / A + norm(bonds.mt[k]) * R / (0.5 * J);
-    const double tau = norm(bonds.ft[k]) / A + std::fabs(bonds.mn[k]) * R / J;
-    if (sigma > bp.sigma_max || tau > bp.tau_max) {
-      bonds.broken[k] = Bonds::kBroken;
-      bonds.fn[k] = bonds.mn[k] = 0;
-      bonds.ft[k] = bonds.mt[k] = Vec3{};
-      ++newly_broken;
-      continue;
-    }
-    force_a[k] = n * bonds.fn[k] + bonds.ft[k];
-    const Vec3 nxf = cross(n, bonds.ft[k]);
-    torque_a[k] = n * bonds.mn[k] + bonds.mt[k] + nxf * arm_i;
-    torque_b[k] = -(n * bonds.mn[k]) - bonds.mt[k] + nxf * arm_j;
+  // an end that left the domain takes its bonds with it: lost, not broken, and not computed
+  for (std::size_t k = k0; k < k1; ++k)
+    if (!bonds.broken[k] && (idx.slot_a[k] == UINT32_MAX || idx.slot_b[k] == UINT32_MAX)) bonds.broken[k] = Bonds::kLost;
+  if (p.size() == 0) {
+    for (std::size_t k = k0; k < k1; ++k) force_a[k] = torque_a[k] = torque_b[k] = Vec3{};
+    return 0;
   }
-  return newly_broken;
+  return dom.any_periodic()
+             ? bond_loop<true>(bonds, idx, p, dom, dt, force_a.data(), torque_a.data(), torque_b.data(), k0, k1)
+             : bond_loop<false>(bonds, idx, p, dom, dt, force_a.data(), torque_a.data(), torque_b.data(), k0, k1);
 }
 
-std::size_t update_bonds(Bonds& bonds, const BondIndex& idx, const Particles& p, const Domain& dom, double dt,
+std::size_t update_bonds(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom, double dt,
                          std::vector<Vec3>& force_a, std::vector<Vec3>& torque_a, std::vector<Vec3>& torque_b) {
   const std::size_t nb = bonds.size();
   force_a.resize(nb);

@@ -49,17 +49,20 @@ struct BondIndex {
   std::vector<std::uint32_t> slot_a, slot_b;  // per bond, current slots of its ends
   std::vector<std::uint32_t> row{0};          // per slot
   std::vector<std::int32_t> entry;            // bond index + 1, negated for the b end
+  // per bond, in words the vectorised update reads: its parameter set, and 1 while it is intact
+  // with both ends present (the update clears it when the bond breaks)
+  std::vector<std::int32_t> param, intact;
   void build(const Bonds& bonds, const Particles& p);
 };
 
 // Bond forces: updates every intact bond's forces from the relative motion over dt, breaks
 // bonds whose stresses exceed their strengths, and writes per-bond force/torque records
 // (on the a end; torque on b end separately). Returns the number of bonds broken this step.
-std::size_t update_bonds(Bonds& bonds, const BondIndex& idx, const Particles& p, const Domain& dom, double dt,
+std::size_t update_bonds(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom, double dt,
                          std::vector<Vec3>& force_a, std::vector<Vec3>& torque_a, std::vector<Vec3>& torque_b);
 // The same for bonds [k0, k1) only, for a thread inside a parallel region (the result arrays
 // already hold one entry per bond); each bond's update depends on that bond alone.
-std::size_t update_bond_range(Bonds& bonds, const BondIndex& idx, const Particles& p, const Domain& dom, double dt,
+std::size_t update_bond_range(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom, double dt,
                               std::vector<Vec3>& force_a, std::vector<Vec3>& torque_a, std::vector<Vec3>& torque_b,
                               std::size_t k0, std::size_t k1);
 

@@ -14,6 +14,7 @@
 #include "emdem/core/error.hpp"
 #include "emdem/core/intrinsics.hpp"
 #include "emdem/engine/pair_kernel.hpp"
+#include "emdem/engine/wall_kernel.hpp"
 #include "emdem/model/registry.hpp"
 
 namespace emdem {
@@ -514,8 +515,80 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
       }
     }
   }
-  for (std::uint32_t i = p0; i < p1; ++i)
-    if (wc.row[i] != wc.row[i + 1]) wall_forces_of(i, f[i], t[i]);
+  wall_chunk(p0, p1, f, t);
+}
+
+// The wall contacts of particles [p0, p1): those of analytic walls gathered block by block for
+// the wall kernel, a particle with mesh contacts through wall_forces_of. Each particle's
+// contacts are added in their order either way.
+void Stepper::wall_chunk(std::uint32_t p0, std::uint32_t p1, Vec3* f, Vec3* t) {
+  using In = WallInputs;
+  using O = WallOutputs;
+  const Particles& p = w_.p;
+  const PairParams* table = &w_.materials.pair(0, 0);
+  const int nm = w_.materials.size();
+  WallInputs in;
+  WallOutputs out;
+  std::uint32_t owner[kWallBlock], slot[kWallBlock];
+  std::size_t n = 0;
+  auto flush = [&] {
+    compute_walls(in, table, w_.dt, n, out);
+    for (std::size_t o = 0; o < n; ++o) {
+      const std::uint32_t q = slot[o], i = owner[o];
+      wc.spring[q] = Vec3{in.a[In::SX][o], in.a[In::SY][o], in.a[In::SZ][o]};
+      Vec3 force{out.a[O::FX][o], out.a[O::FY][o], out.a[O::FZ][o]};
+      Vec3 ti{out.a[O::TX][o], out.a[O::TY][o], out.a[O::TZ][o]}, tj;
+      const double fn = out.a[O::FN][o];
+      const PairParams& pp = table[in.pp[o]];
+      if (pp.model != 0) extend_contact(pp, wall_geometry(in, o), fn, w_.dt, wall_hist(q), force, ti, tj);
+      wc.force[q] = force;
+      wc.fn[q] = fn;
+      f[i] += force;
+      t[i] += ti;
+    }
+    n = 0;
+  };
+  for (std::uint32_t i = p0; i < p1; ++i) {
+    const std::uint32_t b = wc.row[i], e = wc.row[i + 1];
+    if (b == e) continue;
+    bool mesh = false;
+    for (std::uint32_t q = b; q < e; ++q) mesh |= wc.tri[q] >= 0;
+    if (mesh) {
+      wall_forces_of(i, f[i], t[i]);
+      continue;
+    }
+    const double r = p.r[i];
+    for (std::uint32_t q = b; q < e; ++q) {
+      const Wall& wall = w_.walls[wc.wall[q]];
+      WallHit hit;
+      if (!(wall.query(p.x[i], r, hit) && hit.gap < r)) {
+        clear_wall_contact(q);
+        continue;
+      }
+      // the geometry of wall_contact(), slot by slot
+      const double delta = r - hit.gap, arm = r - 0.5 * delta;
+      const Vec3 cp = p.x[i] - hit.normal * arm;
+      const Vec3 v_rel = p.v[i] + cross(p.w[i], hit.normal * (-arm)) - wall.velocity_at(cp);
+      const Vec3 w_wall = wall.motion.axis * wall.motion.angular_velocity;
+      const Vec3 vals[5] = {hit.normal, v_rel, p.w[i], w_wall, wc.spring[q]};
+      for (int c = 0; c < 5; ++c) {
+        const int field = c == 0 ? In::NX : In::VX + 3 * (c - 1);
+        in.a[field][n] = vals[c].x;
+        in.a[field + 1][n] = vals[c].y;
+        in.a[field + 2][n] = vals[c].z;
+      }
+      in.a[In::DELTA][n] = delta;
+      in.a[In::R][n] = r;
+      in.a[In::M][n] = p.m[i];
+      in.a[In::ARM][n] = arm;
+      in.pp[n] = static_cast<std::uint32_t>(p.mat[i] * nm + wall.material);
+      wc.point[q] = cp;
+      owner[n] = i;
+      slot[n] = q;
+      if (++n == kWallBlock) flush();
+    }
+  }
+  if (n) flush();
 }
 
 // The contact models beyond Hertz-Mindlin on the pairs [b0, b1) of a block, after its

@@ -95,6 +95,7 @@ class Stepper {
  private:
   void build_wall_contacts(const std::vector<std::uint32_t>& perm, std::size_t old_n);
   void wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t);
+  void wall_chunk(std::uint32_t p0, std::uint32_t p1, Vec3* f, Vec3* t);  // wall forces of particles [p0, p1)
   void compute_extent();
   void find_models();  // the contact-model rows the pair table uses, the history they keep
   std::uint32_t models_ = 0;

@@ -1,0 +1,51 @@
+// The wall contact kernel, in the pair kernel's stages: the stepper gathers each touching
+// contact of an analytic wall (plane, cylinder, annulus) into one array per quantity, the
+// compute stage evaluates the composed contact law over those arrays without branches
+// (vectorised by the compiler), and the stepper adds the results to the particles and walls.
+// It gives the numbers of contact_force() on one contact (a test compares them).
+#pragma once
+#include <cstddef>
+#include <cstdint>
+
+#include "emdem/core/materials.hpp"
+#include "emdem/model/hertz_mindlin.hpp"
+
+namespace emdem {
+
+constexpr std::size_t kWallBlock = 64;  // contacts per block
+
+// Stage inputs of one block, at slot o.
+struct WallInputs {
+  enum : int { NX, NY, NZ, DELTA, R, M, ARM, VX, VY, VZ, WIX, WIY, WIZ, WJX, WJY, WJZ, SX, SY, SZ, kCount };
+  alignas(64) double a[kCount][kWallBlock];  // normal, overlap, radius, mass, arm, v_rel, w_i, w_wall, spring
+  alignas(64) std::uint32_t pp[kWallBlock];  // pair-parameter index mat_i * materials + mat_wall
+};
+
+// Stage outputs: force and torque on the particle, elastic normal force; the springs are
+// updated in place (in.a[SX..SZ]).
+struct WallOutputs {
+  enum : int { FX, FY, FZ, TX, TY, TZ, FN, kCount };
+  alignas(64) double a[kCount][kWallBlock];
+};
+
+// The contact geometry of slot o.
+[[gnu::always_inline]] inline ContactGeom wall_geometry(const WallInputs& in, std::size_t o) {
+  using In = WallInputs;
+  ContactGeom g;
+  g.n = {in.a[In::NX][o], in.a[In::NY][o], in.a[In::NZ][o]};
+  g.delta = in.a[In::DELTA][o];
+  g.r_star = in.a[In::R][o];
+  g.m_star = in.a[In::M][o];
+  g.arm_i = in.a[In::ARM][o];
+  g.arm_j = 0;
+  g.v_rel = {in.a[In::VX][o], in.a[In::VY][o], in.a[In::VZ][o]};
+  g.w_i = {in.a[In::WIX][o], in.a[In::WIY][o], in.a[In::WIZ][o]};
+  g.w_j = {in.a[In::WJX][o], in.a[In::WJY][o], in.a[In::WJZ][o]};
+  return g;
+}
+
+// Hertz-Mindlin with rolling friction (contact_force with a wall as j) of the n contacts of a
+// block; contact models beyond Hertz-Mindlin are the caller's (extend_contact) afterwards.
+void compute_walls(WallInputs& in, const PairParams* table, double dt, std::size_t n, WallOutputs& out);
+
+}  // namespace emdem
