@@ -302,53 +302,60 @@ TEST(PairKernel, VectorisedGatherEqualsPortable) {
 // (unit normal, overlap, effective radius and mass, contact-point velocity): forces, torques,
 // springs and elastic normal forces agree to rounding, touching or not.
 TEST(PairKernel, BlockMatchesContactLaw) {
-  Sim sim(sim_block(0.1, 0) + material_block(5e6, 0.3, 0.6, 0.4, 0.0) + two_spheres(0.1));
-  const PairParams& pp = sim.w().materials.pair(0, 0);
-  std::vector<PairParams> table(9, pp);  // three materials with the same constants
-  const KernelData d(40, kPairBlock, 11);
-  auto in = std::make_unique<PairInputs>();
-  auto out = std::make_unique<PairOutputs>();
-  gather_pairs(d.source(), 0, kPairBlock, *in);
-  std::vector<double> sx, sy, sz;  // the springs, updated in place
-  for (const Vec3& s : d.spring) {
-    sx.push_back(s.x);
-    sy.push_back(s.y);
-    sz.push_back(s.z);
+  Sim sim(sim_block(0.1, 0) + material_block(5e6, 0.3, 0.6, 0.4, 0.05) + two_spheres(0.1));
+  // without rolling friction, and with each rolling model
+  for (int model = 0; model < 3; ++model) {
+    PairParams pp = sim.w().materials.pair(0, 0);
+    pp.rolling = model == 0 ? RollingModel::None : (model == 1 ? RollingModel::CdtOwn : RollingModel::CdtRelative);
+    std::vector<PairParams> table(9, pp);  // three materials with the same constants
+    const KernelData d(40, kPairBlock, 11);
+    auto in = std::make_unique<PairInputs>();
+    auto out = std::make_unique<PairOutputs>();
+    gather_pairs(d.source(), 0, kPairBlock, *in);
+    std::vector<double> sx, sy, sz;  // the springs, updated in place
+    for (const Vec3& s : d.spring) {
+      sx.push_back(s.x);
+      sy.push_back(s.y);
+      sz.push_back(s.z);
+    }
+    double* const springs[3] = {sx.data(), sy.data(), sz.data()};
+    const double dt = 1e-7;
+    if (model == 0) compute_pairs<false, false>(*in, springs, table.data(), sim.w().domain, dt, kPairBlock, *out);
+    else compute_pairs<false, true>(*in, springs, table.data(), sim.w().domain, dt, kPairBlock, *out);
+    int touching = 0;
+    auto near = [](double a, double b, double scale) { return std::fabs(a - b) <= 1e-12 * scale; };
+    for (std::size_t o = 0; o < kPairBlock; ++o) {
+      const std::uint32_t i = d.pi[o], j = d.pj[o];
+      const Vec3 dx = d.x[i] - d.x[j];
+      const double dist = norm(dx), rs = d.r[i] + d.r[j];
+      ContactGeom g;
+      g.n = dx / dist;
+      g.delta = dist < rs ? rs - dist : 0.0;
+      g.r_star = d.r[i] * d.r[j] / rs;
+      g.m_star = d.m[i] * d.m[j] / (d.m[i] + d.m[j]);
+      g.arm_i = d.r[i] - 0.5 * g.delta;
+      g.arm_j = d.r[j] - 0.5 * g.delta;
+      g.v_rel = (d.v[i] + cross(d.w[i], g.n * -g.arm_i)) - (d.v[j] + cross(d.w[j], g.n * g.arm_j));
+      g.w_i = d.w[i];
+      g.w_j = d.w[j];
+      Vec3 s = d.spring[o];
+      const ContactOut want = contact_force(pp, g, dt, s, true);
+      touching += g.delta > 0;
+      const double fs = norm(want.force) + 1e-30, ts = norm(want.torque_i) + norm(want.torque_j) + 1e-30;
+      using O = PairOutputs;
+      EXPECT_TRUE(near(out->a[O::FX][o], want.force.x, fs) && near(out->a[O::FY][o], want.force.y, fs) &&
+                  near(out->a[O::FZ][o], want.force.z, fs))
+          << "pair " << o << ", rolling model " << model;
+      EXPECT_TRUE(near(out->a[O::TIX][o], want.torque_i.x, ts) && near(out->a[O::TIY][o], want.torque_i.y, ts) &&
+                  near(out->a[O::TJX][o], want.torque_j.x, ts) && near(out->a[O::TJZ][o], want.torque_j.z, ts))
+          << "pair " << o << ", rolling model " << model;
+      EXPECT_TRUE(near(out->a[O::FN][o], want.fn_elastic, std::fabs(want.fn_elastic) + 1e-30)) << "pair " << o;
+      const double ss = norm(s) + 1e-30;
+      EXPECT_TRUE(near(sx[o], s.x, ss) && near(sy[o], s.y, ss) && near(sz[o], s.z, ss)) << "pair " << o;
+    }
+    EXPECT_GT(touching, 10);  // the block holds touching and separated pairs
+    EXPECT_LT(touching, static_cast<int>(kPairBlock) - 10);
   }
-  double* const springs[3] = {sx.data(), sy.data(), sz.data()};
-  const double dt = 1e-7;
-  compute_pairs<false>(*in, springs, table.data(), sim.w().domain, dt, kPairBlock, *out);
-  int touching = 0;
-  auto near = [](double a, double b, double scale) { return std::fabs(a - b) <= 1e-12 * scale; };
-  for (std::size_t o = 0; o < kPairBlock; ++o) {
-    const std::uint32_t i = d.pi[o], j = d.pj[o];
-    const Vec3 dx = d.x[i] - d.x[j];
-    const double dist = norm(dx), rs = d.r[i] + d.r[j];
-    ContactGeom g;
-    g.n = dx / dist;
-    g.delta = dist < rs ? rs - dist : 0.0;
-    g.r_star = d.r[i] * d.r[j] / rs;
-    g.m_star = d.m[i] * d.m[j] / (d.m[i] + d.m[j]);
-    g.arm_i = d.r[i] - 0.5 * g.delta;
-    g.arm_j = d.r[j] - 0.5 * g.delta;
-    g.v_rel = (d.v[i] + cross(d.w[i], g.n * -g.arm_i)) - (d.v[j] + cross(d.w[j], g.n * g.arm_j));
-    Vec3 s = d.spring[o];
-    const ContactOut want = hertz_mindlin(pp, g, dt, s);
-    touching += g.delta > 0;
-    const double fs = norm(want.force) + 1e-30, ts = norm(want.torque_i) + norm(want.torque_j) + 1e-30;
-    using O = PairOutputs;
-    EXPECT_TRUE(near(out->a[O::FX][o], want.force.x, fs) && near(out->a[O::FY][o], want.force.y, fs) &&
-                near(out->a[O::FZ][o], want.force.z, fs))
-        << "pair " << o;
-    EXPECT_TRUE(near(out->a[O::TIX][o], want.torque_i.x, ts) && near(out->a[O::TJZ][o], want.torque_j.z, ts))
-        << "pair " << o;
-    EXPECT_TRUE(near(out->a[O::FN][o], want.fn_elastic, std::fabs(want.fn_elastic) + 1e-30)) << "pair " << o;
-    const double ss = norm(s) + 1e-30;
-    EXPECT_TRUE(near(sx[o], s.x, ss) && near(sy[o], s.y, ss) && near(sz[o], s.z, ss))
-        << "pair " << o;
-  }
-  EXPECT_GT(touching, 10);  // the block holds touching and separated pairs
-  EXPECT_LT(touching, static_cast<int>(kPairBlock) - 10);
 }
 
 // The wall kernel over a block of random contacts (overlaps, velocities, spins, springs, a

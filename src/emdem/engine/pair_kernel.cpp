@@ -117,7 +117,7 @@ bool gather_pairs_vectorised() { return false; }
 
 // Flat over the block and free of branches; every array is read and written in sequence
 // except the pair parameters (gathered through pp).
-template <bool Periodic>
+template <bool Periodic, bool Rolling>
 void compute_pairs(const PairInputs& in_ref, double* const spring[3], const PairParams* __restrict table,
                    const Domain& dom, double dt, std::size_t n, PairOutputs& out_ref) {
   const PairInputs* __restrict in = &in_ref;
@@ -131,7 +131,9 @@ void compute_pairs(const PairInputs& in_ref, double* const spring[3], const Pair
   for (std::size_t o = 0; o < n; ++o) {
     const ContactGeom g = pair_geometry<Periodic>(*in, o, cell);
     Vec3 s{sx[o], sy[o], sz[o]};
-    const ContactOut r = hertz_mindlin(table[in->pp[o]], g, dt, s);
+    const PairParams& pp = table[in->pp[o]];
+    ContactOut r = hertz_mindlin(pp, g, dt, s);
+    if constexpr (Rolling) rolling_cdt_select(pp, r.fn_elastic, g, true, r.torque_i, r.torque_j);
     sx[o] = s.x; sy[o] = s.y; sz[o] = s.z;
     out->a[Out::FX][o] = r.force.x; out->a[Out::FY][o] = r.force.y; out->a[Out::FZ][o] = r.force.z;
     out->a[Out::TIX][o] = r.torque_i.x; out->a[Out::TIY][o] = r.torque_i.y; out->a[Out::TIZ][o] = r.torque_i.z;
@@ -140,9 +142,13 @@ void compute_pairs(const PairInputs& in_ref, double* const spring[3], const Pair
   }
 }
 
-template void compute_pairs<false>(const PairInputs&, double* const[3], const PairParams*, const Domain&, double,
-                                   std::size_t, PairOutputs&);
-template void compute_pairs<true>(const PairInputs&, double* const[3], const PairParams*, const Domain&, double,
-                                  std::size_t, PairOutputs&);
+#define EMDEM_COMPUTE_PAIRS(P, R)                                                                         \
+  template void compute_pairs<P, R>(const PairInputs&, double* const[3], const PairParams*, const Domain&, double, \
+                                    std::size_t, PairOutputs&);
+EMDEM_COMPUTE_PAIRS(false, false)
+EMDEM_COMPUTE_PAIRS(false, true)
+EMDEM_COMPUTE_PAIRS(true, false)
+EMDEM_COMPUTE_PAIRS(true, true)
+#undef EMDEM_COMPUTE_PAIRS
 
 }  // namespace emdem

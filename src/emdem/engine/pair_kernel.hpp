@@ -79,9 +79,10 @@ template <bool Periodic>
   return g;
 }
 
-// Hertz-Mindlin (Tsuji damping, Mindlin no-slip, Coulomb) of the n pairs of a block. The springs
-// spring[0..2][o] (x, y, z) are updated in place; the other results go to `out`.
-template <bool Periodic>
+// Hertz-Mindlin (Tsuji damping, Mindlin no-slip, Coulomb) of the n pairs of a block, with
+// rolling friction where `Rolling` (contact_force). The springs spring[0..2][o] (x, y, z) are
+// updated in place; the other results go to `out`.
+template <bool Periodic, bool Rolling>
 void compute_pairs(const PairInputs& in, double* const spring[3], const PairParams* table, const Domain& dom,
                    double dt, std::size_t n, PairOutputs& out);
 

@@ -391,22 +391,6 @@ std::size_t select_near(const Vec3* __restrict x, const double* __restrict r, co
   return c;
 }
 
-// Rolling-friction torques of a touching pair, added to the pair's torques on i and j.
-inline void add_rolling(const World& w, std::uint32_t i, std::uint32_t j, double fn, Vec3& ti, Vec3& tj) {
-  const Particles& p = w.p;
-  const PairParams& pp = w.materials.pair(p.mat[i], p.mat[j]);
-  if (pp.rolling == RollingModel::None) return;
-  const Vec3 dx = w.domain.min_image(p.x[i] - p.x[j]);
-  const double d = norm(dx), delta = p.r[i] + p.r[j] - d;
-  ContactGeom g;
-  g.arm_i = p.r[i] - 0.5 * delta;
-  g.arm_j = p.r[j] - 0.5 * delta;
-  g.r_star = p.r[i] * p.r[j] / (p.r[i] + p.r[j]);
-  g.w_i = p.w[i];
-  g.w_j = p.w[j];
-  rolling_cdt(pp, fn, g, true, ti, tj);
-}
-
 }  // namespace
 
 // One chunk of particles [p0, p1) and the pairs listed in their rows. Forces start from
@@ -490,7 +474,8 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
     }
     gather_pairs(src, b0, b1 - b0, in);
     double* const sp[3] = {&sel_spring_[0][b0], &sel_spring_[1][b0], &sel_spring_[2][b0]};
-    compute_pairs<Periodic>(in, sp, &mt.pair(0, 0), w_.domain, w_.dt, b1 - b0, out);
+    if (rolling) compute_pairs<Periodic, true>(in, sp, &mt.pair(0, 0), w_.domain, w_.dt, b1 - b0, out);
+    else compute_pairs<Periodic, false>(in, sp, &mt.pair(0, 0), w_.domain, w_.dt, b1 - b0, out);
     if (extended) extended_models<Periodic>(in, out, b0, b1, compact);
     for (std::size_t q = b0; q < b1; ++q) {
       const std::size_t o = q - b0;
@@ -504,7 +489,6 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
       }
       Vec3 ti{out.a[O::TIX][o], out.a[O::TIY][o], out.a[O::TIZ][o]};
       Vec3 tj{out.a[O::TJX][o], out.a[O::TJY][o], out.a[O::TJZ][o]};
-      if (rolling && fn > 0) add_rolling(w_, i, j, fn, ti, tj);
       f[i] += fk;
       t[i] += ti;
       if (j < p1) {

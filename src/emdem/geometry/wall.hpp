@@ -2,6 +2,8 @@
 // moving rigidly: prescribed translation, rotation about an axis, or a servo along a
 // direction that drives the normal load to a target force (or pressure times area).
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -81,5 +83,82 @@ struct Wall {
   // trigonometry; a query at any other angle (one set directly, as by a checkpoint) computes its own
   double rot_angle_ = 0, rot_cos_ = 1, rot_sin_ = 0;
 };
+
+// The queries and frame maps inline: the contact loops call them for every wall contact.
+
+inline Vec3 Wall::rotated(const Vec3& v, double a) const {
+  if (a == 0) return v;
+  if (std::fabs(a) != rot_angle_ || rot_angle_ == 0) return rotate(v, motion.axis, a);
+  return rotate(v, motion.axis, rot_cos_, a > 0 ? rot_sin_ : -rot_sin_);
+}
+inline Vec3 Wall::to_ref(const Vec3& p, double a) const { return rotated(p - disp - motion.axis_point, -a) + motion.axis_point; }
+inline Vec3 Wall::to_world(const Vec3& p, double a) const { return rotated(p - motion.axis_point, a) + motion.axis_point + disp; }
+inline Vec3 Wall::to_ref(const Vec3& p) const { return to_ref(p, angle); }
+inline Vec3 Wall::to_world(const Vec3& p) const { return to_world(p, angle); }
+inline Vec3 Wall::dir_to_world(const Vec3& d) const { return rotated(d, angle); }
+
+inline bool Wall::turns_onto_itself() const {
+  if (type == WallType::Mesh || norm2(cross(motion.axis, normal)) > 1e-24) return false;
+  const Vec3 off = point - motion.axis_point;
+  return type == WallType::Plane || norm2(cross(off, normal)) <= 1e-24 * norm2(off);
+}
+
+inline Vec3 Wall::velocity_at(const Vec3& wp) const {
+  return vel + cross(motion.axis * motion.angular_velocity, wp - torque_point());
+}
+
+namespace wall_detail {
+inline bool finish(const Wall& w, double a, const Vec3& cp_ref, const Vec3& n_ref, double gap, double reach, Feature f,
+            WallHit& hit) {
+  if (gap > reach) return false;
+  hit.point = w.to_world(cp_ref, a);
+  hit.normal = w.rotated(n_ref, a);
+  hit.gap = gap;
+  hit.feature = f;
+  return true;
+}
+}  // namespace wall_detail
+
+inline bool Wall::query(const Vec3& p, double reach, WallHit& hit) const {
+  // a wall turning about its own axis of symmetry is met where its unturned shape is met
+  const double a = angle != 0 && turns_onto_itself() ? 0.0 : angle;
+  const Vec3 q = to_ref(p, a);
+  switch (type) {
+    case WallType::Plane: {
+      const double s = dot(q - point, normal);
+      return wall_detail::finish(*this, a, q - normal * s, normal, s, reach, Feature::Face, hit);
+    }
+    case WallType::Cylinder: {
+      const Vec3 d = q - point;
+      const double h = dot(d, normal);
+      if (h < lo || h > hi) return false;
+      const Vec3 radial = d - normal * h;
+      const double rho = norm(radial);
+      if (rho == 0) return false;  // on the axis: no defined normal (only reachable far from the wall)
+      const Vec3 u = radial / rho;
+      const Vec3 cp = point + normal * h + u * radius;
+      if (inside) return wall_detail::finish(*this, a, cp, -u, radius - rho, reach, Feature::Face, hit);
+      return wall_detail::finish(*this, a, cp, u, rho - radius, reach, Feature::Face, hit);
+    }
+    case WallType::Annulus: {
+      const Vec3 d = q - point;
+      const double s = dot(d, normal);
+      const Vec3 radial = d - normal * s;
+      const double rho = norm(radial);
+      const double rc = std::clamp(rho, r_in, r_out);
+      // on the axis every point of the inner rim is closest: take any in-plane direction
+      const Vec3 u = rho > 0 ? radial / rho
+                             : normalized(std::fabs(normal.x) < 0.9 ? cross(normal, {1, 0, 0}) : cross(normal, {0, 1, 0}));
+      const Vec3 cp = point + u * rc;
+      const Vec3 dv = q - cp;
+      const double dist = norm(dv);
+      const Vec3 n = dist > 0 ? dv / dist : normal;
+      return wall_detail::finish(*this, a, cp, n, dist, reach, rc == rho ? Feature::Face : Feature::Edge, hit);
+    }
+    case WallType::Mesh:
+      return false;  // use query_triangle
+  }
+  return false;
+}
 
 }  // namespace emdem

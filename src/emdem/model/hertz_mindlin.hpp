@@ -98,6 +98,30 @@ inline void rolling_cdt(const PairParams& p, double fn, const ContactGeom& g, bo
   }
 }
 
+// rolling_cdt with selects in place of its branches (the same operations, so the same numbers),
+// for the vectorised kernels.
+[[gnu::always_inline]] inline void rolling_cdt_select(const PairParams& p, double fn, const ContactGeom& g,
+                                                      bool j_is_particle, Vec3& ti, Vec3& tj) {
+  constexpr double eps = 1e-14;
+  auto pick = [](bool c, const Vec3& a, const Vec3& b) { return Vec3{c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z}; };
+  const bool on = (p.rolling != RollingModel::None) & (p.rolling_friction > 0) & (fn > 0);
+  const bool own = p.rolling == RollingModel::CdtOwn;
+  const double wi = norm(g.w_i), wj = norm(g.w_j);
+  const Vec3 wr = g.w_i - g.w_j;
+  const double wn = norm(wr);
+  const double safe_i = wi > eps ? wi : 1.0, safe_j = wj > eps ? wj : 1.0, safe_r = wn > eps ? wn : 1.0;
+  // own: each body's spin opposed
+  const Vec3 own_i = ti - g.w_i * (p.rolling_friction * fn * g.arm_i / safe_i);
+  const Vec3 own_j = tj - g.w_j * (p.rolling_friction * fn * g.arm_j / safe_j);
+  // relative: the relative spin opposed, equal and opposite
+  const Vec3 tr = wr * (-p.rolling_friction * fn * g.r_star / safe_r);
+  const Vec3 rel_i = ti + tr, rel_j = tj - tr;
+  const Vec3 ni = own ? pick(wi > eps, own_i, ti) : pick(wn > eps, rel_i, ti);
+  const Vec3 nj = own ? pick(j_is_particle & (wj > eps), own_j, tj) : pick(wn > eps, rel_j, tj);
+  ti = pick(on, ni, ti);
+  tj = pick(on, nj, tj);
+}
+
 // --- composed law --------------------------------------------------------------------------
 
 // Normal (Hertz + Tsuji damping) and tangential (Mindlin no-slip + Coulomb) parts, without
