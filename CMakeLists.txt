@@ -14,6 +14,13 @@ if(EMDEM_NATIVE)
   string(APPEND CMAKE_CXX_FLAGS_RELEASE " -march=native")
 endif()
 add_compile_options(-Wall -Wextra)
+# AddressSanitizer and UndefinedBehaviorSanitizer for the whole build (CI runs the tests so);
+# any report ends the test that made it
+option(EMDEM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(EMDEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
