@@ -110,6 +110,23 @@ TEST(Cli, RunOfNoSteps) {
   expect_error("zero_steps", replace(kGood, "duration = \"20 us\"", "steps = 0"), {"simulation.steps", "> 0"});
 }
 
+// Work that cannot fit in memory is refused before it starts, naming the key and the sizes:
+// a billion inserted spheres, a 1 mm grain of 1 um lattice fragments (about 5e8 of them), and
+// a million grains of a cluster that fits on its own.
+TEST(Cli, WorkBeyondTheMemoryIsRefusedFirst) {
+  const std::string insert = "[[particles]]\nsource = \"insert\"\nmaterial = \"glass\"\ncount = 1000000000\n"
+                             "region = { type = \"box\", min = [\"-4 mm\", \"-4 mm\", \"-4 mm\"], max = [\"4 mm\", \"4 mm\", \"4 mm\"] }\n"
+                             "diameter = { type = \"fixed\", value = \"1 um\" }\n";
+  expect_error("huge_insert", kGood + insert, {"particles[1].count", "inserting 1000000000 spheres needs about", "GB"});
+  auto grain = [](const std::string& frag, const std::string& count) {
+    return "[[clusters]]\nmaterial = \"glass\"\ntemplate = { type = \"sphere\", diameter = \"1 mm\", fragment_diameter = \"" +
+           frag + "\" }\nbond = { normal_stiffness = \"1e10 N/m^3\", tensile_strength = \"1e8 Pa\" }\ncount = " + count +
+           "\nregion = { type = \"box\", min = [\"-4 mm\", \"-4 mm\", \"-4 mm\"], max = [\"4 mm\", \"4 mm\", \"4 mm\"] }\n";
+  };
+  expect_error("tiny_fragments", kGood + grain("1 um", "1"), {"template.fragment_diameter", "a grain of about 5.24e+08 fragments"});
+  expect_error("many_grains", kGood + grain("0.25 mm", "1000000"), {"clusters[0].count", "1000000 grains of"});
+}
+
 // A name that would put out/NAME outside out/ is refused.
 TEST(Cli, NameOutsideTheOutputFolder) {
   expect_error("bad_name", replace(kGood, "[simulation]\n", "[simulation]\nname = \"../../escape\"\n"),

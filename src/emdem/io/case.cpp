@@ -17,6 +17,7 @@
 #include "emdem/core/rng.hpp"
 #include "emdem/geometry/insertion.hpp"
 #include "emdem/util/files.hpp"
+#include "emdem/util/memory.hpp"
 #include "emdem/util/particle_files.hpp"
 #include "emdem/util/section.hpp"
 #include "emdem/io/output.hpp"
@@ -366,6 +367,8 @@ void read_particles(const Section& top, const std::string& files, World& w, Rng&
       const Vec3 vel = s.vec3("velocity");
       const long long attempts = s.integer("max_attempts");
       s.finish();
+      check_memory(s.where("count"), fmt::format("inserting {} spheres", count), count * kBytesPerParticle,
+                   "insert fewer spheres, or run on a machine with more memory");
       std::vector<Vec3> pos;
       std::vector<double> rad;
       insert_random(region, sizes, static_cast<std::size_t>(count), rng, w.p, static_cast<std::size_t>(attempts),
@@ -439,6 +442,15 @@ Mesh read_mesh(const Section& s, const std::string& file, const Vec3& shift) {
   return mesh;
 }
 
+// A lattice fill of a shape of this volume with the template's fragment_diameter, refused
+// before it is made when the fragments of one grain alone would not fit in memory.
+void check_fill(const Section& t, double volume) {
+  const double d = t.quantity("fragment_diameter");
+  const double fragments = volume / (d * d * d);
+  check_memory(t.where("fragment_diameter"), fmt::format("a grain of about {:.3g} fragments", fragments),
+               fragments * kBytesPerFragment, "use larger fragments (fragment_diameter)");
+}
+
 void read_clusters(const Section& top, const std::string& files, World& w, Rng& rng) {
   std::int64_t next_id = 1;
   for (auto id : w.p.id) next_id = std::max(next_id, id + 1);
@@ -487,6 +499,14 @@ void read_clusters(const Section& top, const std::string& files, World& w, Rng& 
     } else if (type == "stl") {
       const std::string file = resolve(files, t.str("file"));
       const Mesh mesh = read_mesh(t, file, Vec3{});
+      Vec3 lo{1e300, 1e300, 1e300}, hi = -lo;
+      for (const Triangle& tr : mesh.tris)
+        for (const Vec3& v : {tr.a, tr.b, tr.c})
+          for (int a = 0; a < 3; ++a) {
+            lo[a] = std::min(lo[a], v[a]);
+            hi[a] = std::max(hi[a], v[a]);
+          }
+      check_fill(t, (hi - lo).x * (hi - lo).y * (hi - lo).z);
       try {
         frags = fill_mesh(mesh, t.quantity("fragment_diameter"), file);
       } catch (const Error& e) {
@@ -501,6 +521,7 @@ void read_clusters(const Section& top, const std::string& files, World& w, Rng& 
     } else {
       const Vec3 axes = type == "sphere" ? Vec3{1, 1, 1} * t.quantity("diameter") : t.vec3("axes");
       for (int a = 0; a < 3; ++a) require(axes[a] > 0, t, "axes", "must be positive", "give three lengths > 0");
+      check_fill(t, std::numbers::pi / 6 * axes.x * axes.y * axes.z);
       frags = fill_ellipsoid(axes, t.quantity("fragment_diameter"));
     }
     t.finish();
@@ -516,10 +537,17 @@ void read_clusters(const Section& top, const std::string& files, World& w, Rng& 
     const Vec3 vel = s.vec3("velocity");
     std::vector<Vec3> centres;
     const bool random_orientation = s.boolean("random_orientation", s.has("count"));
+    auto check_grains = [&](const char* key, double grains) {
+      check_memory(s.where(key), fmt::format("{} grains of {} fragments", grains, frags.size()),
+                   grains * static_cast<double>(frags.size()) * kBytesPerFragment,
+                   "place fewer grains, or use larger fragments");
+    };
     if (s.has("positions")) {
       centres = s.vec3s("positions");
+      check_grains("positions", static_cast<double>(centres.size()));
     } else {
       const long long count = s.integer("count");
+      check_grains("count", static_cast<double>(count));
       Region region = read_region(s.sub("region"));
       SizeDistribution sd;
       sd.d0 = 2 * bounding_radius(frags);

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Builds emdem and its tests with AddressSanitizer and UndefinedBehaviorSanitizer into
+# build-sanitize/ and runs the whole suite there: any report fails the test that made it.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/bootstrap.sh
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Release -DEMDEM_SANITIZE=ON >/dev/null
+cmake --build build-sanitize -j"$(nproc)"
+# allocator_may_return_null: the tests that ask for impossible memory get bad_alloc, as without
+# the sanitizer, instead of the sanitizer's abort
+export ASAN_OPTIONS=allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1
+OMP_NUM_THREADS=1 ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)" "$@"
