@@ -8,7 +8,11 @@ sweep's summary.csv), as NumPy arrays. Use Debian's /usr/bin/python3 with python
     snap = emdem.read_vtp("out/hpt_electric/particles_000025000.vtp")
     snap["points"], snap["potential_V"]
 
+    ck = emdem.read_checkpoint("out/hpt_c2/checkpoint_000224300.bin")
+    ck.particles["x_m"], ck.bonds["broken"], ck.walls[0]["force_N"]
+
 emdem.fabric has the rose diagram of contact directions (thesis Fig. 5.10).
 """
 from .readers import Series, read_series, read_summary, read_vtp, read_pvd, read_run_log, latest_checkpoint  # noqa: F401
+from .checkpoint import Checkpoint, read_checkpoint  # noqa: F401,E402
 from . import fabric  # noqa: F401,E402
