@@ -391,6 +391,7 @@ void VtkWriter::resume(const World& w, std::int64_t up_to_step) {
 namespace {
 
 // Bump the last character whenever the checkpoint layout changes: an older file is then refused.
+// python/emdem/checkpoint.py reads the same layout: change it with this one.
 // Version 5 added the deforming cell (its strain rate, the stepper's stretch since the rebuild);
 // version 4 files, without them, are read as a cell at rest. Version 6 added the trailer: the
 // file's length and the CRC-32 of every byte before the trailer, checked before anything is read.
