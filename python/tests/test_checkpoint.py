@@ -5,17 +5,10 @@ and with the bookkeeping of the state (bond ends are particle ids, pair rows fit
 list); a damaged copy is refused."""
 import csv
 import os
-import subprocess
-import sys
 
+import emdem
 import numpy as np
 import pytest
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.dirname(HERE))
-import emdem  # noqa: E402
-
-EMDEM = os.environ.get("EMDEM_BIN", os.path.join(HERE, "..", "..", "build", "emdem"))
 
 CASE = """
 [simulation]
@@ -63,16 +56,13 @@ checkpoint_interval = "0.1 ms"
 
 
 @pytest.fixture(scope="module")
-def run(tmp_path_factory):
+def run(tmp_path_factory, emdem_tools):
+    cli, run_case = emdem_tools
     tmp = tmp_path_factory.mktemp("checkpoint")
-    case = tmp / "grain.toml"
-    case.write_text(CASE)
-    out = tmp / "out"
-    subprocess.run([EMDEM, "run", str(case), "--out", str(out), "--threads", "1", "--quiet"], check=True)
+    out = run_case(tmp, "grain", CASE)
     ck = emdem.latest_checkpoint(str(out))
     exported = tmp / "state.csv"
-    subprocess.run([EMDEM, "export", ck, "--out", str(exported), "--format", "csv"], check=True,
-                   stdout=subprocess.DEVNULL)
+    cli("export", ck, "--out", exported, "--format", "csv")
     return out, ck, exported
 
 

@@ -4,14 +4,9 @@ uniform on the sphere give the uniform density 1 / (2 pi) in every bin of a vert
 and 270 degrees alone, each with density 1 / (2 x bin width); the per-bin mean of a value that
 is a function of the angle returns that function."""
 import math
-import os
-import sys
 
+import emdem.fabric as fabric
 import numpy as np
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.dirname(HERE))
-import emdem.fabric as fabric  # noqa: E402
 
 
 def test_isotropic_directions_give_a_uniform_density():

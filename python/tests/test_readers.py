@@ -2,18 +2,10 @@
 snapshots), the same snapshot written as text and as compressed binary (the same numbers),
 and the series' own bookkeeping (time = step x dt, kinetic energy m v^2 / 2 with v = g t)."""
 import math
-import os
-import subprocess
-import sys
 
+import emdem
 import numpy as np
 import pytest
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.dirname(HERE))
-import emdem  # noqa: E402
-
-EMDEM = os.environ.get("EMDEM_BIN", os.path.join(HERE, "..", "..", "build", "emdem"))
 
 CASE = """
 [simulation]
@@ -45,18 +37,11 @@ vtk_format = "{fmt}"
 """
 
 
-def run_case(tmp_path, fmt):
-    case = tmp_path / f"fall_{fmt}.toml"
-    case.write_text(CASE.format(fmt=fmt))
-    out = tmp_path / fmt
-    subprocess.run([EMDEM, "run", str(case), "--out", str(out), "--threads", "1", "--quiet"], check=True)
-    return out
-
-
 @pytest.fixture(scope="module")
-def runs(tmp_path_factory):
+def runs(tmp_path_factory, emdem_tools):
+    _, run_case = emdem_tools
     tmp = tmp_path_factory.mktemp("readers")
-    return {fmt: run_case(tmp, fmt) for fmt in ("binary", "ascii")}
+    return {fmt: run_case(tmp, fmt, CASE.format(fmt=fmt)) for fmt in ("binary", "ascii")}
 
 
 def test_series_columns_and_closed_form(runs):
