@@ -4,7 +4,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/bootstrap.sh
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Release -DEMDEM_SANITIZE=ON >/dev/null
+# -O1: a quarter of the compile time of -O3 under the sanitizers; -march=native keeps the
+# AVX-512 paths of the Release build in what is checked
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEMDEM_SANITIZE=ON \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -march=native -fno-math-errno -DNDEBUG" >/dev/null
 cmake --build build-sanitize -j"$(nproc)"
 # allocator_may_return_null: the tests that ask for impossible memory get bad_alloc, as without
 # the sanitizer, instead of the sanitizer's abort
