@@ -1,7 +1,8 @@
 // Contact laws of the Hertz-Mindlin family as small sub-models (normal, damping,
-// tangential, rolling), composed per material pair through PairParams. The force loop calls
-// contact_force() once per touching pair; the choice of sub-model is a switch on the pair's
-// enums, resolved from the case file before the loop, never a virtual call.
+// tangential, rolling), composed per material pair through PairParams. contact_force() is the
+// law of one contact (the scalar paths); the vectorised pair and wall kernels compose the same
+// parts (hertz_mindlin, rolling_cdt_select). The choice of sub-model is a switch or a select on
+// the pair's enums, resolved from the case file before the loop, never a virtual call.
 #pragma once
 #include <cmath>
 
