@@ -769,6 +769,7 @@ double kick_drift_range(Particles& p, std::size_t i0, std::size_t i1, double kic
 
 void Stepper::kick_drift(std::size_t i0, std::size_t i1, double kick, bool drift, double& v2) {
   Particles& p = w_.p;
+  if (i0 >= i1) return;  // (no particle left: the arrays may be empty)
   if (beyond_cache_) {  // beyond the cache the scalar loop: the vectorised one is slower there (bench/RESULTS.md)
     for (std::size_t i = i0; i < i1; ++i) kick_drift_one(i, p.f[i], p.t[i], kick, drift, v2);
     return;
@@ -789,14 +790,18 @@ inline void Stepper::kick_drift_one(std::size_t i, const Vec3& f, const Vec3& t,
                                     double& v2) {
   Particles& p = w_.p;
   const double dt = w_.dt, h = 0.5 * dt;
+  // explicit fused multiply-adds, as the vectorised loop has them, whatever the compiler contracts
+  auto fma3 = [](const Vec3& a, double b, const Vec3& c) {
+    return Vec3{std::fma(a.x, b, c.x), std::fma(a.y, b, c.y), std::fma(a.z, b, c.z)};
+  };
   if (kick > 0) {
-    p.v[i] += f * (kick * p.inv_m[i]);
-    p.w[i] += t * (kick * p.inv_i[i]);
+    p.v[i] = fma3(f, kick * p.inv_m[i], p.v[i]);
+    p.w[i] = fma3(t, kick * p.inv_i[i], p.w[i]);
   }
   if (drift) {
-    p.v[i] += f * (h * p.inv_m[i]);
-    p.w[i] += t * (h * p.inv_i[i]);
-    p.x[i] += p.v[i] * dt;
+    p.v[i] = fma3(f, h * p.inv_m[i], p.v[i]);
+    p.w[i] = fma3(t, h * p.inv_i[i], p.w[i]);
+    p.x[i] = fma3(p.v[i], dt, p.x[i]);
     v2 = std::max(v2, norm2(p.v[i]));
   }
 }
