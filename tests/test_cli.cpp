@@ -305,6 +305,9 @@ TEST(Cli, PackRejectsBadInput) {
       {"--shape sphere:1mm --psd " + psd + " --format abaqus", "unknown format"},
       {"--shape sphere:1mm --psd " + psd + " --density 1.5", "--density"},
       {"--shape sphere:1mm --psd " + temp_file("tiny.csv", "size_um,p\n0.1,50\n0.2,100\n"), "--max-generators"},
+      // allowed by --max-generators, but beyond the memory: about 5e8 fragments of 10-20 um in 10 mm
+      {"--shape sphere:10mm --psd " + temp_file("fine.csv", "size_um,p\n10,50\n20,100\n") +
+           " --max-generators 1000000000000", "GB, and this machine has"},
   };
   for (const auto& b : bad) {
     const Result r = run("pack " + b.args + " --out " + out);

@@ -11,6 +11,7 @@
 #include "emdem/core/rng.hpp"
 #include "emdem/pack/chebyshev.hpp"
 #include "emdem/pack/laguerre.hpp"
+#include "emdem/util/memory.hpp"
 
 namespace emdem {
 
@@ -35,6 +36,8 @@ VoroPackResult voro_pack(const Shell& shell, const Psd& psd, std::uint64_t seed,
     throw Error("--psd", fmt::format("the bounding box would hold about {:.3g} fragments, more than --max-generators = {}",
                                      expected, opt.max_generators),
                 "check the size unit of the PSD (size_um or size_mm) or raise --max-generators");
+  check_memory("--psd", fmt::format("a Voro-Pack of about {:.3g} fragments", expected), expected * kBytesPerFragment,
+               "use larger fragments, or a smaller grain");
   const std::vector<double> d = sample_diameters(psd, opt.density * L.x * L.y * L.z, rng);
   const std::size_t n = d.size();
   if (n < 2) throw Error("--psd", "the grain holds fewer than two fragments of this distribution",
