@@ -316,6 +316,42 @@ TEST(Engine, RestartIsBitIdentical) {
   EXPECT_EQ(c2.world.walls[5].disp, full.w().walls[5].disp);  // servo lid too
 }
 
+// A checkpoint taken while a fast sphere has the list on a larger skin (it crosses half the
+// case's skin per step) restarts onto the same skin and ends bit-identical to the run that went
+// straight through its collisions with two resting spheres.
+TEST(Engine, RestartWithAnEnlargedSkinIsBitIdentical) {
+  const std::string text = std::string("[simulation]\nsteps = 1\ndt = 1e-5\ngravity = [0, 0, 0]\nskin = 2e-5\n"
+                                       "[domain]\nmin = [-0.01, -0.01, -0.01]\nmax = [0.01, 0.01, 0.01]\n") +
+                           kMat +
+                           "[[particles]]\nsource = \"list\"\nmaterial = \"m\"\nradius = 1e-3\n"
+                           "positions = [[-0.004, 0, 0], [-0.0015, 0, 0], [0.001, 0, 0]]\n"
+                           "velocities = [[1, 0, 0], [0, 0, 0], [0, 0, 0]]\n";
+  Sim full(text);
+  full.step(600);
+  Sim first(text);
+  first.step(40);
+  EXPECT_GT(first.s->skin(), 2 * first.w().skin);  // in flight: the larger skin
+  const std::string ck = (std::filesystem::temp_directory_path() / "emdem_tests" / "restart_skin.bin").string();
+  write_checkpoint(ck, *first.c, *first.s);
+  Case c2 = read_checkpoint_case(ck);
+  Stepper s2(c2.world);
+  read_checkpoint_state(ck, c2, s2);
+  EXPECT_EQ(s2.skin(), first.s->skin());
+  for (int k = 0; k < 560; ++k) s2.step();
+  Sim view(text);
+  view.c->world = c2.world;
+  EXPECT_EQ(state_by_id(view), state_by_id(full));
+  // the collisions happened: the first sphere gave most of its momentum on down the row
+  const Particles& p = full.p();
+  double px = 0, far = -1;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    px += p.m[i] * p.v[i].x;
+    if (p.id[i] == 3) far = p.v[i].x;
+  }
+  EXPECT_NEAR(px, p.m[0] * 1.0, 1e-9 * p.m[0]);
+  EXPECT_GT(far, 0.3);
+}
+
 TEST(Engine, MomentumBalanceWithWalls) {
   // Bed at rest: floor carries the weight minus what the side walls carry by friction.
   Sim s(poured_bed(300));
