@@ -75,11 +75,6 @@ void BondIndex::build(const Bonds& bonds, const Particles& p) {
 }
 
 namespace {
-// a or b by component (a select the vectoriser takes, where ?: on a struct is a branch)
-[[gnu::always_inline]] inline Vec3 select(bool c, const Vec3& a, const Vec3& b) {
-  return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z};
-}
-
 // v rotated into the plane normal to n, its length kept (zero when v lies along n); written
 // with selects only, so that the bond loop vectorises
 [[gnu::always_inline]] inline Vec3 in_plane(const Vec3& v, const Vec3& n) {

@@ -133,7 +133,7 @@ void compute_pairs(const PairInputs& in_ref, double* const spring[3], const Pair
     Vec3 s{sx[o], sy[o], sz[o]};
     const PairParams& pp = table[in->pp[o]];
     ContactOut r = hertz_mindlin(pp, g, dt, s);
-    if constexpr (Rolling) rolling_cdt_select(pp, r.fn_elastic, g, true, r.torque_i, r.torque_j);
+    if constexpr (Rolling) rolling_cdt(pp, r.fn_elastic, g, true, r.torque_i, r.torque_j);
     sx[o] = s.x; sy[o] = s.y; sz[o] = s.z;
     out->a[Out::FX][o] = r.force.x; out->a[Out::FY][o] = r.force.y; out->a[Out::FZ][o] = r.force.z;
     out->a[Out::TIX][o] = r.torque_i.x; out->a[Out::TIY][o] = r.torque_i.y; out->a[Out::TIZ][o] = r.torque_i.z;

@@ -17,7 +17,7 @@ void compute_walls(WallInputs& in_ref, const PairParams* __restrict table, doubl
     Vec3 s{in->a[In::SX][o], in->a[In::SY][o], in->a[In::SZ][o]};
     const ContactOut r = hertz_mindlin(pp, g, dt, s);
     Vec3 ti = r.torque_i, tj;
-    rolling_cdt_select(pp, r.fn_elastic, g, false, ti, tj);
+    rolling_cdt(pp, r.fn_elastic, g, false, ti, tj);
     in->a[In::SX][o] = s.x; in->a[In::SY][o] = s.y; in->a[In::SZ][o] = s.z;
     out->a[Out::FX][o] = r.force.x; out->a[Out::FY][o] = r.force.y; out->a[Out::FZ][o] = r.force.z;
     out->a[Out::TX][o] = ti.x; out->a[Out::TY][o] = ti.y; out->a[Out::TZ][o] = ti.z;

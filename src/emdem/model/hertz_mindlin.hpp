@@ -1,7 +1,7 @@
 // Contact laws of the Hertz-Mindlin family as small sub-models (normal, damping,
 // tangential, rolling), composed per material pair through PairParams. contact_force() is the
 // law of one contact (the scalar paths); the vectorised pair and wall kernels compose the same
-// parts (hertz_mindlin, rolling_cdt_select). The choice of sub-model is a switch or a select on
+// parts (hertz_mindlin, rolling_cdt). The choice of sub-model is a switch or a select on
 // the pair's enums, resolved from the case file before the loop, never a virtual call.
 #pragma once
 #include <cmath>
@@ -77,34 +77,11 @@ inline Vec3 mindlin_no_slip(double mu, double st, double ct, double fn_limit, co
 // Constant directional torque rolling friction (Sakaguchi, EDEM "type C"):
 // own:      tau_i = -mu_r fn R_i w_i/|w_i|, tau_j likewise with w_j;
 // relative: tau_i = -mu_r fn R* w_rel/|w_rel| = -tau_j (LIGGGHTS cdt).
-inline void rolling_cdt(const PairParams& p, double fn, const ContactGeom& g, bool j_is_particle,
-                        Vec3& ti, Vec3& tj) {
-  if (p.rolling == RollingModel::None || p.rolling_friction <= 0 || fn <= 0) return;
+// Nothing without rolling friction, without a normal force, or with a spin below 1e-14 rad/s.
+// Written with selects instead of branches, so that the vectorised pair and wall kernels take it.
+[[gnu::always_inline]] inline void rolling_cdt(const PairParams& p, double fn, const ContactGeom& g,
+                                               bool j_is_particle, Vec3& ti, Vec3& tj) {
   constexpr double eps = 1e-14;
-  if (p.rolling == RollingModel::CdtOwn) {
-    const double wi = norm(g.w_i);
-    if (wi > eps) ti -= g.w_i * (p.rolling_friction * fn * g.arm_i / wi);
-    if (j_is_particle) {
-      const double wj = norm(g.w_j);
-      if (wj > eps) tj -= g.w_j * (p.rolling_friction * fn * g.arm_j / wj);
-    }
-  } else {
-    const Vec3 wr = g.w_i - g.w_j;
-    const double wn = norm(wr);
-    if (wn > eps) {
-      const Vec3 tr = wr * (-p.rolling_friction * fn * g.r_star / wn);
-      ti += tr;
-      tj -= tr;
-    }
-  }
-}
-
-// rolling_cdt with selects in place of its branches (the same operations, so the same numbers),
-// for the vectorised kernels.
-[[gnu::always_inline]] inline void rolling_cdt_select(const PairParams& p, double fn, const ContactGeom& g,
-                                                      bool j_is_particle, Vec3& ti, Vec3& tj) {
-  constexpr double eps = 1e-14;
-  auto pick = [](bool c, const Vec3& a, const Vec3& b) { return Vec3{c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z}; };
   const bool on = (p.rolling != RollingModel::None) & (p.rolling_friction > 0) & (fn > 0);
   const bool own = p.rolling == RollingModel::CdtOwn;
   const double wi = norm(g.w_i), wj = norm(g.w_j);
@@ -117,10 +94,10 @@ inline void rolling_cdt(const PairParams& p, double fn, const ContactGeom& g, bo
   // relative: the relative spin opposed, equal and opposite
   const Vec3 tr = wr * (-p.rolling_friction * fn * g.r_star / safe_r);
   const Vec3 rel_i = ti + tr, rel_j = tj - tr;
-  const Vec3 ni = own ? pick(wi > eps, own_i, ti) : pick(wn > eps, rel_i, ti);
-  const Vec3 nj = own ? pick(j_is_particle & (wj > eps), own_j, tj) : pick(wn > eps, rel_j, tj);
-  ti = pick(on, ni, ti);
-  tj = pick(on, nj, tj);
+  const Vec3 ni = select(own, select(wi > eps, own_i, ti), select(wn > eps, rel_i, ti));
+  const Vec3 nj = select(own, select(j_is_particle & (wj > eps), own_j, tj), select(wn > eps, rel_j, tj));
+  ti = select(on, ni, ti);
+  tj = select(on, nj, tj);
 }
 
 // --- composed law --------------------------------------------------------------------------
