@@ -385,18 +385,7 @@ TEST(WallKernel, BlockMatchesContactLaw) {
     g.w_i = o % 5 == 0 ? Vec3{} : rvec(50);  // some not spinning
     g.w_j = {0, 0, o % 2 ? 3.0 : 0.0};
     springs[o] = rvec(1e-6);
-    const Vec3 vals[5] = {g.n, g.v_rel, g.w_i, g.w_j, springs[o]};
-    for (int c = 0; c < 5; ++c) {
-      const int field = c == 0 ? In::NX : In::VX + 3 * (c - 1);
-      in->a[field][o] = vals[c].x;
-      in->a[field + 1][o] = vals[c].y;
-      in->a[field + 2][o] = vals[c].z;
-    }
-    in->a[In::DELTA][o] = g.delta;
-    in->a[In::R][o] = g.r_star;
-    in->a[In::M][o] = g.m_star;
-    in->a[In::ARM][o] = g.arm_i;
-    in->pp[o] = static_cast<std::uint32_t>(o % 3);
+    put_wall_contact(*in, o, g, springs[o], static_cast<std::uint32_t>(o % 3));
   }
   const double dt = 1e-7;
   compute_walls(*in, table.data(), dt, kWallBlock, *out);

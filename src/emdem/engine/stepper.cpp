@@ -265,30 +265,34 @@ void Stepper::build_wall_contacts(const std::vector<std::uint32_t>& perm, std::s
   wc = std::move(now);
 }
 
-// One particle-wall contact through the composed contact law.
 namespace {
-inline void wall_contact(const World& w, std::uint32_t i, const Wall& wall, const WallHit& hit, Vec3& spring,
-                         double* hist, Vec3& f_out, Vec3& t_out, Vec3& point_out, double& fn_out) {
-  const Particles& p = w.p;
+// The geometry of particle i touching a wall at `hit`, and the contact point cp.
+inline ContactGeom wall_contact_geometry(const Particles& p, std::uint32_t i, const Wall& wall, const WallHit& hit,
+                                         Vec3& cp) {
   const double r = p.r[i];
-  const double delta = r - hit.gap;
   ContactGeom g;
   g.n = hit.normal;
-  g.delta = delta;
+  g.delta = r - hit.gap;
   g.r_star = r;
   g.m_star = p.m[i];
-  g.arm_i = r - 0.5 * delta;
+  g.arm_i = r - 0.5 * g.delta;
   g.arm_j = 0;
-  const Vec3 cp = p.x[i] - g.n * g.arm_i;
+  cp = p.x[i] - g.n * g.arm_i;
   g.v_rel = p.v[i] + cross(p.w[i], g.n * (-g.arm_i)) - wall.velocity_at(cp);
   g.w_i = p.w[i];
   g.w_j = wall.motion.axis * wall.motion.angular_velocity;
-  const PairParams& pp = w.materials.pair(p.mat[i], wall.material);
+  return g;
+}
+
+// One particle-wall contact through the composed contact law (the scalar path, for meshes).
+inline void wall_contact(const World& w, std::uint32_t i, const Wall& wall, const WallHit& hit, Vec3& spring,
+                         double* hist, Vec3& f_out, Vec3& t_out, Vec3& point_out, double& fn_out) {
+  const ContactGeom g = wall_contact_geometry(w.p, i, wall, hit, point_out);
+  const PairParams& pp = w.materials.pair(w.p.mat[i], wall.material);
   ContactOut out = contact_force(pp, g, w.dt, spring, false);
   if (pp.model != 0) extend_contact(pp, g, out.fn_elastic, w.dt, hist, out.force, out.torque_i, out.torque_j);
   f_out = out.force;
   t_out = out.torque_i;
-  point_out = cp;
   fn_out = out.fn_elastic;
 }
 }  // namespace
@@ -549,24 +553,8 @@ void Stepper::wall_chunk(std::uint32_t p0, std::uint32_t p1, Vec3* f, Vec3* t) {
         clear_wall_contact(q);
         continue;
       }
-      // the geometry of wall_contact(), slot by slot
-      const double delta = r - hit.gap, arm = r - 0.5 * delta;
-      const Vec3 cp = p.x[i] - hit.normal * arm;
-      const Vec3 v_rel = p.v[i] + cross(p.w[i], hit.normal * (-arm)) - wall.velocity_at(cp);
-      const Vec3 w_wall = wall.motion.axis * wall.motion.angular_velocity;
-      const Vec3 vals[5] = {hit.normal, v_rel, p.w[i], w_wall, wc.spring[q]};
-      for (int c = 0; c < 5; ++c) {
-        const int field = c == 0 ? In::NX : In::VX + 3 * (c - 1);
-        in.a[field][n] = vals[c].x;
-        in.a[field + 1][n] = vals[c].y;
-        in.a[field + 2][n] = vals[c].z;
-      }
-      in.a[In::DELTA][n] = delta;
-      in.a[In::R][n] = r;
-      in.a[In::M][n] = p.m[i];
-      in.a[In::ARM][n] = arm;
-      in.pp[n] = static_cast<std::uint32_t>(p.mat[i] * nm + wall.material);
-      wc.point[q] = cp;
+      put_wall_contact(in, n, wall_contact_geometry(p, i, wall, hit, wc.point[q]), wc.spring[q],
+                       static_cast<std::uint32_t>(p.mat[i] * nm + wall.material));
       owner[n] = i;
       slot[n] = q;
       if (++n == kWallBlock) flush();

@@ -44,6 +44,25 @@ struct WallOutputs {
   return g;
 }
 
+// Slot o from a contact's geometry (a wall as j: arm_j = 0), its spring and pair parameters;
+// wall_geometry(in, o) gives the geometry back.
+[[gnu::always_inline]] inline void put_wall_contact(WallInputs& in, std::size_t o, const ContactGeom& g,
+                                                    const Vec3& spring, std::uint32_t pp) {
+  using In = WallInputs;
+  const Vec3* vals[5] = {&g.n, &g.v_rel, &g.w_i, &g.w_j, &spring};
+  const int field[5] = {In::NX, In::VX, In::WIX, In::WJX, In::SX};
+  for (int c = 0; c < 5; ++c) {
+    in.a[field[c]][o] = vals[c]->x;
+    in.a[field[c] + 1][o] = vals[c]->y;
+    in.a[field[c] + 2][o] = vals[c]->z;
+  }
+  in.a[In::DELTA][o] = g.delta;
+  in.a[In::R][o] = g.r_star;
+  in.a[In::M][o] = g.m_star;
+  in.a[In::ARM][o] = g.arm_i;
+  in.pp[o] = pp;
+}
+
 // Hertz-Mindlin with rolling friction (contact_force with a wall as j) of the n contacts of a
 // block; contact models beyond Hertz-Mindlin are the caller's (extend_contact) afterwards.
 void compute_walls(WallInputs& in, const PairParams* table, double dt, std::size_t n, WallOutputs& out);
