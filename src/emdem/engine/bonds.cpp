@@ -43,7 +43,7 @@ double Bonds::stored_energy() const {
   return e;
 }
 
-void BondIndex::build(const Bonds& bonds, const Particles& p) {
+void BondIndex::build(Bonds& bonds, const Particles& p) {
   std::int64_t max_id = 0;
   for (auto id : p.id) max_id = std::max(max_id, id);
   std::vector<std::uint32_t> slot_of(static_cast<std::size_t>(max_id + 1), UINT32_MAX);
@@ -59,8 +59,10 @@ void BondIndex::build(const Bonds& bonds, const Particles& p) {
     const auto b = bonds.b[k] <= max_id ? slot_of[bonds.b[k]] : UINT32_MAX;
     slot_a[k] = a;
     slot_b[k] = b;
-    intact[k] = !bonds.broken[k] && a != UINT32_MAX && b != UINT32_MAX;
-    if (bonds.broken[k] || a == UINT32_MAX || b == UINT32_MAX) continue;  // broken, or an end was lost
+    // an end that left the domain takes its bonds with it: lost, not broken
+    if (!bonds.broken[k] && (a == UINT32_MAX || b == UINT32_MAX)) bonds.broken[k] = Bonds::kLost;
+    intact[k] = !bonds.broken[k];
+    if (bonds.broken[k]) continue;
     ++row[a + 1];
     ++row[b + 1];
   }
@@ -68,7 +70,7 @@ void BondIndex::build(const Bonds& bonds, const Particles& p) {
   entry.assign(row.back(), 0);
   std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
   for (std::size_t k = 0; k < nb; ++k) {
-    if (bonds.broken[k] || slot_a[k] == UINT32_MAX || slot_b[k] == UINT32_MAX) continue;
+    if (bonds.broken[k]) continue;
     entry[fill[slot_a[k]]++] = static_cast<std::int32_t>(k + 1);
     entry[fill[slot_b[k]]++] = -static_cast<std::int32_t>(k + 1);
   }
@@ -87,8 +89,8 @@ namespace {
 
 // Bonds [k0, k1) in one flat loop without branches (vectorised by the compiler): every bond is
 // computed, and what a broken one keeps is chosen by selects; the flags it reads and writes
-// are words (idx.intact), so that a vector holds eight bonds. Bonds that break, and those whose
-// end has left the domain, are marked in Bonds::broken afterwards.
+// are words (idx.intact), so that a vector holds eight bonds. Bonds that break are marked in
+// Bonds::broken afterwards (those whose end has left the domain, when the index is built).
 template <bool Periodic>
 std::size_t bond_loop(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom_ref, double dt,
                       Vec3* __restrict force_a, Vec3* __restrict torque_a, Vec3* __restrict torque_b, std::size_t k0,
@@ -157,7 +159,7 @@ std::size_t bond_loop(Bonds& bonds, BondIndex& idx, const Particles& p, const Do
   }
   if (newly_broken > 0)
     for (std::size_t k = k0; k < k1; ++k)
-      if (!intact[k] && !bonds.broken[k] && sa[k] != UINT32_MAX && sb[k] != UINT32_MAX) bonds.broken[k] = Bonds::kBroken;
+      if (!intact[k] && !bonds.broken[k]) bonds.broken[k] = Bonds::kBroken;
   return static_cast<std::size_t>(newly_broken);
 }
 }  // namespace
@@ -165,10 +167,7 @@ std::size_t bond_loop(Bonds& bonds, BondIndex& idx, const Particles& p, const Do
 std::size_t update_bond_range(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom, double dt,
                               std::vector<Vec3>& force_a, std::vector<Vec3>& torque_a, std::vector<Vec3>& torque_b,
                               std::size_t k0, std::size_t k1) {
-  // an end that left the domain takes its bonds with it: lost, not broken, and not computed
-  for (std::size_t k = k0; k < k1; ++k)
-    if (!bonds.broken[k] && (idx.slot_a[k] == UINT32_MAX || idx.slot_b[k] == UINT32_MAX)) bonds.broken[k] = Bonds::kLost;
-  if (p.size() == 0) {
+  if (p.size() == 0) {  // no slot to read (every bond is lost)
     for (std::size_t k = k0; k < k1; ++k) force_a[k] = torque_a[k] = torque_b[k] = Vec3{};
     return 0;
   }

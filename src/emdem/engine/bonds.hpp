@@ -52,7 +52,9 @@ struct BondIndex {
   // per bond, in words the vectorised update reads: its parameter set, and 1 while it is intact
   // with both ends present (the update clears it when the bond breaks)
   std::vector<std::int32_t> param, intact;
-  void build(const Bonds& bonds, const Particles& p);
+  // Slots of the particles' current order; a bond whose end has left the domain is marked
+  // Bonds::kLost here.
+  void build(Bonds& bonds, const Particles& p);
 };
 
 // Bond forces: updates every intact bond's forces from the relative motion over dt, breaks

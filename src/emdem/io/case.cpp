@@ -499,13 +499,8 @@ void read_clusters(const Section& top, const std::string& files, World& w, Rng& 
     } else if (type == "stl") {
       const std::string file = resolve(files, t.str("file"));
       const Mesh mesh = read_mesh(t, file, Vec3{});
-      Vec3 lo{1e300, 1e300, 1e300}, hi = -lo;
-      for (const Triangle& tr : mesh.tris)
-        for (const Vec3& v : {tr.a, tr.b, tr.c})
-          for (int a = 0; a < 3; ++a) {
-            lo[a] = std::min(lo[a], v[a]);
-            hi[a] = std::max(hi[a], v[a]);
-          }
+      Vec3 lo, hi;
+      mesh.bounds(lo, hi);
       check_fill(t, (hi - lo).x * (hi - lo).y * (hi - lo).z);
       try {
         frags = fill_mesh(mesh, t.quantity("fragment_diameter"), file);
