@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Builds emdem and runs the whole test suite (unit and end-to-end, via ctest).
+# Builds emdem and runs the whole test suite (unit and end-to-end, via ctest), then the same
+# suite built with AddressSanitizer and UndefinedBehaviorSanitizer (scripts/sanitize.sh).
+# Arguments go to both ctest runs (e.g. -R NAME).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh
 # one OpenMP thread per test while ctest runs tests side by side (spinning threads would
 # oversubscribe the cores); the thread-independence test sets its own thread counts
 OMP_NUM_THREADS=1 ctest --test-dir build --output-on-failure -j"$(nproc)" "$@"
+scripts/sanitize.sh "$@"
