@@ -407,3 +407,36 @@ TEST(WallKernel, BlockMatchesContactLaw) {
   }
   EXPECT_GT(rolled, 20);  // the rolling torque was exercised
 }
+
+// The watchdog's energy check: two spheres meeting at 0.01 m/s without damping (e = 1), with
+// the time step raised past the case reader's limit to about the contact's duration (1.5e-5
+// s), rebound with more energy than they brought (one step takes them deep into each other);
+// the row after is stopped with the step and the fastest particle named. The same meeting at the
+// reader's step (the control) keeps its energy and is never stopped.
+TEST(Watchdog, EnergyMadeByTheIntegrationIsStopped) {
+  auto meet = [](double dt_factor, std::string& error) {
+    Sim sim(sim_block(0.02, 0) + material_block(7e10, 0.3, 1.0, 0.0, 0.0) + two_spheres(0.01));
+    sim.w().max_overlap = 100;  // only the energy check may stop it
+    sim.w().dt *= dt_factor;
+    const double ke0 = sim.s->kinetic_energy();
+    try {
+      for (int k = 0; k < 200000 && error.empty(); ++k) {
+        sim.s->watch();
+        sim.step();
+        if (norm(sim.p().x[0] - sim.p().x[1]) > 2 * kR + 4e-6) break;  // apart again
+      }
+    } catch (const Error& e) {
+      error = e.what();
+    }
+    return sim.s->kinetic_energy() / ke0;
+  };
+  std::string stopped, control;
+  const double made = meet(1000.0, stopped);  // dt about the contact's duration
+  EXPECT_GT(made, 2.0);  // the energy it was stopped for is there: more than twice what it had
+  EXPECT_NE(stopped.find("the integration made energy"), std::string::npos) << stopped;
+  EXPECT_NE(stopped.find("step "), std::string::npos) << stopped;
+  EXPECT_NE(stopped.find("particle "), std::string::npos) << stopped;
+  const double kept = meet(1.0, control);
+  EXPECT_TRUE(control.empty()) << control;
+  EXPECT_NEAR(kept, 1.0, 1e-3);  // e = 1: the control's rebound keeps the energy
+}

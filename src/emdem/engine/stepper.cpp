@@ -831,7 +831,12 @@ double Stepper::max_displacement2(std::size_t i0, std::size_t i1) const {
 }
 
 void Stepper::wall_loads() {
-  for (Wall& wall : w_.walls) {
+  std::vector<Vec3>& before = wall_load_before_;
+  before.resize(2 * w_.walls.size());
+  for (std::size_t k = 0; k < w_.walls.size(); ++k) {
+    Wall& wall = w_.walls[k];
+    before[2 * k] = wall.force;
+    before[2 * k + 1] = wall.torque;
     wall.force = Vec3{};
     wall.torque = Vec3{};
   }
@@ -840,6 +845,14 @@ void Stepper::wall_loads() {
     Wall& wall = w_.walls[wc.wall[q]];
     wall.force -= wc.force[q];
     wall.torque -= cross(wc.point[q] - wall.torque_point(), wc.force[q]);
+  }
+  // the work of the walls' last move on the particles (their load is the particles' on them),
+  // with the mean of the loads before and after it
+  for (std::size_t k = 0; k < wall_move_.size() && k < w_.walls.size(); ++k) {
+    const Wall& wall = w_.walls[k];
+    wall_work_ -= 0.5 * (dot(before[2 * k] + wall.force, wall_move_[k].shift) +
+                         dot(before[2 * k + 1] + wall.torque, wall.motion.axis) * wall_move_[k].turn);
+    wall_move_[k] = {};
   }
 }
 
@@ -865,12 +878,16 @@ void Stepper::evaluate(double kick, bool select) {
 
 void Stepper::advance_walls() {
   const double dt = w_.dt;
-  for (Wall& wall : w_.walls) {
+  wall_move_.resize(w_.walls.size());
+  for (std::size_t k = 0; k < w_.walls.size(); ++k) {
+    Wall& wall = w_.walls[k];
+    wall_move_[k] = {wall.vel * dt, wall.motion.angular_velocity * dt};
     wall.advance(dt);
     wall_travel += (norm(wall.vel) + std::fabs(wall.motion.angular_velocity) * extent_) * dt;
   }
   Domain& d = w_.domain;
   if (d.deforming()) {
+    energy_untracked_ = true;  // the cell's work on the particles is not summed
     const Vec3 f = d.stretch(dt);
     cell_stretch = {cell_stretch.x * f.x, cell_stretch.y * f.y, cell_stretch.z * f.z};
     const double rate = std::max({std::fabs(d.strain_rate.x), std::fabs(d.strain_rate.y), std::fabs(d.strain_rate.z)});
@@ -1041,20 +1058,22 @@ double Stepper::translational_energy() const {
   return e;
 }
 
-void Stepper::watch() const {
+void Stepper::watch() {
   const Particles& p = w_.p;
   const std::string at = fmt::format("step {} (t = {:.6g} s)", w_.step, w_.time);
   for (std::size_t i = 0; i < p.size(); ++i)
     if (!std::isfinite(norm2(p.x[i]) + norm2(p.v[i]) + norm2(p.w[i])))
       throw Error(at, fmt::format("particle {} has a non-finite position or velocity: the run blew up", p.id[i]),
                   "look for a non-finite input (gravity, a wall motion) or lower dt; the outputs up to the last row are kept");
-  double worst = 0;
+  double worst = 0, stored = 0;  // stored: the sum of f_n delta over the contacts
   std::string who;
   for (std::size_t i = 0; i < p.size() && i + 1 < pairs.row.size(); ++i)
     for (std::uint32_t k = pairs.row[i]; k < pairs.row[i + 1]; ++k) {
       if (!(pfn[k] > 0)) continue;
       const std::uint32_t j = pairs.j[k];
-      const double f = (p.r[i] + p.r[j] - norm(w_.domain.min_image(p.x[i] - p.x[j]))) / std::min(p.r[i], p.r[j]);
+      const double overlap = p.r[i] + p.r[j] - norm(w_.domain.min_image(p.x[i] - p.x[j]));
+      stored += pfn[k] * overlap;
+      const double f = overlap / std::min(p.r[i], p.r[j]);
       if (f > worst) {
         worst = f;
         who = fmt::format("particles {} and {} overlap", p.id[i], p.id[j]);
@@ -1067,6 +1086,7 @@ void Stepper::watch() const {
       const Wall& wall = w_.walls[wc.wall[q]];
       const double rc = hertz_contact_radius(wc.fn[q], p.r[i], w_.materials.pair(p.mat[i], wall.material).e_star);
       const double f = rc * rc / (p.r[i] * p.r[i]);
+      stored += wc.fn[q] * f * p.r[i];
       if (f > worst) {
         worst = f;
         who = fmt::format("particle {} overlaps wall '{}'", p.id[i], wall.name);
@@ -1075,6 +1095,53 @@ void Stepper::watch() const {
   if (worst > w_.max_overlap)
     throw Error(at, fmt::format("{} by {:.3g} of the smaller radius, above max_overlap = {:g}: the contact law does not hold there", who, worst, w_.max_overlap),
                 "lower dt or the loads and speeds that press them together, or raise [simulation] max_overlap if such overlaps are meant");
+  watch_energy(at, stored);
+}
+
+// The kinetic energy can only come from the energy the particles held at the last row
+// (kinetic, potential above the domain's lowest corner, elastic) and the work the walls did
+// since. The elastic energy of a contact is at most 2 f_n delta (Hertz normal 2/5 f_n delta;
+// the tangential, twisting and rolling springs below f_n delta for mu up to 1, docs/
+// design-notes.md), a bond's its stored energy. Kinetic energy above twice that budget, since
+// the last row or since the first, is energy the integration made.
+void Stepper::watch_energy(const std::string& at, double stored) {
+  const Particles& p = w_.p;
+  const Vec3 g = w_.gravity;
+  Vec3 bottom;  // the domain corner farthest along gravity
+  for (int a = 0; a < 3; ++a) {
+    bottom[a] = g[a] > 0 ? w_.domain.hi[a] : w_.domain.lo[a];
+    if (g[a] != 0 && w_.domain.periodic[a]) energy_untracked_ = true;  // gravity's work across the images is not bounded
+  }
+  const double ke = kinetic_energy();
+  double pe = 0;
+  if (!(g == Vec3{}))
+    for (std::size_t i = 0; i < p.size(); ++i) pe += p.m[i] * dot(g, bottom - p.x[i]);
+  const double held = ke + std::max(pe, 0.0) + 2 * stored + w_.bonds.stored_energy();
+  if (energy_open_ && !energy_untracked_) {
+    const double since_row = energy_row_ + std::max(wall_work_, 0.0);
+    const double since_first = energy_first_ + std::max(work_first_ + wall_work_, 0.0);
+    if (ke > 2 * std::min(since_row, since_first) && ke > 0) {
+      std::size_t fast = 0;
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.m[i] * norm2(p.v[i]) > p.m[fast] * norm2(p.v[fast])) fast = i;
+      throw Error(at, fmt::format("the kinetic energy, {:.4g} J, is more than twice what the particles held and the walls "
+                                  "gave them ({:.4g} J since the last row, {:.4g} J since the first): the integration "
+                                  "made energy (fastest: particle {} at {:.3g} m/s)",
+                                  ke, since_row, since_first, p.id[fast], norm(p.v[fast])),
+                  "lower dt ([simulation] dt_fraction) or the stiffest contact's or bond's stiffness, and look for "
+                  "overlaps at the start; the outputs up to the last row are kept");
+    }
+  }
+  if (energy_untracked_ || !energy_open_) {  // a new reference from this row on
+    energy_first_ = held;
+    work_first_ = 0;
+  } else {
+    work_first_ += wall_work_;
+  }
+  energy_open_ = !energy_untracked_;
+  energy_untracked_ = false;
+  energy_row_ = held;
+  wall_work_ = 0;
 }
 
 double Stepper::kinetic_energy() const {

@@ -5,6 +5,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "emdem/engine/contacts.hpp"
@@ -40,10 +41,12 @@ class Stepper {
   std::size_t wall_contacts() const;   // touching particle-wall contacts
   double kinetic_energy() const;       // translational + rotational, J
   // The watchdog at an output: throws an Error naming the step and a particle when the state
-  // has a non-finite position or velocity, or a contact overlaps more than World::max_overlap
-  // of its smaller radius. (Every step also stops when a particle would cross half the skin in
-  // one step with the skin at its largest: a blow-up the neighbour list cannot follow.)
-  void watch() const;
+  // has a non-finite position or velocity, a contact overlaps more than World::max_overlap
+  // of its smaller radius, or the kinetic energy exceeds twice the energy the particles held
+  // and the walls gave them since the last call (or the first: watch_energy). (Every step also
+  // stops when a particle would cross half the skin in one step with the skin at its largest:
+  // a blow-up the neighbour list cannot follow.)
+  void watch();
   double translational_energy() const; // sum of m v^2 / 2, J
   std::int64_t rebuild_count() const { return rebuilds_; }
   // Pairs whose surfaces are closer than this fraction of the skin are selected for the force
@@ -124,6 +127,20 @@ class Stepper {
   void carry_with_cell(std::size_t i0, std::size_t i1);  // particles [i0, i1) mapped with one step of the cell's deformation
   double list_reach_ = 0;  // the neighbour list's listing distance (largest diameter + skin)
   void servo();          // servo walls' velocities from their loads
+  void watch_energy(const std::string& at, double stored);  // stored: sum of f_n delta over the contacts
+  // The energy check's books: the walls' work on the particles since the last watch() (summed
+  // in wall_loads), the bound on the energy held at the last and at the first watched row
+  // and the work since the first. A deforming cell (whose work is not summed) or gravity along
+  // a periodic axis start the books again at the next row. Not in checkpoints: a restarted run
+  // starts them at its first row.
+  double wall_work_ = 0, energy_row_ = 0, energy_first_ = 0, work_first_ = 0;
+  struct WallMove {
+    Vec3 shift;
+    double turn = 0;
+  };
+  std::vector<WallMove> wall_move_;        // each wall's move since its loads were last summed
+  std::vector<Vec3> wall_load_before_;     // (scratch) their force and torque before that
+  bool energy_open_ = false, energy_untracked_ = false;
   void wall_loads();  // wall forces and torques from the wall contacts' results
   void reset_pair_results();  // per-pair records (touching selection, normal force) sized to the pair list
   World& w_;

@@ -443,8 +443,8 @@ struct In {
   std::size_t pos = 0;
   std::string path;
   int version = kVersion;
-  void need(std::size_t n) {
-    if (pos + n > buf.size()) throw Error(path, "checkpoint is truncated or corrupt", "restart from an earlier checkpoint");
+  void need(std::size_t n) {  // (n compared with what is left: pos + n may overflow)
+    if (n > buf.size() - pos) throw Error(path, "checkpoint is truncated or corrupt", "restart from an earlier checkpoint");
   }
   template <class T>
   void get(T& v) {

@@ -1,5 +1,6 @@
 #include "emdem/util/memory.hpp"
 
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -26,6 +27,13 @@ std::uint64_t available_memory() {
     std::istringstream in(limit);
     std::uint64_t l = 0;
     if (in >> l && l > 0 && (avail == 0 || l < avail)) avail = l;
+  }
+  if (const char* env = std::getenv("EMDEM_MEMORY_LIMIT")) {  // e.g. "4G", "500M", a number of bytes
+    char* end = nullptr;
+    double l = std::strtod(env, &end);
+    if (end && (*end == 'G' || *end == 'g')) l *= 1e9;
+    if (end && (*end == 'M' || *end == 'm')) l *= 1e6;
+    if (l >= 1 && l < 1.8e19 && (avail == 0 || l < static_cast<double>(avail))) avail = static_cast<std::uint64_t>(l);
   }
   return avail;
 }

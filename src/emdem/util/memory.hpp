@@ -13,7 +13,8 @@ namespace emdem {
 constexpr double kBytesPerParticle = 1500, kBytesPerFragment = 2500;
 
 // The memory the machine can give now (MemAvailable of /proc/meminfo, lowered to a cgroup's
-// limit where one is set), bytes; 0 when it cannot be read.
+// limit where one is set, and to the environment's EMDEM_MEMORY_LIMIT, e.g. "4G" or "500M", on
+// a machine shared with other jobs), bytes; 0 when it cannot be read.
 std::uint64_t available_memory();
 
 // Throws an Error at `where` when `bytes` exceed the memory available: "`what` needs about X
