@@ -32,6 +32,14 @@ if(EMDEM_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+option(EMDEM_PYTHON "Build the Python module emdem._engine (python/engine.cpp, below)" ON)
+# position-independent code, so the libraries link into the Python module too; no semantic
+# interposition, so that calls within a library still inline as in an executable
+if(EMDEM_PYTHON AND NOT EMDEM_SANITIZE AND NOT EMDEM_FUZZ)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -82,6 +90,22 @@ endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" EMDEM_BUILD_UPPER)
 target_compile_definitions(emdem PRIVATE EMDEM_VERSION="${PROJECT_VERSION}" EMDEM_GIT="${EMDEM_GIT}"
   EMDEM_FLAGS="${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${EMDEM_BUILD_UPPER}} native=${EMDEM_NATIVE}")
+
+# The Python module emdem._engine (python/engine.cpp), written beside the readers in
+# python/emdem so that `import emdem` finds it, for Debian's /usr/bin/python3, when Debian's
+# pybind11 and the Python headers are there (scripts/bootstrap.sh installs them). Not in the
+# sanitizer and fuzz builds: a module built so cannot be loaded by a plain interpreter.
+if(EMDEM_PYTHON AND NOT EMDEM_SANITIZE AND NOT EMDEM_FUZZ)
+  set(PYTHON_EXECUTABLE /usr/bin/python3)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    pybind11_add_module(_engine python/engine.cpp)
+    target_link_libraries(_engine PRIVATE emdem_lib)
+    set_target_properties(_engine PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_SOURCE_DIR}/python/emdem)
+  else()
+    message(WARNING "pybind11-dev missing: the Python module emdem._engine is left out (scripts/bootstrap.sh installs it)")
+  endif()
+endif()
 
 option(EMDEM_TESTS "Build the tests" ON)
 if(EMDEM_TESTS)

@@ -31,17 +31,17 @@ emdem_test(test_sweep e2e)
 emdem_test(test_triaxial e2e)
 emdem_test(test_files unit)
 
-# The Python readers (python/emdem) under Debian's interpreter, with pytest, against runs of
-# the emdem just built.
+# The Python package (python/emdem: the engine module and the readers) under Debian's
+# interpreter, with pytest, against runs of the emdem just built.
 find_program(EMDEM_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(EMDEM_SYSTEM_PYTHON)
   execute_process(COMMAND ${EMDEM_SYSTEM_PYTHON} -c "import pytest, numpy" RESULT_VARIABLE EMDEM_PYTEST_MISSING
                   OUTPUT_QUIET ERROR_QUIET)
 endif()
 if(EMDEM_SYSTEM_PYTHON AND NOT EMDEM_PYTEST_MISSING)
-  add_test(NAME python_readers
+  add_test(NAME python_package
            COMMAND ${EMDEM_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
-  set_tests_properties(python_readers PROPERTIES LABELS python ENVIRONMENT "EMDEM_BIN=$<TARGET_FILE:emdem>")
+  set_tests_properties(python_package PROPERTIES LABELS python ENVIRONMENT "EMDEM_BIN=$<TARGET_FILE:emdem>")
 else()
   message(WARNING "python3-pytest or python3-numpy missing for /usr/bin/python3: the Python reader tests are left out (scripts/bootstrap.sh installs them)")
 endif()

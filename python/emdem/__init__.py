@@ -12,7 +12,19 @@ sweep's summary.csv), as NumPy arrays. Use Debian's /usr/bin/python3 with python
     ck.particles["x_m"], ck.bonds["broken"], ck.walls[0]["force_N"]
 
 emdem.fabric has the rose diagram of contact directions (thesis Fig. 5.10).
+
+The engine itself, where the build made emdem/_engine (pybind11-dev present):
+
+    sim = emdem.Simulation("cases/collision_pair.toml", threads=1)
+    sim.step(500); sim.x, sim.v                # NumPy views of the engine's arrays
+    sim.wall("top").velocity = (0, 0, -0.05)   # between steps
+    sim.run(out="out/x")                       # on to the case's end, with its outputs
+    emdem.run("cases/settle_box.toml")         # as `emdem run` does
 """
 from .readers import Series, read_series, read_summary, read_vtp, read_pvd, read_run_log, latest_checkpoint  # noqa: F401
 from .checkpoint import Checkpoint, read_checkpoint  # noqa: F401,E402
 from . import fabric  # noqa: F401,E402
+try:  # the compiled engine, where the build made it
+    from ._engine import Simulation, Wall, Error, run  # noqa: F401,E402
+except ImportError:
+    pass

@@ -166,12 +166,16 @@ std::string prepare_dir(const std::string& d) {
 
 RunSummary run_case(Case& c, const RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
-  if (opt.max_overlap > 0) c.world.max_overlap = opt.max_overlap;
-  const std::string dir = prepare_dir(opt.out_dir.empty() ? c.output.directory : opt.out_dir);
   c.stages.begin(c.world);  // the first stage's wall motions, before the stepper reads them
   Stepper s(c.world);
   s.setup();
-  return loop(c, s, dir, false, opt);
+  return run_stepper(c, s, opt);
+}
+
+RunSummary run_stepper(Case& c, Stepper& s, const RunOptions& opt) {
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  if (opt.max_overlap > 0) c.world.max_overlap = opt.max_overlap;
+  return loop(c, s, prepare_dir(opt.out_dir.empty() ? c.output.directory : opt.out_dir), false, opt);
 }
 
 RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt) {

@@ -2,6 +2,7 @@
 #pragma once
 #include <string>
 
+#include "emdem/engine/stepper.hpp"
 #include "emdem/io/case.hpp"
 
 namespace emdem {
@@ -25,6 +26,10 @@ struct RunSummary {
 
 // A fresh run of a loaded case.
 RunSummary run_case(Case& c, const RunOptions& opt);
+// The run loop of run_case on a case whose stepper is set up (or restored): from the world's
+// step to the case's end (or its last stage's), with a fresh series in the output folder (the
+// Python module's Simulation.run, after steps taken from Python).
+RunSummary run_stepper(Case& c, Stepper& s, const RunOptions& opt);
 // Continues from a checkpoint written by run_case, bit-identically.
 RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt);
 // `emdem network`: solves the network of a case's initial state (or a checkpoint's state),
