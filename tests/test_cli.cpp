@@ -97,6 +97,10 @@ TEST(Cli, MisspeltKeyNamesTheNearestOne) {
   EXPECT_EQ(r.out.find("is missing"), std::string::npos) << r.out;
   expect_error("far_key", replace(kGood, "restitution = 0.5", "restitution = 0.5\nstickiness = 0.2"),
                {"interactions[0].stickiness", "unknown key", "check its spelling"});
+  // the misspelling of a required key, or of a required table's name, comes before its absence
+  expect_error("misspelt_required", replace(kGood, "duration = \"20 us\"", "duraton = \"20 us\""),
+               {"simulation.duraton", "unknown key", "did you mean 'duration'"});
+  expect_error("misspelt_table", replace(kGood, "[domain]", "[domian]"), {"'domian'", "unknown key", "did you mean 'domain'"});
 }
 
 // series_interval = 0 would leave the run loop dividing by zero: refused at read.

@@ -264,7 +264,7 @@ void read_materials(const Section& top, World& w) {
   const double dscale = sc.number("density"), sscale = sc.number("stiffness");
   sc.finish();
   const auto mats = top.tables("materials");
-  if (mats.empty()) throw top.error("materials", "is missing", "add at least one [[materials]] section");
+  if (mats.empty()) throw top.missing("materials", "add at least one [[materials]] section");
   for (const Section& s : mats) {
     Material m;
     m.name = s.str("name");
@@ -771,7 +771,7 @@ Case parse_case(const std::string& text, const std::string& path) {
   if (sim.has("steps")) {
     c.steps = sim.integer("steps");
   } else {
-    if (!sim.has("duration")) throw sim.error("duration", "is missing", "give duration = \"0.1 s\" or steps = 1000");
+    if (!sim.has("duration")) throw sim.missing("duration", "give duration = \"0.1 s\" or steps = 1000");
     const double duration = sim.quantity("duration", 0.0);
     c.steps = static_cast<std::int64_t>(std::llround(duration / (w.dt > 0 ? w.dt : 1)));
     if (c.steps < 1)

@@ -535,6 +535,7 @@ void check_state(const Case& c, const Stepper& s, const std::string& path) {
     if (k != b.a.size()) throw bad("bond arrays of different lengths");
   for (std::uint16_t q : b.param)
     if (q >= b.params.size()) throw bad(fmt::format("a bond names parameter set {} of {}", q, b.params.size()));
+  if (!c.stages.fits(w.walls.size())) throw bad("its stage state does not fit the case's stages and walls");
 }
 
 // The two directions of state(): every field goes through io(field).

@@ -93,7 +93,7 @@ WallMotion read_wall_motion(const Section& m, const Wall& wall, const Vec3& defa
   mo.axis = m.direction("axis", default_axis);
   if (mt == "velocity" || mt == "servo") mo.velocity = m.vec3("velocity");
   if (mt == "rotation" && !m.has("angular_velocity"))
-    throw m.error("angular_velocity", "is missing", "a rotation needs angular_velocity, e.g. \"1 deg/s\"");
+    throw m.missing("angular_velocity", "a rotation needs angular_velocity, e.g. \"1 deg/s\"");
   if (mt != "fixed") mo.angular_velocity = m.quantity("angular_velocity", 0.0);
   if (mt == "servo") {
     mo.servo = true;
@@ -355,6 +355,13 @@ void get(const std::string& s, std::size_t& pos, T& v) {
   std::memcpy(&v, s.data() + pos, sizeof(T));
   pos += sizeof(T);
 }
+// A count read from s whose items of `item` bytes each must fit in what is left of it.
+std::uint64_t get_count(const std::string& s, std::size_t& pos, std::size_t item) {
+  std::uint64_t n = 0;
+  get(s, pos, n);
+  if (n > (s.size() - pos) / item) throw Error("checkpoint", "stage state is truncated or corrupt", "restart from an earlier checkpoint");
+  return n;
+}
 }  // namespace
 
 std::string Stages::save() const {
@@ -376,18 +383,22 @@ void Stages::load(const std::string& bytes) {
   std::size_t pos = 0;
   get(bytes, pos, current_);
   get(bytes, pos, t0_);
-  std::uint64_t n = 0;
-  get(bytes, pos, n);
+  std::uint64_t n = get_count(bytes, pos, sizeof(Vec3) + sizeof(double));
   disp0_.assign(n, Vec3{});
   angle0_.assign(n, 0.0);
   for (std::size_t k = 0; k < n; ++k) {
     get(bytes, pos, disp0_[k]);
     get(bytes, pos, angle0_[k]);
   }
-  get(bytes, pos, n);
+  n = get_count(bytes, pos, sizeof(decltype(samples_)::value_type));
   samples_.assign(n, {});
   for (auto& sm : samples_) get(bytes, pos, sm);
   if (pos < bytes.size()) get(bytes, pos, cell_stress_);  // absent in checkpoints of version 4
+}
+
+bool Stages::fits(std::size_t walls) const {
+  if (empty()) return true;
+  return current_ >= 0 && current_ <= static_cast<int>(stages_.size()) && disp0_.size() == walls && angle0_.size() == walls;
 }
 
 }  // namespace emdem

@@ -87,6 +87,9 @@ class Stages {
   // stages so far set that the case alone does not give (a stage's friction).
   std::string save() const;
   void load(const std::string& bytes);
+  // The loaded state fits the case: a stage index within its stages (or just past the last)
+  // and a start position for each of its `walls` walls.
+  bool fits(std::size_t walls) const;
   void resume(World& w) const;
 
  private:

@@ -112,12 +112,8 @@ const toml::node* Section::node(const KeyDecl& d, bool computed) const {
       throw error(d.key, "internal: a computed default for a key declared without one", "declare def = \"=...\"");
     return nullptr;
   }
-  if (def.empty() && keys_ && t_)  // a misspelt key is the likelier mistake: name it first
-    for (const auto& [k, v] : *t_)
-      if (!find_key(*keys_, std::string(k.str()))) throw unknown(std::string(k.str()));
   if (def.empty())
-    throw error(d.key, "is missing",
-                "add " + std::string(d.key) + " = ... to [" + (path_.empty() ? "top level" : path_) + "] (see docs/cases.md)");
+    throw missing(d.key, "add " + std::string(d.key) + " = ... to [" + (path_.empty() ? "top level" : path_) + "] (see docs/cases.md)");
   if (def[0] == '=') throw error(d.key, "internal: the reader must compute this default", "pass the computed default");
   auto tbl = std::make_shared<toml::table>(toml::parse("v = " + def));
   defaults_.push_back(tbl);
@@ -279,7 +275,7 @@ Section Section::sub(const std::string& key) const {
   const toml::node* n = t_ ? t_->get(key) : nullptr;
   if (!n) {
     if (std::string(d.def) == "{}") return Section(nullptr, path_.empty() ? key : path_ + "." + key, file_, line_);
-    throw error(key, "is missing", "add " + key + " = { ... } or a [" + key + "] section (see docs/cases.md)");
+    throw missing(key, "add " + key + " = { ... } or a [" + key + "] section (see docs/cases.md)");
   }
   used_.insert(key);
   const toml::table* t = n->as_table();
@@ -312,6 +308,13 @@ std::vector<Section> Section::tables(const std::string& key) const {
                      static_cast<int>(a->get(k)->source().begin.line));
   }
   return out;
+}
+
+Error Section::missing(const std::string& key, const std::string& fix) const {
+  if (keys_ && t_)  // a misspelt key is the likelier mistake: name it first
+    for (const auto& [k, v] : *t_)
+      if (!find_key(*keys_, std::string(k.str()))) return unknown(std::string(k.str()));
+  return error(key, "is missing", fix);
 }
 
 Error Section::unknown(const std::string& key) const {

@@ -59,6 +59,9 @@ class Section {
   // "case.toml:12: key 'materials[0].poisson_ratio'"
   std::string where(const std::string& key) const;
   Error error(const std::string& key, const std::string& what, const std::string& fix) const;
+  // "is missing" for a required key, or, where the table holds an undeclared key, that key as
+  // unknown (with the nearest declared name): a misspelling is the likelier mistake.
+  Error missing(const std::string& key, const std::string& fix) const;
   const std::string& file() const { return file_; }
 
  private:
