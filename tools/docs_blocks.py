@@ -1,6 +1,7 @@
 """Generated blocks in the docs: the text between <!-- generated:NAME --> and
 <!-- /generated:NAME --> in a Markdown file is replaced by what a script computed from a
-case's outputs, so that no number there goes stale by hand."""
+case's outputs, so that no number there goes stale by hand. And where a figure goes: a
+figure of runs that have not all finished never replaces the documentation's."""
 import os
 import sys
 
@@ -19,3 +20,13 @@ def generated(md_path, name, text):
     tmp = md_path + ".tmp"
     open(tmp, "w").write(md)
     os.replace(tmp, md_path)
+
+
+def figure_path(name, complete, docs, partial_dir, to_docs=False):
+    """docs/NAME when every run of the figure has finished (or to_docs), else partial_dir/NAME
+    (saying so): a partial figure does not overwrite the documentation's."""
+    d = docs if complete or to_docs else partial_dir
+    os.makedirs(d, exist_ok=True)
+    if d != docs:
+        print(f"{name}: not every run has finished; written to {d}")
+    return os.path.join(d, name)

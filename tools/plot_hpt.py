@@ -3,9 +3,12 @@
     emdem sweep cases/hpt/speed_check.toml
     emdem sweep cases/hpt/table_3_2.toml
 then
-    /usr/bin/python3 tools/plot_hpt.py [OUT_DIR] [DOCS_DIR]
+    /usr/bin/python3 tools/plot_hpt.py [OUT_DIR] [DOCS_DIR] [--partial-to-docs]
 Writes docs/hpt/speed_check.png, docs/hpt/fig_3_5.png, fig_3_7.png, fig_3_9.png, fig_3_13.png
-and the tables between docs/hpt.md's <!-- generated:... --> markers, for what has finished."""
+and the tables between docs/hpt.md's <!-- generated:... --> markers, for what has finished.
+A figure of a family whose members have not all finished goes to OUT_DIR/SWEEP/partial/
+instead of the docs, unless --partial-to-docs; the tables say which members are missing."""
+import argparse
 import csv
 import os
 import sys
@@ -18,8 +21,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-OUT = sys.argv[1] if len(sys.argv) > 1 else "out"
-DOCS = sys.argv[2] if len(sys.argv) > 2 else "docs/hpt"
+ap = argparse.ArgumentParser()
+ap.add_argument("out", nargs="?", default="out", help="folder of the sweeps' outputs")
+ap.add_argument("docs", nargs="?", default="docs/hpt", help="folder of the figures")
+ap.add_argument("--partial-to-docs", action="store_true", help="write figures of unfinished families to the docs too")
+args = ap.parse_args()
+OUT, DOCS = args.out, args.docs
 MD = os.path.join(os.path.dirname(os.path.abspath(DOCS)), "hpt.md")
 os.makedirs(DOCS, exist_ok=True)
 
@@ -62,7 +69,9 @@ def family_figure(rows, sweep, family, name, title, thesis_note):
     ax2.set_ylabel("fragments in the annular bin")
     ax2.set_title(thesis_note, fontsize=9)
     fig.tight_layout()
-    fig.savefig(os.path.join(DOCS, name), dpi=110)
+    complete = all(r["status"] == "finished" for r in rows if r["family"] == family)
+    fig.savefig(docs_blocks.figure_path(name, complete, DOCS, os.path.join(OUT, sweep, "partial"), args.partial_to_docs),
+                dpi=110)
     plt.close(fig)
     return True
 
@@ -129,7 +138,8 @@ if speed and any(r["status"] == "finished" for r in speed):
     ax2.set_yscale("log")
     ax2.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(DOCS, "speed_check.png"), dpi=110)
+    fig.savefig(docs_blocks.figure_path("speed_check.png", all(r["status"] == "finished" for r in speed), DOCS,
+                                        os.path.join(OUT, "speed_check", "partial"), args.partial_to_docs), dpi=110)
     plt.close(fig)
     done = {r["value"]: r for r in speed if r["status"] == "finished"}
     lines = [family_table(speed, "speed", "speed_check")]

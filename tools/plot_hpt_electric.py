@@ -71,13 +71,8 @@ def figure_path(name, members, done=None, folder=None):
     """Where a figure goes: the docs when all its members finished (or when asked), else the
     sweep's partial/ folder."""
     done = done or finished
-    if all(done(m) for m in members) or args.partial_to_docs:
-        os.makedirs(args.docs, exist_ok=True)
-        return os.path.join(args.docs, name)
-    d = os.path.join(folder or SWEEP, "partial")
-    os.makedirs(d, exist_ok=True)
-    print(f"{name}: not every run has finished; written to {d}")
-    return os.path.join(d, name)
+    return docs_blocks.figure_path(name, all(done(m) for m in members), args.docs,
+                                   os.path.join(folder or SWEEP, "partial"), args.partial_to_docs)
 
 
 def network(ckpt, resistivity=None):

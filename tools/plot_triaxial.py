@@ -67,13 +67,8 @@ finished = bool(curves) and all(d for _, _, d, _ in curves) and len(curves) == l
 
 
 def path_for(fname):
-    if finished or args.partial_to_docs:
-        os.makedirs(args.docs, exist_ok=True)
-        return os.path.join(args.docs, fname)
-    d = os.path.join(args.out, "samples", "partial")
-    os.makedirs(d, exist_ok=True)
-    print(f"{fname}: not every sample has finished its shear; written to {d}")
-    return os.path.join(d, fname)
+    return docs_blocks.figure_path(fname, finished, args.docs, os.path.join(args.out, "samples", "partial"),
+                                   args.partial_to_docs)
 
 
 def title(fig, which):
