@@ -1,6 +1,7 @@
 #include "emdem/pack/cluster.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -133,12 +134,44 @@ void form_cluster_bonds(const Particles& p, std::size_t first, std::size_t count
     }
     return;
   }
-  for (std::size_t i = first; i < first + count; ++i)
-    for (std::size_t j = i + 1; j < first + count; ++j) {
-      const double reach = bp.contact_factor * (p.r[i] + p.r[j]);
-      if (norm2(p.x[i] - p.x[j]) <= reach * reach)
-        bonds.add(p.id[i], p.id[j], bp.lambda * std::min(p.r[i], p.r[j]), param_index);
-    }
+  if (count < 2) return;
+  // The fragments in cubic cells of the largest reach (a bonded pair lies in the same or in
+  // adjacent cells), sorted by cell; the pairs found are bonded in the order of the plain
+  // double loop over (i, j > i), so the bond list is the same as that loop would make.
+  double rmax = 0;
+  Vec3 lo = p.x[first];
+  for (std::size_t i = first; i < first + count; ++i) {
+    rmax = std::max(rmax, p.r[i]);
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p.x[i][a]);
+  }
+  const double cell = 2 * bp.contact_factor * rmax;
+  using Cell = std::array<std::int64_t, 3>;
+  auto cell_of = [&](std::size_t i) {
+    Cell c;
+    for (int a = 0; a < 3; ++a) c[a] = static_cast<std::int64_t>(std::floor((p.x[i][a] - lo[a]) / cell));
+    return c;
+  };
+  std::vector<std::pair<Cell, std::uint32_t>> binned(count);
+  for (std::size_t k = 0; k < count; ++k) binned[k] = {cell_of(first + k), static_cast<std::uint32_t>(first + k)};
+  std::sort(binned.begin(), binned.end());
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> found;
+  for (std::size_t i = first; i < first + count; ++i) {
+    const Cell c = cell_of(i);
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const Cell n{c[0] + dx, c[1] + dy, c[2] + dz};
+          auto it = std::lower_bound(binned.begin(), binned.end(), std::make_pair(n, std::uint32_t{0}));
+          for (; it != binned.end() && it->first == n; ++it) {
+            const std::size_t j = it->second;
+            if (j <= i) continue;
+            const double reach = bp.contact_factor * (p.r[i] + p.r[j]);
+            if (norm2(p.x[i] - p.x[j]) <= reach * reach) found.emplace_back(i, j);
+          }
+        }
+  }
+  std::sort(found.begin(), found.end());
+  for (const auto& [i, j] : found) bonds.add(p.id[i], p.id[j], bp.lambda * std::min(p.r[i], p.r[j]), param_index);
 }
 
 }  // namespace emdem
