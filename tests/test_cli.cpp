@@ -103,6 +103,15 @@ TEST(Cli, MisspeltKeyNamesTheNearestOne) {
   expect_error("misspelt_table", replace(kGood, "[domain]", "[domian]"), {"'domian'", "unknown key", "did you mean 'domain'"});
 }
 
+// An insert that would fill more of its region than random close packing cannot be placed
+// sphere by sphere: refused at once (a fuzz find: it used to try every sphere max_attempts times).
+TEST(Cli, ImpossiblyDenseInsertIsRefused) {
+  expect_error("dense_insert", std::string(kGood) + "[[particles]]\nsource = \"insert\"\nmaterial = \"glass\"\ncount = 2000\n"
+                                                   "region = { type = \"box\", min = [\"-5 mm\", \"-5 mm\", \"-5 mm\"], max = [\"5 mm\", \"5 mm\", \"5 mm\"] }\n"
+                                                   "diameter = { type = \"fixed\", value = \"1 mm\" }\n",
+               {"particles[1].count", "would fill 105 % of the region's volume", "random close packing"});
+}
+
 // series_interval = 0 would leave the run loop dividing by zero: refused at read.
 TEST(Cli, ZeroSeriesInterval) {
   expect_error("zero_series", std::string(kGood) + "[output]\nseries_interval = 0\n", {"output.series_interval", "> 0"});

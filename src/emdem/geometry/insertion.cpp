@@ -5,6 +5,7 @@
 #include <numbers>
 #include <unordered_map>
 
+#include <fmt/format.h>
 #include "emdem/core/error.hpp"
 
 namespace emdem {
@@ -65,6 +66,14 @@ void insert_random(const Region& region, const SizeDistribution& sizes, std::siz
   std::vector<double> d(count);
   for (auto& x : d) x = sizes.sample(rng);
   std::stable_sort(d.begin(), d.end(), std::greater<>());
+  // spheres that would fill more of the region than random close packing (64 %) cannot be
+  // placed one by one without overlap: refused now, not after max_attempts tries of each
+  double solid = 0;
+  for (double x : d) solid += std::numbers::pi / 6 * x * x * x;
+  if (solid > 0.64 * region.volume())
+    throw Error(where, fmt::format("the {} spheres would fill {:.0f} % of the region's volume, more than random placement "
+                                   "can reach (random close packing is 64 %)", count, 100 * solid / region.volume()),
+                "enlarge the region or lower count");
   Vec3 lo, hi;
   region.bounds(lo, hi);
   double dmax = sizes.max_diameter();
