@@ -138,6 +138,15 @@ TEST(Cli, WorkBeyondTheMemoryIsRefusedFirst) {
   };
   expect_error("tiny_fragments", kGood + grain("1 um", "1"), {"template.fragment_diameter", "a grain of about 5.24e+08 fragments"});
   expect_error("many_grains", kGood + grain("0.25 mm", "1000000"), {"clusters[0].count", "1000000 grains of"});
+  // EMDEM_MEMORY_LIMIT lowers what the checks allow (a job's share of a shared machine): a grain
+  // of about 4,200 fragments (about 10 MB) passes on its own and is refused within 5 MB
+  const std::string fine = temp_file("fine_grain.toml", kGood + grain("0.05 mm", "1"));
+  EXPECT_EQ(run("check " + fine).code, 0);
+  setenv("EMDEM_MEMORY_LIMIT", "5M", 1);
+  const Result limited = run("check " + fine);
+  unsetenv("EMDEM_MEMORY_LIMIT");
+  EXPECT_EQ(limited.code, 2) << limited.out;
+  EXPECT_NE(limited.out.find("this machine has 0.005 GB free"), std::string::npos) << limited.out;
 }
 
 // A name that would put out/NAME outside out/ is refused.
