@@ -331,7 +331,7 @@ TEST(Bonds, RestartIsBitIdentical) {
 TEST(Bonds, BondsOfParticlesThatLeaveAreNotCountedAsBroken) {
   const std::string frag = test::temp_file("leaving_pair.csv", "x,y,z,radius\n-0.0005,0,0,0.0005\n0.0005,0,0,0.0005\n");
   const std::string c =
-      "[simulation]\nduration = \"2 ms\"\ndt = \"1e-7 s\"\ngravity = [0, 0, 0]\n"
+      "[simulation]\nduration = \"2 ms\"\ndt = \"1e-7 s\"\ngravity = [0, 0, 0]\nlost_particles = \"remove\"\n"
       "[domain]\nmin = [-0.003, -0.003, -0.003]\nmax = [0.003, 0.003, 0.003]\n"
       "[[materials]]\nname = \"m\"\nyoungs_modulus = \"1 GPa\"\npoisson_ratio = 0.3\ndensity = \"2650 kg/m^3\"\n"
       "[[interactions]]\nmaterials = [\"m\", \"m\"]\nrestitution = 0.5\nfriction = 0.5\n"
@@ -346,6 +346,8 @@ TEST(Bonds, BondsOfParticlesThatLeaveAreNotCountedAsBroken) {
   const auto rows = test::read_series(opt.out_dir + "/series.csv");
   EXPECT_EQ(rows.front().at("bonds"), 1);
   EXPECT_EQ(rows.back().at("particles"), 0);
+  EXPECT_EQ(rows.front().at("lost_particles"), 0);
+  EXPECT_EQ(rows.back().at("lost_particles"), 2);
   EXPECT_EQ(rows.back().at("bonds"), 0);
   EXPECT_EQ(rows.back().at("broken_bonds"), 0);
   EXPECT_EQ(cs.world.bonds.lost_count(), 1u);

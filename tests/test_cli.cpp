@@ -575,9 +575,21 @@ TEST(Cli, WatchdogStopsABlowUp) {
   // --max-overlap raises the bound for one run (a checkpoint's case cannot be edited)
   const std::string c80 = replace(kGood, "positions = [[\"-1.01 mm\", 0, 0], [\"1.01 mm\", 0, 0]]", "positions = [[\"-0.6 mm\", 0, 0], [\"0.6 mm\", 0, 0]]");
   expect_stop("overlap_80", c80, {"overlap by 0.8 of the smaller radius"});
+  // with it raised they fly apart at 570 m/s and leave the domain: by default that stops the run,
+  // naming the particle; with lost_particles = "remove" they are removed and counted
   const Result raised = run("run " + temp_file("overlap_80.toml", c80) + " --max-overlap 0.9 --quiet --out " +
                             (fs::temp_directory_path() / "emdem_tests" / "overlap_80_raised").string());
-  EXPECT_EQ(raised.code, 0) << raised.out;
+  EXPECT_EQ(raised.code, 2) << raised.out;
+  EXPECT_NE(raised.out.find("particle 1 left the domain at (-0.01"), std::string::npos) << raised.out;
+  EXPECT_NE(raised.out.find("lost_particles = \"remove\""), std::string::npos) << raised.out;
+  const std::string removed_dir = (fs::temp_directory_path() / "emdem_tests" / "overlap_80_removed").string();
+  const Result removed = run("run " + temp_file("overlap_80r.toml", replace(c80, "[simulation]\n", "[simulation]\nlost_particles = \"remove\"\n")) +
+                             " --max-overlap 0.9 --quiet --out " + removed_dir);
+  EXPECT_EQ(removed.code, 0) << removed.out;
+  const auto rows = emdem::test::read_series(removed_dir + "/series.csv");
+  EXPECT_EQ(rows.front().at("lost_particles"), 0);
+  EXPECT_EQ(rows.back().at("lost_particles"), 2);
+  EXPECT_EQ(rows.back().at("particles"), 0);
   // what the contact law is meant to take runs as before
   const Result ok = run("run " + temp_file("overlap_ok.toml", kGood) + " --quiet --out " +
                         (fs::temp_directory_path() / "emdem_tests" / "overlap_ok").string());

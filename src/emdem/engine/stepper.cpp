@@ -139,7 +139,15 @@ void Stepper::rebuild() {
   kept.reserve(old_n);
   for (std::size_t i = 0; i < old_n; ++i) {
     w_.domain.wrap(p.x[i]);
-    if (!w_.domain.lost(p.x[i])) kept.push_back(static_cast<std::uint32_t>(i));
+    if (!w_.domain.lost(p.x[i])) {
+      kept.push_back(static_cast<std::uint32_t>(i));
+    } else if (!w_.remove_lost) {  // before anything changes: the state stays that of the last step
+      throw Error(fmt::format("step {} (t = {:.6g} s)", w_.step, w_.time),
+                  fmt::format("particle {} left the domain at ({:.6g}, {:.6g}, {:.6g}) m, moving at {:.3g} m/s", p.id[i],
+                              p.x[i].x, p.x[i].y, p.x[i].z, norm(p.v[i])),
+                  "enlarge [domain], or set [simulation] lost_particles = \"remove\" if particles may leave (they are "
+                  "then removed and counted in series.csv); the outputs up to the last row are kept");
+    }
   }
   double rmax = 0;
   for (std::uint32_t i : kept) rmax = std::max(rmax, p.r[i]);

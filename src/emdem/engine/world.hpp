@@ -24,6 +24,8 @@ struct World {
   double skin = 0;           // m, Verlet skin
   double local_damping = 0;  // Cundall non-viscous damping coefficient (0 = off)
   double max_overlap = 0.75; // the watchdog stops a run with an overlap above this fraction of the smaller radius
+  bool remove_lost = false;  // a particle leaving the domain is removed (else the run stops, naming it)
+  std::size_t initial_particles = 0;  // the case's particles at the start (set by the case reader)
 
   // Smallest Rayleigh step over the particles present (eq. 2.3), 0 when there are none.
   double rayleigh_step() const;

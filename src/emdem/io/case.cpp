@@ -60,6 +60,7 @@ const KeyTable kSimulation{"simulation", nullptr, {
     {"skin", K::Quantity, d::length, "=0.2 x largest radius", "> 0", "Verlet skin; the list is rebuilt when a particle has moved half of it"},
     {"local_damping", K::Number, d::none, "0", "[0, 1)", "Cundall non-viscous damping coefficient (0.2 in thesis ch. 5)"},
     {"max_overlap", K::Number, d::none, "0.75", "(0, 2]", "the run stops when a contact overlaps more than this fraction of its smaller radius (a wall's: of the particle's)"},
+    {"lost_particles", K::Choice, d::none, "\"stop\"", "stop | remove", "a particle leaving the domain (not across a periodic side) stops the run, naming it (\"stop\"), or is removed with its bonds and counted in series.csv's lost_particles (\"remove\": for cases that shed fragments)"},
     {"stage_check_interval", K::Quantity, d::time, "=100 x dt", "> 0", "how often the [[stages]] end conditions are checked (rounded to whole steps)"},
     {"file_directory", K::String, d::none, "=the case file's folder", "", "where relative file names in the case start, itself relative to the case file (emdem sweep sets it to the base case's folder)"},
 }};
@@ -693,6 +694,7 @@ Case parse_case(const std::string& text, const std::string& path) {
   w.gravity = sim.vec3("gravity");
   w.local_damping = sim.number("local_damping");
   w.max_overlap = sim.number("max_overlap");
+  w.remove_lost = sim.choice("lost_particles") == "remove";
 
   Section dom = top.sub("domain");
   w.domain.lo = dom.vec3("min");
@@ -715,6 +717,7 @@ Case parse_case(const std::string& text, const std::string& path) {
   read_clusters(top, files, w, rng);
   read_walls(top, files, w);
 
+  w.initial_particles = w.p.size();
   // a particle outside the domain would be dropped at the first step, unseen
   for (std::size_t i = 0; i < w.p.size(); ++i)
     for (int a = 0; a < 3; ++a)
