@@ -112,6 +112,15 @@ TEST(Cli, ImpossiblyDenseInsertIsRefused) {
                {"particles[1].count", "would fill 105 % of the region's volume", "random close packing"});
 }
 
+// Bonds reaching past a fragment's near neighbours (hundreds a fragment, spanning pores; a fuzz
+// find that took minutes to bond) are refused at the key.
+TEST(Cli, BondReachBeyondNeighboursIsRefused) {
+  expect_error("far_bonds", kGood + "[[clusters]]\nmaterial = \"glass\"\ntemplate = { type = \"sphere\", diameter = \"1 mm\", "
+                                    "fragment_diameter = \"0.25 mm\" }\nbond = { normal_stiffness = \"1e10 N/m^3\", tensile_strength = "
+                                    "\"1e8 Pa\", contact_radius_factor = 2.5 }\npositions = [[0, 0, \"5 mm\"]]\n",
+               {"bond.contact_radius_factor", "[1, 1.5]"});
+}
+
 // series_interval = 0 would leave the run loop dividing by zero: refused at read.
 TEST(Cli, ZeroSeriesInterval) {
   expect_error("zero_series", std::string(kGood) + "[output]\nseries_interval = 0\n", {"output.series_interval", "> 0"});

@@ -168,7 +168,7 @@ const KeyTable kBond{"clusters.bond", nullptr, {
     {"tensile_strength", K::Quantity, d::pressure, "", "> 0", "sigma_max (eq. 2.31)"},
     {"strength_ratio", K::Number, d::none, "1", "> 0", "sigma_max / tau_max"},
     {"disk_scale", K::Number, d::none, "1", "> 0", "lambda: R_B = lambda min(r_i, r_j) (1.25 in the thesis)"},
-    {"contact_radius_factor", K::Number, d::none, "1.05", ">= 1", "fragments bond when |x_i - x_j| <= factor (r_i + r_j)"},
+    {"contact_radius_factor", K::Number, d::none, "1.05", "[1, 1.5]", "fragments bond when |x_i - x_j| <= factor (r_i + r_j): neighbours that touch or nearly touch (at 1.5 a lattice fragment reaches its twelve diagonal neighbours, beyond that bonds would span pores)"},
 }};
 const KeyTable kWalls{"walls", nullptr, {
     {"name", K::String, d::none, "=wallN", "", "unique; used by electrodes, stages and rigs"},
