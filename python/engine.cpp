@@ -126,7 +126,19 @@ py::dict contacts(Simulation& S) {
   return d;
 }
 
-py::dict summary(const RunSummary& r) {
+// A run with these options, outside the interpreter's lock (outputs and progress go on while
+// Python waits), and its summary as a dict.
+template <class Run>
+py::dict run_summary(const std::string& out, int threads, bool progress, Run&& run) {
+  RunOptions opt;
+  opt.out_dir = out;
+  opt.threads = threads;
+  opt.progress = progress;
+  RunSummary r;
+  {
+    py::gil_scoped_release free;
+    r = run(opt);
+  }
   py::dict d;
   d["out_dir"] = r.out_dir;
   d["steps"] = r.steps;
@@ -224,16 +236,7 @@ PYBIND11_MODULE(_engine, m) {
       .def(
           "run",
           [](Simulation& S, const std::string& out, int threads, bool progress) {
-            RunOptions opt;
-            opt.out_dir = out;
-            opt.threads = threads;
-            opt.progress = progress;
-            RunSummary r;
-            {
-              py::gil_scoped_release free;
-              r = run_stepper(*S.c, *S.s, opt);
-            }
-            return summary(r);
+            return run_summary(out, threads, progress, [&](const RunOptions& opt) { return run_stepper(*S.c, *S.s, opt); });
           },
           py::arg("out") = "", py::arg("threads") = 0, py::arg("progress") = false,
           "run on to the case's end (or its last stage's) with its outputs, as emdem run (series from now on)")
@@ -320,16 +323,7 @@ PYBIND11_MODULE(_engine, m) {
       "run",
       [](const std::string& path, const std::string& out, int threads, bool progress) {
         Case c = load_case(path);
-        RunOptions opt;
-        opt.out_dir = out;
-        opt.threads = threads;
-        opt.progress = progress;
-        RunSummary r;
-        {
-          py::gil_scoped_release free;
-          r = run_case(c, opt);
-        }
-        return summary(r);
+        return run_summary(out, threads, progress, [&](const RunOptions& opt) { return run_case(c, opt); });
       },
       py::arg("path"), py::arg("out") = "", py::arg("threads") = 0, py::arg("progress") = false,
       "run a case file as `emdem run` does; returns the run's summary");
