@@ -11,6 +11,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "emdem/io/output.hpp"
 #include "helpers.hpp"
 
 namespace fs = std::filesystem;
@@ -603,6 +604,25 @@ TEST(Cli, WatchdogStopsABlowUp) {
   const Result ok = run("run " + temp_file("overlap_ok.toml", kGood) + " --quiet --out " +
                         (fs::temp_directory_path() / "emdem_tests" / "overlap_ok").string());
   EXPECT_EQ(ok.code, 0) << ok.out;
+}
+
+// A restart does not append rows of other columns to a series written by another version (or
+// case): refused, naming the file; into a new folder (--out) it runs, and --remove-lost lets it
+// shed particles where the checkpoint's case could not say so.
+TEST(Cli, RestartIntoASeriesOfOtherColumnsIsRefused) {
+  const fs::path base = fs::temp_directory_path() / "emdem_tests";
+  const std::string a = (base / "ck_columns").string();
+  fs::remove_all(a);
+  ASSERT_EQ(run("run " + std::string(EMDEM_SOURCE_DIR) + "/cases/collision_pair.toml --quiet --out " + a).code, 0);
+  std::string text;
+  ASSERT_TRUE(emdem::read_file(a + "/series.csv", text));
+  emdem::atomic_write(a + "/series.csv", replace(text, ",lost_particles", ""));  // as an older emdem wrote it
+  const std::string ck = emdem::latest_checkpoint(a);
+  const Result r = run("run --restart " + ck + " --quiet");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("series.csv: was written with other columns"), std::string::npos) << r.out;
+  const Result moved = run("run --restart " + ck + " --remove-lost --quiet --out " + (base / "ck_columns_new").string());
+  EXPECT_EQ(moved.code, 0) << moved.out;
 }
 
 // A damaged checkpoint is refused with a clear error, never read on: a single bit flipped

@@ -43,6 +43,10 @@ int main(int argc, char** argv) {
   run->add_option("--out", out, "output directory (default: the case's output.directory)");
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "no progress lines");
+  bool remove_lost = false;
+  run->add_flag("--remove-lost", remove_lost,
+                "remove particles that leave the domain, as lost_particles = \"remove\" does: to continue a checkpoint "
+                "written before the case could say so");
   double max_overlap = 0;
   run->add_option("--max-overlap", max_overlap,
                   "the watchdog's overlap bound (fraction of the smaller radius) instead of the case's: to continue a "
@@ -151,6 +155,7 @@ int main(int argc, char** argv) {
     opt.threads = threads;
     opt.progress = !quiet;
     opt.max_overlap = max_overlap;
+    opt.remove_lost = remove_lost;
     emdem::RunSummary s;
     if (!restart.empty()) {
       if (!case_file.empty()) throw emdem::Error("command line", "give either a case file or --restart, not both", "drop one");

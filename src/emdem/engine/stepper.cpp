@@ -146,7 +146,8 @@ void Stepper::rebuild() {
                   fmt::format("particle {} left the domain at ({:.6g}, {:.6g}, {:.6g}) m, moving at {:.3g} m/s", p.id[i],
                               p.x[i].x, p.x[i].y, p.x[i].z, norm(p.v[i])),
                   "enlarge [domain], or set [simulation] lost_particles = \"remove\" if particles may leave (they are "
-                  "then removed and counted in series.csv); the outputs up to the last row are kept");
+                  "then removed and counted in series.csv; a restart takes --remove-lost); the outputs up to the last "
+                  "row are kept");
     }
   }
   double rmax = 0;

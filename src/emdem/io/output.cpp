@@ -31,8 +31,7 @@ std::vector<std::string> series_columns(const World& w, bool electric, bool stag
                                         const std::vector<std::string>& rig_columns,
                                         const std::vector<SeriesProbe>& probes) {
   std::vector<std::string> c = {"time_s", "step", "kinetic_energy_J", "translational_energy_J", "contacts",
-                                "pair_contacts", "wall_contacts", "particles"};
-  if (w.remove_lost) c.push_back("lost_particles");  // since the start: removed when they left the domain
+                                "pair_contacts", "wall_contacts", "particles", "lost_particles"};
   for (const Wall& wl : w.walls)
     for (const char* q : {"fx_N", "fy_N", "fz_N", "tx_Nm", "ty_Nm", "tz_Nm", "dx_m", "dy_m", "dz_m"}) c.push_back(wl.name + "_" + q);
   if (w.bonds.size() > 0) c.insert(c.end(), {"bonds", "broken_bonds", "fragments"});
@@ -66,7 +65,13 @@ void SeriesWriter::open(bool resume, std::int64_t up_to_step) {
     std::string line;
     bool first = true;
     while (std::getline(f, line)) {
-      if (first) { first = false; continue; }
+      if (first) {
+        first = false;
+        if (line + "\n" != header_)  // rows of other columns cannot go on in this file
+          throw Error(path_, "was written with other columns (by another version of emdem, or another case)",
+                      "continue into a new folder: emdem run --restart CHECKPOINT --out NEW_FOLDER");
+        continue;
+      }
       const auto c1 = line.find(',');
       if (c1 == std::string::npos) continue;
       const auto c2 = line.find(',', c1 + 1);
@@ -83,7 +88,8 @@ void SeriesWriter::write(const World& w, const Stepper& s, const NetworkResult* 
   std::string row = fmt::format("{:.9e},{},{:.9e},{:.9e},{},{},{},{}", w.time, w.step, s.kinetic_energy(),
                                 s.translational_energy(), pc + wcn, pc,
                                 wcn, w.p.size());
-  if (w.remove_lost) row += fmt::format(",{}", w.initial_particles - std::min(w.initial_particles, w.p.size()));
+  // since the start: removed when they left the domain (lost_particles = "remove")
+  row += fmt::format(",{}", w.initial_particles - std::min(w.initial_particles, w.p.size()));
   for (const Wall& wl : w.walls)
     row += fmt::format(",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}", wl.force.x, wl.force.y,
                        wl.force.z, wl.torque.x, wl.torque.y, wl.torque.z, wl.disp.x, wl.disp.y, wl.disp.z);

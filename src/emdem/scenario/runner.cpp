@@ -175,6 +175,7 @@ RunSummary run_case(Case& c, const RunOptions& opt) {
 RunSummary run_stepper(Case& c, Stepper& s, const RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   if (opt.max_overlap > 0) c.world.max_overlap = opt.max_overlap;
+  if (opt.remove_lost) c.world.remove_lost = true;
   return loop(c, s, prepare_dir(opt.out_dir.empty() ? c.output.directory : opt.out_dir), false, opt);
 }
 
@@ -182,6 +183,7 @@ RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   Case c = read_checkpoint_case(checkpoint);
   if (opt.max_overlap > 0) c.world.max_overlap = opt.max_overlap;
+  if (opt.remove_lost) c.world.remove_lost = true;
   Stepper s(c.world);
   read_checkpoint_state(checkpoint, c, s);
   const std::string dir =

@@ -12,6 +12,7 @@ struct RunOptions {
   int threads = 0;       // 0 = OpenMP default
   bool progress = true;  // progress lines on stderr
   double max_overlap = 0;  // > 0: the watchdog's bound instead of the case's (a restart of a run from before the bound)
+  bool remove_lost = false;  // particles leaving the domain are removed whatever the case says (likewise)
 };
 
 struct RunSummary {
