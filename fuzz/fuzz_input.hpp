@@ -44,7 +44,7 @@ int read_or_refuse(F&& read) {
 // libFuzzer calls this once before the first input. A case (or a checkpoint's case) may ask
 // for any amount of work within the machine's memory (a grain of millions of fragments is a
 // valid input that takes minutes); a small memory budget keeps each input to the reading and
-// checking, where the bugs are sought. (The corpus replay of the plain build has no budget.)
+// checking, where the bugs are sought. The corpus replay (replay.cpp) calls it too.
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   setenv("EMDEM_MEMORY_LIMIT", "16M", 1);
   return 0;

@@ -1,6 +1,7 @@
 // A main for a fuzz target without libFuzzer: runs every file named on the command line (or
-// found in a folder named there) through the target once. The plain build uses it to replay
-// the kept corpus as a test, with whatever compiler built emdem.
+// found in a folder named there) through the target once, under the fuzzers' memory budget.
+// The plain build uses it to replay the kept corpus as a test, with whatever compiler built
+// emdem.
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <vector>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
+extern "C" int LLVMFuzzerInitialize(int* argc, char*** argv);  // fuzz_input.hpp: the fuzzers' memory budget
 
 namespace {
 
@@ -22,6 +24,7 @@ void replay(const std::filesystem::path& file) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  LLVMFuzzerInitialize(&argc, &argv);  // each input replayed as the fuzzer ran it
   std::size_t n = 0;
   for (int i = 1; i < argc; ++i) {
     const std::filesystem::path p = argv[i];
