@@ -102,6 +102,15 @@ TEST(Cli, MisspeltKeyNamesTheNearestOne) {
   expect_error("misspelt_required", replace(kGood, "duration = \"20 us\"", "duraton = \"20 us\""),
                {"simulation.duraton", "unknown key", "did you mean 'duration'"});
   expect_error("misspelt_table", replace(kGood, "[domain]", "[domian]"), {"'domian'", "unknown key", "did you mean 'domain'"});
+  // and before any other error of the file: a misspelling in one table while another is missing
+  const std::string no_domain = replace(replace(kGood, "[domain]\nmin = [-0.01, -0.01, -0.01]\nmax = [0.01, 0.01, 0.01]\n", ""),
+                                        "dt_fraction = 0.1", "dt_fractoin = 0.1");
+  ASSERT_EQ(no_domain.find("[domain]"), std::string::npos);
+  expect_error("misspelt_elsewhere", no_domain, {"simulation.dt_fractoin", "did you mean 'dt_fraction'"});
+  // a rig's keys are checked against its type's declaration
+  std::string hpt;
+  ASSERT_TRUE(emdem::read_file(std::string(EMDEM_SOURCE_DIR) + "/cases/hpt_c2.toml", hpt));
+  expect_error("misspelt_rig", replace(hpt, "[rig]\n", "[rig]\nwheell = \"wheel\"\n"), {"rig.wheell", "did you mean 'wheel'"});
 }
 
 // An insert that would fill more of its region than random close packing cannot be placed

@@ -676,11 +676,28 @@ std::int64_t every(const Section& s, const std::string& key, double dt, double d
 
 }  // namespace
 
+namespace {
+Case read_case(const std::string& text, const std::string& path, const toml::table& tbl);
+}  // namespace
+
 Case parse_case(const std::string& text, const std::string& path) {
+  const toml::table tbl = parse_toml(text, path);
+  try {
+    return read_case(text, path, tbl);
+  } catch (const Error&) {
+    // a misspelt key anywhere is the likelier cause of any error (a key the reader then missed,
+    // or ignored): it is named first, with its nearest declared name
+    if (auto m = Section(&tbl, "", path, 1).misspelling()) throw *m;
+    throw;
+  }
+}
+
+namespace {
+
+Case read_case(const std::string& text, const std::string& path, const toml::table& tbl) {
   Case c;
   c.path = path;
   c.text = text;
-  const toml::table tbl = parse_toml(text, path);
   Section top(&tbl, "", path, 1);
   World& w = c.world;
   Section sim = top.sub("simulation");
@@ -843,6 +860,8 @@ Case parse_case(const std::string& text, const std::string& path) {
   top.finish();
   return c;
 }
+
+}  // namespace
 
 std::string refresh_case_keys(const std::string& text) {
   std::vector<std::string> missing;

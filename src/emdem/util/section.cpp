@@ -317,6 +317,31 @@ Error Section::missing(const std::string& key, const std::string& fix) const {
   return error(key, "is missing", fix);
 }
 
+std::optional<Error> Section::misspelling() const {
+  if (!keys_ || !t_) return std::nullopt;
+  Section own = *this;
+  if (const toml::node* type = t_->get("type"); type && type->is_string())
+    if (const KeyTable* typed = find_key_table(table_name(path_) + "." + *type->value<std::string>());
+        typed && typed->inherits && table_name(path_) == typed->inherits)
+      own.keys_ = typed;
+  for (const auto& [k, v] : *t_) {
+    const std::string key(k.str());
+    const KeyDecl* d = find_key(*own.keys_, key);
+    if (!d) return own.unknown(key);
+    const std::string sub = path_.empty() ? key : path_ + "." + key;
+    const int line = static_cast<int>(v.source().begin.line);
+    if (d->kind == KeyKind::Table && v.is_table()) {
+      if (auto e = Section(v.as_table(), sub, file_, line).misspelling()) return e;
+    } else if (d->kind == KeyKind::Tables && v.is_array()) {
+      const toml::array& a = *v.as_array();
+      for (std::size_t i = 0; i < a.size(); ++i)
+        if (const toml::table* t = a.get(i)->as_table())
+          if (auto e = Section(t, sub + "[" + std::to_string(i) + "]", file_, line).misspelling()) return e;
+    }
+  }
+  return std::nullopt;
+}
+
 Error Section::unknown(const std::string& key) const {
   if (keys_ && find_key(*keys_, key))  // declared, but not read for what this table is
     return error(key, "does not apply here", "remove it (docs/cases.md says where it applies)");

@@ -62,6 +62,10 @@ class Section {
   // "is missing" for a required key, or, where the table holds an undeclared key, that key as
   // unknown (with the nearest declared name): a misspelling is the likelier mistake.
   Error missing(const std::string& key, const std::string& fix) const;
+  // The first undeclared key of this table or of the tables below it, in file order, as the
+  // unknown-key error (nearest name included); none when every key is declared. A table with a
+  // `type` whose declaration has its own table (a rig's keys: "rig.hpt") is read against that.
+  std::optional<Error> misspelling() const;
   const std::string& file() const { return file_; }
 
  private:
