@@ -840,12 +840,17 @@ double Stepper::max_displacement2(std::size_t i0, std::size_t i1) const {
 }
 
 void Stepper::wall_loads() {
-  std::vector<Vec3>& before = wall_load_before_;
-  before.resize(2 * w_.walls.size());
+  // the work of the walls' last move on the particles (their load is the particles' on them),
+  // with the mean of the loads before and after it: half with the old loads here, half with
+  // the new ones below
+  auto work_of_move = [&](std::size_t k) {
+    if (k >= wall_move_.size()) return;
+    const Wall& wall = w_.walls[k];
+    wall_work_ -= 0.5 * (dot(wall.force, wall_move_[k].shift) + dot(wall.torque, wall.motion.axis) * wall_move_[k].turn);
+  };
   for (std::size_t k = 0; k < w_.walls.size(); ++k) {
     Wall& wall = w_.walls[k];
-    before[2 * k] = wall.force;
-    before[2 * k + 1] = wall.torque;
+    work_of_move(k);
     wall.force = Vec3{};
     wall.torque = Vec3{};
   }
@@ -855,13 +860,9 @@ void Stepper::wall_loads() {
     wall.force -= wc.force[q];
     wall.torque -= cross(wc.point[q] - wall.torque_point(), wc.force[q]);
   }
-  // the work of the walls' last move on the particles (their load is the particles' on them),
-  // with the mean of the loads before and after it
-  for (std::size_t k = 0; k < wall_move_.size() && k < w_.walls.size(); ++k) {
-    const Wall& wall = w_.walls[k];
-    wall_work_ -= 0.5 * (dot(before[2 * k] + wall.force, wall_move_[k].shift) +
-                         dot(before[2 * k + 1] + wall.torque, wall.motion.axis) * wall_move_[k].turn);
-    wall_move_[k] = {};
+  for (std::size_t k = 0; k < w_.walls.size(); ++k) {
+    work_of_move(k);
+    if (k < wall_move_.size()) wall_move_[k] = {};
   }
 }
 

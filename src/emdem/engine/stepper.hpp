@@ -138,8 +138,7 @@ class Stepper {
     Vec3 shift;
     double turn = 0;
   };
-  std::vector<WallMove> wall_move_;        // each wall's move since its loads were last summed
-  std::vector<Vec3> wall_load_before_;     // (scratch) their force and torque before that
+  std::vector<WallMove> wall_move_;  // each wall's move since its loads were last summed
   bool energy_open_ = false, energy_untracked_ = false;
   void wall_loads();  // wall forces and torques from the wall contacts' results
   void reset_pair_results();  // per-pair records (touching selection, normal force) sized to the pair list

@@ -677,23 +677,8 @@ std::int64_t every(const Section& s, const std::string& key, double dt, double d
 }  // namespace
 
 namespace {
-Case read_case(const std::string& text, const std::string& path, const toml::table& tbl);
-}  // namespace
 
-Case parse_case(const std::string& text, const std::string& path) {
-  const toml::table tbl = parse_toml(text, path);
-  try {
-    return read_case(text, path, tbl);
-  } catch (const Error&) {
-    // a misspelt key anywhere is the likelier cause of any error (a key the reader then missed,
-    // or ignored): it is named first, with its nearest declared name
-    if (auto m = Section(&tbl, "", path, 1).misspelling()) throw *m;
-    throw;
-  }
-}
-
-namespace {
-
+// The case of a parsed file (parse_case adds the spelling check on failure).
 Case read_case(const std::string& text, const std::string& path, const toml::table& tbl) {
   Case c;
   c.path = path;
@@ -862,6 +847,18 @@ Case read_case(const std::string& text, const std::string& path, const toml::tab
 }
 
 }  // namespace
+
+Case parse_case(const std::string& text, const std::string& path) {
+  const toml::table tbl = parse_toml(text, path);
+  try {
+    return read_case(text, path, tbl);
+  } catch (const Error&) {
+    // a misspelt key anywhere is the likelier cause of any error (a key the reader then missed,
+    // or ignored): it is named first, with its nearest declared name
+    if (auto m = Section(&tbl, "", path, 1).misspelling()) throw *m;
+    throw;
+  }
+}
 
 std::string refresh_case_keys(const std::string& text) {
   std::vector<std::string> missing;

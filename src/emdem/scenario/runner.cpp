@@ -162,33 +162,39 @@ std::string prepare_dir(const std::string& d) {
   return d;
 }
 
+
+// What the options change in the world (the watchdog's bound, lost particles) and the threads.
+void apply_options(World& w, const RunOptions& opt) {
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  if (opt.max_overlap > 0) w.max_overlap = opt.max_overlap;
+  if (opt.remove_lost) w.remove_lost = true;
+}
+
+std::string out_dir(const RunOptions& opt, const std::string& by_default) {
+  return prepare_dir(opt.out_dir.empty() ? by_default : opt.out_dir);
+}
+
 }  // namespace
 
 RunSummary run_case(Case& c, const RunOptions& opt) {
-  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  apply_options(c.world, opt);
   c.stages.begin(c.world);  // the first stage's wall motions, before the stepper reads them
   Stepper s(c.world);
   s.setup();
-  return run_stepper(c, s, opt);
+  return loop(c, s, out_dir(opt, c.output.directory), false, opt);
 }
 
 RunSummary run_stepper(Case& c, Stepper& s, const RunOptions& opt) {
-  if (opt.threads > 0) omp_set_num_threads(opt.threads);
-  if (opt.max_overlap > 0) c.world.max_overlap = opt.max_overlap;
-  if (opt.remove_lost) c.world.remove_lost = true;
-  return loop(c, s, prepare_dir(opt.out_dir.empty() ? c.output.directory : opt.out_dir), false, opt);
+  apply_options(c.world, opt);
+  return loop(c, s, out_dir(opt, c.output.directory), false, opt);
 }
 
 RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt) {
-  if (opt.threads > 0) omp_set_num_threads(opt.threads);
   Case c = read_checkpoint_case(checkpoint);
-  if (opt.max_overlap > 0) c.world.max_overlap = opt.max_overlap;
-  if (opt.remove_lost) c.world.remove_lost = true;
+  apply_options(c.world, opt);
   Stepper s(c.world);
   read_checkpoint_state(checkpoint, c, s);
-  const std::string dir =
-      prepare_dir(opt.out_dir.empty() ? fs::path(checkpoint).parent_path().string() : opt.out_dir);
-  return loop(c, s, dir, true, opt);
+  return loop(c, s, out_dir(opt, fs::path(checkpoint).parent_path().string()), true, opt);
 }
 
 int export_command(const std::string& input, const std::string& format, const std::string& out) {

@@ -311,9 +311,7 @@ std::vector<Section> Section::tables(const std::string& key) const {
 }
 
 Error Section::missing(const std::string& key, const std::string& fix) const {
-  if (keys_ && t_)  // a misspelt key is the likelier mistake: name it first
-    for (const auto& [k, v] : *t_)
-      if (!find_key(*keys_, std::string(k.str()))) return unknown(std::string(k.str()));
+  if (auto m = misspelling()) return *m;  // a misspelt key is the likelier mistake: name it first
   return error(key, "is missing", fix);
 }
 

@@ -59,8 +59,8 @@ class Section {
   // "case.toml:12: key 'materials[0].poisson_ratio'"
   std::string where(const std::string& key) const;
   Error error(const std::string& key, const std::string& what, const std::string& fix) const;
-  // "is missing" for a required key, or, where the table holds an undeclared key, that key as
-  // unknown (with the nearest declared name): a misspelling is the likelier mistake.
+  // "is missing" for a required key, or, where the table (or one below it) holds an undeclared
+  // key, that key as unknown (misspelling()): a misspelling is the likelier mistake.
   Error missing(const std::string& key, const std::string& fix) const;
   // The first undeclared key of this table or of the tables below it, in file order, as the
   // unknown-key error (nearest name included); none when every key is declared. A table with a
