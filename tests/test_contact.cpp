@@ -10,6 +10,7 @@
 #include "emdem/core/rng.hpp"
 #include "emdem/engine/pair_kernel.hpp"
 #include "emdem/engine/wall_kernel.hpp"
+#include "emdem/geometry/wall.hpp"
 #include "helpers_sim.hpp"
 
 using namespace emdem;
@@ -406,6 +407,103 @@ TEST(WallKernel, BlockMatchesContactLaw) {
     rolled += o % 3 != 0 && want.fn_elastic > 0 && norm(geoms[o].w_i - (o % 3 == 2 ? geoms[o].w_j : Vec3{})) > 0;
   }
   EXPECT_GT(rolled, 20);  // the rolling torque was exercised
+}
+
+// The wall kernel's inputs computed over a block (wall_block_inputs) against Wall::query and one
+// contact's geometry written out here: a moved plane, cylinders met from inside and outside
+// with an axial extent, a tilted annulus (particles over its face, beyond its rims and on its
+// axis), each moving and turning about its own axis (met unturned); particles in reach, beyond
+// it and beyond the cylinder's extent.
+TEST(WallKernel, BlockInputsMatchWallQuery) {
+  Rng rng(11);
+  auto rvec = [&](double s) { return Vec3{rng.uniform(-s, s), rng.uniform(-s, s), rng.uniform(-s, s)}; };
+  std::vector<Wall> walls(4);
+  walls[0].type = WallType::Plane;
+  walls[0].point = {0.001, 0, 0.002};
+  walls[0].normal = normalized(Vec3{0.1, 0.2, 1});
+  walls[1].type = walls[2].type = WallType::Cylinder;
+  walls[1].point = walls[2].point = {0, 0.001, 0};
+  walls[1].normal = walls[2].normal = {0, 0, 1};
+  walls[1].radius = walls[2].radius = 0.004;
+  walls[1].lo = walls[2].lo = -0.003;
+  walls[1].hi = walls[2].hi = 0.003;
+  walls[2].inside = false;
+  walls[3].type = WallType::Annulus;
+  walls[3].point = {0.0005, 0, 0.001};
+  walls[3].normal = normalized(Vec3{0, 0.3, 1});
+  walls[3].r_in = 0.002;
+  walls[3].r_out = 0.004;
+  for (Wall& w : walls) {
+    w.motion.axis = w.normal;
+    w.motion.axis_point = w.point;
+    w.motion.angular_velocity = 2.0;
+    w.vel = {0.01, -0.02, 0.03};
+    for (int k = 0; k < 3; ++k) w.advance(1e-3);
+    ASSERT_TRUE(w.met_unturned());
+    ASSERT_NE(w.angle, 0.0);
+  }
+  const double r = 2e-4;
+  int hits = 0, misses = 0;
+  for (const Wall& w : walls) {
+    Particles p;
+    std::vector<Vec3> springs;
+    std::uint32_t owner[kWallBlock], slot[kWallBlock];
+    for (std::size_t o = 0; o < kWallBlock; ++o) {
+      // a point of the surface, then off it along the normal by up to 1.5 r either way
+      const double t = rng.uniform(0, 2 * std::numbers::pi);
+      Vec3 at;
+      WallHit h;
+      const Vec3 c = w.to_world(w.point);
+      const Vec3 n = w.dir_to_world(w.normal);
+      const Vec3 e1 = normalized(cross(n, std::fabs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0})), e2 = cross(n, e1);
+      if (w.type == WallType::Plane) at = c + rvec(0.003);
+      else if (w.type == WallType::Cylinder) at = c + (e1 * std::cos(t) + e2 * std::sin(t)) * w.radius + n * rng.uniform(-0.004, 0.004);
+      else at = c + (e1 * std::cos(t) + e2 * std::sin(t)) * (o % 9 == 0 ? 0.0 : rng.uniform(0.0015, 0.0045));
+      Vec3 x = at;
+      if (w.query(at, 1.0, h)) x = at + h.normal * rng.uniform(-1.5 * r, 1.5 * r);
+      p.add(static_cast<std::int64_t>(o), x, r, 2500, 0, rvec(0.5), rvec(100));
+      springs.push_back(rvec(1e-6));
+      owner[o] = static_cast<std::uint32_t>(o);
+      slot[o] = static_cast<std::uint32_t>(o);
+    }
+    auto in = std::make_unique<WallInputs>();
+    auto cp = std::make_unique<WallPoints>();
+    switch (w.type) {
+      case WallType::Plane: wall_block_inputs<WallType::Plane>(w, p, springs.data(), owner, slot, kWallBlock, *in, *cp); break;
+      case WallType::Cylinder: wall_block_inputs<WallType::Cylinder>(w, p, springs.data(), owner, slot, kWallBlock, *in, *cp); break;
+      default: wall_block_inputs<WallType::Annulus>(w, p, springs.data(), owner, slot, kWallBlock, *in, *cp); break;
+    }
+    auto near = [](double a, double b, double scale) { return std::fabs(a - b) <= 1e-12 * scale; };
+    for (std::size_t o = 0; o < kWallBlock; ++o) {
+      using In = WallInputs;
+      using P = WallPoints;
+      WallHit h;
+      const bool touches = w.query(p.x[o], r, h) && h.gap < r;
+      ASSERT_EQ(cp->a[P::HIT][o], touches ? 1.0 : 0.0) << "wall " << static_cast<int>(w.type) << ", particle " << o;
+      if (!touches) {
+        ++misses;
+        EXPECT_EQ(in->a[In::DELTA][o], 0.0);
+        continue;
+      }
+      ++hits;
+      const double delta = r - h.gap, arm = r - 0.5 * delta;
+      const Vec3 c = p.x[o] - h.normal * arm;
+      const Vec3 vr = p.v[o] + cross(p.w[o], h.normal * (-arm)) - w.velocity_at(c);
+      const Vec3 got_n{in->a[In::NX][o], in->a[In::NY][o], in->a[In::NZ][o]};
+      const Vec3 got_v{in->a[In::VX][o], in->a[In::VY][o], in->a[In::VZ][o]};
+      const Vec3 got_c{cp->a[P::X][o], cp->a[P::Y][o], cp->a[P::Z][o]};
+      EXPECT_LT(norm(got_n - h.normal), 1e-12) << "particle " << o;
+      EXPECT_TRUE(near(in->a[In::DELTA][o], delta, r)) << "particle " << o;
+      EXPECT_TRUE(near(in->a[In::ARM][o], arm, r)) << "particle " << o;
+      EXPECT_LT(norm(got_c - c), 1e-12 * norm(c)) << "particle " << o;
+      EXPECT_LT(norm(got_v - vr), 1e-12 * norm(vr)) << "particle " << o;
+      EXPECT_EQ(in->a[In::R][o], r);
+      EXPECT_EQ(in->a[In::SX][o], springs[o].x);
+      EXPECT_EQ(in->a[In::WJZ][o], (w.motion.axis * w.motion.angular_velocity).z);
+    }
+  }
+  EXPECT_GT(hits, 60);
+  EXPECT_GT(misses, 30);
 }
 
 // The watchdog's energy check: two spheres meeting at 0.01 m/s without damping (e = 1), with

@@ -201,6 +201,40 @@ TEST(Engine, ThreadCountDoesNotChangeResultsAcrossChunks) {
   EXPECT_EQ(states[0], states[2]);
 }
 
+// A bonded grain crushed by a plane pressing down onto an annulus turning under it (bonds
+// breaking, wall contacts in blocks, each thread updating the bonds of its own particles), in
+// batches of steps: the same bits at one, two and three threads.
+TEST(Engine, ThreadCountDoesNotChangeABondedCrush) {
+  const std::string c = std::string("[simulation]\nsteps = 1\ndt_fraction = 0.2\ngravity = [0, 0, 0]\nskin = 2e-5\n") +
+                        "[domain]\nmin = [-0.003, -0.003, -0.001]\nmax = [0.003, 0.003, 0.002]\n"
+                        "[[materials]]\nname = \"silica\"\nyoungs_modulus = 7e8\npoisson_ratio = 0.3\ndensity = 26500\n"
+                        "[[interactions]]\nmaterials = [\"silica\", \"silica\"]\nrestitution = 0.8\nfriction = 0.5\nrolling_friction = 0.01\n"
+                        "[[clusters]]\nmaterial = \"silica\"\ntemplate = { type = \"sphere\", diameter = 1.2e-3, fragment_diameter = 0.1e-3 }\n"
+                        "bond = { normal_stiffness = 1e13, tensile_strength = 2e5 }\npositions = [[0, 0, 0.6e-3]]\n"
+                        "[[walls]]\nname = \"bottom\"\ntype = \"annulus\"\nmaterial = \"silica\"\ncenter = [0, 0, 0]\nnormal = [0, 0, 1]\n"
+                        "inner_radius = 1e-4\nouter_radius = 2.5e-3\nmotion = { type = \"rotation\", angular_velocity = 50 }\n"
+                        "[[walls]]\nname = \"top\"\ntype = \"plane\"\nmaterial = \"silica\"\npoint = [0, 0, 1.2e-3]\nnormal = [0, 0, -1]\n"
+                        "motion = { type = \"velocity\", velocity = [0, 0, -0.05] }\n";
+  const int saved = omp_get_max_threads();
+  std::vector<std::vector<double>> states;
+  std::vector<std::size_t> broken;
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    Sim s(c);
+    s.s->steps(2500);
+    s.s->steps(2500);
+    states.push_back(state_by_id(s));
+    broken.push_back(s.w().bonds.broken_count());
+  }
+  omp_set_num_threads(saved);
+  EXPECT_GT(states[0].size(), 9u * 700);
+  EXPECT_GT(broken[0], 20u);
+  EXPECT_EQ(broken[0], broken[1]);
+  EXPECT_EQ(broken[0], broken[2]);
+  EXPECT_EQ(states[0], states[1]);
+  EXPECT_EQ(states[0], states[2]);
+}
+
 // The force kernel runs over the pairs selected with a margin, kept for several steps: a pair
 // left out must never come into contact before the next selection. Margins from tiny (a new
 // selection nearly every step) to wider than the skin (every listed pair, the kernel over all

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
 #include "emdem/core/error.hpp"
 #include "emdem/core/union_find.hpp"
@@ -49,20 +50,45 @@ void BondIndex::build(Bonds& bonds, const Particles& p) {
   std::vector<std::uint32_t> slot_of(static_cast<std::size_t>(max_id + 1), UINT32_MAX);
   for (std::size_t i = 0; i < p.size(); ++i) slot_of[p.id[i]] = static_cast<std::uint32_t>(i);
   const std::size_t nb = bonds.size();
+  auto slot = [&](std::int64_t id) { return id <= max_id ? slot_of[id] : UINT32_MAX; };
+  // an end that left the domain takes its bonds with it: lost, not broken
+  for (std::size_t k = 0; k < nb; ++k)
+    if (!bonds.broken[k] && (slot(bonds.a[k]) == UINT32_MAX || slot(bonds.b[k]) == UINT32_MAX))
+      bonds.broken[k] = Bonds::kLost;
+  // the bonds in the order of their a ends' slots, intact ones first
+  std::vector<std::uint32_t> key(nb), order(nb);
+  for (std::size_t k = 0; k < nb; ++k) {
+    key[k] = bonds.broken[k] ? UINT32_MAX : slot(bonds.a[k]);
+    order[k] = static_cast<std::uint32_t>(k);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t u, std::uint32_t v) { return key[u] < key[v]; });
+  auto permute = [&](auto& v) {
+    std::remove_reference_t<decltype(v)> sorted(v.size());
+    for (std::size_t k = 0; k < nb; ++k) sorted[k] = v[order[k]];
+    v.swap(sorted);
+  };
+  permute(bonds.a);
+  permute(bonds.b);
+  permute(bonds.param);
+  permute(bonds.rb);
+  permute(bonds.fn);
+  permute(bonds.mn);
+  permute(bonds.ft);
+  permute(bonds.mt);
+  permute(bonds.broken);
   slot_a.resize(nb);
   slot_b.resize(nb);
   param.assign(bonds.param.begin(), bonds.param.end());
   intact.resize(nb);
   row.assign(p.size() + 1, 0);
+  live = 0;
   for (std::size_t k = 0; k < nb; ++k) {
-    const auto a = bonds.a[k] <= max_id ? slot_of[bonds.a[k]] : UINT32_MAX;
-    const auto b = bonds.b[k] <= max_id ? slot_of[bonds.b[k]] : UINT32_MAX;
+    const auto a = slot(bonds.a[k]), b = slot(bonds.b[k]);
     slot_a[k] = a;
     slot_b[k] = b;
-    // an end that left the domain takes its bonds with it: lost, not broken
-    if (!bonds.broken[k] && (a == UINT32_MAX || b == UINT32_MAX)) bonds.broken[k] = Bonds::kLost;
     intact[k] = !bonds.broken[k];
     if (bonds.broken[k]) continue;
+    live = k + 1;
     ++row[a + 1];
     ++row[b + 1];
   }
@@ -74,6 +100,12 @@ void BondIndex::build(Bonds& bonds, const Particles& p) {
     entry[fill[slot_a[k]]++] = static_cast<std::int32_t>(k + 1);
     entry[fill[slot_b[k]]++] = -static_cast<std::int32_t>(k + 1);
   }
+}
+
+std::size_t BondIndex::share_begin(std::size_t slot) const {
+  if (slot + 1 >= row.size()) return live;
+  const auto first = std::lower_bound(slot_a.begin(), slot_a.begin() + live, static_cast<std::uint32_t>(slot));
+  return static_cast<std::size_t>(first - slot_a.begin()) & ~std::size_t{63};
 }
 
 namespace {
@@ -182,12 +214,13 @@ std::size_t update_bonds(Bonds& bonds, BondIndex& idx, const Particles& p, const
   force_a.resize(nb);
   torque_a.resize(nb);
   torque_b.resize(nb);
+  const std::size_t n = p.size();
   std::size_t newly_broken = 0;
 #pragma omp parallel reduction(+ : newly_broken)
   {
     const std::size_t th = omp_get_thread_num(), nt = omp_get_num_threads();
-    newly_broken += update_bond_range(bonds, idx, p, dom, dt, force_a, torque_a, torque_b, nb * th / nt,
-                                      nb * (th + 1) / nt);
+    newly_broken += update_bond_range(bonds, idx, p, dom, dt, force_a, torque_a, torque_b,
+                                      idx.share_begin(n * th / nt), idx.share_begin(n * (th + 1) / nt));
   }
   return newly_broken;
 }

@@ -46,6 +46,7 @@ struct Bonds {
 // Per-slot lookup of bonds, rebuilt when slots change: for slot k the bonds where it is the
 // a end (sign +1) or the b end (sign -1).
 struct BondIndex {
+  std::size_t live = 0;  // bonds [0, live) were intact at the build, in the order of their a ends' slots
   std::vector<std::uint32_t> slot_a, slot_b;  // per bond, current slots of its ends
   std::vector<std::uint32_t> row{0};          // per slot
   std::vector<std::int32_t> entry;            // bond index + 1, negated for the b end
@@ -53,8 +54,14 @@ struct BondIndex {
   // with both ends present (the update clears it when the bond breaks)
   std::vector<std::int32_t> param, intact;
   // Slots of the particles' current order; a bond whose end has left the domain is marked
-  // Bonds::kLost here.
+  // Bonds::kLost here. The bonds themselves are put in the order of their a ends' slots
+  // (stable), broken and lost ones last: the bonds of a range of particles are then a range of
+  // bonds (first_of), which a thread updates reading the particles it integrates.
   void build(Bonds& bonds, const Particles& p);
+  // Where the share of the bonds of particles [slot, ...) begins: the first bond whose a end's
+  // slot is at least `slot`, rounded down to a multiple of 64 so that no vector of the update
+  // and no cache line spans two threads' shares (live for slot = the particle count).
+  std::size_t share_begin(std::size_t slot) const;
 };
 
 // Bond forces: updates every intact bond's forces from the relative motion over dt, breaks
@@ -62,6 +69,7 @@ struct BondIndex {
 // (on the a end; torque on b end separately). Returns the number of bonds broken this step.
 std::size_t update_bonds(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom, double dt,
                          std::vector<Vec3>& force_a, std::vector<Vec3>& torque_a, std::vector<Vec3>& torque_b);
+// (Bonds [live, size) are broken: their records are not updated.)
 // The same for bonds [k0, k1) only, for a thread inside a parallel region (the result arrays
 // already hold one entry per bond); each bond's update depends on that bond alone.
 std::size_t update_bond_range(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom, double dt,

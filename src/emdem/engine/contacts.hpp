@@ -19,6 +19,7 @@ struct WallContacts {
   std::vector<double> hist;        // Stepper's history width per entry for models beyond "hm", else empty
   // results of the last force evaluation, per entry
   std::vector<Vec3> force;         // on the particle
+  std::vector<Vec3> torque;        // on the particle, about its centre
   std::vector<Vec3> point;         // contact point (world)
   std::vector<double> fn;          // elastic normal force, 0 when not touching
   std::size_t size() const { return wall.size(); }

@@ -88,6 +88,7 @@ void Stepper::clear_wall_contact(std::size_t k) {
   wc.spring[k] = Vec3{};
   if (!wc.hist.empty()) std::fill_n(wc.hist.begin() + k * hist_w_, hist_w_, 0.0);
   wc.force[k] = Vec3{};
+  wc.torque[k] = Vec3{};
   wc.fn[k] = 0;
 }
 
@@ -201,6 +202,7 @@ void Stepper::restore_derived() {
   reset_pair_results();
   disp_bound_ = std::max(disp_bound_, std::sqrt(max_displacement2(0, w_.p.size())));
   wc.force.assign(wc.size(), Vec3{});
+  wc.torque.assign(wc.size(), Vec3{});
   wc.point.assign(wc.size(), Vec3{});
   wc.fn.assign(wc.size(), 0.0);
   compute_extent();
@@ -269,6 +271,7 @@ void Stepper::build_wall_contacts(const std::vector<std::uint32_t>& perm, std::s
     }
   }
   now.force.assign(m, Vec3{});
+  now.torque.assign(m, Vec3{});
   now.point.assign(m, Vec3{});
   now.fn.assign(m, 0.0);
   wc = std::move(now);
@@ -318,6 +321,7 @@ void Stepper::wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t) {
       if (wall.query(p.x[i], r, hit) && hit.gap < r) {
         Vec3 tf;
         wall_contact(w_, i, wall, hit, wc.spring[k], wall_hist(k), wc.force[k], tf, wc.point[k], wc.fn[k]);
+        wc.torque[k] = tf;
         f += wc.force[k];
         t += tf;
       } else {
@@ -358,6 +362,7 @@ void Stepper::wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t) {
       if (h < count && valid[h]) {
         Vec3 tf;
         wall_contact(w_, i, wall, hits[h], wc.spring[q], wall_hist(q), wc.force[q], tf, wc.point[q], wc.fn[q]);
+        wc.torque[q] = tf;
         f += wc.force[q];
         t += tf;
       } else {
@@ -515,61 +520,97 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
   wall_chunk(p0, p1, f, t);
 }
 
-// The wall contacts of particles [p0, p1): those of analytic walls gathered block by block for
-// the wall kernel, a particle with mesh contacts through wall_forces_of. Each particle's
-// contacts are added in their order either way.
+// The wall contacts of particles [p0, p1): those of each analytic wall gathered in blocks of
+// that wall for the wall kernel (the geometry of a wall met unturned computed over the block,
+// any other's by Wall::query), their results kept per contact in wc; then each particle's added
+// in its contacts' order, a particle with mesh contacts through wall_forces_of.
 void Stepper::wall_chunk(std::uint32_t p0, std::uint32_t p1, Vec3* f, Vec3* t) {
   using In = WallInputs;
   using O = WallOutputs;
+  using P = WallPoints;
   const Particles& p = w_.p;
   const PairParams* table = &w_.materials.pair(0, 0);
   const int nm = w_.materials.size();
+  bool any_mesh = false;
+  for (const Wall& wall : w_.walls) any_mesh |= wall.type == WallType::Mesh;
+  auto has_mesh = [&](std::uint32_t i) {
+    bool mesh = false;
+    for (std::uint32_t q = wc.row[i]; q < wc.row[i + 1]; ++q) mesh |= wc.tri[q] >= 0;
+    return mesh;
+  };
   WallInputs in;
   WallOutputs out;
+  WallPoints cp;
   std::uint32_t owner[kWallBlock], slot[kWallBlock];
-  std::size_t n = 0;
-  auto flush = [&] {
-    compute_walls(in, table, w_.dt, n, out);
-    for (std::size_t o = 0; o < n; ++o) {
-      const std::uint32_t q = slot[o], i = owner[o];
-      wc.spring[q] = Vec3{in.a[In::SX][o], in.a[In::SY][o], in.a[In::SZ][o]};
-      Vec3 force{out.a[O::FX][o], out.a[O::FY][o], out.a[O::FZ][o]};
-      Vec3 ti{out.a[O::TX][o], out.a[O::TY][o], out.a[O::TZ][o]}, tj;
-      const double fn = out.a[O::FN][o];
-      const PairParams& pp = table[in.pp[o]];
-      if (pp.model != 0) extend_contact(pp, wall_geometry(in, o), fn, w_.dt, wall_hist(q), force, ti, tj);
-      wc.force[q] = force;
-      wc.fn[q] = fn;
-      f[i] += force;
-      t[i] += ti;
+  for (std::size_t k = 0; k < w_.walls.size(); ++k) {
+    const Wall& wall = w_.walls[k];
+    if (wall.type == WallType::Mesh) continue;
+    const bool unturned = wall.met_unturned();
+    std::size_t n = 0;
+    auto flush = [&] {
+      if (unturned) {
+        switch (wall.type) {
+          case WallType::Plane: wall_block_inputs<WallType::Plane>(wall, p, wc.spring.data(), owner, slot, n, in, cp); break;
+          case WallType::Cylinder: wall_block_inputs<WallType::Cylinder>(wall, p, wc.spring.data(), owner, slot, n, in, cp); break;
+          default: wall_block_inputs<WallType::Annulus>(wall, p, wc.spring.data(), owner, slot, n, in, cp); break;
+        }
+      } else {
+        for (std::size_t o = 0; o < n; ++o) {
+          const std::uint32_t i = owner[o];
+          WallHit hit;
+          const bool touches = wall.query(p.x[i], p.r[i], hit) && hit.gap < p.r[i];
+          if (!touches) hit = {Vec3{}, wall.dir_to_world(wall.normal), p.r[i]};  // delta = 0: no force
+          Vec3 at;
+          put_wall_contact(in, o, wall_contact_geometry(p, i, wall, hit, at), wc.spring[slot[o]], 0);
+          cp.a[P::X][o] = at.x; cp.a[P::Y][o] = at.y; cp.a[P::Z][o] = at.z;
+          cp.a[P::HIT][o] = touches ? 1.0 : 0.0;
+        }
+      }
+      for (std::size_t o = 0; o < n; ++o) in.pp[o] = static_cast<std::uint32_t>(p.mat[owner[o]] * nm + wall.material);
+      compute_walls(in, table, w_.dt, n, out);
+      for (std::size_t o = 0; o < n; ++o) {
+        const std::uint32_t q = slot[o];
+        if (cp.a[P::HIT][o] == 0) {
+          clear_wall_contact(q);
+          continue;
+        }
+        wc.spring[q] = Vec3{in.a[In::SX][o], in.a[In::SY][o], in.a[In::SZ][o]};
+        Vec3 force{out.a[O::FX][o], out.a[O::FY][o], out.a[O::FZ][o]};
+        Vec3 ti{out.a[O::TX][o], out.a[O::TY][o], out.a[O::TZ][o]}, tj;
+        const double fn = out.a[O::FN][o];
+        const PairParams& pp = table[in.pp[o]];
+        if (pp.model != 0) extend_contact(pp, wall_geometry(in, o), fn, w_.dt, wall_hist(q), force, ti, tj);
+        wc.force[q] = force;
+        wc.torque[q] = ti;
+        wc.fn[q] = fn;
+        wc.point[q] = Vec3{cp.a[P::X][o], cp.a[P::Y][o], cp.a[P::Z][o]};
+      }
+      n = 0;
+    };
+    for (std::uint32_t i = p0; i < p1; ++i) {
+      const std::uint32_t b = wc.row[i], e = wc.row[i + 1];
+      if (b == e || (any_mesh && has_mesh(i))) continue;
+      for (std::uint32_t q = b; q < e; ++q) {
+        if (wc.wall[q] != k) continue;
+        owner[n] = i;
+        slot[n] = q;
+        if (++n == kWallBlock) flush();
+      }
     }
-    n = 0;
-  };
+    if (n) flush();
+  }
   for (std::uint32_t i = p0; i < p1; ++i) {
     const std::uint32_t b = wc.row[i], e = wc.row[i + 1];
     if (b == e) continue;
-    bool mesh = false;
-    for (std::uint32_t q = b; q < e; ++q) mesh |= wc.tri[q] >= 0;
-    if (mesh) {
+    if (any_mesh && has_mesh(i)) {
       wall_forces_of(i, f[i], t[i]);
       continue;
     }
-    const double r = p.r[i];
     for (std::uint32_t q = b; q < e; ++q) {
-      const Wall& wall = w_.walls[wc.wall[q]];
-      WallHit hit;
-      if (!(wall.query(p.x[i], r, hit) && hit.gap < r)) {
-        clear_wall_contact(q);
-        continue;
-      }
-      put_wall_contact(in, n, wall_contact_geometry(p, i, wall, hit, wc.point[q]), wc.spring[q],
-                       static_cast<std::uint32_t>(p.mat[i] * nm + wall.material));
-      owner[n] = i;
-      slot[n] = q;
-      if (++n == kWallBlock) flush();
+      f[i] += wc.force[q];
+      t[i] += wc.torque[q];
     }
   }
-  if (n) flush();
 }
 
 // The contact models beyond Hertz-Mindlin on the pairs [b0, b1) of a block, after its
@@ -958,6 +999,14 @@ std::int64_t Stepper::segment(std::int64_t n) {
     const std::size_t th = omp_get_thread_num();
     const int team = omp_get_num_threads();
     drift_pass(th);
+    // this thread's bonds: those of the particles it integrates (BondIndex::build's order), read
+    // from the split before anyone prepares it anew
+    std::size_t bond0 = 0, bond1 = 0;
+    auto bond_share = [&] {
+      bond0 = bond_index.share_begin(particle_split_.begin(th));
+      bond1 = bond_index.share_begin(particle_split_.end(th));
+    };
+    if (nb) bond_share();
     double travel = select_travel_, bound = disp_bound_;
     bool pending = select_;
     for (std::int64_t k = 0;; ++k) {
@@ -1005,14 +1054,13 @@ std::int64_t Stepper::segment(std::int64_t n) {
       pending = false;
       // a bond's update reads the drifted particles and no contact data; the finishing pass
       // after the barrier adds the bond forces
-      if (nb)
-        update_bond_range(w_.bonds, bond_index, w_.p, w_.domain, dt, bond_f, bond_ta, bond_tb, nb * th / team,
-                          nb * (th + 1) / team);
+      if (nb) update_bond_range(w_.bonds, bond_index, w_.p, w_.domain, dt, bond_f, bond_ta, bond_tb, bond0, bond1);
       const bool last = k + 1 == n;
       chunk_pass(th, select, last);
       if (th == 0) particle_split_.prepare(w_.p.size(), team);  // nobody uses it until the barrier
       barrier_.wait(team);
       finish_pass(th, h, !last);
+      if (nb) bond_share();
       if (th == 0) {
         wall_loads();
         servo();

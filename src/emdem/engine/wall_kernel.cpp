@@ -25,4 +25,64 @@ void compute_walls(WallInputs& in_ref, const PairParams* __restrict table, doubl
   }
 }
 
+template <WallType T>
+void wall_block_inputs(const Wall& wall, const Particles& p, const Vec3* spring, const std::uint32_t* owner,
+                       const std::uint32_t* slot, std::size_t n, WallInputs& in_ref, WallPoints& cp_ref) {
+  using In = WallInputs;
+  using P = WallPoints;
+  WallInputs* __restrict in = &in_ref;
+  WallPoints* __restrict cp = &cp_ref;
+  // the particles' position (into the contact point's rows), speed, spin, radius, mass; the springs
+  for (std::size_t o = 0; o < n; ++o) {
+    const std::uint32_t i = owner[o];
+    const Vec3 vals[4] = {p.x[i], p.v[i], p.w[i], spring[slot[o]]};
+    const int field[4] = {-1, In::VX, In::WIX, In::SX};
+    for (int c = 0; c < 4; ++c) {
+      double* row[3] = {c ? in->a[field[c]] : cp->a[P::X], c ? in->a[field[c] + 1] : cp->a[P::Y],
+                        c ? in->a[field[c] + 2] : cp->a[P::Z]};
+      row[0][o] = vals[c].x;
+      row[1][o] = vals[c].y;
+      row[2][o] = vals[c].z;
+    }
+    in->a[In::R][o] = p.r[i];
+    in->a[In::M][o] = p.m[i];
+  }
+  // the wall's frame and motion as loop constants
+  const WallShape shape = wall.shape();
+  const Vec3 disp = wall.disp, ap = wall.motion.axis_point, vel = wall.vel, tp = wall.torque_point();
+  const Vec3 spin = wall.motion.axis * wall.motion.angular_velocity;
+#pragma GCC ivdep
+  for (std::size_t o = 0; o < n; ++o) {
+    const Vec3 x{cp->a[P::X][o], cp->a[P::Y][o], cp->a[P::Z][o]};
+    const double r = in->a[In::R][o];
+    const Vec3 q = x - disp - ap + ap;  // to_ref(x, 0)
+    double gap;
+    Vec3 nq, at;
+    bool face;
+    const bool hit = shape_gap<T>(shape, q, gap, nq, at, face) & (gap < r);
+    // wall_contact_geometry
+    const Vec3 nn = select(hit, nq, shape.normal);
+    const double delta = hit ? r - gap : 0.0;
+    const double arm = r - 0.5 * delta;
+    const Vec3 c = x - nn * arm;
+    const Vec3 v{in->a[In::VX][o], in->a[In::VY][o], in->a[In::VZ][o]};
+    const Vec3 w{in->a[In::WIX][o], in->a[In::WIY][o], in->a[In::WIZ][o]};
+    const Vec3 vr = v + cross(w, nn * (-arm)) - (vel + cross(spin, c - tp));
+    in->a[In::NX][o] = nn.x; in->a[In::NY][o] = nn.y; in->a[In::NZ][o] = nn.z;
+    in->a[In::DELTA][o] = delta;
+    in->a[In::ARM][o] = arm;
+    in->a[In::VX][o] = vr.x; in->a[In::VY][o] = vr.y; in->a[In::VZ][o] = vr.z;
+    in->a[In::WJX][o] = spin.x; in->a[In::WJY][o] = spin.y; in->a[In::WJZ][o] = spin.z;
+    cp->a[P::X][o] = c.x; cp->a[P::Y][o] = c.y; cp->a[P::Z][o] = c.z;
+    cp->a[P::HIT][o] = hit ? 1.0 : 0.0;
+  }
+}
+
+template void wall_block_inputs<WallType::Plane>(const Wall&, const Particles&, const Vec3*, const std::uint32_t*,
+                                                 const std::uint32_t*, std::size_t, WallInputs&, WallPoints&);
+template void wall_block_inputs<WallType::Cylinder>(const Wall&, const Particles&, const Vec3*, const std::uint32_t*,
+                                                    const std::uint32_t*, std::size_t, WallInputs&, WallPoints&);
+template void wall_block_inputs<WallType::Annulus>(const Wall&, const Particles&, const Vec3*, const std::uint32_t*,
+                                                   const std::uint32_t*, std::size_t, WallInputs&, WallPoints&);
+
 }  // namespace emdem

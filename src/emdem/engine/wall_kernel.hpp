@@ -8,6 +8,8 @@
 #include <cstdint>
 
 #include "emdem/core/materials.hpp"
+#include "emdem/core/particles.hpp"
+#include "emdem/geometry/wall.hpp"
 #include "emdem/model/hertz_mindlin.hpp"
 
 namespace emdem {
@@ -25,6 +27,12 @@ struct WallInputs {
 // updated in place (in.a[SX..SZ]).
 struct WallOutputs {
   enum : int { FX, FY, FZ, TX, TY, TZ, FN, kCount };
+  alignas(64) double a[kCount][kWallBlock];
+};
+
+// Per slot, the contact point (world) and whether the particle touches (1) or not (0).
+struct WallPoints {
+  enum : int { X, Y, Z, HIT, kCount };
   alignas(64) double a[kCount][kWallBlock];
 };
 
@@ -62,6 +70,16 @@ struct WallOutputs {
   in.a[In::ARM][o] = g.arm_i;
   in.pp[o] = pp;
 }
+
+// The inputs of slots [0, n): particle owner[o] against one wall met unturned
+// (Wall::met_unturned), whose shape type is T, with the spring spring[slot[o]]. The particles'
+// data are gathered first, then their geometry and kinematics computed in one loop over the
+// block (vectorised), the numbers of Wall::query and of one contact's geometry. A slot whose
+// particle does not touch gets delta = 0 and the wall's normal (the kernel then gives it no force
+// and clears its spring).
+template <WallType T>
+void wall_block_inputs(const Wall& wall, const Particles& p, const Vec3* spring, const std::uint32_t* owner,
+                       const std::uint32_t* slot, std::size_t n, WallInputs& in, WallPoints& cp);
 
 // Hertz-Mindlin with rolling friction (contact_force with a wall as j) of the n contacts of a
 // block; contact models beyond Hertz-Mindlin are the caller's (extend_contact) afterwards.

@@ -39,6 +39,53 @@ struct WallHit {
   Feature feature = Feature::Face;
 };
 
+// The analytic shape of a wall in its reference frame: a small copy of what the queries read,
+// which the contact loops keep in registers.
+struct WallShape {
+  WallType type = WallType::Plane;
+  Vec3 point, normal;     // as Wall's
+  Vec3 rim_dir;           // annulus: the in-plane direction taken on its axis, where every rim point is closest
+  double radius = 0, r_in = 0, r_out = 0, lo = 0, hi = 0;
+  bool inside = true;
+};
+
+// The gap from shape s to the point q (reference frame), the unit normal from the surface
+// towards q, and the closest point; false where no contact is defined (beyond a cylinder's
+// extent, on its axis). Written with selects, no branch, so that the wall kernel's loop over a
+// block of contacts vectorises; T is s.type.
+template <WallType T>
+[[gnu::always_inline]] inline bool shape_gap(const WallShape& s, const Vec3& q, double& gap, Vec3& n, Vec3& cp,
+                                             bool& face) {
+  const Vec3 d = q - s.point;
+  const double h = dot(d, s.normal);
+  face = true;
+  if constexpr (T == WallType::Plane) {
+    gap = h;
+    n = s.normal;
+    cp = q - s.normal * h;
+    return true;
+  } else {
+    const Vec3 radial = d - s.normal * h;
+    const double rho = norm(radial);
+    const Vec3 u = select(rho > 0, radial / (rho > 0 ? rho : 1.0), s.rim_dir);
+    if constexpr (T == WallType::Cylinder) {
+      cp = s.point + s.normal * h + u * s.radius;
+      n = select(s.inside, -u, u);
+      gap = s.inside ? s.radius - rho : rho - s.radius;
+      return !(h < s.lo || h > s.hi) & (rho != 0);
+    } else {
+      const double rc = std::clamp(rho, s.r_in, s.r_out);
+      cp = s.point + u * rc;
+      const Vec3 dv = q - cp;
+      const double dist = norm(dv);
+      n = select(dist > 0, dv / (dist > 0 ? dist : 1.0), s.normal);
+      gap = dist;
+      face = rc == rho;
+      return true;
+    }
+  }
+}
+
 struct Wall {
   std::string name;
   WallType type = WallType::Plane;
@@ -73,6 +120,11 @@ struct Wall {
 
   // Analytic walls: one hit or none (gap <= reach). Mesh: hit against triangle `tri`.
   bool query(const Vec3& p, double reach, WallHit& hit) const;
+  WallShape shape() const;
+  // An analytic wall whose queries need no turn this step: unturned, or turning about its own
+  // axis of symmetry (it is then met where its unturned shape is met). Its query at p is then
+  // shape_gap at to_ref(p, 0), the normal as it comes.
+  bool met_unturned() const { return type != WallType::Mesh && (angle == 0 || turns_onto_itself()); }
   bool query_triangle(const Vec3& p, int tri, double reach, WallHit& hit) const;
   // Advances the rigid motion by dt with the current velocities.
   void advance(double dt);
@@ -119,46 +171,34 @@ inline bool finish(const Wall& w, double a, const Vec3& cp_ref, const Vec3& n_re
 }
 }  // namespace wall_detail
 
+inline WallShape Wall::shape() const {
+  WallShape s;
+  s.type = type;
+  s.point = point;
+  s.normal = normal;
+  s.rim_dir = normalized(std::fabs(normal.x) < 0.9 ? cross(normal, {1, 0, 0}) : cross(normal, {0, 1, 0}));
+  s.radius = radius;
+  s.r_in = r_in;
+  s.r_out = r_out;
+  s.lo = lo;
+  s.hi = hi;
+  s.inside = inside;
+  return s;
+}
+
 inline bool Wall::query(const Vec3& p, double reach, WallHit& hit) const {
-  // a wall turning about its own axis of symmetry is met where its unturned shape is met
-  const double a = angle != 0 && turns_onto_itself() ? 0.0 : angle;
+  const double a = met_unturned() ? 0.0 : angle;
   const Vec3 q = to_ref(p, a);
+  double gap;
+  Vec3 n, cp;
+  bool face, ok = false;
   switch (type) {
-    case WallType::Plane: {
-      const double s = dot(q - point, normal);
-      return wall_detail::finish(*this, a, q - normal * s, normal, s, reach, Feature::Face, hit);
-    }
-    case WallType::Cylinder: {
-      const Vec3 d = q - point;
-      const double h = dot(d, normal);
-      if (h < lo || h > hi) return false;
-      const Vec3 radial = d - normal * h;
-      const double rho = norm(radial);
-      if (rho == 0) return false;  // on the axis: no defined normal (only reachable far from the wall)
-      const Vec3 u = radial / rho;
-      const Vec3 cp = point + normal * h + u * radius;
-      if (inside) return wall_detail::finish(*this, a, cp, -u, radius - rho, reach, Feature::Face, hit);
-      return wall_detail::finish(*this, a, cp, u, rho - radius, reach, Feature::Face, hit);
-    }
-    case WallType::Annulus: {
-      const Vec3 d = q - point;
-      const double s = dot(d, normal);
-      const Vec3 radial = d - normal * s;
-      const double rho = norm(radial);
-      const double rc = std::clamp(rho, r_in, r_out);
-      // on the axis every point of the inner rim is closest: take any in-plane direction
-      const Vec3 u = rho > 0 ? radial / rho
-                             : normalized(std::fabs(normal.x) < 0.9 ? cross(normal, {1, 0, 0}) : cross(normal, {0, 1, 0}));
-      const Vec3 cp = point + u * rc;
-      const Vec3 dv = q - cp;
-      const double dist = norm(dv);
-      const Vec3 n = dist > 0 ? dv / dist : normal;
-      return wall_detail::finish(*this, a, cp, n, dist, reach, rc == rho ? Feature::Face : Feature::Edge, hit);
-    }
-    case WallType::Mesh:
-      return false;  // use query_triangle
+    case WallType::Plane: ok = shape_gap<WallType::Plane>(shape(), q, gap, n, cp, face); break;
+    case WallType::Cylinder: ok = shape_gap<WallType::Cylinder>(shape(), q, gap, n, cp, face); break;
+    case WallType::Annulus: ok = shape_gap<WallType::Annulus>(shape(), q, gap, n, cp, face); break;
+    case WallType::Mesh: return false;  // use query_triangle
   }
-  return false;
+  return ok && wall_detail::finish(*this, a, cp, n, gap, reach, face ? Feature::Face : Feature::Edge, hit);
 }
 
 }  // namespace emdem
