@@ -35,6 +35,7 @@ void Stepper::build_chunks() {
   chunk_[chunks] = static_cast<std::uint32_t>(n);
   chunk_selected_.assign(chunks, 0);
   spring_live_.assign(chunks, 0);
+  chunk_load_.assign(chunks * w_.walls.size(), WallLoad{});
   select_ = true;  // a new pair list: no selection of it yet
   // pairs whose j lies in a later chunk than i: their j side is added after every chunk is done
   std::vector<std::uint32_t> end_of(n);
@@ -517,14 +518,15 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
       }
     }
   }
-  wall_chunk(p0, p1, f, t);
+  wall_chunk(c, p0, p1, f, t);
 }
 
-// The wall contacts of particles [p0, p1): those of each analytic wall gathered in blocks of
-// that wall for the wall kernel (the geometry of a wall met unturned computed over the block,
-// any other's by Wall::query), their results kept per contact in wc; then each particle's added
-// in its contacts' order, a particle with mesh contacts through wall_forces_of.
-void Stepper::wall_chunk(std::uint32_t p0, std::uint32_t p1, Vec3* f, Vec3* t) {
+// The wall contacts of chunk c's particles [p0, p1): those of each analytic wall gathered in
+// blocks of that wall for the wall kernel (the geometry of a wall met unturned computed over
+// the block, any other's by Wall::query), their results kept per contact in wc and summed into
+// the chunk's load on that wall; then each particle's added in its contacts' order, a particle
+// with mesh contacts through wall_forces_of.
+void Stepper::wall_chunk(std::size_t c, std::uint32_t p0, std::uint32_t p1, Vec3* f, Vec3* t) {
   using In = WallInputs;
   using O = WallOutputs;
   using P = WallPoints;
@@ -542,10 +544,15 @@ void Stepper::wall_chunk(std::uint32_t p0, std::uint32_t p1, Vec3* f, Vec3* t) {
   WallOutputs out;
   WallPoints cp;
   std::uint32_t owner[kWallBlock], slot[kWallBlock];
-  for (std::size_t k = 0; k < w_.walls.size(); ++k) {
+  const std::size_t nw = w_.walls.size();
+  WallLoad* load = &chunk_load_[c * nw];
+  for (std::size_t k = 0; k < nw; ++k) {
     const Wall& wall = w_.walls[k];
+    load[k] = {};
     if (wall.type == WallType::Mesh) continue;
     const bool unturned = wall.met_unturned();
+    const Vec3 tp = wall.torque_point();
+    Vec3 load_f, load_t;
     std::size_t n = 0;
     auto flush = [&] {
       if (unturned) {
@@ -584,6 +591,8 @@ void Stepper::wall_chunk(std::uint32_t p0, std::uint32_t p1, Vec3* f, Vec3* t) {
         wc.torque[q] = ti;
         wc.fn[q] = fn;
         wc.point[q] = Vec3{cp.a[P::X][o], cp.a[P::Y][o], cp.a[P::Z][o]};
+        load_f -= force;
+        load_t -= cross(wc.point[q] - tp, force);
       }
       n = 0;
     };
@@ -598,12 +607,18 @@ void Stepper::wall_chunk(std::uint32_t p0, std::uint32_t p1, Vec3* f, Vec3* t) {
       }
     }
     if (n) flush();
+    load[k] = {load_f, load_t};
   }
   for (std::uint32_t i = p0; i < p1; ++i) {
     const std::uint32_t b = wc.row[i], e = wc.row[i + 1];
     if (b == e) continue;
     if (any_mesh && has_mesh(i)) {
       wall_forces_of(i, f[i], t[i]);
+      for (std::uint32_t q = b; q < e; ++q) {
+        const Wall& wall = w_.walls[wc.wall[q]];
+        load[wc.wall[q]].force -= wc.force[q];
+        load[wc.wall[q]].torque -= cross(wc.point[q] - wall.torque_point(), wc.force[q]);
+      }
       continue;
     }
     for (std::uint32_t q = b; q < e; ++q) {
@@ -895,12 +910,13 @@ void Stepper::wall_loads() {
     wall.force = Vec3{};
     wall.torque = Vec3{};
   }
-  for (std::size_t q = 0; q < wc.size(); ++q) {
-    if (wc.fn[q] == 0 && wc.force[q] == Vec3{}) continue;
-    Wall& wall = w_.walls[wc.wall[q]];
-    wall.force -= wc.force[q];
-    wall.torque -= cross(wc.point[q] - wall.torque_point(), wc.force[q]);
-  }
+  // the chunks' loads, in chunk order (never the threads')
+  const std::size_t nw = w_.walls.size();
+  for (std::size_t c = 0; c + 1 < chunk_.size(); ++c)
+    for (std::size_t k = 0; k < nw; ++k) {
+      w_.walls[k].force += chunk_load_[c * nw + k].force;
+      w_.walls[k].torque += chunk_load_[c * nw + k].torque;
+    }
   for (std::size_t k = 0; k < w_.walls.size(); ++k) {
     work_of_move(k);
     if (k < wall_move_.size()) wall_move_[k] = {};
