@@ -575,25 +575,35 @@ void Stepper::wall_chunk(std::size_t c, std::uint32_t p0, std::uint32_t p1, Vec3
       }
       for (std::size_t o = 0; o < n; ++o) in.pp[o] = static_cast<std::uint32_t>(p.mat[owner[o]] * nm + wall.material);
       compute_walls(in, table, w_.dt, n, out);
+      if (models_ > 1)  // the contact models beyond Hertz-Mindlin, on the kernel's outputs in place
+        for (std::size_t o = 0; o < n; ++o) {
+          const PairParams& pp = table[in.pp[o]];
+          if (cp.a[P::HIT][o] == 0 || pp.model == 0) continue;
+          Vec3 force{out.a[O::FX][o], out.a[O::FY][o], out.a[O::FZ][o]};
+          Vec3 ti{out.a[O::TX][o], out.a[O::TY][o], out.a[O::TZ][o]}, tj;
+          extend_contact(pp, wall_geometry(in, o), out.a[O::FN][o], w_.dt, wall_hist(slot[o]), force, ti, tj);
+          out.a[O::FX][o] = force.x; out.a[O::FY][o] = force.y; out.a[O::FZ][o] = force.z;
+          out.a[O::TX][o] = ti.x; out.a[O::TY][o] = ti.y; out.a[O::TZ][o] = ti.z;
+        }
+      Vec3 sum_f, sum_t;  // this block's load on the wall
       for (std::size_t o = 0; o < n; ++o) {
         const std::uint32_t q = slot[o];
         if (cp.a[P::HIT][o] == 0) {
           clear_wall_contact(q);
           continue;
         }
+        const Vec3 force{out.a[O::FX][o], out.a[O::FY][o], out.a[O::FZ][o]};
+        const Vec3 at{cp.a[P::X][o], cp.a[P::Y][o], cp.a[P::Z][o]};
         wc.spring[q] = Vec3{in.a[In::SX][o], in.a[In::SY][o], in.a[In::SZ][o]};
-        Vec3 force{out.a[O::FX][o], out.a[O::FY][o], out.a[O::FZ][o]};
-        Vec3 ti{out.a[O::TX][o], out.a[O::TY][o], out.a[O::TZ][o]}, tj;
-        const double fn = out.a[O::FN][o];
-        const PairParams& pp = table[in.pp[o]];
-        if (pp.model != 0) extend_contact(pp, wall_geometry(in, o), fn, w_.dt, wall_hist(q), force, ti, tj);
         wc.force[q] = force;
-        wc.torque[q] = ti;
-        wc.fn[q] = fn;
-        wc.point[q] = Vec3{cp.a[P::X][o], cp.a[P::Y][o], cp.a[P::Z][o]};
-        load_f -= force;
-        load_t -= cross(wc.point[q] - tp, force);
+        wc.torque[q] = Vec3{out.a[O::TX][o], out.a[O::TY][o], out.a[O::TZ][o]};
+        wc.fn[q] = out.a[O::FN][o];
+        wc.point[q] = at;
+        sum_f -= force;
+        sum_t -= cross(at - tp, force);
       }
+      load_f += sum_f;
+      load_t += sum_t;
       n = 0;
     };
     for (std::uint32_t i = p0; i < p1; ++i) {
