@@ -148,7 +148,8 @@ std::size_t bond_loop(Bonds& bonds, BondIndex& idx, const Particles& p, const Do
     const bool live = intact[k] != 0;
     const std::uint32_t i = live ? sa[k] : 0, j = live ? sb[k] : 0;  // slot 0 exists: p is not empty
     const BondParams& bp = params[param[k]];
-    const Vec3 d = dom.min_image(x[j] - x[i]);
+    Vec3 d = x[j] - x[i];
+    if constexpr (Periodic) d = dom.min_image(d);
     const double L = std::sqrt(norm2(d)) + 1e-300;
     const Vec3 n = d / L;
     const double overlap = r[i] + r[j] - L;
