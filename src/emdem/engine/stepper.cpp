@@ -545,7 +545,7 @@ void Stepper::wall_chunk(std::size_t c, std::uint32_t p0, std::uint32_t p1, Vec3
   WallPoints cp;
   std::uint32_t owner[kWallBlock], slot[kWallBlock];
   const std::size_t nw = w_.walls.size();
-  WallLoad* load = &chunk_load_[c * nw];
+  WallLoad* load = chunk_load_.data() + c * nw;  // (no walls: an empty vector, no element to name)
   for (std::size_t k = 0; k < nw; ++k) {
     const Wall& wall = w_.walls[k];
     load[k] = {};
