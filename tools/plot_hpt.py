@@ -224,10 +224,10 @@ import numpy as np  # noqa: E402
 import emdem.fabric as fabric  # noqa: E402
 if rows:
     over = []
-    for r in rows:
-        run = os.path.join(OUT, "table_3_2", r["member"])
+    for r in rows:  # each run once (members that are one case share the run folder)
+        run = os.path.join(OUT, "table_3_2", r["run"])
         snaps = sorted(glob.glob(os.path.join(run, "contacts_*.vtp")))
-        if r["status"] != "finished" or not snaps:
+        if r["status"] != "finished" or not snaps or r["run"] != r["member"]:
             continue
         parts = snaps[-1].replace("contacts_", "particles_")
         f = fabric.overlaps(emdem.read_vtp(parts), emdem.read_vtp(snaps[-1]))
@@ -235,8 +235,9 @@ if rows:
             over.append((r["member"], np.median(f), np.percentile(f, 90), f.max()))
     if over:
         worst = max(over, key=lambda o: o[3])
-        c2 = next((o for o in over if o[0] == "c.2"), worst)
+        c2_run = next((r["run"] for r in rows if r["member"] == "c.2"), "c.2")
+        c2 = next((o for o in over if o[0] == c2_run), worst)
         docs_blocks.generated(MD, "overlaps",
                               f"In the last snapshot of c.2 the fragment pairs overlap by {c2[1]:.2f} of the smaller radius "
                               f"(median), {c2[2]:.2f} (90th percentile) and {c2[3]:.2f} at most; over the {len(over)} finished "
-                              f"members of Table 3.2 the largest is {worst[3]:.2f} ({worst[0]}).")
+                              f"runs of Table 3.2 (its distinct cases) the largest is {worst[3]:.2f} ({worst[0]}).")
