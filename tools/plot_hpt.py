@@ -165,6 +165,12 @@ if speed and any(r["status"] == "finished" for r in speed):
                          f"(+{at100 - at1:.3f}, {100 * (at100 - at1) / at1:+.1f} %).")
         imax = max(float(r["inertial_number_max"]) for _, r in speeds)
         lines.append(f"\nLargest inertial number of the layer: {imax:.2g} (at {speeds[-1][0]:g} deg/s).")
+    # the same case as Table 3.2's c.2: equal when made by the same build, otherwise apart by round-off
+    c2 = next((r for r in summary("table_3_2") if r["member"] == "c.2" and r["status"] == "finished"), None)
+    if c2 and "100 deg/s" in done:
+        a, b = float(c2["cot_final"]), float(done["100 deg/s"]["cot_final"])
+        lines.append(f"\nThe same case run as c.2 in the Table 3.2 sweep: CoT at 0.4 mm {a:.3f} against {b:.3f} here "
+                     f"({100 * (a - b) / b:+.1f} %).")
     docs_blocks.generated(MD, "speed", "\n".join(lines))
 
 fsd = summary("fsd_shape")
