@@ -282,19 +282,8 @@ namespace {
 // The geometry of particle i touching a wall at `hit`, and the contact point cp.
 inline ContactGeom wall_contact_geometry(const Particles& p, std::uint32_t i, const Wall& wall, const WallHit& hit,
                                          Vec3& cp) {
-  const double r = p.r[i];
-  ContactGeom g;
-  g.n = hit.normal;
-  g.delta = r - hit.gap;
-  g.r_star = r;
-  g.m_star = p.m[i];
-  g.arm_i = r - 0.5 * g.delta;
-  g.arm_j = 0;
-  cp = p.x[i] - g.n * g.arm_i;
-  g.v_rel = p.v[i] + cross(p.w[i], g.n * (-g.arm_i)) - wall.velocity_at(cp);
-  g.w_i = p.w[i];
-  g.w_j = wall.motion.axis * wall.motion.angular_velocity;
-  return g;
+  return sphere_wall_geometry(p.x[i], p.v[i], p.w[i], p.r[i], p.m[i], hit.normal, hit.gap, wall.vel,
+                              wall.motion.axis * wall.motion.angular_velocity, wall.torque_point(), cp);
 }
 
 // One particle-wall contact through the composed contact law (the scalar path, for meshes).

@@ -60,18 +60,15 @@ void wall_block_inputs(const Wall& wall, const Particles& p, const Vec3* spring,
     Vec3 nq, at;
     bool face;
     const bool hit = shape_gap<T>(shape, q, gap, nq, at, face) & (gap < r);
-    // wall_contact_geometry
-    const Vec3 nn = select(hit, nq, shape.normal);
-    const double delta = hit ? r - gap : 0.0;
-    const double arm = r - 0.5 * delta;
-    const Vec3 c = x - nn * arm;
     const Vec3 v{in->a[In::VX][o], in->a[In::VY][o], in->a[In::VZ][o]};
     const Vec3 w{in->a[In::WIX][o], in->a[In::WIY][o], in->a[In::WIZ][o]};
-    const Vec3 vr = v + cross(w, nn * (-arm)) - (vel + cross(spin, c - tp));
-    in->a[In::NX][o] = nn.x; in->a[In::NY][o] = nn.y; in->a[In::NZ][o] = nn.z;
-    in->a[In::DELTA][o] = delta;
-    in->a[In::ARM][o] = arm;
-    in->a[In::VX][o] = vr.x; in->a[In::VY][o] = vr.y; in->a[In::VZ][o] = vr.z;
+    Vec3 c;
+    const ContactGeom g = sphere_wall_geometry(x, v, w, r, in->a[In::M][o], select(hit, nq, shape.normal),
+                                               hit ? gap : r, vel, spin, tp, c);
+    in->a[In::NX][o] = g.n.x; in->a[In::NY][o] = g.n.y; in->a[In::NZ][o] = g.n.z;
+    in->a[In::DELTA][o] = g.delta;
+    in->a[In::ARM][o] = g.arm_i;
+    in->a[In::VX][o] = g.v_rel.x; in->a[In::VY][o] = g.v_rel.y; in->a[In::VZ][o] = g.v_rel.z;
     in->a[In::WJX][o] = spin.x; in->a[In::WJY][o] = spin.y; in->a[In::WJZ][o] = spin.z;
     cp->a[P::X][o] = c.x; cp->a[P::Y][o] = c.y; cp->a[P::Z][o] = c.z;
     cp->a[P::HIT][o] = hit ? 1.0 : 0.0;

@@ -52,6 +52,27 @@ struct WallPoints {
   return g;
 }
 
+// The geometry of a sphere (centre x, velocity v, spin w, radius r, mass m) against a wall
+// surface at distance gap along the unit normal n (from the wall to the centre; gap = r: no
+// overlap), the wall translating at vel and spinning at `spin` about the point tp (as
+// Wall::velocity_at); cp: the contact point. The scalar paths and the block loop share it.
+[[gnu::always_inline]] inline ContactGeom sphere_wall_geometry(const Vec3& x, const Vec3& v, const Vec3& w, double r,
+                                                               double m, const Vec3& n, double gap, const Vec3& vel,
+                                                               const Vec3& spin, const Vec3& tp, Vec3& cp) {
+  ContactGeom g;
+  g.n = n;
+  g.delta = r - gap;
+  g.r_star = r;
+  g.m_star = m;
+  g.arm_i = r - 0.5 * g.delta;
+  g.arm_j = 0;
+  cp = x - n * g.arm_i;
+  g.v_rel = v + cross(w, n * (-g.arm_i)) - (vel + cross(spin, cp - tp));
+  g.w_i = w;
+  g.w_j = spin;
+  return g;
+}
+
 // Slot o from a contact's geometry (a wall as j: arm_j = 0), its spring and pair parameters;
 // wall_geometry(in, o) gives the geometry back.
 [[gnu::always_inline]] inline void put_wall_contact(WallInputs& in, std::size_t o, const ContactGeom& g,

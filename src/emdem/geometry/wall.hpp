@@ -176,7 +176,8 @@ inline WallShape Wall::shape() const {
   s.type = type;
   s.point = point;
   s.normal = normal;
-  s.rim_dir = normalized(std::fabs(normal.x) < 0.9 ? cross(normal, {1, 0, 0}) : cross(normal, {0, 1, 0}));
+  if (type == WallType::Annulus)  // (a cylinder's axis has no contact: any direction serves)
+    s.rim_dir = normalized(std::fabs(normal.x) < 0.9 ? cross(normal, {1, 0, 0}) : cross(normal, {0, 1, 0}));
   s.radius = radius;
   s.r_in = r_in;
   s.r_out = r_out;

@@ -162,7 +162,6 @@ std::string prepare_dir(const std::string& d) {
   return d;
 }
 
-
 // What the options change in the world (the watchdog's bound, lost particles) and the threads.
 void apply_options(World& w, const RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
