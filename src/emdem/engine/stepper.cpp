@@ -27,7 +27,8 @@ void Stepper::build_chunks() {
   // chunks of equal work, their count a function of n alone (never of the thread count), so
   // that the order in which forces are summed, and so every result, is the same for any
   // number of threads
-  const std::size_t chunks = std::clamp<std::size_t>(n / kChunkMin, 1, kChunks);
+  const std::size_t chunks =
+      std::clamp<std::size_t>(std::max(n / kChunkParticles, std::min(kChunksToShare, n / kChunkMin)), 1, kChunks);
   chunk_.assign(chunks + 1, 0);
   for (std::size_t c = 1; c < chunks; ++c)
     chunk_[c] = static_cast<std::uint32_t>(std::lower_bound(work.begin(), work.end(), work[n] * c / chunks) -

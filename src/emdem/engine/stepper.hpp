@@ -115,7 +115,9 @@ class Stepper {
   template <bool Periodic>
   void extended_models(const PairInputs& in, PairOutputs& out, std::size_t b0, std::size_t b1, bool compact);
   void build_chunks();  // chunk ranges (equal work) and the cross-chunk pair lists
-  static constexpr std::size_t kChunks = 64, kChunkMin = 128;
+  // chunks: one per kChunkParticles particles, at most kChunks; a small problem at least
+  // kChunksToShare of kChunkMin particles or more, so that threads can share it evenly
+  static constexpr std::size_t kChunks = 64, kChunkParticles = 512, kChunksToShare = 12, kChunkMin = 128;
   template <bool Periodic>
   void chunk_forces(std::size_t c, bool select, bool record);  // forces of chunk c (selecting its pairs first; record: pfn)
   // kicks and drift of particles [i0, i1) (or of particle i under f, t); the largest squared speed raises v2
