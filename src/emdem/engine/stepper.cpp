@@ -536,10 +536,14 @@ void Stepper::wall_chunk(std::size_t c, std::uint32_t p0, std::uint32_t p1, Vec3
   std::uint32_t owner[kWallBlock], slot[kWallBlock];
   const std::size_t nw = w_.walls.size();
   WallLoad* load = chunk_load_.data() + c * nw;  // (no walls: an empty vector, no element to name)
+  // the walls this chunk's particles may touch (the 64th and beyond always looked at): a wall
+  // none of them is near costs no pass over the chunk
+  std::uint64_t near = 0;
+  for (std::uint32_t q = wc.row[p0]; q < wc.row[p1]; ++q) near |= std::uint64_t{1} << std::min<unsigned>(wc.wall[q], 63);
   for (std::size_t k = 0; k < nw; ++k) {
     const Wall& wall = w_.walls[k];
     load[k] = {};
-    if (wall.type == WallType::Mesh) continue;
+    if (wall.type == WallType::Mesh || !(near >> std::min<std::size_t>(k, 63) & 1)) continue;
     const bool unturned = wall.met_unturned();
     const Vec3 tp = wall.torque_point();
     Vec3 load_f, load_t;
