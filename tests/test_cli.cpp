@@ -329,6 +329,20 @@ TEST(Cli, PackWritesAClusterACaseCanUse) {
   ASSERT_EQ(chk3.code, 0) << chk3.out;
   EXPECT_NE(chk3.out.find(std::to_string(n + 2) + " particles, " + std::to_string(nb) + " bonds"), std::string::npos)
       << chk3.out;
+  // a band of the distribution (the thesis' D30-D70): the same cluster from the CLI and from the case's template
+  const std::string band_out = (dir / "band.csv").string();
+  const Result rb = run("pack --shape sphere:0.8mm --psd " + psd + " --band 30,70 --seed 3 --out " + band_out + " --threads 1");
+  ASSERT_EQ(rb.code, 0) << rb.out;
+  EXPECT_NE(rb.out.find("(D30-D70)"), std::string::npos) << rb.out;
+  std::ifstream bin(band_out);
+  int nband = 0;
+  while (std::getline(bin, line)) nband += !line.empty() && line[0] != '#' && line[0] != 'x';
+  ASSERT_GT(nband, 10);
+  ASSERT_LT(nband, n);  // no fragment below D30: fewer, larger ones
+  const std::string vpb = replace(vp, "seed = 3 }", "seed = 3, band = [30, 70] }");
+  const Result chk4 = run("check " + temp_file("pack_case4.toml", replace(vpb, "dt_fraction = 0.1", "dt_fraction = 0.01")));
+  ASSERT_EQ(chk4.code, 0) << chk4.out;
+  EXPECT_NE(chk4.out.find(std::to_string(nband + 2) + " particles"), std::string::npos) << chk4.out;
 }
 
 TEST(Cli, PackRejectsBadInput) {
@@ -345,6 +359,7 @@ TEST(Cli, PackRejectsBadInput) {
        "not closed"},
       {"--shape sphere:1mm --psd " + psd + " --format abaqus", "unknown format"},
       {"--shape sphere:1mm --psd " + psd + " --density 1.5", "--density"},
+      {"--shape sphere:1mm --psd " + psd + " --band 70,30", "--band: the band [70, 30] is not a range"},
       {"--shape sphere:1mm --psd " + temp_file("tiny.csv", "size_um,p\n0.1,50\n0.2,100\n"), "--max-generators"},
       // allowed by --max-generators, but beyond the memory: about 5e8 fragments of 10-20 um in 10 mm
       {"--shape sphere:10mm --psd " + temp_file("fine.csv", "size_um,p\n10,50\n20,100\n") +
@@ -359,6 +374,9 @@ TEST(Cli, PackRejectsBadInput) {
   expect_error("bad_voropack", std::string(kGood) + "[[clusters]]\nmaterial = \"glass\"\ntemplate = { type = \"voropack\", shape = "
                "\"cube:1mm\", psd = \"" + psd + "\" }\nbond = { normal_stiffness = 1e13, tensile_strength = 1e8 }\n"
                "positions = [[0, 0, \"5 mm\"]]\n", {"clusters[0].template.shape", "sphere:D"});
+  expect_error("bad_band", std::string(kGood) + "[[clusters]]\nmaterial = \"glass\"\ntemplate = { type = \"voropack\", shape = "
+               "\"sphere:1mm\", psd = \"" + psd + "\", band = [70, 30] }\nbond = { normal_stiffness = 1e13, tensile_strength = 1e8 }\n"
+               "positions = [[0, 0, \"5 mm\"]]\n", {"clusters[0].template.band", "lower first"});
 }
 
 // Every shipped case reads and validates (a broken case or a renamed data file fails here).

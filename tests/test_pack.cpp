@@ -187,6 +187,42 @@ TEST(Psd, SampledDiametersFollowTheTarget) {
               rmse(produced, psd.passing));
 }
 
+// The D30-D70 band of that distribution (thesis ch. 3.6.4), interpolated by hand: D30 lies
+// between 100 um (20 %) and 150 um (45 %) at 120 um, D70 between 200 um (65 %) and 300 um (88 %)
+// at 200 + 100 x 5/23 um; the rows inside keep their sizes with (P - 30) / 40 of the band. Every
+// sphere drawn from the band lies inside it, and a band that is no range is refused.
+TEST(Psd, BandKeepsThePartBetweenTwoPercentiles) {
+  Psd psd;
+  const double sizes_um[] = {50, 75, 100, 150, 200, 300, 400, 500};
+  const double passing[] = {2, 8, 20, 45, 65, 88, 97, 100};
+  for (int k = 0; k < 8; ++k) {
+    psd.size.push_back(sizes_um[k] * 1e-6);
+    psd.passing.push_back(passing[k]);
+  }
+  const Psd b = psd_band(psd, 30, 70);
+  ASSERT_EQ(b.size.size(), 4u);
+  EXPECT_NEAR(b.size[0], 120e-6, 1e-15);
+  EXPECT_NEAR(b.size[1], 150e-6, 1e-15);
+  EXPECT_NEAR(b.size[2], 200e-6, 1e-15);
+  EXPECT_NEAR(b.size[3], (200 + 100 * 5.0 / 23) * 1e-6, 1e-15);
+  EXPECT_DOUBLE_EQ(b.passing[0], 0);
+  EXPECT_DOUBLE_EQ(b.passing[1], 37.5);
+  EXPECT_DOUBLE_EQ(b.passing[2], 87.5);
+  EXPECT_DOUBLE_EQ(b.passing[3], 100);
+  // the whole range: from half the first size (where sample_diameters' first bin starts) to the last
+  const Psd all = psd_band(psd, 0, 100);
+  EXPECT_NEAR(all.size.front(), 25e-6, 1e-15);
+  EXPECT_NEAR(all.size.back(), 500e-6, 1e-15);
+  Rng rng(7);
+  for (double d : sample_diameters(b, 3.141592653589793 / 6 * 1e-9, rng)) {
+    EXPECT_GT(d, 120e-6);
+    EXPECT_LE(d, b.size.back());
+  }
+  EXPECT_THROW(psd_band(psd, 70, 30), Error);
+  EXPECT_THROW(psd_band(psd, 30, 30), Error);
+  EXPECT_THROW(psd_band(psd, -1, 50), Error);
+}
+
 // ---- Voro-Pack steps 3-5 and the whole pipeline ----
 #include <algorithm>
 #include <fstream>

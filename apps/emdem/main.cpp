@@ -92,6 +92,10 @@ int main(int argc, char** argv) {
   std::string pk_trim = "centre";
   packcmd->add_option("--shape", pk.shape, "sphere:D, ellipsoid:A,B,C (full axis lengths, e.g. 1mm) or stl:FILE")->required();
   packcmd->add_option("--psd", pk.psd, "CSV: size_um or size_mm, cumulative % passing by volume")->required();
+  std::vector<double> pk_band;
+  packcmd->add_option("--band", pk_band, "LO,HI: fill from the distribution's D_LO-D_HI part alone, renormalised (the thesis' D30-D70)")
+      ->delimiter(',')
+      ->expected(2);
   packcmd->add_option("--seed", pk.seed, "random seed (same seed, same cluster)");
   packcmd->add_option("--out", pk.out, "cluster CSV x,y,z,radius (m), relative to the shape's centre")->required();
   packcmd->add_option("--format", pk.formats, "also write: edem, pfc3d, yade, lammps, lammps-mol (comma separated)")
@@ -148,6 +152,10 @@ int main(int argc, char** argv) {
     if (*packcmd) {
       pk.opt.trim = pk_trim == "whole" ? emdem::VoroPackOptions::Trim::Whole : emdem::VoroPackOptions::Trim::Centre;
       pk.opt.match_volumes = !pk_plain;
+      if (pk_band.size() == 2) {
+        pk.band_lo = pk_band[0];
+        pk.band_hi = pk_band[1];
+      }
       return emdem::pack_command(pk);
     }
     emdem::RunOptions opt;

@@ -160,6 +160,7 @@ const KeyTable kTemplate{"clusters.template", nullptr, {
     {"density", K::Number, d::none, "0.64", "(0, 1)", "voropack: solid fraction of the sampled spheres"},
     {"seed", K::Integer, d::none, "1", ">= 0", "voropack: random seed"},
     {"bonds", K::Choice, d::none, "\"cells\"", "cells | distance", "voropack: bond fragments whose cells share a face, or by distance"},
+    {"band", K::Quantities, d::none, "[0, 100]", "[0, 100]", "voropack: [lo, hi] % passing: fill from the distribution's D_lo-D_hi part alone, renormalised (the thesis' D30-D70, ch. 3.6.4)"},
     {"min_diameter", K::Quantity, d::length, "0", ">= 0", "voropack: fragments smaller than this are left out (slivers far below the distribution that would set a tiny time step)"},
 }};
 const KeyTable kBond{"clusters.bond", nullptr, {
@@ -474,8 +475,18 @@ void read_clusters(const Section& top, const std::string& files, World& w, Rng& 
       const long long seed = t.integer("seed");
       const double scale = t.number("scale");
       explicit_pairs = t.choice("bonds") == "cells";
+      Psd psd = read_psd_csv(psd_file);
+      const std::vector<double> band = t.quantities("band");
+      if (band.size() != 2) throw t.error("band", "must be two percentages", "write e.g. band = [30, 70]");
+      if (band[0] > 0 || band[1] < 100) {
+        try {
+          psd = psd_band(psd, band[0], band[1]);
+        } catch (const Error& e) {
+          throw Error(t.where("band"), e.what());
+        }
+      }
       try {
-        VoroPackResult vp = voro_pack(Shell::parse(shape, scale), read_psd_csv(psd_file), static_cast<std::uint64_t>(seed), opt);
+        VoroPackResult vp = voro_pack(Shell::parse(shape, scale), psd, static_cast<std::uint64_t>(seed), opt);
         frags = std::move(vp.fragments);
         pairs = std::move(vp.neighbours);
       } catch (const Error& e) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <fstream>
 
+#include <fmt/format.h>
+
 #include "emdem/core/error.hpp"
 #include "emdem/util/files.hpp"
 #include "emdem/util/csv.hpp"
@@ -39,6 +41,40 @@ Psd read_psd_csv(const std::string& path) {
   }
   if (p.size.size() < 2) throw Error(path, "needs at least two rows", "give the cumulative distribution");
   return p;
+}
+
+namespace {
+
+// The size at which the cumulative curve reaches q % passing (the smallest, where it is flat).
+double size_at(const Psd& p, double q) {
+  double s0 = 0.5 * p.size[0], q0 = 0;
+  for (std::size_t k = 0; k < p.size.size(); ++k) {
+    if (q <= p.passing[k]) return p.passing[k] > q0 ? s0 + (q - q0) / (p.passing[k] - q0) * (p.size[k] - s0) : s0;
+    s0 = p.size[k];
+    q0 = p.passing[k];
+  }
+  return p.size.back();
+}
+
+}  // namespace
+
+Psd psd_band(const Psd& psd, double lo, double hi) {
+  if (!(lo >= 0 && lo < hi && hi <= 100))
+    throw Error("", fmt::format("the band [{:g}, {:g}] is not a range of % passing", lo, hi),
+                "give two percentages, the lower first, e.g. [30, 70]");
+  const double dlo = size_at(psd, lo), dhi = size_at(psd, hi);
+  if (!(dhi > dlo)) throw Error("", "the distribution has no sizes between its D_lo and D_hi", "widen the band");
+  Psd b;
+  b.size.push_back(dlo);
+  b.passing.push_back(0);
+  for (std::size_t k = 0; k < psd.size.size(); ++k)
+    if (psd.size[k] > dlo && psd.size[k] < dhi) {
+      b.size.push_back(psd.size[k]);
+      b.passing.push_back(std::clamp((psd.passing[k] - lo) / (hi - lo) * 100.0, 0.0, 100.0));
+    }
+  b.size.push_back(dhi);
+  b.passing.push_back(100);
+  return b;
 }
 
 std::vector<double> sample_diameters(const Psd& psd, double volume, Rng& rng) {

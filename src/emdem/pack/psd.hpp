@@ -15,6 +15,11 @@ struct Psd {
 
 // Two columns with the size unit in the header (size_um or size_mm), comma or tab separated.
 Psd read_psd_csv(const std::string& path);
+// The part of a distribution between its D_lo and D_hi (0 <= lo < hi <= 100, % passing), renormalised
+// to 0-100 % over that range: the thesis takes the D30-D70 of a measured curve (ch. 3.6.4). D_p
+// interpolates size linearly in % passing between rows, the first row's bin starting at half its
+// size with 0 % as in sample_diameters. Throws when the range is empty or out of order.
+Psd psd_band(const Psd& psd, double lo, double hi);
 // Voro-Pack step 1: diameters drawn to a total solid volume, each bin (size_{k-1}, size_k]
 // filled with spheres of diameters uniform in the bin until it holds its volume share
 // (P_k - P_{k-1}) / 100 of the total (the first bin starts at half the first size). Largest first.

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "emdem/core/error.hpp"
 #include "emdem/util/files.hpp"
 #include "emdem/util/vtk_xml.hpp"
 #include "emdem/pack/export.hpp"
@@ -14,12 +15,20 @@ namespace emdem {
 int pack_command(const PackArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const Shell shell = Shell::parse(a.shape, a.stl_scale);
-  const Psd psd = read_psd_csv(a.psd);
+  Psd psd = read_psd_csv(a.psd);
+  if (a.band_lo > 0 || a.band_hi < 100) {
+    try {
+      psd = psd_band(psd, a.band_lo, a.band_hi);
+    } catch (const Error& e) {
+      throw Error("--band", e.what());
+    }
+  }
   for (const auto& f : a.formats) cluster_file_for(a.out, f);  // unknown formats fail before the work
   const VoroPackResult r = voro_pack(shell, psd, a.seed, a.opt);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  const std::string what = fmt::format("{}, seed {}, {}", shell.description(), a.seed, a.psd);
+  std::string what = fmt::format("{}, seed {}, {}", shell.description(), a.seed, a.psd);
+  if (a.band_lo > 0 || a.band_hi < 100) what += fmt::format(" (D{:g}-D{:g})", a.band_lo, a.band_hi);
   const std::string stem = cluster_stem(a.out);
   write_cluster(a.out, "emdem", r.fragments, a.density_kg, what);
   for (const auto& f : a.formats)

@@ -15,6 +15,7 @@ struct PackArgs {
   std::vector<std::string> formats;  // besides the emdem CSV at `out`
   double stl_scale = 1.0;
   double density_kg = 2650.0;        // for the LAMMPS masses
+  double band_lo = 0, band_hi = 100;  // % passing: the part of the distribution to fill from (psd_band)
   VoroPackOptions opt;
 };
 
