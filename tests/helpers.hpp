@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -158,6 +159,13 @@ inline RunOptions quiet_run(const std::string& name) {
   opt.threads = 1;
   std::filesystem::remove_all(opt.out_dir);
   return opt;
+}
+
+// s with the first `from` replaced by `to` (a test fails where s lacks it).
+inline std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return s.replace(pos, from.size(), to);
 }
 
 // A number written so that it reads back exactly.

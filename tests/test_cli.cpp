@@ -20,6 +20,7 @@ using emdem::test::temp_file;
 namespace {
 
 using Result = emdem::test::CliResult;
+using emdem::test::replace;
 using emdem::test::run;
 
 const std::string kGood = std::string(R"([simulation]
@@ -37,12 +38,6 @@ material = "glass"
 radius = "1 mm"
 positions = [["-1.01 mm", 0, 0], ["1.01 mm", 0, 0]]
 )";
-
-std::string replace(std::string s, const std::string& from, const std::string& to) {
-  const auto pos = s.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  return s.replace(pos, from.size(), to);
-}
 
 void expect_error(const std::string& name, const std::string& text, const std::vector<std::string>& needles) {
   const std::string path = temp_file(name + ".toml", text);

@@ -160,10 +160,8 @@ TEST(Psd, ReadsUnitsAndSeparatorsAndRejectsBadFiles) {
   EXPECT_DOUBLE_EQ(c.size[1], 100e-6);
 }
 
-// Step 1: a lognormal-like distribution over one decade (50-500 um), sampled to the volume of
-// a 1 mm grain: the produced volume distribution fits the target with R^2 >= 0.99, and the
-// total volume is within one largest sphere of the target. Same seed, same sizes.
-TEST(Psd, SampledDiametersFollowTheTarget) {
+// A lognormal-like distribution over one decade, 50-500 um (cases/pack/lognormal_50_500um.csv).
+Psd one_decade_psd() {
   Psd psd;
   const double sizes_um[] = {50, 75, 100, 150, 200, 300, 400, 500};
   const double passing[] = {2, 8, 20, 45, 65, 88, 97, 100};
@@ -171,6 +169,14 @@ TEST(Psd, SampledDiametersFollowTheTarget) {
     psd.size.push_back(sizes_um[k] * 1e-6);
     psd.passing.push_back(passing[k]);
   }
+  return psd;
+}
+
+// Step 1: a lognormal-like distribution over one decade (50-500 um), sampled to the volume of
+// a 1 mm grain: the produced volume distribution fits the target with R^2 >= 0.99, and the
+// total volume is within one largest sphere of the target. Same seed, same sizes.
+TEST(Psd, SampledDiametersFollowTheTarget) {
+  const Psd psd = one_decade_psd();
   const double V = 3.141592653589793 / 6 * 1e-9;  // a 1 mm sphere
   Rng rng(42), rng2(42);
   const auto d = sample_diameters(psd, V, rng);
@@ -192,13 +198,7 @@ TEST(Psd, SampledDiametersFollowTheTarget) {
 // at 200 + 100 x 5/23 um; the rows inside keep their sizes with (P - 30) / 40 of the band. Every
 // sphere drawn from the band lies inside it, and a band that is no range is refused.
 TEST(Psd, BandKeepsThePartBetweenTwoPercentiles) {
-  Psd psd;
-  const double sizes_um[] = {50, 75, 100, 150, 200, 300, 400, 500};
-  const double passing[] = {2, 8, 20, 45, 65, 88, 97, 100};
-  for (int k = 0; k < 8; ++k) {
-    psd.size.push_back(sizes_um[k] * 1e-6);
-    psd.passing.push_back(passing[k]);
-  }
+  const Psd psd = one_decade_psd();
   const Psd b = psd_band(psd, 30, 70);
   ASSERT_EQ(b.size.size(), 4u);
   EXPECT_NEAR(b.size[0], 120e-6, 1e-15);

@@ -150,6 +150,58 @@ TEST(Annulus, SupportsOnRingAndNotInHole) {
   EXPECT_LT(b.p().x[0].z, -0.005);
 }
 
+// An annulus is the face of a solid body: a sphere driven onto it so hard that its centre passes
+// the face plane (at 45 m/s the Hertz overlap peaks near 1.7 radii) is pushed back out along
+// the normal, exactly as by a plane through the face, not through to the other side.
+TEST(Annulus, FaceIsSolidBeyondTheCentre) {
+  std::string head = replace(kHead, "dt_fraction = 0.1", "dt_fraction = 0.01\nmax_overlap = 2");
+  head = replace(head, "gravity = [0, 0, -9.81]", "gravity = [0, 0, 0]");
+  const std::string ring = "[[walls]]\nname = \"ring\"\ntype = \"annulus\"\nmaterial = \"m\"\ncenter = [0, 0, 0]\n"
+                           "normal = [0, 0, 1]\ninner_radius = 0.003\nouter_radius = 0.006\n";
+  Sim a(head + particle(0.0045, 0, 0.002, 0, 0, -45) + ring);
+  Sim b(head + particle(0.0045, 0, 0.002, 0, 0, -45) + plane("floor", {0, 0, 0}, {0, 0, 1}));
+  double deepest = 1;
+  for (int k = 0; k < 400; ++k) {
+    a.step(1);
+    b.step(1);
+    deepest = std::min(deepest, a.p().x[0].z);
+  }
+  EXPECT_LT(deepest, 0);  // the centre went past the face plane
+  ASSERT_EQ(a.p().size(), 1u);
+  EXPECT_GT(a.p().v[0].z, 0);  // and came back
+  EXPECT_NEAR(a.p().v[0].z, b.p().v[0].z, 1e-9 * 45);
+  EXPECT_NEAR(a.p().x[0].z, b.p().x[0].z, 1e-12);
+}
+
+// Behind its face plane the annulus' body has the cylinders r_in and r_out as sides: a sphere
+// beside the body, below the face, meets the outer side as it would a cylinder wall of radius
+// r_out from outside, and one in the hole meets the inner side as a cylinder of radius r_in from
+// inside (the same rebound to round-off).
+TEST(Annulus, SidesBehindTheFaceAreTheBodysSides) {
+  const std::string head = replace(kHead, "gravity = [0, 0, -9.81]", "gravity = [0, 0, 0]");
+  const std::string ring = "[[walls]]\nname = \"ring\"\ntype = \"annulus\"\nmaterial = \"m\"\ncenter = [0, 0, 0]\n"
+                           "normal = [0, 0, 1]\ninner_radius = 0.003\nouter_radius = 0.006\n";
+  auto cylinder = [](double radius, const char* side) {
+    return "[[walls]]\nname = \"side\"\ntype = \"cylinder\"\nmaterial = \"m\"\npoint = [0, 0, 0]\nradius = " +
+           fmt_num(radius) + "\nside = \"" + side + "\"\n";
+  };
+  struct Case {
+    double x, vx, radius;
+    const char* side;
+  } cases[] = {{0.0075, -1.0, 0.006, "outside"}, {0.0015, 1.0, 0.003, "inside"}};
+  for (const Case& c : cases) {
+    Sim a(head + particle(c.x, 0, -0.002, c.vx, 0, 0) + ring);
+    Sim b(head + particle(c.x, 0, -0.002, c.vx, 0, 0) + cylinder(c.radius, c.side));
+    a.step(3000);
+    b.step(3000);
+    ASSERT_EQ(a.p().size(), 1u);
+    EXPECT_NEAR(a.p().v[0].x, b.p().v[0].x, 1e-9) << c.side;
+    EXPECT_LT(a.p().v[0].x * c.vx, 0) << c.side;  // turned back
+    EXPECT_NEAR(a.p().x[0].x, b.p().x[0].x, 1e-12) << c.side;
+    EXPECT_NEAR(a.p().x[0].z, -0.002, 1e-12) << c.side;
+  }
+}
+
 namespace {
 // One sphere on a floor under a servo lid at height z holding 0.05 N; `extra` adds motion keys.
 std::string lid_case(double z, const std::string& extra) {

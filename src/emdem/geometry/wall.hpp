@@ -74,13 +74,26 @@ template <WallType T>
       gap = s.inside ? s.radius - rho : rho - s.radius;
       return !(h < s.lo || h > s.hi) & (rho != 0);
     } else {
+      // The face of a solid body behind it (a specimen), whose sides are the cylinders r_in and
+      // r_out: in front of the face plane the closest point of the annulus (face or rim); behind
+      // it the body's nearest surface, so that a centre pressed past the face is pushed back out
+      // and one beside the body meets its side.
       const double rc = std::clamp(rho, s.r_in, s.r_out);
-      cp = s.point + u * rc;
-      const Vec3 dv = q - cp;
+      const bool over = rc == rho, front = h >= 0;
+      const Vec3 rim = s.point + u * rc;
+      const Vec3 dv = q - rim;
       const double dist = norm(dv);
-      n = select(dist > 0, dv / (dist > 0 ? dist : 1.0), s.normal);
-      gap = dist;
-      face = rc == rho;
+      // behind: depth under the face and to each side (no inner side for a disc)
+      const double d_in = s.r_in > 0 ? rho - s.r_in : 1e300, d_out = s.r_out - rho;
+      const bool inner = d_in < d_out;
+      const double d_side = inner ? d_in : d_out;
+      const bool via_face = over & (-h <= d_side);
+      const bool to_axis = over ? inner : rho < s.r_in;  // behind, through a side: the inner one
+      const double side_r = over ? (inner ? s.r_in : s.r_out) : rc;
+      cp = select(front, rim, select(via_face, q - s.normal * h, s.point + s.normal * h + u * side_r));
+      n = select(front, select(dist > 0, dv / (dist > 0 ? dist : 1.0), s.normal), select(via_face, s.normal, select(to_axis, -u, u)));
+      gap = front ? dist : via_face ? h : over ? -d_side : std::fabs(rho - rc);
+      face = !front | over;
       return true;
     }
   }

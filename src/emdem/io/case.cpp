@@ -176,7 +176,7 @@ const KeyTable kWalls{"walls", nullptr, {
     {"material", K::String, d::none, "", "", "its material"},
     {"type", K::Choice, d::none, "", "plane | cylinder | annulus | mesh", "shape"},
     {"point", K::Vec3, d::length, "", "", "plane: a point; cylinder: a point on the axis"},
-    {"normal", K::Direction, d::none, "", "", "plane: normal into the domain; annulus: its normal"},
+    {"normal", K::Direction, d::none, "", "", "plane, annulus: normal into the domain (the annulus is the face of a solid body: a particle over it is pushed back out along the normal)"},
     {"axis", K::Direction, d::none, "[0, 0, 1]", "", "cylinder: axis"},
     {"radius", K::Quantity, d::length, "", "> 0", "cylinder: radius"},
     {"length", K::Quantity, d::length, "=infinite", "> 0", "cylinder: length from point along the axis"},
