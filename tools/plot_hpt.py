@@ -2,10 +2,13 @@
 """The HPT figures and tables of docs/hpt.md from the sweeps' outputs. Run
     emdem sweep cases/hpt/speed_check.toml
     emdem sweep cases/hpt/table_3_2.toml
+    emdem sweep cases/hpt/fsd_shape.toml
+    emdem sweep cases/hpt/scaling.toml
+    mkdir -p out/hpt_c2; build/emdem run cases/hpt_c2.toml > out/hpt_c2/log.txt   (1 deg/s: hours)
 then
     /usr/bin/python3 tools/plot_hpt.py [OUT_DIR] [DOCS_DIR] [--partial-to-docs]
-Writes docs/hpt/speed_check.png, docs/hpt/fig_3_5.png, fig_3_7.png, fig_3_9.png, fig_3_13.png
-and the tables between docs/hpt.md's <!-- generated:... --> markers, for what has finished.
+Writes docs/hpt/speed_check.png, docs/hpt/fig_3_2.png, fig_3_5.png, fig_3_7.png, fig_3_9.png,
+fig_3_13.png, fig_3_19_3_20.png and the tables between docs/hpt.md's <!-- generated:... --> markers, for what has finished.
 A figure of a family whose members have not all finished goes to OUT_DIR/SWEEP/partial/
 instead of the docs, unless --partial-to-docs; the tables say which members are missing."""
 import argparse
@@ -118,6 +121,18 @@ def family_table(rows, family, sweep, extra=()):
     return "\n".join(out)
 
 
+def finished_run(folder):
+    """The turn's rows of a run of `emdem run` that reached its end (its log.txt says done), else None."""
+    log = os.path.join(OUT, folder, "log.txt")
+    if not os.path.exists(log) or not any(line.startswith("done:") for line in open(log)):
+        return None
+    return series("", folder)
+
+
+# the thesis' own turning speed, 1 deg/s: cases/hpt_c2.toml run to its end
+# (mkdir -p out/hpt_c2; build/emdem run cases/hpt_c2.toml > out/hpt_c2/log.txt)
+reference = finished_run("hpt_c2")
+
 # the speed check: c.2 at three turning speeds
 speed = summary("speed_check")
 if speed and any(r["status"] == "finished" for r in speed):
@@ -129,6 +144,10 @@ if speed and any(r["status"] == "finished" for r in speed):
         x = [float(q["sweep_m"]) * 1e3 for q in s]
         ax1.plot(x, [float(q["cot"]) for q in s], label=r["value"])
         ax2.plot(x, [float(q["inertial_number"]) for q in s], label=r["value"])
+    if reference:
+        x = [float(q["sweep_m"]) * 1e3 for q in reference]
+        ax1.plot(x, [float(q["cot"]) for q in reference], color="k", lw=1.2, label="1 deg/s (hpt_c2)")
+        ax2.plot(x, [float(q["inertial_number"]) for q in reference], color="k", lw=1.2, label="1 deg/s (hpt_c2)")
     ax1.set_xlabel("sweep at ERF_avg [mm]")
     ax1.set_ylabel("coefficient of traction")
     ax1.set_title("Case c.2 turned at three speeds", fontsize=10)
@@ -155,14 +174,30 @@ if speed and any(r["status"] == "finished" for r in speed):
     speeds = sorted((float(v.split()[0]), r) for v, r in done.items())
     if len(speeds) >= 2:
         xs = [x for x, _ in speeds]
-        for key, what in (("cot_final", "CoT at 0.4 mm"), ("cot_mean", "CoT mean over the sweep")):
+
+        def fitted(key, at):
+            """The summary column `key` fitted linearly in the turning speed, at `at` deg/s."""
             ys = [float(r[key]) for _, r in speeds]
             mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
             slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
-            at1 = my + slope * (1 - mx)
-            at100 = my + slope * (100 - mx)
+            return my + slope * (at - mx)
+
+        for key, what in (("cot_final", "CoT at 0.4 mm"), ("cot_mean", "CoT mean over the sweep")):
+            at1, at100 = fitted(key, 1), fitted(key, 100)
             lines.append(f"\n{what}, fitted linearly in the speed: {at1:.3f} at 1 deg/s, {at100:.3f} at 100 deg/s "
                          f"(+{at100 - at1:.3f}, {100 * (at100 - at1) / at1:+.1f} %).")
+        if reference:
+            ys = [float(q["cot"]) for q in reference]
+            predicted = {key: fitted(key, 1) for key in ("cot_final", "cot_mean")}
+            end, mean = ys[-1], sum(ys) / len(ys)
+            secs = emdem.read_run_log(os.path.join(OUT, "hpt_c2"))[0]
+            lines.append(f"\nThe thesis-speed run, cases/hpt_c2.toml at 1 deg/s: CoT at 0.4 mm {end:.3f} against the fit's "
+                         f"{predicted['cot_final']:.3f} ({100 * (end - predicted['cot_final']) / predicted['cot_final']:+.1f} %), "
+                         f"CoT mean {mean:.3f} against {predicted['cot_mean']:.3f} "
+                         f"({100 * (mean - predicted['cot_mean']) / predicted['cot_mean']:+.1f} %); largest inertial number "
+                         f"{max(float(q['inertial_number']) for q in reference):.2g}; fragments in the bin at the end "
+                         f"{float(reference[-1]['fragments_in_bin']):.0f}" +
+                         (f"; {int(reference[-1]['step']):,} steps in {secs:.0f} s on the thread it had." if secs else "."))
         imax = max(float(r["inertial_number_max"]) for _, r in speeds)
         lines.append(f"\nLargest inertial number of the layer: {imax:.2g} (at {speeds[-1][0]:g} deg/s).")
     # the same case as Table 3.2's c.2: equal when made by the same build, otherwise apart by round-off
@@ -179,6 +214,21 @@ if fsd:
                   "thesis: 0.37 (sphere), 0.35 / 0.39 / 0.39 (compact / elongated / flat)")
     docs_blocks.generated(MD, "family_fsd", family_table(fsd, "fsd", "fsd_shape",
                                                         (("thesis CoT", lambda r: num(r, "thesis_cot")),)))
+
+scaling = summary("scaling")
+if scaling:
+    family_figure(scaling, "scaling", "scaling", "fig_3_2.png", "Scaled and actual sand (thesis Fig. 3.2, dashed)",
+                  "thesis: the scaled sand's CoT 0.04 below the actual sand's")
+    lines = [family_table(scaling, "scaling", "scaling", (("thesis CoT", lambda r: num(r, "thesis_cot")),))]
+    done = {r["member"]: r for r in scaling if r["status"] == "finished" and r["cot_final"] not in ("", "nan")}
+    for m in ("actual", "actual-bonds"):
+        if m in done and "scaled" in done:
+            a, b = float(done[m]["cot_final"]), float(done["scaled"]["cot_final"])
+            lines.append(f"\n{m} against scaled: CoT at 0.4 mm {a:.3f} against {b:.3f} ({a - b:+.3f}); broken bonds "
+                         f"{float(done[m]['broken_bonds_final']):.0f} against {float(done['scaled']['broken_bonds_final']):.0f}; "
+                         f"largest inertial number {float(done[m]['inertial_number_max']):.2g} against "
+                         f"{float(done['scaled']['inertial_number_max']):.2g}.")
+    docs_blocks.generated(MD, "family_scaling", "\n".join(lines))
 
 rows = summary("table_3_2")
 if rows:

@@ -140,16 +140,20 @@ def read_pvd(path):
 
 def read_run_log(folder):
     """(seconds of the last (re)start's run, seconds of its outputs: network solves, snapshots and
-    checkpoints) from the `done:` and `stepping:` lines of folder/log.txt (a sweep member's log);
-    None where the log lacks the line or the file."""
+    checkpoints) from the `done:` and `stepping:` lines of folder/log.txt (a sweep member's log;
+    a resume that found the run already at its end, "done: 0 steps", is passed over); None where
+    the log lacks the line or the file."""
     total = stepping = None
+    skip = False
     path = os.path.join(folder, "log.txt")
     if not os.path.exists(path):
         return None, None
     for line in open(path):
-        if line.startswith("done:"):
-            total = float(line.split(" in ")[1].split(" s")[0])
-        elif line.startswith("stepping:"):
+        if line.startswith("done: 0 steps"):  # a resume that found its run at its end: no work, no time
+            skip = True
+        elif line.startswith("done:"):
+            total, skip = float(line.split(" in ")[1].split(" s")[0]), False
+        elif line.startswith("stepping:") and not skip:
             stepping = float(line.split()[1])
     return total, (total - stepping if total is not None and stepping is not None else None)
 

@@ -94,6 +94,10 @@ def test_run_log(tmp_path):
                                       "stepping: 12.0 s, outputs and checkpoints the rest\n")
     assert emdem.read_run_log(str(tmp_path)) == (12.5, 0.5)
     assert emdem.read_run_log(str(tmp_path / "absent")) == (None, None)
+    # a resume that found the run at its end appends a run of no steps: the time is still the run's
+    with open(tmp_path / "log.txt", "a") as f:
+        f.write("done: 0 steps in 0.015 s (0 particle-steps/s)\nstepping: 0.000 s, outputs and checkpoints the rest\n")
+    assert emdem.read_run_log(str(tmp_path)) == (12.5, 0.5)
 
 
 def test_compressed_array_ending_in_a_newline_byte(tmp_path):
