@@ -83,16 +83,19 @@ template <WallType T>
       const Vec3 rim = s.point + u * rc;
       const Vec3 dv = q - rim;
       const double dist = norm(dv);
-      // behind: depth under the face and to each side (no inner side for a disc)
-      const double d_in = s.r_in > 0 ? rho - s.r_in : 1e300, d_out = s.r_out - rho;
-      const bool inner = d_in < d_out;
-      const double d_side = inner ? d_in : d_out;
+      // behind: the nearer side (the inner one only where there is a hole), d_side the depth
+      // inside the body through it (negative beside the body), or the face if that is nearer
+      const bool to_axis = (s.r_in > 0) & ((over & (rho - s.r_in < s.r_out - rho)) | (rho < s.r_in));
+      const double d_side = to_axis ? rho - s.r_in : s.r_out - rho;
       const bool via_face = over & (-h <= d_side);
-      const bool to_axis = over ? inner : rho < s.r_in;  // behind, through a side: the inner one
-      const double side_r = over ? (inner ? s.r_in : s.r_out) : rc;
-      cp = select(front, rim, select(via_face, q - s.normal * h, s.point + s.normal * h + u * side_r));
-      n = select(front, select(dist > 0, dv / (dist > 0 ? dist : 1.0), s.normal), select(via_face, s.normal, select(to_axis, -u, u)));
-      gap = front ? dist : via_face ? h : over ? -d_side : std::fabs(rho - rc);
+      const Vec3 side = s.point + s.normal * h + u * (to_axis ? s.r_in : s.r_out);
+      cp = select(front, rim, select(via_face, q - s.normal * h, side));
+      // front and behind apart, then one select each: GCC 12 does not if-convert the nested form
+      const Vec3 n_front = select(dist > 0, dv / (dist > 0 ? dist : 1.0), s.normal);
+      const Vec3 n_behind = select(via_face, s.normal, select(to_axis, -u, u));
+      const double gap_behind = via_face ? h : -d_side;
+      n = select(front, n_front, n_behind);
+      gap = front ? dist : gap_behind;
       face = !front | over;
       return true;
     }

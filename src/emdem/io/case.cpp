@@ -475,16 +475,9 @@ void read_clusters(const Section& top, const std::string& files, World& w, Rng& 
       const long long seed = t.integer("seed");
       const double scale = t.number("scale");
       explicit_pairs = t.choice("bonds") == "cells";
-      Psd psd = read_psd_csv(psd_file);
       const std::vector<double> band = t.quantities("band");
       if (band.size() != 2) throw t.error("band", "must be two percentages", "write e.g. band = [30, 70]");
-      if (band[0] > 0 || band[1] < 100) {
-        try {
-          psd = psd_band(psd, band[0], band[1]);
-        } catch (const Error& e) {
-          throw Error(t.where("band"), e.what());
-        }
-      }
+      const Psd psd = read_psd_band(psd_file, band[0], band[1], t.where("band"));
       try {
         VoroPackResult vp = voro_pack(Shell::parse(shape, scale), psd, static_cast<std::uint64_t>(seed), opt);
         frags = std::move(vp.fragments);

@@ -77,6 +77,16 @@ Psd psd_band(const Psd& psd, double lo, double hi) {
   return b;
 }
 
+Psd read_psd_band(const std::string& path, double lo, double hi, const std::string& where) {
+  Psd psd = read_psd_csv(path);
+  if (lo <= 0 && hi >= 100) return psd;
+  try {
+    return psd_band(psd, lo, hi);
+  } catch (const Error& e) {
+    throw Error(where, e.what());
+  }
+}
+
 std::vector<double> sample_diameters(const Psd& psd, double volume, Rng& rng) {
   std::vector<double> d;
   const double pi6 = 3.14159265358979323846 / 6.0;

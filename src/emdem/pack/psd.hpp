@@ -20,6 +20,9 @@ Psd read_psd_csv(const std::string& path);
 // interpolates size linearly in % passing between rows, the first row's bin starting at half its
 // size with 0 % as in sample_diameters. Throws when the range is empty or out of order.
 Psd psd_band(const Psd& psd, double lo, double hi);
+// read_psd_csv, then its psd_band(lo, hi) unless the band is the whole range; a bad band is
+// reported at `where` (the key or option that gave it).
+Psd read_psd_band(const std::string& path, double lo, double hi, const std::string& where);
 // Voro-Pack step 1: diameters drawn to a total solid volume, each bin (size_{k-1}, size_k]
 // filled with spheres of diameters uniform in the bin until it holds its volume share
 // (P_k - P_{k-1}) / 100 of the total (the first bin starts at half the first size). Largest first.

@@ -5,7 +5,6 @@
 
 #include <fmt/format.h>
 
-#include "emdem/core/error.hpp"
 #include "emdem/util/files.hpp"
 #include "emdem/util/vtk_xml.hpp"
 #include "emdem/pack/export.hpp"
@@ -15,14 +14,7 @@ namespace emdem {
 int pack_command(const PackArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const Shell shell = Shell::parse(a.shape, a.stl_scale);
-  Psd psd = read_psd_csv(a.psd);
-  if (a.band_lo > 0 || a.band_hi < 100) {
-    try {
-      psd = psd_band(psd, a.band_lo, a.band_hi);
-    } catch (const Error& e) {
-      throw Error("--band", e.what());
-    }
-  }
+  const Psd psd = read_psd_band(a.psd, a.band_lo, a.band_hi, "--band");
   for (const auto& f : a.formats) cluster_file_for(a.out, f);  // unknown formats fail before the work
   const VoroPackResult r = voro_pack(shell, psd, a.seed, a.opt);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
