@@ -45,6 +45,26 @@ TEST(Resistance, SphereTermsMatchTheIntegral) {
   EXPECT_NEAR(sphere_resistance_wall(3.0, r, delta) / integrate_sphere(3.0, r, r - delta), 1.0, 1e-6);
 }
 
+TEST(Resistance, DeepOverlapsKeepTheLargestIntersectionCircle) {
+  // a small sphere pushed into a large one: while its centre stays on its side of the contact
+  // plane (L >= sqrt(ri^2 - rj^2)) the terms are (4.9); deeper, both are held at that limit,
+  // where the small sphere's term is zero and the large one's is the integral up to D = L
+  const double ri = 1e-3, rj = 0.4e-3, Ls = std::sqrt(ri * ri - rj * rj);
+  EXPECT_NEAR(sphere_resistance(2.0, rj, ri, Ls), 0.0, 1e-12);
+  EXPECT_NEAR(sphere_resistance(2.0, ri, rj, Ls) / integrate_sphere(2.0, ri, Ls), 1.0, 1e-6);
+  for (double L : {0.8 * Ls, 0.5 * (ri - rj), 0.1 * rj}) {  // deeper, to wholly inside
+    EXPECT_DOUBLE_EQ(sphere_resistance(2.0, ri, rj, L), sphere_resistance(2.0, ri, rj, Ls));
+    EXPECT_DOUBLE_EQ(sphere_resistance(2.0, rj, ri, L), sphere_resistance(2.0, rj, ri, Ls));
+    EXPECT_GT(branch_resistance_pp(2.0, 2.0, ri, rj, L, 1.0, 1e9), 0.0);
+  }
+  // just short of the limit (4.9) applies unchanged and is continuous into it
+  EXPECT_NEAR(sphere_resistance(2.0, ri, rj, 1.001 * Ls) / integrate_sphere(2.0, ri, (ri * ri - rj * rj + 1.001 * Ls * 1.001 * Ls) / (2.002 * Ls)), 1.0, 1e-6);
+  // a wall past the centre: held at the centre, where the term is zero
+  EXPECT_DOUBLE_EQ(sphere_resistance_wall(3.0, 0.5e-3, 0.5e-3), 0.0);
+  EXPECT_DOUBLE_EQ(sphere_resistance_wall(3.0, 0.5e-3, 0.7e-3), 0.0);
+  EXPECT_GT(branch_resistance_pw(3.0, 3.0, 0.5e-3, 0.7e-3, 1.0, 1e9), 0.0);
+}
+
 TEST(Resistance, HolmWithHertzRadiusIsTheSecondFormOf44) {
   const double rho_i = 5.56e6, rho_j = 1e-8, fn = 3.7, r_star = 0.25e-3, e_star = 4.1e10;
   const double rc = hertz_contact_radius(fn, r_star, e_star);
