@@ -107,6 +107,27 @@ if(EMDEM_PYTHON AND NOT EMDEM_SANITIZE AND NOT EMDEM_FUZZ)
   endif()
 endif()
 
+# emdem-lammps (apps/emdem-lammps, docs/lammps.md): emdem's network on a LAMMPS run over MPI
+# ranks, solved with hypre; built when Debian's liblammps-dev, an MPI and libhypre-dev are there
+# (scripts/bootstrap.sh installs them), left out otherwise and in the sanitizer builds (MPI and
+# LAMMPS are not built with the sanitizers)
+option(EMDEM_LAMMPS "Build emdem-lammps when LAMMPS, MPI and hypre are found" ON)
+if(EMDEM_LAMMPS AND NOT EMDEM_FUZZ AND NOT EMDEM_SANITIZE)
+  find_package(MPI QUIET COMPONENTS CXX)
+  find_package(LAMMPS CONFIG QUIET)
+  find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre)
+  find_library(HYPRE_LIBRARY HYPRE)
+  if(MPI_CXX_FOUND AND LAMMPS_FOUND AND HYPRE_INCLUDE_DIR AND HYPRE_LIBRARY)
+    add_executable(emdem-lammps apps/emdem-lammps/main.cpp apps/emdem-lammps/config.cpp
+                   apps/emdem-lammps/gather.cpp apps/emdem-lammps/par_network.cpp)
+    target_include_directories(emdem-lammps SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
+    target_link_libraries(emdem-lammps PRIVATE emdem_lib LAMMPS::lammps MPI::MPI_CXX ${HYPRE_LIBRARY})
+    set(EMDEM_HAVE_LAMMPS_DRIVER ON)
+  else()
+    message(STATUS "emdem-lammps left out: it needs liblammps-dev, an MPI and libhypre-dev (scripts/bootstrap.sh installs them)")
+  endif()
+endif()
+
 option(EMDEM_TESTS "Build the tests" ON)
 if(EMDEM_TESTS)
   enable_testing()
@@ -115,3 +136,4 @@ endif()
 if(EMDEM_TESTS OR EMDEM_FUZZ)
   add_subdirectory(fuzz)
 endif()
+

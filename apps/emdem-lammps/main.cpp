@@ -1,0 +1,211 @@
+// emdem-lammps: emdem's electro-mechanical network on a LAMMPS run (docs/lammps.md).
+//   mpirun -np N emdem-lammps in.lammps network.toml
+// LAMMPS runs the input (the user's system: atoms, granular pair style, walls, fixes), then
+// emdem-lammps runs [run] steps in chunks of interval (LAMMPS' run ... start/stop, so ramps and
+// fix deform see one run) and after each chunk gathers every rank's contacts, builds the
+// branch resistances with emdem's code and solves the network over the ranks with hypre. Each
+// atom's potential and current go back to LAMMPS as per-atom properties
+// (d_emdem_potential, d_emdem_current) that its dumps can write.
+#define LAMMPS_LIB_MPI
+#include <lammps/library.h>
+#include <mpi.h>
+#include <HYPRE_utilities.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "config.hpp"
+#include "emdem/core/error.hpp"
+#include "gather.hpp"
+#include "par_network.hpp"
+
+using namespace emdem;
+using namespace emdem::lmp;
+
+namespace {
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+void check_lammps(void* lmp, const std::string& what) {
+  if (!lammps_has_error(lmp)) return;
+  char buf[2048];
+  lammps_get_last_error_message(lmp, buf, sizeof buf);
+  throw Error("LAMMPS", what + ": " + buf, "see log.lammps for the command it stopped at");
+}
+
+void command(void* lmp, const std::string& cmd) {
+  lammps_command(lmp, cmd.c_str());
+  check_lammps(lmp, "'" + cmd + "'");
+}
+
+// The atom-style variable marking an electrode set's atoms ("" for a plane).
+std::string electrode_variable(void* lmp, const ElectrodeConfig& e, const std::string& id) {
+  switch (e.kind) {
+    case ElectrodeConfig::Kind::Group:
+      if (!lammps_has_id(lmp, "group", e.ref.c_str())) throw Error(e.where, "LAMMPS has no group '" + e.ref + "'", "define it in the input (group ...)");
+      command(lmp, "variable " + id + " atom gmask(" + e.ref + ")");
+      return id;
+    case ElectrodeConfig::Kind::Region:
+      if (!lammps_has_id(lmp, "region", e.ref.c_str())) throw Error(e.where, "LAMMPS has no region '" + e.ref + "'", "define it in the input (region ...)");
+      command(lmp, "variable " + id + " atom rmask(" + e.ref + ")");
+      return id;
+    case ElectrodeConfig::Kind::Variable:
+      if (!lammps_has_id(lmp, "variable", e.ref.c_str())) throw Error(e.where, "LAMMPS has no variable '" + e.ref + "'", "define it in the input (variable NAME atom ...)");
+      return e.ref;
+    case ElectrodeConfig::Kind::Plane:
+      return "";
+  }
+  return "";
+}
+
+struct Series {
+  std::FILE* f = nullptr;
+  explicit Series(const std::string& path) {
+    f = std::fopen(path.c_str(), "w");
+    if (!f) throw Error(path, "cannot write the series file", "check that its folder exists and is writable");
+    std::fputs("step,time_s,resistance_ohm,current_A,voltage_V,open_circuit,conducting_particles,branches,iterations,residual,"
+               "kirchhoff_error,gather_seconds,solve_seconds,lammps_seconds\n", f);
+    std::fflush(f);
+  }
+  ~Series() {
+    if (f) std::fclose(f);
+  }
+  // one write per row, flushed: a killed run keeps every row it finished
+  void row(const std::string& s) {
+    std::fputs(s.c_str(), f);
+    std::fflush(f);
+  }
+};
+
+int run(int argc, char** argv) {
+  int me = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &me);
+  if (argc == 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help")) {
+    if (me == 0)
+      std::printf("emdem-lammps: emdem's contact-resistance network on a LAMMPS run\n"
+                  "Usage: mpirun -np N emdem-lammps IN.lammps NETWORK.toml [--log FILE]\n"
+                  "  IN.lammps     the LAMMPS input: the system (atom_style sphere, a granular pair style, walls, fixes)\n"
+                  "  NETWORK.toml  the run, electrodes, supply and materials (docs/lammps.md)\n"
+                  "  --log FILE    LAMMPS' log (default log.lammps)\n");
+    return 0;
+  }
+  std::string input, netfile, log = "log.lammps";
+  for (int a = 1; a < argc; ++a) {
+    const std::string s = argv[a];
+    if (s == "--log" && a + 1 < argc) log = argv[++a];
+    else if (input.empty()) input = s;
+    else if (netfile.empty()) netfile = s;
+    else throw Error("command line", "unexpected argument '" + s + "'", "emdem-lammps IN.lammps NETWORK.toml [--log FILE]");
+  }
+  if (netfile.empty()) throw Error("command line", "needs the LAMMPS input and the network file", "emdem-lammps IN.lammps NETWORK.toml");
+  const Config c = read_config(netfile);
+  if (FILE* t = std::fopen(input.c_str(), "r")) std::fclose(t);
+  else throw Error(input, "cannot read the LAMMPS input", "check the path");
+
+  std::vector<std::string> args{"emdem-lammps", "-log", log};
+  std::vector<char*> av;
+  for (auto& s : args) av.push_back(s.data());
+  void* lmp = lammps_open(static_cast<int>(av.size()), av.data(), MPI_COMM_WORLD, nullptr);
+  if (!lmp) throw Error("LAMMPS", "could not start", "check the LAMMPS installation");
+  struct Closer {
+    void* h;
+    ~Closer() { lammps_close(h); }
+  } closer{lmp};
+  lammps_file(lmp, input.c_str());
+  check_lammps(lmp, "the input " + input);
+  if (!lammps_extract_atom(lmp, "radius")) throw Error(input, "its atoms have no radius", "use atom_style sphere");
+  const std::string sv = electrode_variable(lmp, c.source, "emdem_source"), kv = electrode_variable(lmp, c.sink, "emdem_sink");
+  command(lmp, "fix emdem_electric all property/atom d_emdem_potential d_emdem_current ghost no");
+
+  std::unique_ptr<Series> series;
+  if (me == 0) series = std::make_unique<Series>(c.series);
+  ParNetwork net(MPI_COMM_WORLD);
+  ParSettings ps;
+  ps.current_mode = c.current_mode;
+  ps.value = c.value;
+  ps.tolerance = c.tolerance;
+  ps.max_iterations = c.max_iterations;
+  double lammps_seconds = 0;
+
+  auto solve = [&]() {
+    const double t0 = now();
+    Gathered g;
+    std::string err;
+    try {
+      g = gather(lmp, MPI_COMM_WORLD, c, sv, kv);
+    } catch (const Error& e) {
+      err = e.what();
+    }
+    agree(MPI_COMM_WORLD, err);
+    const double t1 = now();
+    const ParResult r = net.solve(g.nodes, g.branches, ps);
+    const double t2 = now();
+    auto* pot = static_cast<double*>(lammps_extract_atom(lmp, "d_emdem_potential"));
+    auto* cur = static_cast<double*>(lammps_extract_atom(lmp, "d_emdem_current"));
+    for (std::size_t i = 0; i < g.nodes.size(); ++i) {
+      pot[i] = r.potential[i];
+      cur[i] = r.particle_current[i];
+    }
+    const auto step = *static_cast<std::int64_t*>(lammps_extract_global(lmp, "ntimestep"));
+    const double time = *static_cast<double*>(lammps_extract_global(lmp, "atime")) +
+                        (step - *static_cast<std::int64_t*>(lammps_extract_global(lmp, "atimestep"))) *
+                            *static_cast<double*>(lammps_extract_global(lmp, "dt"));
+    if (!c.dump.empty())
+      command(lmp, "write_dump all custom " + c.dump + " id type x y z radius d_emdem_potential d_emdem_current modify format float %.15g");
+    if (me == 0) {
+      series->row(fmt::format("{},{:.10g},{},{:.15g},{:.15g},{},{},{},{},{:.3g},{:.3g},{:.4g},{:.4g},{:.4g}\n", step, time,
+                              r.open ? std::string("inf") : fmt::format("{:.15g}", r.resistance), r.current, r.voltage,
+                              r.open ? 1 : 0, r.active, r.branches, r.iterations, r.residual, r.kirchhoff_error, t1 - t0,
+                              t2 - t1, lammps_seconds));
+      std::printf("emdem-lammps: step %lld  R = %s  (%lld particles, %lld branches, %d iterations)\n",
+                  static_cast<long long>(step), r.open ? "open circuit" : fmt::format("{:.6g} ohm", r.resistance).c_str(),
+                  static_cast<long long>(r.active), static_cast<long long>(r.branches), r.iterations);
+      std::fflush(stdout);
+    }
+  };
+
+  double t = now();
+  command(lmp, "run 0 post no");
+  lammps_seconds += now() - t;
+  solve();
+  const auto start = *static_cast<std::int64_t*>(lammps_extract_global(lmp, "ntimestep"));
+  const long long stop = start + c.steps;
+  for (long long at = start; at < stop;) {
+    const long long chunk = std::min<long long>(c.interval, stop - at);
+    t = now();
+    command(lmp, fmt::format("run {} start {} stop {} pre no post no", chunk, start, stop));
+    lammps_seconds += now() - t;
+    at += chunk;
+    solve();
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  HYPRE_Init();
+  int me = 0, rc = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &me);
+  try {
+    rc = run(argc, argv);
+  } catch (const std::exception& e) {
+    // the errors of the network file and of the network are the same on every rank; a LAMMPS
+    // error may be one rank's, so that rank ends the job
+    if (me == 0) std::fprintf(stderr, "emdem-lammps: error: %s\n", e.what());
+    std::fflush(stderr);
+    rc = 1;
+  }
+  HYPRE_Finalize();
+  MPI_Finalize();
+  return rc;
+}

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# The emdem-lammps tests (ctest label mpi). Usage: check.sh EMDEM EMDEM_LAMMPS CASE [NP]
+#   same NP      the bed solved by emdem-lammps on NP ranks has emdem's resistance to 1e-9
+#   floating NP  a floating pair of spheres is dropped: same R and conducting particles as the bed
+#   open         an electrode no atom touches: an open circuit, R written as inf
+#   run NP       a 200-step run solved every 100 steps: three rows, a dump per solve with the
+#                atoms' potentials, the imposed 0.01 A through every solve
+#   errors       a misspelt key and an atom type without material stop with the file and key named
+set -euo pipefail
+emdem=$1 driver=$2 what=$3 np=${4:-1}
+src=$(cd "$(dirname "$0")" && pwd)
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cp "$src"/in.bed "$src"/in.bed_floating "$src"/*.toml "$work"/
+sed -i "s#\.\./\.\./bench#$src/../../bench#" "$work"/in.bed "$work"/bed.toml
+cd "$work"
+lmp() { mpirun -np "$1" "$driver" "$2" "$3" > driver.log 2>&1 || { cat driver.log; exit 1; }; }
+col() { /usr/bin/python3 -c "import csv,sys; r=list(csv.DictReader(open('electric.csv'))); print(r[int(sys.argv[2])][sys.argv[1]])" "$1" "${2:--1}"; }
+close() { /usr/bin/python3 -c "import sys; a,b,t=map(float,sys.argv[1:]); d=abs(a-b)/abs(b); print(f'{a!r} vs {b!r}: {d:.2e}'); sys.exit(d > t)" "$1" "$2" "$3"; }
+emdem_r=$("$emdem" network bed.toml | sed -n 's/^resistance_ohm = //p')
+case $what in
+  same)
+    lmp "$np" in.bed bed_network.toml
+    close "$(col resistance_ohm)" "$emdem_r" 1e-9
+    [ "$(col conducting_particles)" = "$("$emdem" network bed.toml | sed -n 's/^conducting_particles = //p')" ]
+    [ "$(col branches)" = "$("$emdem" network bed.toml | sed -n 's/^branches = //p')" ] ;;
+  floating)
+    lmp "$np" in.bed_floating bed_network.toml
+    close "$(col resistance_ohm)" "$emdem_r" 1e-9
+    n=$(col conducting_particles); [ "$n" = 20160 ] || { echo "conducting particles $n"; exit 1; } ;;
+  open)
+    lmp 1 in.bed bed_open.toml
+    [ "$(col open_circuit)" = 1 ] && [ "$(col resistance_ohm)" = inf ] && [ "$(col current_A)" = 0 ] ;;
+  run)
+    lmp "$np" in.bed bed_run.toml
+    [ "$(/usr/bin/python3 -c "import csv; print(len(list(csv.DictReader(open('electric.csv')))))")" = 3 ]
+    for k in 0 1 2; do close "$(col current_A $k)" 0.01 1e-12; [ "$(col open_circuit $k)" = 0 ]; done
+    [ "$(col step)" = 200 ]
+    for s in 0 100 200; do
+      grep -q "ITEM: ATOMS id type x y z radius d_emdem_potential d_emdem_current" "electric_$s.dump"
+    done
+    # the source layer sits at the source's potential, R x I
+    /usr/bin/python3 - <<'PY'
+import csv
+rows = list(csv.DictReader(open("electric.csv")))
+v = float(rows[-1]["voltage_V"])
+lines = open("electric_200.dump").read().split("ITEM: ATOMS")[1].split("\n")[1:]
+top = [float(l.split()[6]) for l in lines if l.strip() and 0.0345 <= float(l.split()[4]) <= 0.05]
+assert top and all(abs(p - v) <= 1e-12 * v for p in top), (v, top[:3])
+PY
+    ;;
+  errors)
+    sed 's/^tolerance/tolerence/; s/^mode = "voltage"/mode = "voltage"\ntolerence = 1e-9/' bed_network.toml > typo.toml
+    if mpirun -np 1 "$driver" in.bed typo.toml > e.log 2>&1; then echo "a misspelt key ran"; exit 1; fi
+    grep -q "typo.toml:[0-9]*: key 'network.tolerence'" e.log || { cat e.log; exit 1; }
+    sed 's/^types = \[1\]/types = [2]/' bed_network.toml > notype.toml
+    if mpirun -np 2 "$driver" in.bed notype.toml > e.log 2>&1; then echo "a type without material ran"; exit 1; fi
+    grep -q "atom type 1 has no material" e.log || { cat e.log; exit 1; } ;;
+  *) echo "unknown check $what"; exit 2 ;;
+esac
+echo "ok: $what $np"
