@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The emdem-lammps tests (ctest label mpi). Usage: check.sh EMDEM EMDEM_LAMMPS CASE [NP]
-#   same NP      the bed solved by emdem-lammps on NP ranks has emdem's resistance to 1e-9
+#   same NP      the bed solved by emdem-lammps on NP ranks has emdem's resistance to 1e-9, and
+#                that of independent.py (SciPy, the formulas written again) to 1e-9
 #   floating NP  a floating pair of spheres is dropped: same R and conducting particles as the bed
 #   open         an electrode no atom touches: an open circuit, R written as inf
 #   run NP       a 200-step run solved every 100 steps: three rows, a dump per solve with the
@@ -23,6 +24,7 @@ case $what in
   same)
     lmp "$np" in.bed bed_network.toml
     close "$(col resistance_ohm)" "$emdem_r" 1e-9
+    close "$(col resistance_ohm)" "$(/usr/bin/python3 "$src"/independent.py "$src"/../../bench/data/bed_settled.data)" 1e-9
     [ "$(col conducting_particles)" = "$("$emdem" network bed.toml | sed -n 's/^conducting_particles = //p')" ]
     [ "$(col branches)" = "$("$emdem" network bed.toml | sed -n 's/^branches = //p')" ] ;;
   floating)
