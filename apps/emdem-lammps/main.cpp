@@ -72,7 +72,7 @@ struct Series {
     f = std::fopen(path.c_str(), "w");
     if (!f) throw Error(path, "cannot write the series file", "check that its folder exists and is writable");
     std::fputs("step,time_s,resistance_ohm,current_A,voltage_V,open_circuit,conducting_particles,branches,iterations,residual,"
-               "kirchhoff_error,gather_seconds,solve_seconds,lammps_seconds\n", f);
+               "kirchhoff_error,gather_seconds,components_seconds,assembly_seconds,hypre_seconds,currents_seconds,network_seconds,lammps_seconds\n", f);
     std::fflush(f);
   }
   ~Series() {
@@ -91,19 +91,24 @@ int run(int argc, char** argv) {
   if (argc == 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help")) {
     if (me == 0)
       std::printf("emdem-lammps: emdem's contact-resistance network on a LAMMPS run\n"
-                  "Usage: mpirun -np N emdem-lammps IN.lammps NETWORK.toml [--log FILE]\n"
+                  "Usage: mpirun -np N emdem-lammps IN.lammps NETWORK.toml [--log FILE] [-var NAME VALUE ...]\n"
                   "  IN.lammps     the LAMMPS input: the system (atom_style sphere, a granular pair style, walls, fixes)\n"
                   "  NETWORK.toml  the run, electrodes, supply and materials (docs/lammps.md)\n"
-                  "  --log FILE    LAMMPS' log (default log.lammps)\n");
+                  "  --log FILE    LAMMPS' log (default log.lammps; none for none)\n"
+                  "  -var N V      a LAMMPS index variable, as lmp -var N V\n");
     return 0;
   }
   std::string input, netfile, log = "log.lammps";
+  std::vector<std::string> vars;  // -var NAME VALUE, handed to LAMMPS
   for (int a = 1; a < argc; ++a) {
     const std::string s = argv[a];
     if (s == "--log" && a + 1 < argc) log = argv[++a];
-    else if (input.empty()) input = s;
+    else if ((s == "-var" || s == "--var") && a + 2 < argc) {
+      vars.insert(vars.end(), {"-var", argv[a + 1], argv[a + 2]});
+      a += 2;
+    } else if (input.empty()) input = s;
     else if (netfile.empty()) netfile = s;
-    else throw Error("command line", "unexpected argument '" + s + "'", "emdem-lammps IN.lammps NETWORK.toml [--log FILE]");
+    else throw Error("command line", "unexpected argument '" + s + "'", "emdem-lammps IN.lammps NETWORK.toml [--log FILE] [-var NAME VALUE]");
   }
   if (netfile.empty()) throw Error("command line", "needs the LAMMPS input and the network file", "emdem-lammps IN.lammps NETWORK.toml");
   const Config c = read_config(netfile);
@@ -111,6 +116,7 @@ int run(int argc, char** argv) {
   else throw Error(input, "cannot read the LAMMPS input", "check the path");
 
   std::vector<std::string> args{"emdem-lammps", "-log", log};
+  args.insert(args.end(), vars.begin(), vars.end());
   std::vector<char*> av;
   for (auto& s : args) av.push_back(s.data());
   void* lmp = lammps_open(static_cast<int>(av.size()), av.data(), MPI_COMM_WORLD, nullptr);
@@ -146,6 +152,8 @@ int run(int argc, char** argv) {
     }
     agree(MPI_COMM_WORLD, err);
     const double t1 = now();
+    double gather_seconds = t1 - t0;  // the slowest rank's
+    MPI_Allreduce(MPI_IN_PLACE, &gather_seconds, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
     const ParResult r = net.solve(g.nodes, g.branches, ps);
     const double t2 = now();
     auto* pot = static_cast<double*>(lammps_extract_atom(lmp, "d_emdem_potential"));
@@ -161,10 +169,11 @@ int run(int argc, char** argv) {
     if (!c.dump.empty())
       command(lmp, "write_dump all custom " + c.dump + " id type x y z radius d_emdem_potential d_emdem_current modify format float %.15g");
     if (me == 0) {
-      series->row(fmt::format("{},{:.10g},{},{:.15g},{:.15g},{},{},{},{},{:.3g},{:.3g},{:.4g},{:.4g},{:.4g}\n", step, time,
-                              r.open ? std::string("inf") : fmt::format("{:.15g}", r.resistance), r.current, r.voltage,
-                              r.open ? 1 : 0, r.active, r.branches, r.iterations, r.residual, r.kirchhoff_error, t1 - t0,
-                              t2 - t1, lammps_seconds));
+      series->row(fmt::format("{},{:.10g},{},{:.15g},{:.15g},{},{},{},{},{:.3g},{:.3g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g}\n",
+                              step, time, r.open ? std::string("inf") : fmt::format("{:.15g}", r.resistance), r.current,
+                              r.voltage, r.open ? 1 : 0, r.active, r.branches, r.iterations, r.residual, r.kirchhoff_error,
+                              gather_seconds, r.components_seconds, r.assembly_seconds, r.solve_seconds, r.currents_seconds,
+                              t2 - t0, lammps_seconds));
       std::printf("emdem-lammps: step %lld  R = %s  (%lld particles, %lld branches, %d iterations)\n",
                   static_cast<long long>(step), r.open ? "open circuit" : fmt::format("{:.6g} ohm", r.resistance).c_str(),
                   static_cast<long long>(r.active), static_cast<long long>(r.branches), r.iterations);

@@ -162,6 +162,14 @@ ParResult ParNetwork::solve(const std::vector<ParNode>& nodes, const std::vector
                             const ParSettings& s) {
   const int P = size_of(comm_), me = rank_of(comm_);
   const std::size_t nl = nodes.size();
+  double clock = MPI_Wtime();
+  auto lap = [&]() {
+    const double t = MPI_Wtime(), d = t - clock;
+    clock = t;
+    double slowest = 0;
+    MPI_Allreduce(&d, &slowest, 1, MPI_DOUBLE, MPI_MAX, comm_);
+    return slowest;
+  };
   ParResult res;
   res.potential.assign(nl, 0.0);
   res.particle_current.assign(nl, 0.0);
@@ -273,6 +281,7 @@ ParResult ParNetwork::solve(const std::vector<ParNode>& nodes, const std::vector
   double all_rows = 0;
   MPI_Allreduce(&rows, &all_rows, 1, MPI_DOUBLE, MPI_SUM, comm_);
   res.branches = static_cast<std::int64_t>(std::llround(all_rows));
+  res.components_seconds = lap();
   if (open) {
     res.open = true;
     res.current = s.current_mode ? s.value : 0.0;
@@ -387,6 +396,7 @@ ParResult ParNetwork::solve(const std::vector<ParNode>& nodes, const std::vector
   HYPRE_IJVectorGetObject(b, reinterpret_cast<void**>(&pb));
   HYPRE_IJVectorGetObject(x, reinterpret_cast<void**>(&px));
 
+  res.assembly_seconds = lap();
   HYPRE_Solver pcg, amg;
   HYPRE_ParCSRPCGCreate(comm_, &pcg);
   HYPRE_PCGSetTol(pcg, s.tolerance);
@@ -420,6 +430,7 @@ ParResult ParNetwork::solve(const std::vector<ParNode>& nodes, const std::vector
   HYPRE_IJMatrixDestroy(A);
   HYPRE_IJVectorDestroy(b);
   HYPRE_IJVectorDestroy(x);
+  res.solve_seconds = lap();
   agree(comm_, herr);
   if (!(rel <= s.tolerance))
     agree(comm_, me == 0 ? "the network solve did not converge: relative residual " + std::to_string(rel) + " after " +
@@ -473,6 +484,7 @@ ParResult ParNetwork::solve(const std::vector<ParNode>& nodes, const std::vector
     res.potential[i] = V[i] * sc;
     res.particle_current[i] = 0.5 * through[i] * sc;
   }
+  res.currents_seconds = lap();
   return res;
 }
 

@@ -46,6 +46,9 @@ struct ParResult {
   int iterations = 0;
   double residual = 0;       // final relative residual of the scaled system
   double kirchhoff_error = 0;  // max over free nodes |sum I| / current through the network
+  // seconds, the slowest rank's: the far ends' owners and the components (directory, links to
+  // rank 0), the rows and hypre's matrix, hypre's setup and solve, the currents
+  double components_seconds = 0, assembly_seconds = 0, solve_seconds = 0, currents_seconds = 0;
   std::vector<double> potential;         // per local node, V (0 when dropped)
   std::vector<double> particle_current;  // per local node: half the sum of |branch currents|, A
 };
