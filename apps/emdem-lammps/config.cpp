@@ -45,12 +45,12 @@ const KeyTable kMaterials{"lammps.materials", nullptr, {
 }};
 const KeyTable kElectrodes{"lammps.electrodes", nullptr, {
     {"name", K::String, d::none, "", "", "the name [network] source and sink use"},
-    {"group", K::String, d::none, "", "", "the atoms of this LAMMPS group"},
-    {"region", K::String, d::none, "", "", "the atoms whose centres lie in this LAMMPS region"},
-    {"variable", K::String, d::none, "", "", "the atoms where this atom-style variable is non-zero"},
-    {"plane", K::Table, d::none, "", "", "a flat conducting wall: branches to the atoms that overlap it (point, normal)"},
+    {"group", K::String, d::none, "=one of group, region, variable or plane", "", "the atoms of this LAMMPS group"},
+    {"region", K::String, d::none, "=one of group, region, variable or plane", "", "the atoms whose centres lie in this LAMMPS region"},
+    {"variable", K::String, d::none, "=one of group, region, variable or plane", "", "the atoms where this atom-style variable is non-zero"},
+    {"plane", K::Table, d::none, "=one of group, region, variable or plane", "", "a flat conducting wall: branches to the atoms that overlap it (point, normal)"},
     {"offset", K::String, d::none, "\"\"", "", "plane: an equal-style variable (v_name) that moves it along its normal, in m"},
-    {"material", K::String, d::none, "", "", "plane: the wall's material"},
+    {"material", K::String, d::none, "=required for a plane", "", "plane: the wall's material"},
 }};
 const KeyTable kPlane{"lammps.electrodes.plane", nullptr, {
     {"point", K::Vec3, d::length, "", "", "a point of the plane"},

@@ -22,6 +22,8 @@
 
 #include "config.hpp"
 #include "emdem/core/error.hpp"
+#include "emdem/util/files.hpp"
+#include "emdem/util/keys.hpp"
 #include "gather.hpp"
 #include "par_network.hpp"
 
@@ -95,7 +97,27 @@ int run(int argc, char** argv) {
                   "  IN.lammps     the LAMMPS input: the system (atom_style sphere, a granular pair style, walls, fixes)\n"
                   "  NETWORK.toml  the run, electrodes, supply and materials (docs/lammps.md)\n"
                   "  --log FILE    LAMMPS' log (default log.lammps; none for none)\n"
-                  "  -var N V      a LAMMPS index variable, as lmp -var N V\n");
+                  "  -var N V      a LAMMPS index variable, as lmp -var N V\n"
+                  "emdem-lammps --keys [--update|--check docs/lammps.md]   the network file's keys\n");
+    return 0;
+  }
+  if (argc >= 2 && std::string(argv[1]) == "--keys") {
+    // the network file's keys as Markdown, or docs/lammps.md's key blocks refreshed (--update)
+    // or compared (--check: exit 1 when stale)
+    if (argc == 4 && (std::string(argv[2]) == "--update" || std::string(argv[2]) == "--check")) {
+      std::string text;
+      if (!read_file(argv[3], text)) throw Error(argv[3], "cannot read", "check the path");
+      const std::string fresh = update_key_blocks(text);
+      if (std::string(argv[2]) == "--check") {
+        if (fresh != text && me == 0) std::fprintf(stderr, "%s: key tables are stale (fix: emdem-lammps --keys --update %s)\n", argv[3], argv[3]);
+        return fresh == text ? 0 : 1;
+      }
+      if (me == 0 && fresh != text) atomic_write(argv[3], fresh);
+      return 0;
+    }
+    if (me == 0)
+      for (const KeyTable* kt : key_tables())
+        if (std::string(kt->name).rfind("lammps", 0) == 0) std::printf("### %s\n\n%s\n", kt->name, keys_markdown(*kt).c_str());
     return 0;
   }
   std::string input, netfile, log = "log.lammps";

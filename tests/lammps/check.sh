@@ -7,6 +7,7 @@
 #   run NP       a 200-step run solved every 100 steps: three rows, a dump per solve with the
 #                atoms' potentials, the imposed 0.01 A through every solve
 #   errors       a misspelt key and an atom type without material stop with the file and key named
+#   keys         docs/lammps.md's key tables are the declared ones
 set -euo pipefail
 emdem=$1 driver=$2 what=$3 np=${4:-1}
 src=$(cd "$(dirname "$0")" && pwd)
@@ -19,7 +20,8 @@ cd "$work"
 lmp() { mpirun -np "$1" "$driver" "$2" "$3" > driver.log 2>&1 || { cat driver.log; exit 1; }; }
 col() { /usr/bin/python3 -c "import csv,sys; r=list(csv.DictReader(open('electric.csv'))); print(r[int(sys.argv[2])][sys.argv[1]])" "$1" "${2:--1}"; }
 close() { /usr/bin/python3 -c "import sys; a,b,t=map(float,sys.argv[1:]); d=abs(a-b)/abs(b); print(f'{a!r} vs {b!r}: {d:.2e}'); sys.exit(d > t)" "$1" "$2" "$3"; }
-emdem_r=$("$emdem" network bed.toml | sed -n 's/^resistance_ohm = //p')
+emdem_r=""
+case $what in same|floating) emdem_r=$("$emdem" network bed.toml | sed -n 's/^resistance_ohm = //p') ;; esac
 case $what in
   same)
     lmp "$np" in.bed bed_network.toml
@@ -59,6 +61,8 @@ PY
     sed 's/^types = \[1\]/types = [2]/' bed_network.toml > notype.toml
     if mpirun -np 2 "$driver" in.bed notype.toml > e.log 2>&1; then echo "a type without material ran"; exit 1; fi
     grep -q "atom type 1 has no material" e.log || { cat e.log; exit 1; } ;;
+  keys)
+    "$driver" --keys --check "$src/../../docs/lammps.md" ;;
   *) echo "unknown check $what"; exit 2 ;;
 esac
 echo "ok: $what $np"
