@@ -73,7 +73,7 @@ struct Series {
   explicit Series(const std::string& path) {
     f = std::fopen(path.c_str(), "w");
     if (!f) throw Error(path, "cannot write the series file", "check that its folder exists and is writable");
-    std::fputs("step,time_s,resistance_ohm,current_A,voltage_V,open_circuit,conducting_particles,branches,iterations,residual,"
+    std::fputs("step,time_s,resistance_ohm,current_A,voltage_V,open_circuit,conducting_particles,branches,component_links,iterations,residual,"
                "kirchhoff_error,gather_seconds,components_seconds,assembly_seconds,hypre_seconds,currents_seconds,network_seconds,lammps_seconds\n", f);
     std::fflush(f);
   }
@@ -191,9 +191,9 @@ int run(int argc, char** argv) {
     if (!c.dump.empty())
       command(lmp, "write_dump all custom " + c.dump + " id type x y z radius d_emdem_potential d_emdem_current modify format float %.15g");
     if (me == 0) {
-      series->row(fmt::format("{},{:.10g},{},{:.15g},{:.15g},{},{},{},{},{:.3g},{:.3g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g}\n",
+      series->row(fmt::format("{},{:.10g},{},{:.15g},{:.15g},{},{},{},{},{},{:.3g},{:.3g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g}\n",
                               step, time, r.open ? std::string("inf") : fmt::format("{:.15g}", r.resistance), r.current,
-                              r.voltage, r.open ? 1 : 0, r.active, r.branches, r.iterations, r.residual, r.kirchhoff_error,
+                              r.voltage, r.open ? 1 : 0, r.active, r.branches, r.links, r.iterations, r.residual, r.kirchhoff_error,
                               gather_seconds, r.components_seconds, r.assembly_seconds, r.solve_seconds, r.currents_seconds,
                               t2 - t0, lammps_seconds));
       std::printf("emdem-lammps: step %lld  R = %s  (%lld particles, %lld branches, %d iterations)\n",

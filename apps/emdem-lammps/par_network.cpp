@@ -247,6 +247,8 @@ ParResult ParNetwork::solve(const std::vector<ParNode>& nodes, const std::vector
     all.resize(static_cast<std::size_t>(displs[P - 1] + counts[P - 1]));
   }
   MPI_Gatherv(links.data(), nlinks, MPI_INT64_T, all.data(), counts.data(), displs.data(), MPI_INT64_T, 0, comm_);
+  std::int64_t my_links = nlinks / 2;
+  MPI_Allreduce(&my_links, &res.links, 1, MPI_INT64_T, MPI_SUM, comm_);
   int open = 1;
   if (me == 0) {
     std::unordered_map<std::int64_t, std::uint32_t> id;

@@ -43,6 +43,7 @@ struct ParResult {
   double voltage = 0;        // V
   std::int64_t active = 0;   // particle nodes in the solved network, all ranks
   std::int64_t branches = 0; // conducting branches, all ranks
+  std::int64_t links = 0;    // links between ranks' components joined at rank 0 (its serial share)
   int iterations = 0;
   double residual = 0;       // final relative residual of the scaled system
   double kirchhoff_error = 0;  // max over free nodes |sum I| / current through the network
