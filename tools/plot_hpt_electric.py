@@ -263,7 +263,10 @@ def run_cells(m):
     total, outputs = emdem.read_run_log(run_dir(m))
     if total is None:
         return ["—", "—"]
-    return [f"{total:.0f}", f"{100 * outputs / total:.1f}" if outputs is not None else "—"]
+    share = f"{100 * outputs / total:.1f}" if outputs is not None else "—"
+    if emdem.run_log_resumed(run_dir(m)):  # the log times only the part after the resume
+        return [f"resumed (last part {total:.0f})", share]
+    return [f"{total:.0f}", share]
 
 
 for m in B_FAMILY + A_FAMILY[1:] + ["b1-fine", "b4-fine"]:
@@ -400,6 +403,11 @@ if grid:
     if ("b1", 1e-2) in grid:
         lines.append(f"- In emdem the 10 ohm contour lies between 0 and 5 % Product D below about 1e-2 ohm m: 5 % "
                      f"reaches {fmt_ohm(grid[('b1', 1e-2)])} ohm at 1e-2 ohm m and {fmt_ohm(grid[('b1', 1e-1)])} ohm at 1e-1 ohm m.")
+docs_blocks.generated(MD, "comparison", "\n".join(x for x in lines if x))
+
+# the compression test's numbers in a block of their own, rewritten only where its sweep's
+# outputs are here (the HPT and compression sweeps run apart)
+lines = []
 if comp_done("c0"):
     lines.append(f"- Compression test, silica alone: {fmt_ohm(comp['c0']['face_resistance_ohm_final'])} ohm over the face "
                  f"(measured about 55 kOhm).")
@@ -416,4 +424,5 @@ for m in SLICE6:
         a, b = comp[base]["face_resistance_ohm_final"], comp[m]["face_resistance_ohm_final"]
         lines.append(f"- Slice check, {C_PERCENT[base]} % Product D: the 6 mm slice gives {fmt_ohm(b)} ohm against the "
                      f"4 mm slice's {fmt_ohm(a)} ohm ({100 * (b / a - 1):+.0f} %).")
-docs_blocks.generated(MD, "comparison", "\n".join(x for x in lines if x))
+if comp:
+    docs_blocks.generated(MD, "comparison-compression", "\n".join(x for x in lines if x))

@@ -158,6 +158,24 @@ def read_run_log(folder):
     return total, (total - stepping if total is not None and stepping is not None else None)
 
 
+def run_log_resumed(folder):
+    """True when folder/log.txt shows the run was stopped and resumed from a checkpoint (a
+    progress line's step below the one before it): its `done:` line then times only the last
+    part, and read_run_log's seconds are not the run's."""
+    path = os.path.join(folder, "log.txt")
+    if not os.path.exists(path):
+        return False
+    last = -1
+    for line in open(path):
+        m = re.match(r"step (\d+)/", line)
+        if m:
+            step = int(m.group(1))
+            if step < last:
+                return True
+            last = step
+    return False
+
+
 def latest_checkpoint(folder):
     """The checkpoint_*.bin of the highest step in folder, or None."""
     best, step = None, -1

@@ -121,3 +121,14 @@ def test_compressed_array_ending_in_a_newline_byte(tmp_path):
     path.write_bytes(xml + head + comp + b"\n  </AppendedData>\n</VTKFile>\n")
     got = emdem.read_vtp(str(path))["points"]
     assert np.array_equal(got.ravel(), values)
+
+
+def test_run_log_resumed(tmp_path):
+    log = tmp_path / "log.txt"
+    log.write_text("emdem: a — 10 particles\nstep 1000/5000  t = 1 s\nstep 2000/5000  t = 2 s\n"
+                   "done: 2000 steps in 3.5 s (1 particle-steps/s)\n")
+    assert not emdem.run_log_resumed(str(tmp_path))
+    log.write_text("emdem: a — 10 particles\nstep 1000/5000  t = 1 s\nstep 3000/5000  t = 3 s\n"
+                   "step 2500/5000  t = 2.5 s\nstep 5000/5000  t = 5 s\ndone: 2500 steps in 3.5 s (1 particle-steps/s)\n")
+    assert emdem.run_log_resumed(str(tmp_path))
+    assert not emdem.run_log_resumed(str(tmp_path / "absent"))
