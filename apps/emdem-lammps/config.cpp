@@ -45,10 +45,11 @@ const KeyTable kMaterials{"lammps.materials", nullptr, {
 }};
 const KeyTable kElectrodes{"lammps.electrodes", nullptr, {
     {"name", K::String, d::none, "", "", "the name [network] source and sink use"},
-    {"group", K::String, d::none, "=one of group, region, variable or plane", "", "the atoms of this LAMMPS group"},
-    {"region", K::String, d::none, "=one of group, region, variable or plane", "", "the atoms whose centres lie in this LAMMPS region"},
-    {"variable", K::String, d::none, "=one of group, region, variable or plane", "", "the atoms where this atom-style variable is non-zero"},
-    {"plane", K::Table, d::none, "=one of group, region, variable or plane", "", "a flat conducting wall: branches to the atoms that overlap it (point, normal)"},
+    {"group", K::String, d::none, "=one of group, region, variable, cell_face or plane", "", "the atoms of this LAMMPS group"},
+    {"region", K::String, d::none, "=one of group, region, variable, cell_face or plane", "", "the atoms whose centres lie in this LAMMPS region"},
+    {"variable", K::String, d::none, "=one of group, region, variable, cell_face or plane", "", "the atoms where this atom-style variable is non-zero"},
+    {"cell_face", K::Choice, d::none, "=one of group, region, variable, cell_face or plane", "+x | -x | +y | -y | +z | -z", "the atoms cut by this face of the box (x + r above the upper face, x - r below the lower), as emdem's particle sets"},
+    {"plane", K::Table, d::none, "=one of group, region, variable, cell_face or plane", "", "a flat conducting wall: branches to the atoms that overlap it (point, normal)"},
     {"offset", K::String, d::none, "\"\"", "", "plane: an equal-style variable (v_name) that moves it along its normal, in m"},
     {"material", K::String, d::none, "=required for a plane", "", "plane: the wall's material"},
 }};
@@ -116,8 +117,8 @@ Config read_config(const std::string& path) {
     e.name = s.str("name");
     e.where = s.where("");
     int kinds = 0;
-    for (const char* k : {"group", "region", "variable", "plane"}) kinds += s.has(k);
-    if (kinds != 1) throw s.error("name", "needs exactly one of group, region, variable or plane", "e.g. group = \"top\"");
+    for (const char* k : {"group", "region", "variable", "cell_face", "plane"}) kinds += s.has(k);
+    if (kinds != 1) throw s.error("name", "needs exactly one of group, region, variable, cell_face or plane", "e.g. group = \"top\"");
     if (s.has("group")) {
       e.kind = ElectrodeConfig::Kind::Group;
       e.ref = s.str("group");
@@ -128,6 +129,11 @@ Config read_config(const std::string& path) {
       e.kind = ElectrodeConfig::Kind::Variable;
       e.ref = s.str("variable");
       if (e.ref.rfind("v_", 0) == 0) e.ref = e.ref.substr(2);
+    } else if (s.has("cell_face")) {
+      e.kind = ElectrodeConfig::Kind::CellFace;
+      const std::string f = s.choice("cell_face");
+      e.face_side = f[0] == '+' ? 1 : -1;
+      e.face_axis = f[1] - 'x';
     } else {
       e.kind = ElectrodeConfig::Kind::Plane;
       const Section p = s.sub("plane").as("lammps.electrodes.plane");

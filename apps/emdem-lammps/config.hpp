@@ -12,8 +12,9 @@ namespace emdem::lmp {
 
 struct ElectrodeConfig {
   std::string name;
-  enum class Kind { Group, Region, Variable, Plane } kind = Kind::Group;
+  enum class Kind { Group, Region, Variable, CellFace, Plane } kind = Kind::Group;
   std::string ref;               // the group, region or atom-style variable
+  int face_axis = -1, face_side = 0;  // cell face: the atoms cut by the upper (+1) or lower (-1) face along this axis
   Vec3 point, normal;            // plane: a point and the normal towards the atoms
   std::string offset_variable;   // plane: an equal-style variable moving it along the normal (m), or ""
   int material = -1;             // plane: the wall's material

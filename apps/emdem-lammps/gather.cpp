@@ -68,8 +68,14 @@ Gathered gather(void* lmp, MPI_Comm comm, const Config& c, const std::string& so
   std::vector<double> src, snk;
   if (!source_var.empty()) src = atom_variable(lmp, source_var, nlocal);
   if (!sink_var.empty()) snk = atom_variable(lmp, sink_var, nlocal);
+  // a cell-face electrode: the atoms the face cuts (emdem's cell_face particle sets)
+  auto cut = [&](const ElectrodeConfig& e, int i) {
+    if (e.kind != ElectrodeConfig::Kind::CellFace) return false;
+    const int a = e.face_axis;
+    return e.face_side > 0 ? x[i][a] + radius[i] > boxhi[a] : x[i][a] - radius[i] < boxlo[a];
+  };
   for (int i = 0; i < nlocal; ++i) {
-    const bool s = !src.empty() && src[i] != 0, k = !snk.empty() && snk[i] != 0;
+    const bool s = (!src.empty() && src[i] != 0) || cut(c.source, i), k = (!snk.empty() && snk[i] != 0) || cut(c.sink, i);
     if (s && k)
       throw Error(c.file, "atom " + std::to_string(tag[i]) + " is in both the source and the sink", "make the two electrodes disjoint");
     g.nodes[i] = {tag[i], static_cast<std::uint8_t>(s ? 1 : (k ? 2 : 0))};

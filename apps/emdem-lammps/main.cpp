@@ -62,6 +62,7 @@ std::string electrode_variable(void* lmp, const ElectrodeConfig& e, const std::s
     case ElectrodeConfig::Kind::Variable:
       if (!lammps_has_id(lmp, "variable", e.ref.c_str())) throw Error(e.where, "LAMMPS has no variable '" + e.ref + "'", "define it in the input (variable NAME atom ...)");
       return e.ref;
+    case ElectrodeConfig::Kind::CellFace:
     case ElectrodeConfig::Kind::Plane:
       return "";
   }

@@ -3,6 +3,8 @@
 #   same NP      the bed solved by emdem-lammps on NP ranks has emdem's resistance to 1e-9, and
 #                that of independent.py (SciPy, the formulas written again) to 1e-9
 #   floating NP  a floating pair of spheres is dropped: same R and conducting particles as the bed
+#   periodic NP  a periodic cell with the triaxial circuit (cell_face electrodes, no branch across
+#                z) and without the insulation: emdem's resistance and branches to 1e-9 on NP ranks
 #   open         an electrode no atom touches: an open circuit, R written as inf
 #   run NP       a 200-step run solved every 100 steps: three rows, a dump per solve with the
 #                atoms' potentials, the imposed 0.01 A through every solve
@@ -14,7 +16,7 @@ src=$(cd "$(dirname "$0")" && pwd)
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-cp "$src"/in.bed "$src"/in.bed_floating "$src"/*.toml "$work"/
+cp "$src"/in.bed "$src"/in.bed_floating "$src"/in.cell "$src"/cell.data "$src"/*.toml "$work"/
 sed -i "s#\.\./\.\./bench#$src/../../bench#" "$work"/in.bed "$work"/bed.toml
 cd "$work"
 lmp() { mpirun -np "$1" "$driver" "$2" "$3" > driver.log 2>&1 || { cat driver.log; exit 1; }; }
@@ -33,6 +35,13 @@ case $what in
     lmp "$np" in.bed_floating bed_network.toml
     close "$(col resistance_ohm)" "$emdem_r" 1e-9
     n=$(col conducting_particles); [ "$n" = 20160 ] || { echo "conducting particles $n"; exit 1; } ;;
+  periodic)
+    for insulated in yes no; do
+      if [ $insulated = no ]; then sed -i 's/^insulate_across/# insulate_across/' cell.toml cell_network.toml; fi
+      lmp "$np" in.cell cell_network.toml
+      close "$(col resistance_ohm)" "$("$emdem" network cell.toml | sed -n 's/^resistance_ohm = //p')" 1e-9
+      [ "$(col branches)" = "$("$emdem" network cell.toml | sed -n 's/^branches = //p')" ]
+    done ;;
   open)
     lmp 1 in.bed bed_open.toml
     [ "$(col open_circuit)" = 1 ] && [ "$(col resistance_ohm)" = inf ] && [ "$(col current_A)" = 0 ] ;;
