@@ -628,6 +628,29 @@ TEST(Cli, WatchdogStopsABlowUp) {
   EXPECT_EQ(ok.code, 0) << ok.out;
 }
 
+// A small sphere wholly inside a large one: the contact law cannot hold, so by default the
+// watchdog stops the run; with engulfed_particles = "remove" it goes as fines before any force
+// acts, counted in lost_particles, and the large sphere stays at rest where it was.
+TEST(Cli, EngulfedParticlesStopOrAreRemoved) {
+  const std::string two = replace(kGood, "radius = \"1 mm\"\npositions = [[\"-1.01 mm\", 0, 0], [\"1.01 mm\", 0, 0]]",
+                                  "radius = \"1 mm\"\npositions = [[0, 0, 0]]\n\n[[particles]]\nsource = \"list\"\nmaterial = \"glass\"\n"
+                                  "radius = \"0.2 mm\"\npositions = [[\"0.3 mm\", 0, 0]]");
+  ASSERT_NE(two, kGood);
+  const fs::path base = fs::temp_directory_path() / "emdem_tests";
+  const Result stopped = run("run " + temp_file("engulfed_stop.toml", two) + " --quiet --out " + (base / "engulfed_stop").string());
+  EXPECT_NE(stopped.code, 0) << stopped.out;
+  EXPECT_NE(stopped.out.find("overlap by 4.5 of the smaller radius"), std::string::npos) << stopped.out;
+  const std::string dir = (base / "engulfed_remove").string();
+  const Result removed = run("run " + temp_file("engulfed_remove.toml", replace(two, "[simulation]\n", "[simulation]\nengulfed_particles = \"remove\"\n")) +
+                             " --quiet --out " + dir);
+  ASSERT_EQ(removed.code, 0) << removed.out;
+  const auto rows = emdem::test::read_series(dir + "/series.csv");
+  EXPECT_EQ(rows.front().at("particles"), 1);
+  EXPECT_EQ(rows.front().at("lost_particles"), 1);
+  EXPECT_EQ(rows.back().at("particles"), 1);
+  EXPECT_EQ(rows.back().at("kinetic_energy_J"), 0.0);
+}
+
 // A restart does not append rows of other columns to a series written by another version (or
 // case): refused, naming the file; into a new folder (--out) it runs, and --remove-lost lets it
 // shed particles where the checkpoint's case could not say so.

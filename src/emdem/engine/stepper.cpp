@@ -142,6 +142,7 @@ void Stepper::rebuild() {
   kept.reserve(old_n);
   for (std::size_t i = 0; i < old_n; ++i) {
     w_.domain.wrap(p.x[i]);
+    if (doomed_.size() == old_n && doomed_[i]) continue;  // engulfed (below)
     if (!w_.domain.lost(p.x[i])) {
       kept.push_back(static_cast<std::uint32_t>(i));
     } else if (!w_.remove_lost) {  // before anything changes: the state stays that of the last step
@@ -186,6 +187,22 @@ void Stepper::rebuild() {
   cell_strain = 0;
   reset_pair_results();
   ++rebuilds_;
+  // engulfed_particles = "remove": the smaller sphere of a listed pair whose centres are closer
+  // than the difference of their radii lies wholly inside the other, beyond any contact law; it
+  // goes as fines, and the rebuild is made again without it (decided from the state alone, so
+  // a restart removes it at the same step)
+  doomed_.clear();
+  if (!w_.remove_engulfed) return;
+  bool any = false;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t k = pairs.row[i]; k < pairs.row[i + 1]; ++k) {
+      const std::uint32_t j = pairs.j[k];
+      if (norm(w_.domain.min_image(p.x[i] - p.x[j])) > std::fabs(p.r[i] - p.r[j])) continue;
+      if (!any) doomed_.assign(p.size(), 0);
+      any = true;
+      doomed_[p.r[i] < p.r[j] ? i : j] = 1;
+    }
+  if (any) rebuild();
 }
 
 void Stepper::restore_derived() {
@@ -1152,6 +1169,7 @@ void Stepper::watch() {
       const double overlap = p.r[i] + p.r[j] - norm(w_.domain.min_image(p.x[i] - p.x[j]));
       stored += pfn[k] * overlap;
       const double f = overlap / std::min(p.r[i], p.r[j]);
+      if (w_.remove_engulfed && f >= 2.0) continue;  // wholly inside: removed at the next rebuild
       if (f > worst) {
         worst = f;
         who = fmt::format("particles {} and {} overlap", p.id[i], p.id[j]);

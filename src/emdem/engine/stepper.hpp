@@ -154,6 +154,7 @@ class Stepper {
   double extent_ = 0;  // farthest domain corner from any wall axis (rotation travel)
   std::int64_t rebuilds_ = 0;
   std::size_t lost_ = 0;
+  std::vector<std::uint8_t> doomed_;  // per slot: engulfed, left out of the rebuild that follows
   std::vector<std::uint32_t> chunk_;  // chunk c holds particles [chunk_[c], chunk_[c + 1])
   // pairs (i in an earlier chunk, j): their j sides (force on i, torque on j) of the last
   // evaluation grouped by j (CSR cross_row_, in pair order), and each listed pair's slot there

@@ -25,6 +25,7 @@ struct World {
   double local_damping = 0;  // Cundall non-viscous damping coefficient (0 = off)
   double max_overlap = 0.75; // the watchdog stops a run with an overlap above this fraction of the smaller radius
   bool remove_lost = false;  // a particle leaving the domain is removed (else the run stops, naming it)
+  bool remove_engulfed = false;  // a particle wholly inside another is removed at the next rebuild (else the watchdog stops the run)
   std::size_t initial_particles = 0;  // the case's particles at the start (set by the case reader)
 
   // Smallest Rayleigh step over the particles present (eq. 2.3), 0 when there are none.

@@ -61,6 +61,7 @@ const KeyTable kSimulation{"simulation", nullptr, {
     {"local_damping", K::Number, d::none, "0", "[0, 1)", "Cundall non-viscous damping coefficient (0.2 in thesis ch. 5)"},
     {"max_overlap", K::Number, d::none, "0.75", "(0, 2]", "the run stops when a contact overlaps more than this fraction of its smaller radius (a wall's: of the particle's)"},
     {"lost_particles", K::Choice, d::none, "\"stop\"", "stop | remove", "a particle leaving the domain (not across a periodic side) stops the run, naming it (\"stop\"), or is removed with its bonds and counted in series.csv's lost_particles (\"remove\": for cases that shed fragments)"},
+    {"engulfed_particles", K::Choice, d::none, "\"stop\"", "stop | remove", "a particle pressed wholly inside another (overlap of twice its radius) stops the run through max_overlap (\"stop\"), or is removed as fines at the next neighbour rebuild and counted in lost_particles (\"remove\")"},
     {"stage_check_interval", K::Quantity, d::time, "=100 x dt", "> 0", "how often the [[stages]] end conditions are checked (rounded to whole steps)"},
     {"file_directory", K::String, d::none, "=the case file's folder", "", "where relative file names in the case start, itself relative to the case file (emdem sweep sets it to the base case's folder)"},
 }};
@@ -701,6 +702,7 @@ Case read_case(const std::string& text, const std::string& path, const toml::tab
   w.local_damping = sim.number("local_damping");
   w.max_overlap = sim.number("max_overlap");
   w.remove_lost = sim.choice("lost_particles") == "remove";
+  w.remove_engulfed = sim.choice("engulfed_particles") == "remove";
 
   Section dom = top.sub("domain");
   w.domain.lo = dom.vec3("min");
