@@ -97,6 +97,7 @@ Gathered gather(void* lmp, MPI_Comm comm, const Config& c, const std::string& so
       const double fn = 4.0 / 3.0 * e_star * std::sqrt(r) * std::pow(delta, 1.5);
       const double R = branch_resistance_pw(mt[mi].resistivity, mt[el.material].resistivity, r, delta, fn, e_star);
       g.branches.push_back({static_cast<std::uint32_t>(i), -1 - e, 1.0 / R});
+      g.plane_force[e] += fn;
     }
   }
 

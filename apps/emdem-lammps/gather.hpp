@@ -13,6 +13,7 @@ namespace emdem::lmp {
 struct Gathered {
   std::vector<ParNode> nodes;       // one per local atom, in LAMMPS' local order
   std::vector<ParBranch> branches;
+  double plane_force[2] = {0, 0};   // this rank's Hertz load on the source and sink planes, N
 };
 
 // Collective over the ranks of the LAMMPS instance (one reduction of the largest radius, made

@@ -75,7 +75,7 @@ struct Series {
     f = std::fopen(path.c_str(), "w");
     if (!f) throw Error(path, "cannot write the series file", "check that its folder exists and is writable");
     std::fputs("step,time_s,resistance_ohm,current_A,voltage_V,open_circuit,conducting_particles,branches,component_links,iterations,residual,"
-               "kirchhoff_error,gather_seconds,components_seconds,assembly_seconds,hypre_seconds,currents_seconds,network_seconds,lammps_seconds\n", f);
+               "kirchhoff_error,source_plane_force_N,sink_plane_force_N,gather_seconds,components_seconds,assembly_seconds,hypre_seconds,currents_seconds,network_seconds,lammps_seconds\n", f);
     std::fflush(f);
   }
   ~Series() {
@@ -177,6 +177,8 @@ int run(int argc, char** argv) {
     const double t1 = now();
     double gather_seconds = t1 - t0;  // the slowest rank's
     MPI_Allreduce(MPI_IN_PLACE, &gather_seconds, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    double plane_force[2];  // the Hertz load on each electrode plane (a piston's, seen by the network)
+    MPI_Allreduce(g.plane_force, plane_force, 2, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
     const ParResult r = net.solve(g.nodes, g.branches, ps);
     const double t2 = now();
     auto* pot = static_cast<double*>(lammps_extract_atom(lmp, "d_emdem_potential"));
@@ -192,9 +194,9 @@ int run(int argc, char** argv) {
     if (!c.dump.empty())
       command(lmp, "write_dump all custom " + c.dump + " id type x y z radius d_emdem_potential d_emdem_current modify format float %.15g");
     if (me == 0) {
-      series->row(fmt::format("{},{:.10g},{},{:.15g},{:.15g},{},{},{},{},{},{:.3g},{:.3g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g}\n",
+      series->row(fmt::format("{},{:.10g},{},{:.15g},{:.15g},{},{},{},{},{},{:.3g},{:.3g},{:.10g},{:.10g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g}\n",
                               step, time, r.open ? std::string("inf") : fmt::format("{:.15g}", r.resistance), r.current,
-                              r.voltage, r.open ? 1 : 0, r.active, r.branches, r.links, r.iterations, r.residual, r.kirchhoff_error,
+                              r.voltage, r.open ? 1 : 0, r.active, r.branches, r.links, r.iterations, r.residual, r.kirchhoff_error, plane_force[0], plane_force[1],
                               gather_seconds, r.components_seconds, r.assembly_seconds, r.solve_seconds, r.currents_seconds,
                               t2 - t0, lammps_seconds));
       std::printf("emdem-lammps: step %lld  R = %s  (%lld particles, %lld branches, %d iterations)\n",
