@@ -180,7 +180,7 @@ int main(int argc, char** argv) {
     fmt::print("done: {} steps in {:.3f} s ({:.3g} particle-steps/s)\nstepping: {:.3f} s, outputs and checkpoints the rest\n"
                "outputs: {}/series.csv, {}/particles.pvd, {}\n",
                s.steps, s.seconds, rate, s.step_seconds, s.out_dir, s.out_dir, s.last_checkpoint);
-    if (s.lost > 0) fmt::print("note: {} particles left the domain and were removed\n", s.lost);
+    if (s.lost > 0) fmt::print("note: {} particles were removed (left the domain, or pressed wholly into another)\n", s.lost);
     return 0;
   } catch (const emdem::Error& e) {
     std::fprintf(stderr, "emdem: error: %s\n", e.what());

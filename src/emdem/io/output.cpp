@@ -88,7 +88,8 @@ void SeriesWriter::write(const World& w, const Stepper& s, const NetworkResult* 
   std::string row = fmt::format("{:.9e},{},{:.9e},{:.9e},{},{},{},{}", w.time, w.step, s.kinetic_energy(),
                                 s.translational_energy(), pc + wcn, pc,
                                 wcn, w.p.size());
-  // since the start: removed when they left the domain (lost_particles = "remove")
+  // since the start: removed when they left the domain (lost_particles = "remove") or were
+  // engulfed by another (engulfed_particles = "remove")
   row += fmt::format(",{}", w.initial_particles - std::min(w.initial_particles, w.p.size()));
   for (const Wall& wl : w.walls)
     row += fmt::format(",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}", wl.force.x, wl.force.y,

@@ -22,7 +22,7 @@ struct RunSummary {
   double step_seconds = 0;     // of which in the stepper alone (what benchmarks compare)
   std::size_t particles = 0;
   std::string last_checkpoint;
-  std::size_t lost = 0;        // particles that left the domain and were removed
+  std::size_t lost = 0;        // particles removed: left the domain, or engulfed (engulfed_particles = "remove")
 };
 
 // A fresh run of a loaded case.
