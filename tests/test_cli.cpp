@@ -49,6 +49,22 @@ void expect_error(const std::string& name, const std::string& text, const std::v
   EXPECT_LE(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
 }
 
+// `text` with `line` added to its [simulation] table, run as NAME.toml into emdem_tests/NAME
+// with `args`: the result and, when it ran, its series rows.
+struct RunRows {
+  Result result;
+  std::vector<std::map<std::string, double>> rows;
+};
+RunRows run_with_sim_line(const std::string& name, const std::string& text, const std::string& line,
+                          const std::string& args = "") {
+  const std::string dir = (fs::temp_directory_path() / "emdem_tests" / name).string();
+  RunRows r{run("run " + temp_file(name + ".toml", replace(text, "[simulation]\n", "[simulation]\n" + line + "\n")) + args +
+                " --quiet --out " + dir),
+            {}};
+  if (r.result.code == 0) r.rows = emdem::test::read_series(dir + "/series.csv");
+  return r;
+}
+
 // LAMMPS (/usr/bin/lmp) on an input file, run in `dir`: its exit status and output.
 Result run_lammps(const fs::path& dir, const std::string& input) {
   FILE* p = popen(("cd " + dir.string() + " && /usr/bin/lmp -in " + input + " -log none 2>&1").c_str(), "r");
@@ -614,11 +630,8 @@ TEST(Cli, WatchdogStopsABlowUp) {
   EXPECT_EQ(raised.code, 2) << raised.out;
   EXPECT_NE(raised.out.find("particle 1 left the domain at (-0.01"), std::string::npos) << raised.out;
   EXPECT_NE(raised.out.find("lost_particles = \"remove\""), std::string::npos) << raised.out;
-  const std::string removed_dir = (fs::temp_directory_path() / "emdem_tests" / "overlap_80_removed").string();
-  const Result removed = run("run " + temp_file("overlap_80r.toml", replace(c80, "[simulation]\n", "[simulation]\nlost_particles = \"remove\"\n")) +
-                             " --max-overlap 0.9 --quiet --out " + removed_dir);
-  EXPECT_EQ(removed.code, 0) << removed.out;
-  const auto rows = emdem::test::read_series(removed_dir + "/series.csv");
+  const auto [removed, rows] = run_with_sim_line("overlap_80_removed", c80, "lost_particles = \"remove\"", " --max-overlap 0.9");
+  ASSERT_EQ(removed.code, 0) << removed.out;
   EXPECT_EQ(rows.front().at("lost_particles"), 0);
   EXPECT_EQ(rows.back().at("lost_particles"), 2);
   EXPECT_EQ(rows.back().at("particles"), 0);
@@ -640,11 +653,8 @@ TEST(Cli, EngulfedParticlesStopOrAreRemoved) {
   const Result stopped = run("run " + temp_file("engulfed_stop.toml", two) + " --quiet --out " + (base / "engulfed_stop").string());
   EXPECT_NE(stopped.code, 0) << stopped.out;
   EXPECT_NE(stopped.out.find("overlap by 4.5 of the smaller radius"), std::string::npos) << stopped.out;
-  const std::string dir = (base / "engulfed_remove").string();
-  const Result removed = run("run " + temp_file("engulfed_remove.toml", replace(two, "[simulation]\n", "[simulation]\nengulfed_particles = \"remove\"\n")) +
-                             " --quiet --out " + dir);
+  const auto [removed, rows] = run_with_sim_line("engulfed_remove", two, "engulfed_particles = \"remove\"");
   ASSERT_EQ(removed.code, 0) << removed.out;
-  const auto rows = emdem::test::read_series(dir + "/series.csv");
   EXPECT_EQ(rows.front().at("particles"), 1);
   EXPECT_EQ(rows.front().at("lost_particles"), 1);
   EXPECT_EQ(rows.back().at("particles"), 1);

@@ -43,25 +43,27 @@ Gathered gather(void* lmp, MPI_Comm comm, const Config& c, const std::string& so
   auto* radius = static_cast<double*>(lammps_extract_atom(lmp, "radius"));
   auto* type = static_cast<int*>(lammps_extract_atom(lmp, "type"));
   auto* tag = static_cast<int*>(lammps_extract_atom(lmp, "id"));
-  if (nall > 0 && (!x || !type || !tag)) throw Error("LAMMPS input", "its atoms have no positions, types or ids", "define the atoms before the run");
-  if (!radius) throw Error("LAMMPS input", "its atoms have no radius", "use atom_style sphere (or another style with a radius)");
   // the one collective call, before anything that may throw on some ranks only
   double rmax = 0;
   for (int i = 0; radius && i < nall; ++i) rmax = std::max(rmax, radius[i]);
   double rmax_all = 0;
   MPI_Allreduce(&rmax, &rmax_all, 1, MPI_DOUBLE, MPI_MAX, comm);
+  if (!radius) throw Error("LAMMPS input", "its atoms have no radius", "use atom_style sphere (or another style with a radius)");
+  if (nall > 0 && (!x || !type || !tag)) throw Error("LAMMPS input", "its atoms have no positions, types or ids", "define the atoms before the run");
   double boxlo[3], boxhi[3], xy, yz, xz;
   int periodic[3], box_change;
   lammps_extract_box(lmp, boxlo, boxhi, &xy, &yz, &xz, periodic, &box_change);
   if (lammps_extract_setting(lmp, "triclinic")) throw Error("LAMMPS input", "the box is triclinic", "emdem-lammps handles orthogonal boxes");
 
-  auto material = [&](int i) {
+  // each atom's material (ghosts too), once, before the loops that read it
+  std::vector<int> mat(static_cast<std::size_t>(nall));
+  for (int i = 0; i < nall; ++i) {
     const int t = type[i];
     const int m = t >= 0 && t < static_cast<int>(c.type_material.size()) ? c.type_material[static_cast<std::size_t>(t)] : -1;
     if (m < 0)
       throw Error(c.file, "atom type " + std::to_string(t) + " has no material", "add " + std::to_string(t) + " to the types of a [[materials]] entry");
-    return m;
-  };
+    mat[static_cast<std::size_t>(i)] = m;
+  }
 
   Gathered g;
   g.nodes.resize(static_cast<std::size_t>(nlocal));
@@ -92,7 +94,7 @@ Gathered gather(void* lmp, MPI_Comm comm, const Config& c, const std::string& so
       const double r = radius[i];
       const double delta = r - dot(el.normal, Vec3{x[i][0], x[i][1], x[i][2]} - p);
       if (!(delta > 0)) continue;
-      const int mi = material(i);
+      const int mi = mat[static_cast<std::size_t>(i)];
       const double e_star = mt.pair(mi, el.material).e_star;
       const double fn = 4.0 / 3.0 * e_star * std::sqrt(r) * std::pow(delta, 1.5);
       const double R = branch_resistance_pw(mt[mi].resistivity, mt[el.material].resistivity, r, delta, fn, e_star);
@@ -128,7 +130,7 @@ Gathered gather(void* lmp, MPI_Comm comm, const Config& c, const std::string& so
   auto image = [&](int i, int a) { return std::floor((x[i][a] - boxlo[a]) / (boxhi[a] - boxlo[a])); };
   for (int i = 0; i < nlocal; ++i) {
     const std::int64_t cx = cell(i, 0), cy = cell(i, 1), cz = cell(i, 2);
-    const int mi = material(i);
+    const int mi = mat[static_cast<std::size_t>(i)];
     for (std::int64_t dx = -1; dx <= 1; ++dx)
       for (std::int64_t dy = -1; dy <= 1; ++dy)
         for (std::int64_t dz = -1; dz <= 1; ++dz) {
@@ -144,7 +146,7 @@ Gathered gather(void* lmp, MPI_Comm comm, const Config& c, const std::string& so
             for (int a = 0; a < 3; ++a)
               if (c.insulate_across[a] && periodic[a] && image(i, a) != image(j, a)) insulated = true;
             if (insulated) continue;
-            const int mj = material(j);
+            const int mj = mat[static_cast<std::size_t>(j)];
             // the branch in one order (the lower id first) on both of its ends, so that the two
             // rows hold the same bits and the matrix is exactly symmetric
             const bool first = tag[i] < tag[j];

@@ -17,8 +17,8 @@ struct Gathered {
 };
 
 // Collective over the ranks of the LAMMPS instance (one reduction of the largest radius, made
-// before anything that can throw, so that an error on some ranks leaves none waiting). Needs
-// the ghost atoms of a run that has set up (run 0 at least).
+// before anything that can throw, so that an error on some ranks leaves none waiting). It
+// reads the ghost atoms, so LAMMPS must have set up a run before it is called.
 Gathered gather(void* lmp, MPI_Comm comm, const Config& c, const std::string& source_var, const std::string& sink_var);
 
 }  // namespace emdem::lmp

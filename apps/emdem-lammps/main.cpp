@@ -14,7 +14,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -69,24 +68,12 @@ std::string electrode_variable(void* lmp, const ElectrodeConfig& e, const std::s
   return "";
 }
 
-struct Series {
-  std::FILE* f = nullptr;
-  explicit Series(const std::string& path) {
-    f = std::fopen(path.c_str(), "w");
-    if (!f) throw Error(path, "cannot write the series file", "check that its folder exists and is writable");
-    std::fputs("step,time_s,resistance_ohm,current_A,voltage_V,open_circuit,conducting_particles,branches,component_links,iterations,residual,"
-               "kirchhoff_error,source_plane_force_N,sink_plane_force_N,gather_seconds,components_seconds,assembly_seconds,hypre_seconds,currents_seconds,network_seconds,lammps_seconds\n", f);
-    std::fflush(f);
-  }
-  ~Series() {
-    if (f) std::fclose(f);
-  }
-  // one write per row, flushed: a killed run keeps every row it finished
-  void row(const std::string& s) {
-    std::fputs(s.c_str(), f);
-    std::fflush(f);
-  }
-};
+// The series' columns; rows go on with util's append_row (one write each: a killed run keeps
+// every row it finished).
+const char* const kSeriesHeader =
+    "step,time_s,resistance_ohm,current_A,voltage_V,open_circuit,conducting_particles,branches,component_links,iterations,"
+    "residual,kirchhoff_error,source_plane_force_N,sink_plane_force_N,gather_seconds,components_seconds,assembly_seconds,"
+    "hypre_seconds,currents_seconds,network_seconds,lammps_seconds\n";
 
 int run(int argc, char** argv) {
   int me = 0;
@@ -135,8 +122,7 @@ int run(int argc, char** argv) {
   }
   if (netfile.empty()) throw Error("command line", "needs the LAMMPS input and the network file", "emdem-lammps IN.lammps NETWORK.toml");
   const Config c = read_config(netfile);
-  if (FILE* t = std::fopen(input.c_str(), "r")) std::fclose(t);
-  else throw Error(input, "cannot read the LAMMPS input", "check the path");
+  open_input(input, "the LAMMPS input", "check the path");
 
   std::vector<std::string> args{"emdem-lammps", "-log", log};
   args.insert(args.end(), vars.begin(), vars.end());
@@ -154,8 +140,7 @@ int run(int argc, char** argv) {
   const std::string sv = electrode_variable(lmp, c.source, "emdem_source"), kv = electrode_variable(lmp, c.sink, "emdem_sink");
   command(lmp, "fix emdem_electric all property/atom d_emdem_potential d_emdem_current ghost no");
 
-  std::unique_ptr<Series> series;
-  if (me == 0) series = std::make_unique<Series>(c.series);
+  if (me == 0) atomic_write(c.series, kSeriesHeader);
   ParNetwork net(MPI_COMM_WORLD);
   ParSettings ps;
   ps.current_mode = c.current_mode;
@@ -194,7 +179,7 @@ int run(int argc, char** argv) {
     if (!c.dump.empty())
       command(lmp, "write_dump all custom " + c.dump + " id type x y z radius d_emdem_potential d_emdem_current modify format float %.15g");
     if (me == 0) {
-      series->row(fmt::format("{},{:.10g},{},{:.15g},{:.15g},{},{},{},{},{},{:.3g},{:.3g},{:.10g},{:.10g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g}\n",
+      append_row(c.series, fmt::format("{},{:.10g},{},{:.15g},{:.15g},{},{},{},{},{},{:.3g},{:.3g},{:.10g},{:.10g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g}\n",
                               step, time, r.open ? std::string("inf") : fmt::format("{:.15g}", r.resistance), r.current,
                               r.voltage, r.open ? 1 : 0, r.active, r.branches, r.links, r.iterations, r.residual, r.kirchhoff_error, plane_force[0], plane_force[1],
                               gather_seconds, r.components_seconds, r.assembly_seconds, r.solve_seconds, r.currents_seconds,

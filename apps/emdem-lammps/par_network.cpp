@@ -320,55 +320,67 @@ ParResult ParNetwork::solve(const std::vector<ParNode>& nodes, const std::vector
 
   // rows: a dropped or fixed node is an identity row (its value known); a free node's row
   // couples it to its free neighbours, its fixed neighbours' potentials going to the right side
-  std::vector<std::vector<std::pair<HYPRE_BigInt, double>>> row(nl);
+  // the column of a branch's far end when it is a free node of the matrix, else -1 (an
+  // electrode, a fixed node: its potential goes to the right side)
+  auto free_column = [&](std::size_t k) -> HYPRE_BigInt {
+    const std::uint32_t j = far[k];
+    if (kind[k] == kLocal) return nodes[j].fixed ? -1 : static_cast<HYPRE_BigInt>(offset + j);
+    if (kind[k] == kOutside) return far_fixed[j] ? -1 : static_cast<HYPRE_BigInt>(offsets[halo.owner(j)] + halo.index(j));
+    return -1;
+  };
+  auto couples = [&](std::size_t k) {
+    const std::uint32_t i = branches[k].a;
+    return kept[i] && !nodes[i].fixed && kind[k] != kSelf;
+  };
+  // rows in CSR order, the diagonal first: sized by a counting pass, then filled
+  std::vector<std::size_t> start(nl + 1, 0);
+  for (std::size_t i = 0; i < nl; ++i) start[i + 1] = 1;
+  for (std::size_t k = 0; k < branches.size(); ++k)
+    if (couples(k) && free_column(k) >= 0) ++start[branches[k].a + 1];
+  for (std::size_t i = 0; i < nl; ++i) start[i + 1] += start[i];
+  std::vector<std::pair<HYPRE_BigInt, double>> entry(start[nl]);
+  std::vector<std::size_t> next(start.begin(), start.end() - 1);
   std::vector<double> rhs(nl, 0.0), guess(nl, 0.0);
   for (std::size_t i = 0; i < nl; ++i) {
     const HYPRE_BigInt gi = static_cast<HYPRE_BigInt>(offset + static_cast<std::int64_t>(i));
     if (!kept[i] || nodes[i].fixed) {
-      row[i].push_back({gi, 1.0});
+      entry[next[i]++] = {gi, 1.0};
       rhs[i] = known[i];
       guess[i] = known[i];
     } else {
-      row[i].push_back({gi, diag[i] * scale[i] * scale[i]});
+      entry[next[i]++] = {gi, diag[i] * scale[i] * scale[i]};
       if (auto it = last_potential_.find(nodes[i].tag); it != last_potential_.end()) guess[i] = it->second / scale[i];
     }
   }
   for (std::size_t k = 0; k < branches.size(); ++k) {
-    const std::uint32_t i = branches[k].a;
-    if (!kept[i] || nodes[i].fixed || kind[k] == kSelf) continue;
+    if (!couples(k)) continue;
+    const std::uint32_t i = branches[k].a, j = far[k];
     const double g = branches[k].conductance * scale[i];
-    if (kind[k] == kWall) {
-      rhs[i] += g * (far[k] == 0 ? 1.0 : 0.0);
-    } else if (kind[k] == kLocal) {
-      const std::uint32_t j = far[k];
-      if (nodes[j].fixed) rhs[i] += g * known[j];
-      else row[i].push_back({static_cast<HYPRE_BigInt>(offset + j), -g * scale[j]});
-    } else {
-      const std::uint32_t j = far[k];
-      if (far_fixed[j]) rhs[i] += g * far_known[j];
-      else
-        row[i].push_back({static_cast<HYPRE_BigInt>(offsets[halo.owner(j)] + halo.index(j)), -g * far_scale[j]});
-    }
+    if (const HYPRE_BigInt col = free_column(k); col >= 0)
+      entry[next[i]++] = {col, -g * (kind[k] == kLocal ? scale[j] : far_scale[j])};
+    else if (kind[k] == kWall)
+      rhs[i] += g * (j == 0 ? 1.0 : 0.0);
+    else
+      rhs[i] += g * (kind[k] == kLocal ? known[j] : far_known[j]);
   }
   std::vector<HYPRE_Int> ncols(nl);
   std::vector<HYPRE_BigInt> rows_g(nl), cols;
   std::vector<double> vals;
+  cols.reserve(entry.size());
+  vals.reserve(entry.size());
   for (std::size_t i = 0; i < nl; ++i) {
-    auto& r = row[i];
-    std::sort(r.begin(), r.end());
     // several branches between one pair (periodic images of a small cell) add up
-    std::size_t w = 0;
-    for (std::size_t q = 0; q < r.size(); ++q) {
-      if (w > 0 && r[w - 1].first == r[q].first) r[w - 1].second += r[q].second;
-      else r[w++] = r[q];
+    std::sort(entry.begin() + static_cast<std::ptrdiff_t>(start[i]), entry.begin() + static_cast<std::ptrdiff_t>(start[i + 1]));
+    const std::size_t first = cols.size();
+    for (std::size_t q = start[i]; q < start[i + 1]; ++q) {
+      if (cols.size() > first && cols.back() == entry[q].first) vals.back() += entry[q].second;
+      else {
+        cols.push_back(entry[q].first);
+        vals.push_back(entry[q].second);
+      }
     }
-    r.resize(w);
     rows_g[i] = static_cast<HYPRE_BigInt>(offset + static_cast<std::int64_t>(i));
-    ncols[i] = static_cast<HYPRE_Int>(w);
-    for (const auto& [c, v] : r) {
-      cols.push_back(c);
-      vals.push_back(v);
-    }
+    ncols[i] = static_cast<HYPRE_Int>(cols.size() - first);
   }
 
   const HYPRE_BigInt lo = static_cast<HYPRE_BigInt>(offset), hi = static_cast<HYPRE_BigInt>(offset + mine - 1);

@@ -197,7 +197,8 @@ void Stepper::rebuild() {
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::uint32_t k = pairs.row[i]; k < pairs.row[i + 1]; ++k) {
       const std::uint32_t j = pairs.j[k];
-      if (norm(w_.domain.min_image(p.x[i] - p.x[j])) > std::fabs(p.r[i] - p.r[j])) continue;
+      const double dr = p.r[i] - p.r[j];
+      if (norm2(w_.domain.min_image(p.x[i] - p.x[j])) > dr * dr) continue;
       if (!any) doomed_.assign(p.size(), 0);
       any = true;
       doomed_[p.r[i] < p.r[j] ? i : j] = 1;
