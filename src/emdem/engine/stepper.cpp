@@ -526,15 +526,17 @@ void Stepper::chunk_forces(std::size_t c, bool select, bool record) {
       }
     }
   }
-  wall_chunk(c, p0, p1, f, t);
+  wall_chunk(c, p0, p1, f, t, record);
 }
 
 // The wall contacts of chunk c's particles [p0, p1): those of each analytic wall gathered in
 // blocks of that wall for the wall kernel (the geometry of a wall met unturned computed over
-// the block, any other's by Wall::query), their results kept per contact in wc and summed into
-// the chunk's load on that wall; then each particle's added in its contacts' order, a particle
-// with mesh contacts through wall_forces_of.
-void Stepper::wall_chunk(std::size_t c, std::uint32_t p0, std::uint32_t p1, Vec3* f, Vec3* t) {
+// the block, any other's by Wall::query), their results added to the particle's force and
+// torque and summed into the chunk's load on that wall. A particle's contacts are in wall
+// order, so it sums them in its contacts' order. A particle with mesh contacts goes through
+// wall_forces_of. The springs are kept every step, the rest of each contact (force, torque,
+// normal force, point: for outputs, the network and the watchdog) only when `record`.
+void Stepper::wall_chunk(std::size_t c, std::uint32_t p0, std::uint32_t p1, Vec3* f, Vec3* t, bool record) {
   using In = WallInputs;
   using O = WallOutputs;
   using P = WallPoints;
@@ -605,12 +607,17 @@ void Stepper::wall_chunk(std::size_t c, std::uint32_t p0, std::uint32_t p1, Vec3
           continue;
         }
         const Vec3 force{out.a[O::FX][o], out.a[O::FY][o], out.a[O::FZ][o]};
+        const Vec3 torque{out.a[O::TX][o], out.a[O::TY][o], out.a[O::TZ][o]};
         const Vec3 at{cp.a[P::X][o], cp.a[P::Y][o], cp.a[P::Z][o]};
         wc.spring[q] = Vec3{in.a[In::SX][o], in.a[In::SY][o], in.a[In::SZ][o]};
-        wc.force[q] = force;
-        wc.torque[q] = Vec3{out.a[O::TX][o], out.a[O::TY][o], out.a[O::TZ][o]};
-        wc.fn[q] = out.a[O::FN][o];
-        wc.point[q] = at;
+        f[owner[o]] += force;
+        t[owner[o]] += torque;
+        if (record) {
+          wc.force[q] = force;
+          wc.torque[q] = torque;
+          wc.fn[q] = out.a[O::FN][o];
+          wc.point[q] = at;
+        }
         sum_f -= force;
         sum_t -= cross(at - tp, force);
       }
@@ -631,21 +638,14 @@ void Stepper::wall_chunk(std::size_t c, std::uint32_t p0, std::uint32_t p1, Vec3
     if (n) flush();
     load[k] = {load_f, load_t};
   }
+  if (!any_mesh) return;
   for (std::uint32_t i = p0; i < p1; ++i) {
-    const std::uint32_t b = wc.row[i], e = wc.row[i + 1];
-    if (b == e) continue;
-    if (any_mesh && has_mesh(i)) {
-      wall_forces_of(i, f[i], t[i]);
-      for (std::uint32_t q = b; q < e; ++q) {
-        const Wall& wall = w_.walls[wc.wall[q]];
-        load[wc.wall[q]].force -= wc.force[q];
-        load[wc.wall[q]].torque -= cross(wc.point[q] - wall.torque_point(), wc.force[q]);
-      }
-      continue;
-    }
-    for (std::uint32_t q = b; q < e; ++q) {
-      f[i] += wc.force[q];
-      t[i] += wc.torque[q];
+    if (!has_mesh(i)) continue;
+    wall_forces_of(i, f[i], t[i]);
+    for (std::uint32_t q = wc.row[i]; q < wc.row[i + 1]; ++q) {
+      const Wall& wall = w_.walls[wc.wall[q]];
+      load[wc.wall[q]].force -= wc.force[q];
+      load[wc.wall[q]].torque -= cross(wc.point[q] - wall.torque_point(), wc.force[q]);
     }
   }
 }

@@ -99,7 +99,7 @@ class Stepper {
   void build_wall_contacts(const std::vector<std::uint32_t>& perm, std::size_t old_n);
   void wall_forces_of(std::uint32_t i, Vec3& f, Vec3& t);
   // wall forces of chunk c's particles [p0, p1), and the chunk's loads on the walls
-  void wall_chunk(std::size_t c, std::uint32_t p0, std::uint32_t p1, Vec3* f, Vec3* t);
+  void wall_chunk(std::size_t c, std::uint32_t p0, std::uint32_t p1, Vec3* f, Vec3* t, bool record);
   struct WallLoad {
     Vec3 force, torque;  // on the wall (torque about its torque point)
   };
