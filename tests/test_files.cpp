@@ -3,6 +3,7 @@
 // row is whole or absent, and an atomic write leaves the previous file and no temporary one.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <csignal>
 #include <filesystem>
@@ -77,4 +78,30 @@ TEST(Files, AnAtomicWriteThatFailsKeepsTheOldFile) {
   }
   EXPECT_EQ(slurp(out), "old");
   EXPECT_FALSE(fs::exists(out.string() + ".tmp"));
+}
+
+// A folder claimed by one FolderLock refuses a second claim, naming the holder, until the first
+// is released; the refused claim leaves the first in place.
+TEST(Files, AFolderLockRefusesASecondClaimUntilReleased) {
+  const fs::path dir = fs::temp_directory_path() / ("emdem_lock_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  EXPECT_EQ(FolderLock::holder(dir.string()), 0);
+  {
+    const FolderLock first(dir.string());
+    EXPECT_EQ(FolderLock::holder(dir.string()), ::getpid());
+    try {
+      const FolderLock second(dir.string());
+      ADD_FAILURE() << "a second claim on a held folder was taken";
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("another emdem process (pid " + std::to_string(::getpid()) + ") writes this folder"),
+                std::string::npos) << what;
+      EXPECT_NE(what.find(dir.string()), std::string::npos) << what;
+    }
+    EXPECT_EQ(FolderLock::holder(dir.string()), ::getpid());
+  }
+  EXPECT_EQ(FolderLock::holder(dir.string()), 0);
+  const FolderLock again(dir.string());
+  EXPECT_EQ(FolderLock::holder(dir.string()), ::getpid());
 }

@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "emdem/scenario/sweep.hpp"
+#include "emdem/util/files.hpp"
 #include "emdem/util/csv.hpp"
 #include "helpers.hpp"
 
@@ -179,4 +180,34 @@ TEST(Sweep, RefusesAFolderOfAnotherCaseAndAKeyTheBaseLacks) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("sweep.toml:"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("no entry 3 of 'particles'"), std::string::npos) << r.out;
+}
+
+// A member folder another process writes (held here by this test's claim on it): `emdem run`
+// into it stops with an error naming the holder, and a sweep leaves that member to it, runs the
+// rest and says so; once the folder is free the next sweep runs the member.
+TEST(Sweep, LeavesAMemberAnotherProcessRunsAndRunRefusesItsFolder) {
+  const SweepDir s = make_sweep("sweep_busy");
+  const std::string g2 = s.out + "/g2";
+  fs::create_directories(g2);
+  {
+    const emdem::FolderLock held(g2);
+    const std::string pid = std::to_string(::getpid());
+    const Result by_hand = run("run " + (fs::path(s.file).parent_path() / "base.toml").string() + " --out " + g2);
+    EXPECT_NE(by_hand.code, 0);
+    EXPECT_NE(by_hand.out.find("another emdem process (pid " + pid + ") writes this folder"), std::string::npos)
+        << by_hand.out;
+    EXPECT_FALSE(fs::exists(g2 + "/series.csv"));
+    const Result r = run("sweep " + s.file);
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("busy   g2: process " + pid + " runs it"), std::string::npos) << r.out;
+    const auto rows = read_csv(s.out + "/summary.csv");
+    ASSERT_EQ(rows.size(), 3u);
+    EXPECT_EQ(rows[0].at("status"), "finished");
+    EXPECT_EQ(rows[1].at("status"), "running elsewhere");
+    EXPECT_FALSE(fs::exists(g2 + "/series.csv"));
+  }
+  const Result r = run("sweep " + s.file);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("start  g2"), std::string::npos) << r.out;
+  EXPECT_EQ(read_csv(s.out + "/summary.csv")[1].at("status"), "finished");
 }

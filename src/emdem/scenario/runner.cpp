@@ -16,6 +16,7 @@
 #include "emdem/electric/network.hpp"
 #include "emdem/io/output.hpp"
 #include "emdem/engine/stepper.hpp"
+#include "emdem/util/files.hpp"
 
 namespace emdem {
 
@@ -56,6 +57,7 @@ class Progress {
 };
 
 RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const RunOptions& opt) {
+  const FolderLock claim(dir);  // no second run writes this folder while this one does
   World& w = c.world;
   SeriesWriter series((fs::path(dir) / "series.csv").string(), w, c.electric.enabled, !c.stages.empty(),
                       c.rig ? c.rig->columns() : std::vector<std::string>{}, c.probes);

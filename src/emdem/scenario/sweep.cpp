@@ -167,7 +167,7 @@ struct Family {
 struct Run {
   std::string name, dir, text;
   std::vector<std::string> members;  // the members whose case this is, in file order
-  enum class State { Pending, Finished, Failed } state = State::Pending;
+  enum class State { Pending, Finished, Failed, Elsewhere } state = State::Pending;  // Elsewhere: another process runs it
 };
 
 struct Series {
@@ -378,6 +378,12 @@ class Sweep {
       while (static_cast<int>(running.size()) < jobs_ && !todo.empty()) {
         const std::size_t k = todo.front();
         todo.pop_front();
+        // a member another process runs (a second sweep of the same file, or a run by hand into
+        // its folder) is left to it: this sweep takes the members nobody runs
+        if (const long pid = FolderLock::holder(runs_[k].dir)) {
+          elsewhere(runs_[k], pid);
+          continue;
+        }
         running[start(runs_[k])] = {k, std::chrono::steady_clock::now()};
       }
       int status = 0;
@@ -392,6 +398,8 @@ class Sweep {
         r.state = Run::State::Finished;
         atomic_write((fs::path(r.dir) / "finished").string(), fmt::format("{:.1f} s\n", secs));
         if (opt_.progress) fmt::print("done   {} ({:.0f} s)\n", r.name, secs);
+      } else if (const long holder = FolderLock::holder(r.dir)) {  // another process took the folder first
+        elsewhere(r, holder);
       } else {
         r.state = Run::State::Failed;
         fmt::print("failed {} ({}): see {}/log.txt\n", r.name,
@@ -400,6 +408,13 @@ class Sweep {
       std::fflush(stdout);
       write_summary();
     }
+  }
+
+  void elsewhere(Run& r, long pid) {
+    r.state = Run::State::Elsewhere;
+    fmt::print("busy   {}: process {} runs it (this sweep leaves it; `emdem sweep FILE --summary-only` "
+               "once it ends)\n", r.name, pid);
+    std::fflush(stdout);
   }
 
   void write_summary() {
@@ -425,7 +440,10 @@ class Sweep {
     };
     for (const Member& m : members_) {
       const Run& r = runs_[m.run];
-      const char* status = r.state == Run::State::Finished ? "finished" : r.state == Run::State::Failed ? "failed" : "pending";
+      const char* status = r.state == Run::State::Finished    ? "finished"
+                           : r.state == Run::State::Failed    ? "failed"
+                           : r.state == Run::State::Elsewhere ? "running elsewhere"
+                                                              : "pending";
       csv += fmt::format("{},{},{},{},{},{}", m.family, m.name, r.name, status, m.key, m.value);
       auto it = series.find(m.run);
       const std::vector<std::size_t> rows = it != series.end() ? window(it->second) : std::vector<std::size_t>{};

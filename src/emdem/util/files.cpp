@@ -2,13 +2,16 @@
 
 #include <filesystem>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include "emdem/core/error.hpp"
@@ -87,6 +90,48 @@ void append_row(const std::string& path, const std::string& row) {
   if (done < row.size())
     throw Error(path, std::string("cannot append a row (") + std::strerror(err) + "); the rows before it are kept",
                 "free disk space, then restart from the last checkpoint");
+}
+
+namespace {
+std::string lock_path(const std::string& dir) { return (std::filesystem::path(dir) / ".emdem-lock").string(); }
+
+// The process id written in an open lock file (0 when it holds none).
+long pid_in(int fd) {
+  char buf[32] = {};
+  const ssize_t n = pread(fd, buf, sizeof buf - 1, 0);
+  return n > 0 ? std::strtol(buf, nullptr, 10) : 0;
+}
+}  // namespace
+
+FolderLock::FolderLock(const std::string& dir) {
+  const std::string path = lock_path(dir);
+  fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw Error(path, std::string("cannot open the folder's lock file: ") + std::strerror(errno),
+                           "check that the output directory is writable");
+  if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const long pid = pid_in(fd_);
+    close(fd_);
+    fd_ = -1;
+    throw Error(dir, pid > 0 ? "another emdem process (pid " + std::to_string(pid) + ") writes this folder" : std::string("another emdem process writes this folder"),
+                "wait for it to end, or give this run another folder (--out)");
+  }
+  const std::string pid = std::to_string(static_cast<long>(getpid())) + "\n";
+  // the claim holds without the id written too; only a second process's message then lacks it
+  [[maybe_unused]] const int cut = ftruncate(fd_, 0);
+  [[maybe_unused]] const ssize_t put = pwrite(fd_, pid.data(), pid.size(), 0);
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) close(fd_);  // closing the file drops the flock
+}
+
+long FolderLock::holder(const std::string& dir) {
+  const int fd = open(lock_path(dir).c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return 0;
+  long pid = 0;
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) pid = std::max(pid_in(fd), 1L);
+  close(fd);  // drops the claim if this test took it
+  return pid;
 }
 
 }  // namespace emdem

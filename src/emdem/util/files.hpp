@@ -21,4 +21,22 @@ std::ifstream open_input(const std::string& path, const std::string& what, const
 // Appends one row with a single write(), so the file holds the row whole or not at all.
 void append_row(const std::string& path, const std::string& row);
 
+// One process's claim on an output folder for as long as the object lives: an flock on
+// DIR/.emdem-lock, which the kernel drops when the process ends however it ends (a killed run
+// leaves no stale claim). Two runs writing the same folder would interleave their series and
+// overwrite each other's checkpoints.
+class FolderLock {
+ public:
+  // Takes the claim, or throws an Error naming the folder and the process that holds it.
+  explicit FolderLock(const std::string& dir);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  // The process id that holds dir's claim, 0 when no process does.
+  static long holder(const std::string& dir);
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace emdem
