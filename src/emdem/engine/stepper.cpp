@@ -727,13 +727,15 @@ void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
     }
     if (bonded)
       for (std::uint32_t q = bond_index.row[i]; q < bond_index.row[i + 1]; ++q) {
-        // without a branch (the ends come in no predictable order): the b end's force is the
-        // a end's negated, which adding it times -1 does exactly
         const std::int32_t e = bond_index.entry[q];
         const std::size_t k = static_cast<std::size_t>(std::abs(e) - 1);
-        const bool a_end = e > 0;
-        f += bond_f[k] * (a_end ? 1.0 : -1.0);
-        t += (a_end ? bond_ta : bond_tb)[k];
+        if (e > 0) {
+          f += bond_f[k];
+          t += bond_ta[k];
+        } else {
+          f -= bond_f[k];
+          t += bond_tb[k];
+        }
       }
     if (alpha > 0) {
       for (int a = 0; a < 3; ++a) {
