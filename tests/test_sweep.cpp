@@ -211,3 +211,17 @@ TEST(Sweep, LeavesAMemberAnotherProcessRunsAndRunRefusesItsFolder) {
   EXPECT_NE(r.out.find("start  g2"), std::string::npos) << r.out;
   EXPECT_EQ(read_csv(s.out + "/summary.csv")[1].at("status"), "finished");
 }
+
+// A member value that is a TOML float reads in the summary as written (0.99, not the 17-digit
+// 0.98999999999999999 that names the same double).
+TEST(Sweep, AFloatValueReadsAsWritten) {
+  const SweepDir s = make_sweep("sweep_float");
+  std::ofstream(s.file) << "[sweep]\nbase = \"base.toml\"\nout = \"" + s.out +
+                               "\"\ncolumns = [\"kinetic_energy_J\"]\n\n[[sweep.families]]\nname = \"o\"\n"
+                               "key = \"simulation.max_overlap\"\nmembers = [ { name = \"o1\", value = 0.99 } ]\n";
+  const Result r = run("sweep " + s.file);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = read_csv(s.out + "/summary.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].at("value"), "0.99");
+}

@@ -134,10 +134,11 @@ def finished_run(folder):
 reference = finished_run("hpt_c2")
 
 # the speed check: c.2 at three turning speeds
-speed = summary("speed_check")
+checks = summary("speed_check")
+speed = [r for r in checks if r["family"] == "speed"]
 if speed and any(r["status"] == "finished" for r in speed):
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
-    for r in speed:
+    fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(15, 4.2))
+    for r in sorted(speed, key=lambda r: float(r["value"].split()[0])):
         if r["status"] != "finished":
             continue
         s = series("speed_check", r["run"])
@@ -156,50 +157,57 @@ if speed and any(r["status"] == "finished" for r in speed):
     ax2.set_ylabel("inertial number of the layer")
     ax2.set_yscale("log")
     ax2.legend(fontsize=8)
+    # CoT against the turning speed: where a faster turn starts to change it
+    pts = sorted((float(r["value"].split()[0]), float(r["cot_final"]), float(r["cot_mean"]))
+                 for r in speed if r["status"] == "finished")
+    if reference:
+        ys = [float(q["cot"]) for q in reference]
+        pts = [(1.0, ys[-1], sum(ys) / len(ys))] + pts
+    ax3.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label="CoT at 0.4 mm")
+    ax3.plot([p[0] for p in pts], [p[2] for p in pts], "s--", label="CoT mean over the sweep")
+    ax3.set_xscale("log")
+    ax3.set_xlabel("turning speed of the rail [deg/s]")
+    ax3.set_ylabel("coefficient of traction")
+    ax3.set_title("CoT against turning speed (1 deg/s: hpt_c2)", fontsize=10)
+    ax3.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(docs_blocks.figure_path("speed_check.png", all(r["status"] == "finished" for r in speed), DOCS,
                                         os.path.join(OUT, "speed_check", "partial"), args.partial_to_docs), dpi=110)
     plt.close(fig)
     done = {r["value"]: r for r in speed if r["status"] == "finished"}
-    lines = [family_table(speed, "speed", "speed_check")]
-    if "50 deg/s" in done:
-        ref = done["50 deg/s"]
-        for v, r in done.items():
-            if v == "50 deg/s":
-                continue
-            d_mean = float(r["cot_mean"]) - float(ref["cot_mean"])
-            d_end = float(r["cot_final"]) - float(ref["cot_final"])
-            lines.append(f"\n{v} against 50 deg/s: CoT mean {d_mean:+.3f} ({100 * d_mean / float(ref['cot_mean']):+.1f} %), "
-                         f"CoT at 0.4 mm {d_end:+.3f} ({100 * d_end / float(ref['cot_final']):+.1f} %).")
     speeds = sorted((float(v.split()[0]), r) for v, r in done.items())
-    if len(speeds) >= 2:
-        xs = [x for x, _ in speeds]
-
-        def fitted(key, at):
-            """The summary column `key` fitted linearly in the turning speed, at `at` deg/s."""
-            ys = [float(r[key]) for _, r in speeds]
-            mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
-            slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
-            return my + slope * (at - mx)
-
-        for key, what in (("cot_final", "CoT at 0.4 mm"), ("cot_mean", "CoT mean over the sweep")):
-            at1, at100 = fitted(key, 1), fitted(key, 100)
-            lines.append(f"\n{what}, fitted linearly in the speed: {at1:.3f} at 1 deg/s, {at100:.3f} at 100 deg/s "
-                         f"(+{at100 - at1:.3f}, {100 * (at100 - at1) / at1:+.1f} %).")
-        if reference:
-            ys = [float(q["cot"]) for q in reference]
-            predicted = {key: fitted(key, 1) for key in ("cot_final", "cot_mean")}
-            end, mean = ys[-1], sum(ys) / len(ys)
-            secs = emdem.read_run_log(os.path.join(OUT, "hpt_c2"))[0]
-            lines.append(f"\nThe thesis-speed run, cases/hpt_c2.toml at 1 deg/s: CoT at 0.4 mm {end:.3f} against the fit's "
-                         f"{predicted['cot_final']:.3f} ({100 * (end - predicted['cot_final']) / predicted['cot_final']:+.1f} %), "
-                         f"CoT mean {mean:.3f} against {predicted['cot_mean']:.3f} "
-                         f"({100 * (mean - predicted['cot_mean']) / predicted['cot_mean']:+.1f} %); largest inertial number "
-                         f"{max(float(q['inertial_number']) for q in reference):.2g}; fragments in the bin at the end "
-                         f"{float(reference[-1]['fragments_in_bin']):.0f}" +
-                         (f"; {int(reference[-1]['step']):,} steps in {secs:.0f} s on the thread it had." if secs else "."))
+    lines = [family_table(sorted(speed, key=lambda r: float(r["value"].split()[0])), "speed", "speed_check")]
+    if reference:
+        # each speed against the thesis' own, measured: the bias a faster turn carries
+        ys = [float(q["cot"]) for q in reference]
+        end, mean = ys[-1], sum(ys) / len(ys)
+        secs = emdem.read_run_log(os.path.join(OUT, "hpt_c2"))[0]
+        lines.append(f"\nThe thesis' own speed, cases/hpt_c2.toml at 1 deg/s: CoT at 0.4 mm {end:.3f}, CoT mean {mean:.3f}, "
+                     f"largest inertial number {max(float(q['inertial_number']) for q in reference):.2g}, fragments in the "
+                     f"bin at the end {float(reference[-1]['fragments_in_bin']):.0f}" +
+                     (f"; {int(reference[-1]['step']):,} steps in {secs:.0f} s." if secs else "."))
+        for x, r in speeds:
+            d_end, d_mean = float(r["cot_final"]) - end, float(r["cot_mean"]) - mean
+            lines.append(f"\n{r['value']} against 1 deg/s: CoT at 0.4 mm {d_end:+.3f} ({100 * d_end / end:+.1f} %), "
+                         f"CoT mean {d_mean:+.3f} ({100 * d_mean / mean:+.1f} %).")
+    elif len(speeds) >= 2:
+        # without the 1 deg/s run: the slowest member as the reference
+        x0, ref = speeds[0]
+        for x, r in speeds[1:]:
+            d_end = float(r["cot_final"]) - float(ref["cot_final"])
+            lines.append(f"\n{r['value']} against {ref['value']}: CoT at 0.4 mm {d_end:+.3f} "
+                         f"({100 * d_end / float(ref['cot_final']):+.1f} %).")
+    if speeds:
         imax = max(float(r["inertial_number_max"]) for _, r in speeds)
         lines.append(f"\nLargest inertial number of the layer: {imax:.2g} (at {speeds[-1][0]:g} deg/s).")
+    # the same turn with almost no contact damping: how much of a faster turn's CoT is viscous
+    damped = next((r for r in checks if r["family"] == "damping" and r["status"] == "finished"), None)
+    if damped and "100 deg/s" in done:
+        a, b = float(damped["cot_final"]), float(done["100 deg/s"]["cot_final"])
+        am, bm = float(damped["cot_mean"]), float(done["100 deg/s"]["cot_mean"])
+        lines.append(f"\n100 deg/s with restitution {float(damped['value']):g} instead of 0.8 (member {damped['member']}): "
+                     f"CoT at 0.4 mm {a:.3f} against {b:.3f} ({100 * (a - b) / b:+.1f} %), CoT mean {am:.3f} against "
+                     f"{bm:.3f} ({100 * (am - bm) / bm:+.1f} %).")
     # the same case as Table 3.2's c.2: equal when made by the same build, otherwise apart by round-off
     c2 = next((r for r in summary("table_3_2") if r["member"] == "c.2" and r["status"] == "finished"), None)
     if c2 and "100 deg/s" in done:

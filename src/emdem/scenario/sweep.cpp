@@ -139,6 +139,7 @@ std::string toml_text(const toml::table& t) {
 std::string value_text(const toml::node* n) {
   if (!n) return "";
   if (auto s = n->value<std::string>()) return *s;
+  if (n->is_floating_point()) return fmt::format("{}", n->value<double>().value_or(0.0));  // shortest: 0.99, not 0.98999...
   std::string out;
   if (const toml::array* a = n->as_array()) {
     out = "[";
