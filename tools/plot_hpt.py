@@ -151,7 +151,7 @@ if speed and any(r["status"] == "finished" for r in speed):
         ax2.plot(x, [float(q["inertial_number"]) for q in reference], color="k", lw=1.2, label="1 deg/s (hpt_c2)")
     ax1.set_xlabel("sweep at ERF_avg [mm]")
     ax1.set_ylabel("coefficient of traction")
-    ax1.set_title("Case c.2 turned at three speeds", fontsize=10)
+    ax1.set_title("Case c.2 turned at several speeds", fontsize=10)
     ax1.legend(fontsize=8)
     ax2.set_xlabel("sweep at ERF_avg [mm]")
     ax2.set_ylabel("inertial number of the layer")
