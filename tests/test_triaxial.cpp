@@ -8,6 +8,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include <omp.h>
+
 #include "emdem/engine/packing.hpp"
 #include "emdem/scenario/runner.hpp"
 #include "helpers.hpp"
@@ -265,4 +267,23 @@ TEST(Probes, ParticleProbeFollowsFreeFall) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("probes[0].id"), std::string::npos) << e.what();
   }
+}
+
+// The compression, hold and shear of a 300-sphere sample in a deforming cell on one, two and
+// four threads: the same series to the last digit (the force sums keep their order for any
+// thread count, and each thread carries its particles with the cell before the cell moves).
+TEST(Cell, ThreadCountDoesNotChangeAShear) {
+  const int saved = omp_get_max_threads();
+  std::vector<std::string> series;
+  for (int threads : {1, 2, 4}) {
+    omp_set_num_threads(threads);
+    Case cs = test::make_case(servo_case(kShear), "cell_threads.toml");
+    RunOptions opt = test::quiet_run("cell_threads_" + std::to_string(threads));
+    run_case(cs, opt);
+    series.push_back(test::slurp(opt.out_dir + "/series.csv"));
+  }
+  omp_set_num_threads(saved);
+  ASSERT_GT(series[0].size(), 1000u);
+  EXPECT_TRUE(series[0] == series[1]);
+  EXPECT_TRUE(series[0] == series[2]);
 }

@@ -738,10 +738,11 @@ void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
         }
       }
     if (alpha > 0) {
+      // the signs from comparisons, not branches: a velocity's sign is as often one as the other
       for (int a = 0; a < 3; ++a) {
-        const double sv = p.v[i][a] > 0 ? 1.0 : (p.v[i][a] < 0 ? -1.0 : 0.0);
+        const double sv = static_cast<double>((p.v[i][a] > 0) - (p.v[i][a] < 0));
         f[a] -= alpha * std::fabs(f[a]) * sv;
-        const double sw = p.w[i][a] > 0 ? 1.0 : (p.w[i][a] < 0 ? -1.0 : 0.0);
+        const double sw = static_cast<double>((p.w[i][a] > 0) - (p.w[i][a] < 0));
         t[a] -= alpha * std::fabs(t[a]) * sw;
       }
     }
@@ -1032,6 +1033,7 @@ std::int64_t Stepper::segment(std::int64_t n) {
   const double cell_close = 0.5 * std::max({std::fabs(sr.x), std::fabs(sr.y), std::fabs(sr.z)}) * dt * list_reach_;
   double travel_out = 0, bound_out = 0;
   const double skin_cap = largest_skin();
+  const bool cell_moves = w_.domain.deforming();
 #pragma omp parallel num_threads(nt)
   {
     const std::size_t th = omp_get_thread_num();
@@ -1099,6 +1101,9 @@ std::int64_t Stepper::segment(std::int64_t n) {
       barrier_.wait(team);
       finish_pass(th, h, !last);
       if (nb) bond_share();
+      // a deforming cell: every thread's carry_with_cell in that pass reads the cell before the
+      // master deforms it below
+      if (cell_moves && !last) barrier_.wait(team);
       if (th == 0) {
         wall_loads();
         servo();
