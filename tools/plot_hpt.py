@@ -132,15 +132,24 @@ def finished_run(folder):
 # the thesis' own turning speed, 1 deg/s: cases/hpt_c2.toml run to its end
 # (mkdir -p out/hpt_c2; build/emdem run cases/hpt_c2.toml > out/hpt_c2/log.txt)
 reference = finished_run("hpt_c2")
+if reference:  # its CoT at the end of the sweep and over it
+    ref_cots = [float(q["cot"]) for q in reference]
+    ref_end, ref_mean = ref_cots[-1], sum(ref_cots) / len(ref_cots)
 
-# the speed check: c.2 at three turning speeds
+
+def deg_per_s(r):
+    """A speed-check member's turning speed, from its value ("50 deg/s")."""
+    return float(r["value"].split()[0])
+
+
+# the speed check: c.2 at several turning speeds, and one with little contact damping
 checks = summary("speed_check")
-speed = [r for r in checks if r["family"] == "speed"]
+speed = sorted((r for r in checks if r["family"] == "speed"), key=deg_per_s)
 if speed and any(r["status"] == "finished" for r in speed):
+    done = {r["value"]: r for r in speed if r["status"] == "finished"}
+    speeds = [(deg_per_s(r), r) for r in done.values()]
     fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(15, 4.2))
-    for r in sorted(speed, key=lambda r: float(r["value"].split()[0])):
-        if r["status"] != "finished":
-            continue
+    for _, r in speeds:
         s = series("speed_check", r["run"])
         x = [float(q["sweep_m"]) * 1e3 for q in s]
         ax1.plot(x, [float(q["cot"]) for q in s], label=r["value"])
@@ -158,11 +167,8 @@ if speed and any(r["status"] == "finished" for r in speed):
     ax2.set_yscale("log")
     ax2.legend(fontsize=8)
     # CoT against the turning speed: where a faster turn starts to change it
-    pts = sorted((float(r["value"].split()[0]), float(r["cot_final"]), float(r["cot_mean"]))
-                 for r in speed if r["status"] == "finished")
-    if reference:
-        ys = [float(q["cot"]) for q in reference]
-        pts = [(1.0, ys[-1], sum(ys) / len(ys))] + pts
+    pts = ([(1.0, ref_end, ref_mean)] if reference else []) + [
+        (x, float(r["cot_final"]), float(r["cot_mean"])) for x, r in speeds]
     ax3.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label="CoT at 0.4 mm")
     ax3.plot([p[0] for p in pts], [p[2] for p in pts], "s--", label="CoT mean over the sweep")
     ax3.set_xscale("log")
@@ -174,26 +180,23 @@ if speed and any(r["status"] == "finished" for r in speed):
     fig.savefig(docs_blocks.figure_path("speed_check.png", all(r["status"] == "finished" for r in speed), DOCS,
                                         os.path.join(OUT, "speed_check", "partial"), args.partial_to_docs), dpi=110)
     plt.close(fig)
-    done = {r["value"]: r for r in speed if r["status"] == "finished"}
-    speeds = sorted((float(v.split()[0]), r) for v, r in done.items())
-    lines = [family_table(sorted(speed, key=lambda r: float(r["value"].split()[0])), "speed", "speed_check")]
+    lines = [family_table(speed, "speed", "speed_check")]
     if reference:
         # each speed against the thesis' own, measured: the bias a faster turn carries
-        ys = [float(q["cot"]) for q in reference]
-        end, mean = ys[-1], sum(ys) / len(ys)
+        end, mean = ref_end, ref_mean
         secs = emdem.read_run_log(os.path.join(OUT, "hpt_c2"))[0]
         lines.append(f"\nThe thesis' own speed, cases/hpt_c2.toml at 1 deg/s: CoT at 0.4 mm {end:.3f}, CoT mean {mean:.3f}, "
                      f"largest inertial number {max(float(q['inertial_number']) for q in reference):.2g}, fragments in the "
                      f"bin at the end {float(reference[-1]['fragments_in_bin']):.0f}" +
                      (f"; {int(reference[-1]['step']):,} steps in {secs:.0f} s." if secs else "."))
-        for x, r in speeds:
+        for _, r in speeds:
             d_end, d_mean = float(r["cot_final"]) - end, float(r["cot_mean"]) - mean
             lines.append(f"\n{r['value']} against 1 deg/s: CoT at 0.4 mm {d_end:+.3f} ({100 * d_end / end:+.1f} %), "
                          f"CoT mean {d_mean:+.3f} ({100 * d_mean / mean:+.1f} %).")
     elif len(speeds) >= 2:
         # without the 1 deg/s run: the slowest member as the reference
-        x0, ref = speeds[0]
-        for x, r in speeds[1:]:
+        ref = speeds[0][1]
+        for _, r in speeds[1:]:
             d_end = float(r["cot_final"]) - float(ref["cot_final"])
             lines.append(f"\n{r['value']} against {ref['value']}: CoT at 0.4 mm {d_end:+.3f} "
                          f"({100 * d_end / float(ref['cot_final']):+.1f} %).")

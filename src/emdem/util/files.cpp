@@ -112,7 +112,8 @@ FolderLock::FolderLock(const std::string& dir) {
     const long pid = pid_in(fd_);
     close(fd_);
     fd_ = -1;
-    throw Error(dir, pid > 0 ? "another emdem process (pid " + std::to_string(pid) + ") writes this folder" : std::string("another emdem process writes this folder"),
+    const std::string who = pid > 0 ? " (pid " + std::to_string(pid) + ")" : "";
+    throw Error(dir, "another emdem process" + who + " writes this folder",
                 "wait for it to end, or give this run another folder (--out)");
   }
   const std::string pid = std::to_string(static_cast<long>(getpid())) + "\n";
