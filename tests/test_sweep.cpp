@@ -225,3 +225,23 @@ TEST(Sweep, AFloatValueReadsAsWritten) {
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].at("value"), "0.99");
 }
+
+// `threads` gives every member that many OpenMP threads (a full-size member on the machine's
+// cores), and the member's log says how many it ran on; without it each member runs on one.
+TEST(Sweep, AMemberRunsOnTheThreadsTheFileGives) {
+  const SweepDir s = make_sweep("sweep_threads");
+  const std::string head = "[sweep]\nbase = \"base.toml\"\nout = \"" + s.out + "\"\ncolumns = [\"kinetic_energy_J\"]\n";
+  const std::string family = "\n[[sweep.families]]\nname = \"t\"\nkey = \"simulation.seed\"\nmembers = [ { name = \"t1\", value = 5 } ]\n";
+  std::ofstream(s.file) << head + "jobs = 1\nthreads = 2\n" + family;
+  const Result r = run("sweep " + s.file);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(slurp(s.out + "/t1/log.txt").find(" s on 2 threads ("), std::string::npos) << slurp(s.out + "/t1/log.txt");
+  fs::remove_all(s.out);
+  std::ofstream(s.file) << head + family;
+  ASSERT_EQ(run("sweep " + s.file).code, 0);
+  EXPECT_NE(slurp(s.out + "/t1/log.txt").find(" s on 1 thread ("), std::string::npos) << slurp(s.out + "/t1/log.txt");
+  std::ofstream(s.file) << head + "threads = 0\n" + family;
+  const Result bad = run("sweep " + s.file);
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.out.find("threads"), std::string::npos) << bad.out;
+}

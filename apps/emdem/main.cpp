@@ -177,9 +177,9 @@ int main(int argc, char** argv) {
       s = emdem::run_case(c, opt);
     }
     const double rate = s.seconds > 0 ? s.steps * static_cast<double>(s.particles) / s.seconds : 0;
-    fmt::print("done: {} steps in {:.3f} s ({:.3g} particle-steps/s)\nstepping: {:.3f} s, outputs and checkpoints the rest\n"
+    fmt::print("done: {} steps in {:.3f} s on {} thread{} ({:.3g} particle-steps/s)\nstepping: {:.3f} s, outputs and checkpoints the rest\n"
                "outputs: {}/series.csv, {}/particles.pvd, {}\n",
-               s.steps, s.seconds, rate, s.step_seconds, s.out_dir, s.out_dir, s.last_checkpoint);
+               s.steps, s.seconds, s.threads, s.threads == 1 ? "" : "s", rate, s.step_seconds, s.out_dir, s.out_dir, s.last_checkpoint);
     if (s.lost > 0) fmt::print("note: {} particles were removed (left the domain, or pressed wholly into another)\n", s.lost);
     return 0;
   } catch (const emdem::Error& e) {

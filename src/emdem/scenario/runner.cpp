@@ -156,6 +156,7 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   sum.steps = w.step - first;
   sum.particles = w.p.size();
   sum.lost = s.lost_particles();
+  sum.threads = omp_get_max_threads();
   return sum;
 }
 

@@ -21,6 +21,7 @@ struct RunSummary {
   double seconds = 0;          // wall time of the stepping loop, outputs and checkpoints included
   double step_seconds = 0;     // of which in the stepper alone (what benchmarks compare)
   std::size_t particles = 0;
+  int threads = 1;             // OpenMP threads the stepper ran on
   std::string last_checkpoint;
   std::size_t lost = 0;        // particles removed: left the domain, or engulfed (engulfed_particles = "remove")
 };

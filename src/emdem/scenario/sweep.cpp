@@ -39,7 +39,8 @@ namespace d = dims;
 const KeyTable kSweep{"sweep", nullptr, {
     {"base", K::String, d::none, "", "", "the base case file, relative to the sweep file"},
     {"out", K::String, d::none, "=out/ + the sweep file's stem", "", "folder of the members' runs, summary.csv and the plots"},
-    {"jobs", K::Integer, d::none, "=the cores", "> 0", "members run at once, each on one thread"},
+    {"jobs", K::Integer, d::none, "=the cores / threads", "> 0", "members run at once"},
+    {"threads", K::Integer, d::none, "1", "> 0", "OpenMP threads each member runs on (a full-size member on 2 cores: jobs = 1, threads = 2)"},
     {"set", K::Table, d::none, "{}", "", "case keys set in every member: { \"stages[2].walls[0].angular_velocity\" = \"100 deg/s\" }"},
     {"columns", K::Strings, d::none, "", "", "series columns summarised per member: mean and max over the window, and the final value"},
     {"window_column", K::String, d::none, "\"\"", "", "the summary's rows are those where this column is at least window_from (every row when empty)"},
@@ -226,9 +227,11 @@ class Sweep {
     const fs::path here = fs::path(file).parent_path();
     const std::string base = (here / sw.str("base")).lexically_normal().string();
     out_ = !opt_.out.empty() ? opt_.out : sw.str("out", "out/" + fs::path(file).stem().string());
+    threads_ = static_cast<int>(sw.integer("threads"));
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     jobs_ = opt_.jobs > 0 ? opt_.jobs
             : sw.has("jobs") ? static_cast<int>(sw.integer("jobs"))
-                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+                             : std::max(1, cores / threads_);
     columns_ = sw.strings("columns");
     if (columns_.empty()) throw sw.error("columns", "is empty", "name the series columns to summarise, e.g. [\"cot\"]");
     window_column_ = sw.str("window_column");
@@ -345,7 +348,7 @@ class Sweep {
     const std::string ckpt = latest_checkpoint(r.dir);
     if (ckpt.empty()) args.push_back((fs::path(r.dir) / "case.toml").string());
     else args.insert(args.end(), {"--restart", ckpt});
-    args.insert(args.end(), {"--threads", "1", "--out", r.dir});
+    args.insert(args.end(), {"--threads", std::to_string(threads_), "--out", r.dir});
     if (opt_.progress) fmt::print("{} {}\n", ckpt.empty() ? "start " : "resume", r.name);
     std::fflush(stdout);
     const std::string log = (fs::path(r.dir) / "log.txt").string();
@@ -504,6 +507,7 @@ class Sweep {
   SweepOptions opt_;
   std::string out_;
   int jobs_ = 1;
+  int threads_ = 1;
   std::vector<std::string> columns_;
   std::string window_column_, plot_x_, plot_y_;
   double window_from_ = 0;
