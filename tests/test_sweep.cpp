@@ -228,12 +228,13 @@ TEST(Sweep, AFloatValueReadsAsWritten) {
 
 // `threads` gives every member that many OpenMP threads (a full-size member on the machine's
 // cores), and the member's log says how many it ran on; without it each member runs on one.
+// --jobs on the command line overrides a file's jobs without the file's key counting as unused.
 TEST(Sweep, AMemberRunsOnTheThreadsTheFileGives) {
   const SweepDir s = make_sweep("sweep_threads");
   const std::string head = "[sweep]\nbase = \"base.toml\"\nout = \"" + s.out + "\"\ncolumns = [\"kinetic_energy_J\"]\n";
   const std::string family = "\n[[sweep.families]]\nname = \"t\"\nkey = \"simulation.seed\"\nmembers = [ { name = \"t1\", value = 5 } ]\n";
   std::ofstream(s.file) << head + "jobs = 1\nthreads = 2\n" + family;
-  const Result r = run("sweep " + s.file);
+  const Result r = run("sweep " + s.file + " --jobs 1");  // the file's jobs read, the command line's taken
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(slurp(s.out + "/t1/log.txt").find(" s on 2 threads ("), std::string::npos) << slurp(s.out + "/t1/log.txt");
   fs::remove_all(s.out);

@@ -1,13 +1,16 @@
-#!/usr/bin/python3
-"""Thesis Fig. 4.18 from the outputs of
-    emdem sweep cases/hpt/electroactivity.toml
+"""Thesis Figs. 4.18 and 4.16 from the outputs of
+    emdem sweep cases/hpt/electroactivity.toml     (a tenth of Table 4.4's grains)
+    emdem sweep cases/hpt/full_size.toml           (Table 4.4's grains, hours)
 Run
     /usr/bin/python3 tools/plot_electroactivity.py [--out OUT] [--docs DOCS] [--partial-to-docs]
 For Products B and D alone between wheel and rail (Voro-Pack fragments): (a) the electroactive
 fragments and (b) the electroactivity index (eq. 4.22) of each BS 1377-2 sieve class, from each
-run's last electroactivity_*.csv (the end of the turn), into docs/hpt-electric/fig_4_18.png and
-the table between the <!-- generated:electroactivity --> markers of docs/hpt-electric.md. A
-figure of runs that have not all finished goes to OUT/electroactivity/partial/ instead."""
+run's last electroactivity_*.csv (the end of the turn), into docs/hpt-electric/fig_4_18.png (a
+tenth) and fig_4_18_full.png (full size), and the tables between the
+<!-- generated:electroactivity --> and <!-- generated:electroactivity-full --> markers of
+docs/hpt-electric.md; for the full-size runs also R against time (fig_4_16_full.png) and their
+run times. A tenth's figure of runs that have not all finished goes to OUT/electroactivity/partial/
+instead; the full-size figures show the members that finished and the table names the others."""
 import argparse
 import glob
 import os
@@ -29,18 +32,20 @@ ap.add_argument("--docs", default="docs/hpt-electric", help="folder of the figur
 ap.add_argument("--partial-to-docs", action="store_true", help="write the figure of unfinished runs to the docs too")
 args = ap.parse_args()
 
-SWEEP = os.path.join(args.out, "electroactivity")
 MD = os.path.join(os.path.dirname(os.path.abspath(args.docs)), "hpt-electric.md")
-MEMBERS = [("B-fsd", "Product B"), ("D-fsd", "Product D")]
-summary_path = os.path.join(SWEEP, "summary.csv")
-if not os.path.exists(summary_path):
-    sys.exit(f"{summary_path} not found: run emdem sweep cases/hpt/electroactivity.toml first")
-rows = {r["member"]: r for r in emdem.read_summary(summary_path)}
+# Table 4.4's fragment totals of the single products, beside the full-size runs'
+THESIS_FRAGMENTS = {"Product B": 154497, "Product D": 82440}
 
 
-def classes(member):
+def sweep_rows(folder):
+    """The members of a sweep's summary.csv by name ({} when the sweep has not been run)."""
+    path = os.path.join(args.out, folder, "summary.csv")
+    return {r["member"]: r for r in emdem.read_summary(path)} if os.path.exists(path) else {}
+
+
+def classes(folder, row):
     """The sieve classes of the run's last electroactivity CSV: (lower, upper, fragments, active), and its step."""
-    files = sorted(glob.glob(os.path.join(SWEEP, rows[member]["run"], "electroactivity_*.csv")))
+    files = sorted(glob.glob(os.path.join(args.out, folder, row["run"], "electroactivity_*.csv")))
     if not files:
         return None, None
     data = np.genfromtxt(files[-1], delimiter=",", names=True)
@@ -55,53 +60,129 @@ def label(lo, hi):
     return f"{lo * 1e6:.0f}-{hi * 1e6:.0f}" if np.isfinite(hi) else f"> {lo * 1e6:.0f}"
 
 
-runs = {m: classes(m) for m, _ in MEMBERS if m in rows}
-done = [m for m, _ in MEMBERS if m in rows and rows[m]["status"] == "finished"]
-fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
-bins = sorted({(lo, hi) for m, (d, _) in runs.items() if d is not None for lo, hi in zip(d["lower_aperture_m"], d["upper_aperture_m"])})
-x = np.arange(len(bins))
-width = 0.38
-for k, (m, name) in enumerate(MEMBERS):
-    d, step = runs.get(m, (None, None))
-    if d is None:
-        continue
-    by = {(lo, hi): (n, a) for lo, hi, n, a in zip(d["lower_aperture_m"], d["upper_aperture_m"], d["fragments"], d["electroactive"])}
-    act = [by.get(b, (0, 0))[1] for b in bins]
-    idx = [by[b][1] / by[b][0] if b in by and by[b][0] > 0 else 0 for b in bins]
-    ax1.bar(x + (k - 0.5) * width, act, width, label=name)
-    ax2.bar(x + (k - 0.5) * width, idx, width, label=name)
-for ax in (ax1, ax2):
-    ax.set_xticks(x)
-    ax.set_xticklabels([label(lo, hi) for lo, hi in bins], fontsize=8)
-    ax.set_xlabel("fragment diameter between BS 1377-2 sieves [um]")
-    ax.legend(fontsize=8, ncol=2, loc="upper center")  # above the bars (the index axis ends at 1.2)
-ax1.set_ylabel("electroactive fragments")
-ax1.set_title("(a) electroactive fragments per sieve class (cf. thesis Fig. 4.18a)", fontsize=9)
-ax2.set_ylabel("electroactivity index (eq. 4.22)")
-ax1.set_ylim(0, 1.2 * ax1.get_ylim()[1])
-ax2.set_ylim(0, 1.2)
-ax2.set_title("(b) electroactivity index per sieve class (cf. thesis Fig. 4.18b)", fontsize=9)
-fig.tight_layout()
-complete = len(done) == len(MEMBERS)
-fig.savefig(docs_blocks.figure_path("fig_4_18.png", complete, args.docs, os.path.join(SWEEP, "partial"), args.partial_to_docs),
-            dpi=110)
-plt.close(fig)
+def by_class(d):
+    return {(lo, hi): (int(n), int(a)) for lo, hi, n, a in
+            zip(d["lower_aperture_m"], d["upper_aperture_m"], d["fragments"], d["electroactive"])}
 
-head = ["product", "status", "fragments", "snapshot step", "final R [ohm]"] + [label(lo, hi) + " um" for lo, hi in bins]
-out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-for m, name in MEMBERS:
-    if m not in rows:
-        continue
-    d, step = runs[m]
-    r = rows[m]
-    cells = [name, r["status"], f"{r['particles_final']:.0f}" if r["status"] == "finished" else "—", str(step),
-             f"{r['resistance_ohm_final']:.3g}" if r["status"] == "finished" else "—"]
-    by = {(lo, hi): (int(n), int(a)) for lo, hi, n, a in zip(d["lower_aperture_m"], d["upper_aperture_m"], d["fragments"], d["electroactive"])} if d is not None else {}
-    cells += [f"{by[b][1]} / {by[b][0]} = {by[b][1] / by[b][0]:.3f}" if b in by else "—" for b in bins]
-    out.append("| " + " | ".join(cells) + " |")
-out.append("\nEach cell: electroactive fragments / fragments of the class = the index (eq. 4.22), in the run's last "
-           "snapshot (the end of the turn).")
-if complete:
-    docs_blocks.generated(MD, "electroactivity", "\n".join(out))
+
+def figure_4_18(folder, members, rows, runs, path, title):
+    """Fig. 4.18's two panels for the members that have a class table."""
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    bins = sorted({b for d, _ in runs.values() if d is not None for b in by_class(d)})
+    x = np.arange(len(bins))
+    width = 0.38
+    for k, (m, name) in enumerate(members):
+        d, _ = runs.get(m, (None, None))
+        if d is None:
+            continue
+        by = by_class(d)
+        ax1.bar(x + (k - 0.5) * width, [by.get(b, (0, 0))[1] for b in bins], width, label=name)
+        ax2.bar(x + (k - 0.5) * width, [by[b][1] / by[b][0] if b in by and by[b][0] > 0 else 0 for b in bins],
+                width, label=name)
+    for ax in (ax1, ax2):
+        ax.set_xticks(x)
+        ax.set_xticklabels([label(lo, hi) for lo, hi in bins], fontsize=8)
+        ax.set_xlabel("fragment diameter between BS 1377-2 sieves [um]")
+        ax.legend(fontsize=8, ncol=2, loc="upper center")  # above the bars (the index axis ends at 1.2)
+    ax1.set_ylabel("electroactive fragments")
+    ax1.set_title(f"(a) electroactive fragments per sieve class{title} (cf. thesis Fig. 4.18a)", fontsize=9)
+    ax2.set_ylabel("electroactivity index (eq. 4.22)")
+    ax1.set_ylim(0, 1.2 * ax1.get_ylim()[1])
+    ax2.set_ylim(0, 1.2)
+    ax2.set_title(f"(b) electroactivity index per sieve class{title} (cf. thesis Fig. 4.18b)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return bins
+
+
+def class_table(members, rows, runs, bins):
+    head = ["product", "status", "fragments", "snapshot step", "final R [ohm]"] + [label(lo, hi) + " um" for lo, hi in bins]
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for m, name in members:
+        if m not in rows:
+            out.append(f"| {name} | not run |" + " |" * (len(head) - 2))
+            continue
+        d, step = runs[m]
+        r = rows[m]
+        fin = r["status"] == "finished"
+        cells = [name, r["status"], f"{r['particles_final']:.0f}" if fin else "—", str(step) if fin else "—",
+                 f"{r['resistance_ohm_final']:.3g}" if fin else "—"]
+        by = by_class(d) if d is not None and fin else {}
+        cells += [f"{by[b][1]} / {by[b][0]} = {by[b][1] / by[b][0]:.3f}" if b in by else "—" for b in bins]
+        out.append("| " + " | ".join(cells) + " |")
+    out.append("\nEach cell: electroactive fragments / fragments of the class = the index (eq. 4.22), in the run's last "
+               "snapshot (the end of the turn).")
+    return out
+
+
+# --- a tenth of the grains: cases/hpt/electroactivity.toml ---------------------------------------
+TENTH = "electroactivity"
+tenth_members = [("B-fsd", "Product B"), ("D-fsd", "Product D")]
+tenth = sweep_rows(TENTH)
+if not tenth:
+    print(f"{os.path.join(args.out, TENTH, 'summary.csv')} not found: run emdem sweep cases/hpt/electroactivity.toml "
+          "for the tenth's figure and table")
 else:
-    print("\n".join(out))
+    runs = {m: classes(TENTH, tenth[m]) for m, _ in tenth_members if m in tenth}
+    complete = all(m in tenth and tenth[m]["status"] == "finished" for m, _ in tenth_members)
+    bins = figure_4_18(TENTH, tenth_members, tenth, runs,
+                       docs_blocks.figure_path("fig_4_18.png", complete, args.docs, os.path.join(args.out, TENTH, "partial"),
+                                               args.partial_to_docs), ", a tenth of the grains")
+    table = class_table(tenth_members, tenth, runs, bins)
+    if complete:
+        docs_blocks.generated(MD, "electroactivity", "\n".join(table))
+    else:
+        print("\n".join(table))
+
+# --- Table 4.4's grains: cases/hpt/full_size.toml ------------------------------------------------
+FULL = "full_size"
+full_members = [("B-full", "Product B"), ("D-full", "Product D")]
+full = sweep_rows(FULL)
+done = [(m, n) for m, n in full_members if m in full and full[m]["status"] == "finished"]
+if not full:
+    print(f"{os.path.join(args.out, FULL, 'summary.csv')} not found: run emdem sweep cases/hpt/full_size.toml "
+          "for the full-size figures and table")
+elif not done:
+    print("cases/hpt/full_size.toml: no member has finished yet")
+else:
+    runs = {m: classes(FULL, full[m]) for m, _ in done}
+    os.makedirs(args.docs, exist_ok=True)
+    bins = figure_4_18(FULL, done, full, runs, os.path.join(args.docs, "fig_4_18_full.png"), ", Table 4.4's grains")
+    table = class_table(full_members, full, runs, bins)
+    # R against time, and what each run took
+    fig, ax = plt.subplots(figsize=(7.5, 4.4))
+    facts = ["", "| product | fragments placed (thesis) | steps | run time [min] | threads | network, snapshots, checkpoints [% of the run] | first closed path [ms] | final R [ohm] | CoT (end) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for m, name in full_members:
+        if (m, name) not in done:
+            facts.append(f"| {name} | {full[m]['status'] if m in full else 'not run'} |" + " |" * 7)
+            continue
+        folder = os.path.join(args.out, FULL, full[m]["run"])
+        s = emdem.read_series(os.path.join(folder, "series.csv"))
+        r = np.where(s["open_circuit"] == 1, np.nan, s["resistance_ohm"])
+        line, = ax.plot(s["time_s"] * 1e3, r, lw=1.2, label=f"{name}, {s['particles'][0]:,.0f} fragments")
+        turn = s["time_s"][s["stage"] >= 2]
+        if len(turn):
+            ax.axvline(turn[0] * 1e3, color=line.get_color(), ls=":", lw=0.8)
+        closed = s["time_s"][s["open_circuit"] == 0]
+        total, outputs = emdem.read_run_log(folder)
+        threads = emdem.read_run_threads(folder)
+        resumed = emdem.run_log_resumed(folder)
+        minutes = "—" if total is None else (f"resumed (last part {total / 60:.1f})" if resumed else f"{total / 60:.1f}")
+        facts.append("| " + " | ".join([
+            name, f"{s['particles'][0]:,.0f} ({THESIS_FRAGMENTS[name]:,})", f"{int(s['step'][-1]):,}", minutes,
+            str(threads) if threads else "—",
+            f"{100 * outputs / total:.1f}" if total and outputs is not None else "—",
+            f"{closed[0] * 1e3:.2f}" if len(closed) else "never",
+            f"{r[-1]:.3g}", f"{s['cot'][-1]:.3f}"]) + " |")
+    ax.set_yscale("log")
+    ax.set_xlabel("time [ms]")
+    ax.set_ylabel("wheel-rail resistance [ohm]")
+    ax.set_title("Products B and D alone, Table 4.4's grains, 1e-6 ohm m (cf. thesis Fig. 4.16); dotted: the turn starts",
+                 fontsize=9)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.docs, "fig_4_16_full.png"), dpi=110)
+    plt.close(fig)
+    docs_blocks.generated(MD, "electroactivity-full", "\n".join(table + facts))

@@ -158,6 +158,19 @@ def read_run_log(folder):
     return total, (total - stepping if total is not None and stepping is not None else None)
 
 
+def read_run_threads(folder):
+    """The threads the last (re)start of folder/log.txt ran on, from its `done:` line ("... s on 2
+    threads (..."); None where the log lacks it (logs written before the line said so)."""
+    path = os.path.join(folder, "log.txt")
+    threads = None
+    if os.path.exists(path):
+        for line in open(path):
+            m = re.match(r"done: [1-9]\d* steps in [0-9.]+ s on (\d+) thread", line)
+            if m:
+                threads = int(m.group(1))
+    return threads
+
+
 def run_log_resumed(folder):
     """True when folder/log.txt shows the run was stopped and resumed from a checkpoint (a
     progress line's step below the one before it): its `done:` line then times only the last

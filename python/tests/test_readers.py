@@ -98,6 +98,12 @@ def test_run_log(tmp_path):
     with open(tmp_path / "log.txt", "a") as f:
         f.write("done: 0 steps in 0.015 s (0 particle-steps/s)\nstepping: 0.000 s, outputs and checkpoints the rest\n")
     assert emdem.read_run_log(str(tmp_path)) == (12.5, 0.5)
+    assert emdem.read_run_threads(str(tmp_path)) is None  # a log from before the done line named them
+    (tmp_path / "log.txt").write_text("done: 100 steps in 12.5 s on 2 threads (8e+06 particle-steps/s)\n"
+                                      "stepping: 12.0 s, outputs and checkpoints the rest\n"
+                                      "done: 0 steps in 0.015 s on 1 thread (0 particle-steps/s)\n")
+    assert emdem.read_run_log(str(tmp_path)) == (12.5, 0.5)
+    assert emdem.read_run_threads(str(tmp_path)) == 2
 
 
 def test_compressed_array_ending_in_a_newline_byte(tmp_path):

@@ -229,9 +229,8 @@ class Sweep {
     out_ = !opt_.out.empty() ? opt_.out : sw.str("out", "out/" + fs::path(file).stem().string());
     threads_ = static_cast<int>(sw.integer("threads"));
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    jobs_ = opt_.jobs > 0 ? opt_.jobs
-            : sw.has("jobs") ? static_cast<int>(sw.integer("jobs"))
-                             : std::max(1, cores / threads_);
+    const int file_jobs = sw.has("jobs") ? static_cast<int>(sw.integer("jobs")) : 0;  // read even when --jobs wins
+    jobs_ = opt_.jobs > 0 ? opt_.jobs : file_jobs > 0 ? file_jobs : std::max(1, cores / threads_);
     columns_ = sw.strings("columns");
     if (columns_.empty()) throw sw.error("columns", "is empty", "name the series columns to summarise, e.g. [\"cot\"]");
     window_column_ = sw.str("window_column");
