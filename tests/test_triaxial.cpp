@@ -102,6 +102,59 @@ TEST(Packing, LoveWeberStressOfASimpleCubicLatticeIsItsClosedForm) {
 
 namespace {
 
+// The bulk resistance of an m x m x n simple cubic lattice (spacing a = 2 r - delta) in the
+// triaxial circuit: 0.5 V on the layer cut by the top face, 0 V on the layer cut by the bottom
+// face, no branch across the vertical boundary. Every layer is at one potential, so the lateral
+// branches carry nothing and each of the m^2 columns is n - 1 equal branches in series:
+// R = (n - 1) R_branch / m^2. Returns the first series row.
+std::map<std::string, double> lattice_row(int m, int n, double r, double delta) {
+  const double a = 2 * r - delta;
+  std::string pos;
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j)
+      for (int k = 0; k < n; ++k) pos += std::string(pos.empty() ? "" : ", ") + test::fmt_vec((i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a);
+  const std::string name = "lattice_" + std::to_string(m) + "x" + std::to_string(n);
+  const std::string c = "[simulation]\nsteps = 2\ndt = 1e-9\ngravity = [0, 0, 0]\n[domain]\nmin = [0, 0, 0]\nmax = [" +
+                        test::fmt_vec(m * a, m * a, n * a).substr(1) + "\nperiodic = [true, true, true]\n" +
+                        test::replace(kSoft, "density = \"2700 kg/m^3\"\n", "density = \"2700 kg/m^3\"\nresistivity = \"1e-6 ohm m\"\n") +
+                        "[[particles]]\nsource = \"list\"\nmaterial = \"soft\"\nradius = " + test::fmt_num(r) +
+                        "\npositions = [" + pos + "]\n"
+                        "[electric]\nsource = \"top\"\nsink = \"bottom\"\nmode = \"voltage\"\nvoltage = \"0.5 V\"\ninsulate_across = [\"z\"]\n"
+                        "[[electric.particle_sets]]\nname = \"top\"\ncell_face = \"+z\"\n"
+                        "[[electric.particle_sets]]\nname = \"bottom\"\ncell_face = \"-z\"\n"
+                        "[rig]\ntype = \"triaxial\"\n"
+                        "[output]\nseries_interval = 1e-9\nvtk_interval = 0\ncheckpoint_interval = 0\n";
+  Case cs = test::make_case(c, name + ".toml");
+  RunOptions opt = test::quiet_run(name);
+  run_case(cs, opt);
+  return test::read_series(opt.out_dir + "/series.csv").front();
+}
+
+}  // namespace
+
+// The lattices' resistances stand in the ratios of (n - 1) / m^2, their common branch
+// resistance cancelling; the rig's cell lengths are the lattices' and its bulk resistivity is
+// R Lx Ly / Lz.
+TEST(Triaxial, BulkResistanceOfLatticesScalesWithTheirShape) {
+  const double r = 1e-3, delta = 2e-6, a = 2 * r - delta;
+  const auto base = lattice_row(3, 3, r, delta), tall = lattice_row(3, 5, r, delta), wide = lattice_row(4, 3, r, delta);
+  ASSERT_EQ(base.at("open_circuit"), 0);
+  const double R = base.at("resistance_ohm");
+  EXPECT_NEAR(tall.at("resistance_ohm") / R, (4.0 / 9) / (2.0 / 9), 1e-9);
+  EXPECT_NEAR(wide.at("resistance_ohm") / R, (2.0 / 16) / (2.0 / 9), 1e-9);
+  for (const auto* row : {&base, &tall, &wide}) {
+    const auto& x = *row;
+    EXPECT_NEAR(x.at("cell_x_m"), x.at("cell_y_m"), 1e-15);
+    EXPECT_NEAR(x.at("bulk_resistivity_ohm_m"), x.at("resistance_ohm") * x.at("cell_x_m") * x.at("cell_y_m") / x.at("cell_z_m"),
+                1e-12 * x.at("bulk_resistivity_ohm_m"));
+  }
+  EXPECT_NEAR(base.at("cell_x_m"), 3 * a, 1e-15);
+  EXPECT_NEAR(tall.at("cell_z_m"), 5 * a, 1e-15);
+  EXPECT_NEAR(wide.at("cell_x_m"), 4 * a, 1e-15);
+}
+
+namespace {
+
 // 300 soft spheres (d 1.2-2.2 mm) placed without contacts, compressed isotropically to 100 kPa
 // by the stress servo, then held; then sheared (z at -2 /s, x and y held at 100 kPa).
 std::string servo_case(const std::string& extra_stage) {

@@ -39,26 +39,34 @@ RUNS = [("Iso", ("samples/Iso", "triaxial_iso"), 2), ("Ver", ("samples/Ver",), 3
 END_STRAIN = 0.45
 COLOURS = {"Iso": "tab:blue", "Ver": "tab:red", "Hor": "tab:green"}
 
-table = ["| sample | source | e0 | CN0 | Phi_v0 | Phi_h0 | a0 | axial strain reached | status |", "|---|---|---|---|---|---|---|---|---|"]
+def cell_text(rows):
+    """The cell's lengths in the last row, in mm ('—' for runs written before the rig reported them)."""
+    if "cell_x_m" not in rows.names:
+        return "—"
+    return " x ".join(f"{1e3 * rows[c][-1]:.1f}" for c in ("cell_x_m", "cell_y_m", "cell_z_m"))
+
+
+table = ["| sample | source | e0 | CN0 | Phi_v0 | Phi_h0 | a0 | cell at p'0, x by y by z [mm] | axial strain reached | status |",
+         "|---|---|---|---|---|---|---|---|---|---|"]
 curves = []  # (name, shear rows, finished, run folder)
 for name, folders, shear_stage in RUNS:
     t = THESIS[name]
-    table.append(f"| {name} | thesis (Table 5.2) | {t[0]:.3f} | {t[1]:.2f} | {t[2]:.3f} | {t[3]:.3f} | {t[4]:.3f} | 45 % | |")
+    table.append(f"| {name} | thesis (Table 5.2) | {t[0]:.3f} | {t[1]:.2f} | {t[2]:.3f} | {t[3]:.3f} | {t[4]:.3f} | not given | 45 % | |")
     folder = next((os.path.join(args.out, f) for f in folders if os.path.exists(os.path.join(args.out, f, "series.csv"))), None)
     if folder is None:
-        table.append(f"| {name} | emdem | | | | | | | not run |")
+        table.append(f"| {name} | emdem | | | | | | | | not run |")
         continue
     s = emdem.read_series(os.path.join(folder, "series.csv"))
     shear = s.where(s["stage"] >= shear_stage)
     held = s.where(s["stage"] == shear_stage - 1)  # the sample at p'0: the last row before the shear
     if held.rows == 0:
-        table.append(f"| {name} | emdem | | | | | | | preparing |")
+        table.append(f"| {name} | emdem | | | | | | | | preparing |")
         continue
     done = shear.rows > 0 and shear["axial_strain"][-1] >= END_STRAIN * (1 - 1e-9)
     reached = f"{100 * shear['axial_strain'][-1]:.1f} %" if shear.rows else "0 %"
     table.append(f"| {name} | emdem (p' = {held['p_Pa'][-1] / 1e3:.2f} kPa) | {held['void_ratio'][-1]:.3f} | "
                  f"{held['coordination_number'][-1]:.2f} | {held['phi_v'][-1]:.3f} | {held['phi_h'][-1]:.3f} | "
-                 f"{held['anisotropy_a'][-1]:.3f} | {reached} | {'finished' if done else 'shearing'} |")
+                 f"{held['anisotropy_a'][-1]:.3f} | {cell_text(held)} | {reached} | {'finished' if done else 'shearing'} |")
     if shear.rows > 0:
         curves.append((name, shear, done, folder))
 docs_blocks.generated(MD, "samples", "\n".join(table))
@@ -79,7 +87,8 @@ def title(fig, which):
 LABELS = {"q_over_p": "q/p' (eq. 5.9)", "volumetric_strain": "volumetric strain (dilation > 0)",
           "coordination_number": "coordination number CN", "void_ratio": "void ratio e",
           "mean_contact_area_m2": "mean contact area A [m^2]", "anisotropy_a": "anisotropy a (eq. 5.8)",
-          "a_times_A": "a x A [m^2]", "resistance_ohm": "bulk resistance [ohm]", "axial_strain": "axial strain [%]"}
+          "a_times_A": "a x A [m^2]", "resistance_ohm": "bulk resistance [ohm]", "axial_strain": "axial strain [%]",
+          "bulk_resistivity_ohm_m": "bulk resistivity R Lx Ly / Lz [ohm m]"}
 
 
 def plot_against(fname, which, pairs):
@@ -94,7 +103,7 @@ def plot_against(fname, which, pairs):
         ax.set_xlabel(LABELS[xcol] + (f" (to {small:g} %)" if small else ""))
         ax.set_ylabel(LABELS[ycol])
         for col, setter in ((xcol, ax.set_xscale), (ycol, ax.set_yscale)):
-            if col == "resistance_ohm":
+            if col in ("resistance_ohm", "bulk_resistivity_ohm_m"):
                 setter("log")
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=8, loc="best")
@@ -185,6 +194,15 @@ def chains_figure(name, folder, strains=(0, 0.01, 0.05, 0.11)):
     return fname
 
 
+def resistivity_text(sh, k11):
+    """The bulk resistivity at the start, at 11 % and at the end, for the shear block ('' for older runs)."""
+    if "bulk_resistivity_ohm_m" not in sh.names:
+        return ""
+    rho = sh["bulk_resistivity_ohm_m"]
+    return (f"bulk resistivity {rho[0]:.3g} ohm m at the start, {rho[min(k11, sh.rows - 1)]:.3g} at 11 %, "
+            f"{rho[-1]:.3g} at the end; ")
+
+
 if curves:
     plot_against("fig_5_5.png", "5.5", [("axial_strain", "q_over_p", None), ("axial_strain", "q_over_p", 2),
                                         ("axial_strain", "volumetric_strain", None), ("axial_strain", "volumetric_strain", 2)])
@@ -192,6 +210,9 @@ if curves:
                                         ("axial_strain", "mean_contact_area_m2", None)])
     plot_against("fig_5_8.png", "5.8", [("axial_strain", "resistance_ohm", None), ("axial_strain", "resistance_ohm", 2),
                                         ("resistance_ohm", "q_over_p", None), ("resistance_ohm", "volumetric_strain", None)])
+    if all("bulk_resistivity_ohm_m" in sh.names for _, sh, _, _ in curves):
+        plot_against("fig_5_8_resistivity.png", "5.8, the cell's shape taken out",
+                     [("axial_strain", "bulk_resistivity_ohm_m", None), ("axial_strain", "bulk_resistivity_ohm_m", 2)])
     plot_against("fig_5_9.png", "5.9", [("resistance_ohm", "coordination_number", None), ("resistance_ohm", "void_ratio", None),
                                         ("resistance_ohm", "mean_contact_area_m2", None)])
     plot_against("fig_5_11.png", "5.11", [("axial_strain", "anisotropy_a", None), ("q_over_p", "anisotropy_a", None),
@@ -209,7 +230,7 @@ if curves:
             f"{sh['volumetric_strain'][-1]:+.4f} at the end; a {sh['anisotropy_a'][0]:.3f} at the start, "
             f"{sh['anisotropy_a'][min(k11, sh.rows - 1)]:.3f} at 11 %, {sh['anisotropy_a'][-1]:.3f} at the end; bulk resistance "
             f"{sh['resistance_ohm'][0]:.3g} ohm at the start, {sh['resistance_ohm'][min(k11, sh.rows - 1)]:.3g} at 11 %, "
-            f"{sh['resistance_ohm'][-1]:.3g} at the end; largest inertial number {sh['inertial_number'].max():.2g}, largest "
+            f"{sh['resistance_ohm'][-1]:.3g} at the end; {resistivity_text(sh, k11)}largest inertial number {sh['inertial_number'].max():.2g}, largest "
             f"unbalanced-force ratio {sh['unbalanced_force_ratio'].max():.2g}; lateral stress "
             f"{(0.5 * (sh['sigma_x_Pa'] + sh['sigma_y_Pa'])).mean() / 1e3:.2f} kPa on average (held at 100 kPa).")
     if len(curves) > 1:
@@ -217,8 +238,14 @@ if curves:
         if len(ends) == len(curves):
             q = [sh["q_over_p"][-1] for sh in ends]
             r = [sh["resistance_ohm"][-1] for sh in ends]
-            lines.append(f"- At 45 %: q/p' spans {min(q):.3f}-{max(q):.3f} ({100 * (max(q) - min(q)) / np.mean(q):.1f} % of the mean), "
-                         f"bulk resistance {min(r):.3g}-{max(r):.3g} ohm (a factor {max(r) / min(r):.2f}).")
+            line = (f"- At 45 %: q/p' spans {min(q):.3f}-{max(q):.3f} ({100 * (max(q) - min(q)) / np.mean(q):.1f} % of the mean), "
+                    f"bulk resistance {min(r):.3g}-{max(r):.3g} ohm (a factor {max(r) / min(r):.2f})")
+            if all("bulk_resistivity_ohm_m" in sh.names for sh in ends):
+                rho = [sh["bulk_resistivity_ohm_m"][-1] for sh in ends]
+                rho0 = [sh["bulk_resistivity_ohm_m"][0] for sh in ends]
+                line += (f", bulk resistivity {min(rho):.3g}-{max(rho):.3g} ohm m (a factor {max(rho) / min(rho):.2f}; "
+                         f"at the start of the shear a factor {max(rho0) / min(rho0):.2f})")
+            lines.append(line + ".")
     docs_blocks.generated(MD, "shear", "\n".join(lines))
     roses = []
     for name, _, _, folder in curves:

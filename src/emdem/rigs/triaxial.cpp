@@ -7,7 +7,9 @@
 // (eq. 5.1), the coordination number (eq. 5.2), the mean contact area A, the fabric Phi_v and
 // Phi_h (eqs. 5.3-5.5), the anisotropy a (eq. 5.8) and a x A; and the quasi-static checks: the
 // inertial number of the fastest axis and the unbalanced-force ratio (mean resultant force on a
-// particle over the mean contact force).
+// particle over the mean contact force). With a network it also reports the cell's lengths and the
+// bulk resistivity R Lx Ly / Lz: the preparations leave the cells in different shapes (Ver's short
+// and wide, Hor's tall and narrow), and the resistivity is the resistance with that shape taken out.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -40,7 +42,7 @@ class Triaxial final : public Rig {
   std::vector<std::string> columns() const override {
     return {"sigma_x_Pa", "sigma_y_Pa", "sigma_z_Pa", "p_Pa", "q_Pa", "q_over_p", "axial_strain", "volumetric_strain",
             "void_ratio", "coordination_number", "mean_contact_area_m2", "phi_v", "phi_h", "anisotropy_a", "a_times_A",
-            "inertial_number", "unbalanced_force_ratio"};
+            "inertial_number", "unbalanced_force_ratio", "cell_x_m", "cell_y_m", "cell_z_m", "bulk_resistivity_ohm_m"};
   }
 
   std::vector<double> values(const Probe& pr) override {
@@ -75,8 +77,12 @@ class Triaxial final : public Rig {
     const double rho = ps.solids > 0 ? mass / ps.solids : 0;
     const double inertial = p > 0 && n > 0 ? rate * (dsum / n) * std::sqrt(rho / p) : NAN;
     const double unbalanced = csum > 0 ? (fsum / n) / (csum / static_cast<double>(ps.contacts)) : NAN;
+    // the electrodes are the layers cut by the top and bottom faces: the current crosses Lz over Lx Ly
+    // (inf on an open circuit, as the resistance; nan where no network was solved)
+    const bool solved = pr.network && pr.network->solved;
+    const double resistivity = !solved ? NAN : pr.network->open ? INFINITY : pr.network->resistance * L.x * L.y / L.z;
     return {sx, sy, sz, p, q, p > 0 ? q / p : NAN, ea, ev, ps.void_ratio(), cn, ps.mean_contact_area, phi_v, phi_h, a,
-            a * ps.mean_contact_area, inertial, unbalanced};
+            a * ps.mean_contact_area, inertial, unbalanced, L.x, L.y, L.z, resistivity};
   }
 
   std::string save() const override {
