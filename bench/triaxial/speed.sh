@@ -13,6 +13,7 @@ steps=${3:-5000}
 workers=${4:-2}
 scripts/bootstrap.sh lammps openmpi-bin >/dev/null
 tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT  # the tiled sample and both runs: tens of MB
 ck=$(/usr/bin/python3 bench/triaxial/compare.py --shear-checkpoint "$run")
 build/emdem export "$ck" --out "$tmp/p0.data" >/dev/null
 /usr/bin/python3 bench/triaxial/tile.py "$tmp/p0.data" "$tmp/tiled.data" "$n"
