@@ -262,7 +262,8 @@ TEST(Cli, MissingInteraction) {
                {"steel"});
 }
 
-// The shipped case runs; a restart from its mid-run checkpoint ends on the same final state.
+// The shipped case runs; a restart from its mid-run checkpoint ends on the same final state and
+// reports the time of the whole run over its two parts.
 TEST(Cli, ShippedCaseAndRestart) {
   const fs::path base = fs::temp_directory_path() / "emdem_tests";
   const std::string a = (base / "cp_full").string(), b = (base / "cp_restart").string();
@@ -282,6 +283,15 @@ TEST(Cli, ShippedCaseAndRestart) {
   r = run("run --restart " + cks[1].string() + " --quiet --out " + b);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(last_line(a + "/series.csv"), last_line(b + "/series.csv"));
+  // the restart reports the whole run: its own time and the first part's up to the checkpoint
+  const auto seconds_after = [&](const std::string& mark) {
+    const auto at = r.out.find(mark);
+    return at == std::string::npos ? -1.0 : std::stod(r.out.substr(at + mark.size()));
+  };
+  const double part = seconds_after(" steps in "), whole = seconds_after("whole run: ");
+  EXPECT_NE(r.out.find(" s over 2 parts (stepping "), std::string::npos) << r.out;
+  EXPECT_GT(part, 0) << r.out;
+  EXPECT_GT(whole, part) << r.out;
   // the restarted series has no duplicated or missing rows
   std::ifstream fa(a + "/series.csv"), fb(b + "/series.csv");
   std::stringstream sa, sb;

@@ -180,6 +180,8 @@ int main(int argc, char** argv) {
     fmt::print("done: {} steps in {:.3f} s on {} thread{} ({:.3g} particle-steps/s)\nstepping: {:.3f} s, outputs and checkpoints the rest\n"
                "outputs: {}/series.csv, {}/particles.pvd, {}\n",
                s.steps, s.seconds, s.threads, s.threads == 1 ? "" : "s", rate, s.step_seconds, s.out_dir, s.out_dir, s.last_checkpoint);
+    if (s.whole.parts > 1)
+      fmt::print("whole run: {:.3f} s over {} parts (stepping {:.3f} s)\n", s.whole.seconds, s.whole.parts, s.whole.step_seconds);
     if (s.lost > 0) fmt::print("note: {} particles were removed (left the domain, or pressed wholly into another)\n", s.lost);
     return 0;
   } catch (const emdem::Error& e) {

@@ -139,10 +139,11 @@ def read_pvd(path):
 
 
 def read_run_log(folder):
-    """(seconds of the last (re)start's run, seconds of its outputs: network solves, snapshots and
-    checkpoints) from the `done:` and `stepping:` lines of folder/log.txt (a sweep member's log;
-    a resume that found the run already at its end, "done: 0 steps", is passed over); None where
-    the log lacks the line or the file."""
+    """(seconds of the run, seconds of its outputs: network solves, snapshots and checkpoints)
+    from the last `done:` and `stepping:` lines of folder/log.txt (a sweep member's log), or from
+    the `whole run:` line after them where the run was resumed and its checkpoint carried the
+    earlier parts' time; a resume that found the run already at its end, "done: 0 steps", is
+    passed over. None where the log lacks the lines or the file."""
     total = stepping = None
     skip = False
     path = os.path.join(folder, "log.txt")
@@ -152,9 +153,11 @@ def read_run_log(folder):
         if line.startswith("done: 0 steps"):  # a resume that found its run at its end: no work, no time
             skip = True
         elif line.startswith("done:"):
-            total, skip = float(line.split(" in ")[1].split(" s")[0]), False
+            total, stepping, skip = float(line.split(" in ")[1].split(" s")[0]), None, False
         elif line.startswith("stepping:") and not skip:
             stepping = float(line.split()[1])
+        elif line.startswith("whole run:") and not skip:  # "whole run: W s over P parts (stepping S s)"
+            total, stepping = float(line.split()[2]), float(line.split("(stepping ")[1].split(" s")[0])
     return total, (total - stepping if total is not None and stepping is not None else None)
 
 
@@ -173,20 +176,26 @@ def read_run_threads(folder):
 
 def run_log_resumed(folder):
     """True when folder/log.txt shows the run was stopped and resumed from a checkpoint (a
-    progress line's step below the one before it): its `done:` line then times only the last
-    part, and read_run_log's seconds are not the run's."""
+    progress line's step below the one before it) and its last `done:` line has no `whole run:`
+    line after it (a checkpoint written before emdem kept the run's time): read_run_log's seconds
+    are then those of the last part only, not the run's."""
     path = os.path.join(folder, "log.txt")
     if not os.path.exists(path):
         return False
     last = -1
+    resumed = whole = False
     for line in open(path):
         m = re.match(r"step (\d+)/", line)
         if m:
             step = int(m.group(1))
             if step < last:
-                return True
+                resumed = True
             last = step
-    return False
+        elif line.startswith("done:") and not line.startswith("done: 0 steps"):
+            whole = False
+        elif line.startswith("whole run:"):
+            whole = True
+    return resumed and not whole
 
 
 def latest_checkpoint(folder):

@@ -138,3 +138,13 @@ def test_run_log_resumed(tmp_path):
                    "step 2500/5000  t = 2.5 s\nstep 5000/5000  t = 5 s\ndone: 2500 steps in 3.5 s (1 particle-steps/s)\n")
     assert emdem.run_log_resumed(str(tmp_path))
     assert not emdem.run_log_resumed(str(tmp_path / "absent"))
+    # a resume whose checkpoint carried the earlier part's time: the whole run is known
+    with open(log, "a") as f:
+        f.write("stepping: 3.0 s, outputs and checkpoints the rest\nwhole run: 9.25 s over 2 parts (stepping 8.5 s)\n")
+    assert not emdem.run_log_resumed(str(tmp_path))
+    assert emdem.read_run_log(str(tmp_path)) == (9.25, 0.75)
+    # ... and a later resume that found the run at its end does not replace it
+    with open(log, "a") as f:
+        f.write("done: 0 steps in 0.01 s on 1 thread (0 particle-steps/s)\nstepping: 0.000 s, outputs and checkpoints the rest\n"
+                "whole run: 9.26 s over 3 parts (stepping 8.5 s)\n")
+    assert emdem.read_run_log(str(tmp_path)) == (9.25, 0.75)

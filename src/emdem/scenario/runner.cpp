@@ -100,7 +100,10 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   const std::int64_t first = w.step;
   Progress prog(opt.progress, first, c.steps);
   const auto t0 = std::chrono::steady_clock::now();
+  const RunClock before = c.clock;  // the earlier parts' time, from the checkpoint this part resumed
   auto checkpoint = [&]() {
+    c.clock = {before.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+               before.step_seconds + sum.step_seconds, before.parts > 0 || !resumed ? before.parts + 1 : 0};
     sum.last_checkpoint = checkpoint_path(dir, w.step);
     write_checkpoint(sum.last_checkpoint, c, s);
   };
@@ -157,6 +160,8 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   sum.particles = w.p.size();
   sum.lost = s.lost_particles();
   sum.threads = omp_get_max_threads();
+  if (before.parts > 0 || !resumed)
+    sum.whole = {before.seconds + sum.seconds, before.step_seconds + sum.step_seconds, before.parts + 1};
   return sum;
 }
 

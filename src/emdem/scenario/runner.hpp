@@ -22,6 +22,7 @@ struct RunSummary {
   double step_seconds = 0;     // of which in the stepper alone (what benchmarks compare)
   std::size_t particles = 0;
   int threads = 1;             // OpenMP threads the stepper ran on
+  RunClock whole;              // the whole run over all its parts (parts 0: unknown, resumed from an older checkpoint)
   std::string last_checkpoint;
   std::size_t lost = 0;        // particles removed: left the domain, or engulfed (engulfed_particles = "remove")
 };
