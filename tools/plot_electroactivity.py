@@ -35,6 +35,8 @@ args = ap.parse_args()
 MD = os.path.join(os.path.dirname(os.path.abspath(args.docs)), "hpt-electric.md")
 # Table 4.4's fragment totals of the single products, beside the full-size runs'
 THESIS_FRAGMENTS = {"Product B": 154497, "Product D": 82440}
+MATERIAL = {"Product B": "productB", "Product D": "productD"}
+TABLE_4_4_RHO = 4.31e-5  # ohm m, the products' measured resistivity (Table 4.4); the runs use 1e-6
 
 
 def sweep_rows(folder):
@@ -103,7 +105,7 @@ def class_table(members, rows, runs, bins):
         if m not in rows:
             out.append(f"| {name} | not run |" + " |" * (len(head) - 2))
             continue
-        d, step = runs[m]
+        d, step = runs.get(m, (None, None))
         r = rows[m]
         fin = r["status"] == "finished"
         cells = [name, r["status"], f"{r['particles_final']:.0f}" if fin else "—", str(step) if fin else "—",
@@ -152,11 +154,11 @@ else:
     table = class_table(full_members, full, runs, bins)
     # R against time, and what each run took
     fig, ax = plt.subplots(figsize=(7.5, 4.4))
-    facts = ["", "| product | fragments placed (thesis) | steps | run time [min] | threads | network, snapshots, checkpoints [% of the run] | first closed path [ms] | final R [ohm] | CoT (end) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    facts = ["", "| product | fragments placed (thesis) | steps | run time [min] | threads | network, snapshots, checkpoints [% of the run] | first closed path [ms] | final R [ohm] | final R at 4.31e-5 ohm m [ohm] | CoT (end) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for m, name in full_members:
         if (m, name) not in done:
-            facts.append(f"| {name} | {full[m]['status'] if m in full else 'not run'} |" + " |" * 7)
+            facts.append(f"| {name} | {full[m]['status'] if m in full else 'not run'} |" + " |" * 8)
             continue
         folder = os.path.join(args.out, FULL, full[m]["run"])
         s = emdem.read_series(os.path.join(folder, "series.csv"))
@@ -166,6 +168,8 @@ else:
         if len(turn):
             ax.axvline(turn[0] * 1e3, color=line.get_color(), ls=":", lw=0.8)
         closed = s["time_s"][s["open_circuit"] == 0]
+        # the last saved state re-solved at Table 4.4's resistivity (the mechanics do not depend on it)
+        table_4_4_r = emdem.network(emdem.latest_checkpoint(folder), {MATERIAL[name]: TABLE_4_4_RHO})[1]
         total, outputs = emdem.read_run_log(folder)
         threads = emdem.read_run_threads(folder)
         resumed = emdem.run_log_resumed(folder)
@@ -175,7 +179,8 @@ else:
             str(threads) if threads else "—",
             f"{100 * outputs / total:.1f}" if total and outputs is not None else "—",
             f"{closed[0] * 1e3:.2f}" if len(closed) else "never",
-            f"{r[-1]:.3g}", f"{s['cot'][-1]:.3f}"]) + " |")
+            f"{r[-1]:.3g}", f"{table_4_4_r:.3g}", f"{s['cot'][-1]:.3f}"]) + " |")
+    ax.axhline(10, color="grey", lw=0.8, ls="--", label="10 ohm (a track circuit's limit)")
     ax.set_yscale("log")
     ax.set_xlabel("time [ms]")
     ax.set_ylabel("wheel-rail resistance [ohm]")

@@ -11,7 +11,6 @@ unless --partial-to-docs is given; the tables in the docs say which members are 
 import argparse
 import math
 import os
-import subprocess
 import sys
 import time
 
@@ -78,12 +77,7 @@ def figure_path(name, members, done=None, folder=None):
 def network(ckpt, resistivity=None):
     """(open, resistance) of a saved state, optionally with both conductive products' resistivity
     replaced (a case holds at most one of them)."""
-    cmd = [args.emdem, "network", ckpt]
-    if resistivity is not None:
-        cmd += ["--resistivity", f"productD={resistivity} ohm m", "--resistivity", f"productB={resistivity} ohm m"]
-    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
-    vals = dict(line.split(" = ", 1) for line in out.splitlines() if " = " in line)
-    return vals["open_circuit"] == "true", float(vals["resistance_ohm"])
+    return emdem.network(ckpt, None if resistivity is None else {"productD": resistivity, "productB": resistivity}, args.emdem)
 
 
 def checkpoints(m):

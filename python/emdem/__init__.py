@@ -11,7 +11,8 @@ sweep's summary.csv), as NumPy arrays. Use Debian's /usr/bin/python3 with python
     ck = emdem.read_checkpoint("out/hpt_c2/checkpoint_000224300.bin")
     ck.particles["x_m"], ck.bonds["broken"], ck.walls[0]["force_N"]
 
-emdem.fabric has the rose diagram of contact directions (thesis Fig. 5.10).
+emdem.fabric has the rose diagram of contact directions (thesis Fig. 5.10); emdem.network re-solves
+a checkpoint's network with other resistivities through `emdem network`.
 
 The engine itself, where the build made emdem/_engine (pybind11-dev present):
 
@@ -24,6 +25,7 @@ The engine itself, where the build made emdem/_engine (pybind11-dev present):
 from .readers import Series, read_series, read_summary, read_vtp, read_pvd, read_run_log, read_run_threads, run_log_resumed, latest_checkpoint  # noqa: F401
 from .checkpoint import Checkpoint, read_checkpoint  # noqa: F401,E402
 from . import fabric  # noqa: F401,E402
+from .cli import network  # noqa: F401,E402
 try:  # the compiled engine, where the build made it
     from ._engine import Simulation, Wall, Error, run  # noqa: F401,E402
 except ImportError:
