@@ -1,4 +1,4 @@
-"""A checkpoint_*.bin of emdem run (versions 4 to 8) into NumPy arrays: the particles, the walls'
+"""A checkpoint_*.bin of emdem run (versions 4 to 7) into NumPy arrays: the particles, the walls'
 motions and loads, the listed pairs and wall contacts with their springs, and the bonds. The
 layout is the one src/emdem/io/output.cpp writes (state()), field by field, little-endian;
 the arrays are read-only views of the file's bytes."""
@@ -9,14 +9,12 @@ import numpy as np
 
 _MAGIC = b"EMDEMCK"
 _TRAILER = b"EMDEMEND"
-_OLDEST, _NEWEST = 4, 8
+_OLDEST, _NEWEST = 4, 7
 
 
 class Checkpoint(dict):
     """The state by name: `step`, `time_s`, `dt_s`, `case_path`, `case_text`, `domain`,
-    `particles`, `walls` (a list), `pairs`, `wall_contacts`, `bonds`, `skin_m`; `run_seconds`,
-    `run_step_seconds`, `run_parts` (the run's wall time over its parts so far; None, None, 0 in
-    files older than version 8); `version`."""
+    `particles`, `walls` (a list), `pairs`, `wall_contacts`, `bonds`, `skin_m`; `version`."""
 
     def __getattr__(self, name):
         try:
@@ -128,11 +126,6 @@ def read_checkpoint(path):
     p["cluster"] = c.array("<i4")
     ck["particles"] = p
     ck["stages"], ck["rig"] = c.string(), c.string()
-    # the run's wall time over its parts up to this checkpoint (older files: unknown, parts 0)
-    if version >= 8:
-        ck["run_seconds"], ck["run_step_seconds"], ck["run_parts"] = c.scalar("d"), c.scalar("d"), c.scalar("i")
-    else:
-        ck["run_seconds"], ck["run_step_seconds"], ck["run_parts"] = None, None, 0
     if c.pos != len(c.buf):
         raise ValueError(f"{path}: checkpoint has {len(c.buf) - c.pos} bytes after its state")
     return ck

@@ -141,8 +141,8 @@ def read_pvd(path):
 def read_run_log(folder):
     """(seconds of the run, seconds of its outputs: network solves, snapshots and checkpoints)
     from the last `done:` and `stepping:` lines of folder/log.txt (a sweep member's log), or from
-    the `whole run:` line after them where the run was resumed and its checkpoint carried the
-    earlier parts' time; a resume that found the run already at its end, "done: 0 steps", is
+    the `whole run:` line after them where the run was resumed and its folder's run_time.csv held
+    the earlier parts' time; a resume that found the run already at its end, "done: 0 steps", is
     passed over. None where the log lacks the lines or the file."""
     total = stepping = None
     skip = False
@@ -177,7 +177,7 @@ def read_run_threads(folder):
 def run_log_resumed(folder):
     """True when folder/log.txt shows the run was stopped and resumed from a checkpoint (a
     progress line's step below the one before it) and its last `done:` line has no `whole run:`
-    line after it (a checkpoint written before emdem kept the run's time): read_run_log's seconds
+    line after it (no run_time.csv row for the checkpoint it resumed from): read_run_log's seconds
     are then those of the last part only, not the run's."""
     path = os.path.join(folder, "log.txt")
     if not os.path.exists(path):

@@ -69,7 +69,7 @@ def run(tmp_path_factory, emdem_tools):
 def test_particles_match_the_export(run):
     out, ck, exported = run
     c = emdem.read_checkpoint(ck)
-    assert c.version == 8
+    assert c.version == 7
     p = c.particles
     with open(exported) as f:
         rows = list(csv.DictReader(f))
@@ -94,8 +94,6 @@ def test_step_time_and_case(run):
     assert "fragment_diameter" in c.case_text
     assert len(c.walls) == 1 and c.walls[0]["motion"]["servo"] is False
     assert c.skin_m > 0
-    # a fresh run's checkpoint: one part so far, its stepping within its whole time
-    assert c.run_parts == 1 and 0 < c.run_step_seconds <= c.run_seconds
 
 
 def test_bonds_and_contact_lists_fit_together(run):

@@ -38,14 +38,6 @@ struct SeriesProbe {
   Region region;         // Region
 };
 
-// The wall time a run has taken over all its parts (a start and every resume), as far as its
-// last checkpoint: carried by checkpoints, so that a run resumed from one reports its whole time.
-struct RunClock {
-  double seconds = 0;       // the stepping loop, outputs and checkpoints included
-  double step_seconds = 0;  // of which in the stepper alone
-  std::int32_t parts = 0;   // starts and resumes so far (0: unknown, a checkpoint written before emdem kept it)
-};
-
 struct Case {
   std::string path;   // file the case came from
   std::string text;   // its full text (stored in checkpoints)
@@ -58,7 +50,6 @@ struct Case {
   Stages stages;              // [[stages]], empty when the walls keep their motions
   std::shared_ptr<Rig> rig;   // [rig], null when none
   std::vector<SeriesProbe> probes;  // [[probes]]
-  RunClock clock;                   // the run's time up to the checkpoint it resumed from (zero when fresh)
 };
 
 // Reads and validates a case file and builds its world (a restart rebuilds it from the text

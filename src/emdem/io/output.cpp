@@ -404,12 +404,11 @@ namespace {
 // Version 5 added the deforming cell (its strain rate, the stepper's stretch since the rebuild);
 // version 4 files, without them, are read as a cell at rest. Version 6 added the trailer: the
 // file's length and the CRC-32 of every byte before the trailer, checked before anything is read.
-// Version 7 added the skin of the stored neighbour list (older files: the case's). Version 8
-// added the run's clock (older files: unknown, parts 0).
-constexpr char kMagic[8] = {'E', 'M', 'D', 'E', 'M', 'C', 'K', '8'};
+// Version 7 added the skin of the stored neighbour list (older files: the case's).
+constexpr char kMagic[8] = {'E', 'M', 'D', 'E', 'M', 'C', 'K', '7'};
 constexpr char kTrailer[8] = {'E', 'M', 'D', 'E', 'M', 'E', 'N', 'D'};
 constexpr std::size_t kTrailerSize = 8 + 8 + 4;  // mark, length before the trailer, CRC-32
-constexpr int kVersion = 8, kOldestVersion = 4;
+constexpr int kVersion = 7, kOldestVersion = 4;
 
 // The CRC-32 of n bytes continued from crc (zlib takes at most a uInt of bytes at once).
 uLong crc32_of(uLong crc, const void* p, std::size_t n) {
@@ -609,7 +608,6 @@ void state(S& io, Case& c, Stepper& s) {
   std::string stages = c.stages.save(), rig = c.rig ? c.rig->save() : std::string();
   io(stages);
   io(rig);
-  if (io.version() >= 8) { io(c.clock.seconds); io(c.clock.step_seconds); io(c.clock.parts); }
   if constexpr (S::reading) {
     c.stages.load(stages);
     c.stages.resume(c.world);

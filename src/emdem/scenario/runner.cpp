@@ -56,7 +56,32 @@ class Progress {
   clock::time_point tl_;
 };
 
-RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const RunOptions& opt) {
+const char* const kClockFile = "run_time.csv";
+
+// Appends the run's time at the checkpoint of `step` to DIR/run_time.csv.
+void record_clock(const std::string& dir, std::int64_t step, const RunClock& k) {
+  const std::string path = (fs::path(dir) / kClockFile).string();
+  if (!fs::exists(path)) atomic_write(path, "step,run_seconds,step_seconds,parts\n");
+  append_row(path, fmt::format("{},{:.6f},{:.6f},{}\n", step, k.seconds, k.step_seconds, k.parts));
+}
+
+// The run's time at the checkpoint of `step` in DIR (its last row for that step), parts 0 where
+// DIR has no such row (a checkpoint of a build before run_time.csv, or a kill between the two).
+RunClock clock_at(const std::string& dir, std::int64_t step) {
+  RunClock k;
+  std::ifstream f(fs::path(dir) / kClockFile);
+  std::string line;
+  std::getline(f, line);  // the header
+  while (std::getline(f, line)) {
+    long long st = 0;
+    RunClock row;
+    if (std::sscanf(line.c_str(), "%lld,%lf,%lf,%d", &st, &row.seconds, &row.step_seconds, &row.parts) == 4 && st == step) k = row;
+  }
+  return k;
+}
+
+// `before`: the earlier parts' time (zero for a fresh run, as read from run_time.csv on a resume).
+RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const RunClock& before, const RunOptions& opt) {
   const FolderLock claim(dir);  // no second run writes this folder while this one does
   World& w = c.world;
   SeriesWriter series((fs::path(dir) / "series.csv").string(), w, c.electric.enabled, !c.stages.empty(),
@@ -100,12 +125,12 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   const std::int64_t first = w.step;
   Progress prog(opt.progress, first, c.steps);
   const auto t0 = std::chrono::steady_clock::now();
-  const RunClock before = c.clock;  // the earlier parts' time, from the checkpoint this part resumed
+  const bool timed = before.parts > 0 || !resumed;  // the earlier parts' time is known
   auto checkpoint = [&]() {
-    c.clock = {before.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-               before.step_seconds + sum.step_seconds, before.parts > 0 || !resumed ? before.parts + 1 : 0};
     sum.last_checkpoint = checkpoint_path(dir, w.step);
     write_checkpoint(sum.last_checkpoint, c, s);
+    record_clock(dir, w.step, {before.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                               before.step_seconds + sum.step_seconds, timed ? before.parts + 1 : 0});
   };
   // the steps up to the next output (or at most kBatch) go to the stepper in one call
   constexpr std::int64_t kBatch = 1000;
@@ -160,7 +185,7 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   sum.particles = w.p.size();
   sum.lost = s.lost_particles();
   sum.threads = omp_get_max_threads();
-  if (before.parts > 0 || !resumed)
+  if (timed)
     sum.whole = {before.seconds + sum.seconds, before.step_seconds + sum.step_seconds, before.parts + 1};
   return sum;
 }
@@ -188,12 +213,12 @@ RunSummary run_case(Case& c, const RunOptions& opt) {
   c.stages.begin(c.world);  // the first stage's wall motions, before the stepper reads them
   Stepper s(c.world);
   s.setup();
-  return loop(c, s, out_dir(opt, c.output.directory), false, opt);
+  return loop(c, s, out_dir(opt, c.output.directory), false, RunClock{}, opt);
 }
 
 RunSummary run_stepper(Case& c, Stepper& s, const RunOptions& opt) {
   apply_options(c.world, opt);
-  return loop(c, s, out_dir(opt, c.output.directory), false, opt);
+  return loop(c, s, out_dir(opt, c.output.directory), false, RunClock{}, opt);
 }
 
 RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt) {
@@ -201,7 +226,8 @@ RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt) {
   apply_options(c.world, opt);
   Stepper s(c.world);
   read_checkpoint_state(checkpoint, c, s);
-  return loop(c, s, out_dir(opt, fs::path(checkpoint).parent_path().string()), true, opt);
+  const std::string from = fs::path(checkpoint).parent_path().string();
+  return loop(c, s, out_dir(opt, from), true, clock_at(from, c.world.step), opt);
 }
 
 int export_command(const std::string& input, const std::string& format, const std::string& out) {

@@ -15,6 +15,15 @@ struct RunOptions {
   bool remove_lost = false;  // particles leaving the domain are removed whatever the case says (likewise)
 };
 
+// The wall time a run has taken over all its parts (a start and every resume) up to a checkpoint.
+// The run folder's run_time.csv holds it for every checkpoint (step, run_seconds, step_seconds,
+// parts), beside the checkpoints, which hold the state alone; a resume reads it there.
+struct RunClock {
+  double seconds = 0;       // the stepping loop, outputs and checkpoints included
+  double step_seconds = 0;  // of which in the stepper alone
+  std::int32_t parts = 0;   // starts and resumes so far (0: unknown, no row for the checkpoint)
+};
+
 struct RunSummary {
   std::string out_dir;
   std::int64_t steps = 0;      // steps taken in this call
