@@ -67,7 +67,7 @@ def by_class(d):
             zip(d["lower_aperture_m"], d["upper_aperture_m"], d["fragments"], d["electroactive"])}
 
 
-def figure_4_18(folder, members, rows, runs, path, title):
+def figure_4_18(members, runs, path, title):
     """Fig. 4.18's two panels for the members that have a class table."""
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
     bins = sorted({b for d, _ in runs.values() if d is not None for b in by_class(d)})
@@ -128,7 +128,7 @@ if not tenth:
 else:
     runs = {m: classes(TENTH, tenth[m]) for m, _ in tenth_members if m in tenth}
     complete = all(m in tenth and tenth[m]["status"] == "finished" for m, _ in tenth_members)
-    bins = figure_4_18(TENTH, tenth_members, tenth, runs,
+    bins = figure_4_18(tenth_members, runs,
                        docs_blocks.figure_path("fig_4_18.png", complete, args.docs, os.path.join(args.out, TENTH, "partial"),
                                                args.partial_to_docs), ", a tenth of the grains")
     table = class_table(tenth_members, tenth, runs, bins)
@@ -150,7 +150,7 @@ elif not done:
 else:
     runs = {m: classes(FULL, full[m]) for m, _ in done}
     os.makedirs(args.docs, exist_ok=True)
-    bins = figure_4_18(FULL, done, full, runs, os.path.join(args.docs, "fig_4_18_full.png"), ", Table 4.4's grains")
+    bins = figure_4_18(done, runs, os.path.join(args.docs, "fig_4_18_full.png"), ", Table 4.4's grains")
     table = class_table(full_members, full, runs, bins)
     # R against time, and what each run took
     fig, ax = plt.subplots(figsize=(7.5, 4.4))
