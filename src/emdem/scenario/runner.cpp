@@ -16,6 +16,7 @@
 #include "emdem/electric/network.hpp"
 #include "emdem/io/output.hpp"
 #include "emdem/engine/stepper.hpp"
+#include "emdem/util/csv.hpp"
 #include "emdem/util/files.hpp"
 
 namespace emdem {
@@ -69,13 +70,16 @@ void record_clock(const std::string& dir, std::int64_t step, const RunClock& k) 
 // DIR has no such row (a checkpoint of a build before run_time.csv, or a kill between the two).
 RunClock clock_at(const std::string& dir, std::int64_t step) {
   RunClock k;
-  std::ifstream f(fs::path(dir) / kClockFile);
+  const std::string path = (fs::path(dir) / kClockFile).string();
+  std::ifstream f(path);
   std::string line;
   std::getline(f, line);  // the header
-  while (std::getline(f, line)) {
-    long long st = 0;
-    RunClock row;
-    if (std::sscanf(line.c_str(), "%lld,%lf,%lf,%d", &st, &row.seconds, &row.step_seconds, &row.parts) == 4 && st == step) k = row;
+  for (int n = 2; std::getline(f, line); ++n) {
+    const auto v = split_fields(line);
+    const std::string where = path + ":" + std::to_string(n);
+    if (v.size() != 4) throw Error(where, "is not a row of step, run_seconds, step_seconds, parts", "delete the file (the earlier parts' time is then unknown)");
+    if (static_cast<std::int64_t>(parse_number(v[0], where)) == step)
+      k = {parse_number(v[1], where), parse_number(v[2], where), static_cast<std::int32_t>(parse_number(v[3], where))};
   }
   return k;
 }
