@@ -138,40 +138,53 @@ def read_pvd(path):
     return sorted(items)
 
 
-def read_run_log(folder):
-    """(seconds of the run, seconds of its outputs: network solves, snapshots and checkpoints)
-    from the last `done:` and `stepping:` lines of folder/log.txt (a sweep member's log), or from
-    the `whole run:` line after them where the run was resumed and its folder's run_time.csv held
-    the earlier parts' time; a resume that found the run already at its end, "done: 0 steps", is
-    passed over. None where the log lacks the lines or the file."""
-    total = stepping = None
-    skip = False
+def _scan_run_log(folder):
+    """What folder/log.txt (a run's output, as a sweep member keeps it) says about the run, read
+    once: the seconds and stepping seconds of its last `done:` line with steps, or of the `whole
+    run:` line after it (a resume whose folder's run_time.csv held the earlier parts' time); the
+    threads of that `done:` line; and whether a progress line's step fell below the one before (a
+    resume). A resume that found its run at its end ("done: 0 steps") and its lines are passed
+    over. None where the log is absent."""
     path = os.path.join(folder, "log.txt")
     if not os.path.exists(path):
-        return None, None
+        return None
+    r = {"total": None, "stepping": None, "threads": None, "resumed": False, "whole": False}
+    skip, last = False, -1
     for line in open(path):
-        if line.startswith("done: 0 steps"):  # a resume that found its run at its end: no work, no time
+        m = re.match(r"step (\d+)/", line)
+        if m:
+            r["resumed"] |= int(m.group(1)) < last
+            last = int(m.group(1))
+        elif line.startswith("done: 0 steps"):  # no work, no time
             skip = True
         elif line.startswith("done:"):
-            total, stepping, skip = float(line.split(" in ")[1].split(" s")[0]), None, False
+            t = re.search(r" s on (\d+) thread", line)
+            r.update(total=float(line.split(" in ")[1].split(" s")[0]), stepping=None, whole=False,
+                     threads=int(t.group(1)) if t else None)
+            skip = False
         elif line.startswith("stepping:") and not skip:
-            stepping = float(line.split()[1])
+            r["stepping"] = float(line.split()[1])
         elif line.startswith("whole run:") and not skip:  # "whole run: W s over P parts (stepping S s)"
-            total, stepping = float(line.split()[2]), float(line.split("(stepping ")[1].split(" s")[0])
-    return total, (total - stepping if total is not None and stepping is not None else None)
+            r.update(total=float(line.split()[2]), stepping=float(line.split("(stepping ")[1].split(" s")[0]), whole=True)
+    return r
+
+
+def read_run_log(folder):
+    """(seconds of the run, seconds of its outputs: network solves, snapshots and checkpoints)
+    from folder/log.txt: the last `done:` and `stepping:` lines, or the `whole run:` line after
+    them where a resumed run's folder kept the earlier parts' time; a resume that found the run
+    at its end, "done: 0 steps", is passed over. None where the log lacks the lines or the file."""
+    r = _scan_run_log(folder)
+    if r is None or r["total"] is None:
+        return None, None
+    return r["total"], (r["total"] - r["stepping"] if r["stepping"] is not None else None)
 
 
 def read_run_threads(folder):
     """The threads the last (re)start of folder/log.txt ran on, from its `done:` line ("... s on 2
     threads (..."); None where the log lacks it (logs written before the line said so)."""
-    path = os.path.join(folder, "log.txt")
-    threads = None
-    if os.path.exists(path):
-        for line in open(path):
-            m = re.match(r"done: [1-9]\d* steps in [0-9.]+ s on (\d+) thread", line)
-            if m:
-                threads = int(m.group(1))
-    return threads
+    r = _scan_run_log(folder)
+    return r["threads"] if r else None
 
 
 def run_log_resumed(folder):
@@ -179,23 +192,8 @@ def run_log_resumed(folder):
     progress line's step below the one before it) and its last `done:` line has no `whole run:`
     line after it (no run_time.csv row for the checkpoint it resumed from): read_run_log's seconds
     are then those of the last part only, not the run's."""
-    path = os.path.join(folder, "log.txt")
-    if not os.path.exists(path):
-        return False
-    last = -1
-    resumed = whole = False
-    for line in open(path):
-        m = re.match(r"step (\d+)/", line)
-        if m:
-            step = int(m.group(1))
-            if step < last:
-                resumed = True
-            last = step
-        elif line.startswith("done:") and not line.startswith("done: 0 steps"):
-            whole = False
-        elif line.startswith("whole run:"):
-            whole = True
-    return resumed and not whole
+    r = _scan_run_log(folder)
+    return bool(r) and r["resumed"] and not r["whole"]
 
 
 def latest_checkpoint(folder):

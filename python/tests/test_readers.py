@@ -138,7 +138,7 @@ def test_run_log_resumed(tmp_path):
                    "step 2500/5000  t = 2.5 s\nstep 5000/5000  t = 5 s\ndone: 2500 steps in 3.5 s (1 particle-steps/s)\n")
     assert emdem.run_log_resumed(str(tmp_path))
     assert not emdem.run_log_resumed(str(tmp_path / "absent"))
-    # a resume whose checkpoint carried the earlier part's time: the whole run is known
+    # a resume whose folder's run_time.csv held the earlier part's time: the whole run is known
     with open(log, "a") as f:
         f.write("stepping: 3.0 s, outputs and checkpoints the rest\nwhole run: 9.25 s over 2 parts (stepping 8.5 s)\n")
     assert not emdem.run_log_resumed(str(tmp_path))
