@@ -199,8 +199,8 @@ def resistivity_text(sh, k11):
     if "bulk_resistivity_ohm_m" not in sh.names:
         return ""
     rho = sh["bulk_resistivity_ohm_m"]
-    return (f"bulk resistivity {rho[0]:.3g} ohm m at the start, {rho[min(k11, sh.rows - 1)]:.3g} at 11 %, "
-            f"{rho[-1]:.3g} at the end; ")
+    return (f"bulk resistivity {rho[0]:.2e} ohm m at the start, {rho[min(k11, sh.rows - 1)]:.2e} at 11 %, "
+            f"{rho[-1]:.2e} at the end; ")
 
 
 if curves:
@@ -229,8 +229,8 @@ if curves:
             f"{100 * ea[-1]:.1f} %; volumetric strain {sh['volumetric_strain'][min(k11, sh.rows - 1)]:+.4f} at 11 % and "
             f"{sh['volumetric_strain'][-1]:+.4f} at the end; a {sh['anisotropy_a'][0]:.3f} at the start, "
             f"{sh['anisotropy_a'][min(k11, sh.rows - 1)]:.3f} at 11 %, {sh['anisotropy_a'][-1]:.3f} at the end; bulk resistance "
-            f"{sh['resistance_ohm'][0]:.3g} ohm at the start, {sh['resistance_ohm'][min(k11, sh.rows - 1)]:.3g} at 11 %, "
-            f"{sh['resistance_ohm'][-1]:.3g} at the end; {resistivity_text(sh, k11)}largest inertial number {sh['inertial_number'].max():.2g}, largest "
+            f"{sh['resistance_ohm'][0]:.2e} ohm at the start, {sh['resistance_ohm'][min(k11, sh.rows - 1)]:.2e} at 11 %, "
+            f"{sh['resistance_ohm'][-1]:.2e} at the end; {resistivity_text(sh, k11)}largest inertial number {sh['inertial_number'].max():.2g}, largest "
             f"unbalanced-force ratio {sh['unbalanced_force_ratio'].max():.2g}; lateral stress "
             f"{(0.5 * (sh['sigma_x_Pa'] + sh['sigma_y_Pa'])).mean() / 1e3:.2f} kPa on average (held at 100 kPa).")
     if len(curves) > 1:
@@ -239,13 +239,24 @@ if curves:
             q = [sh["q_over_p"][-1] for sh in ends]
             r = [sh["resistance_ohm"][-1] for sh in ends]
             line = (f"- At 45 %: q/p' spans {min(q):.3f}-{max(q):.3f} ({100 * (max(q) - min(q)) / np.mean(q):.1f} % of the mean), "
-                    f"bulk resistance {min(r):.3g}-{max(r):.3g} ohm (a factor {max(r) / min(r):.2f})")
+                    f"bulk resistance {min(r):.2e}-{max(r):.2e} ohm (a factor {max(r) / min(r):.2f})")
             if all("bulk_resistivity_ohm_m" in sh.names for sh in ends):
                 rho = [sh["bulk_resistivity_ohm_m"][-1] for sh in ends]
                 rho0 = [sh["bulk_resistivity_ohm_m"][0] for sh in ends]
-                line += (f", bulk resistivity {min(rho):.3g}-{max(rho):.3g} ohm m (a factor {max(rho) / min(rho):.2f}; "
+                line += (f", bulk resistivity {min(rho):.2e}-{max(rho):.2e} ohm m (a factor {max(rho) / min(rho):.2f}; "
                          f"at the start of the shear a factor {max(rho0) / min(rho0):.2f})")
             lines.append(line + ".")
+            by_name = {name: sh for name, sh, _, _ in curves}
+            if "Iso" in by_name and all("cell_x_m" in sh.names for sh in ends):
+                def shape(sh, k):
+                    """Lz / (Lx Ly) of row k: the resistance of a cell of unit resistivity between its z faces."""
+                    return sh["cell_z_m"][k] / (sh["cell_x_m"][k] * sh["cell_y_m"][k])
+                iso = by_name["Iso"]
+                parts = [f"{n} {shape(sh, 0) / shape(iso, 0):.2f} at the start and {shape(sh, -1) / shape(iso, -1):.2f} at 45 % "
+                         f"(resistance {sh['resistance_ohm'][0] / iso['resistance_ohm'][0]:.2f} and "
+                         f"{sh['resistance_ohm'][-1] / iso['resistance_ohm'][-1]:.2f})" for n, sh in by_name.items() if n != "Iso"]
+                lines.append("- The cell's shape factor Lz / (Lx Ly), relative to Iso's, with the bulk resistance relative "
+                             "to Iso's beside it: " + "; ".join(parts) + ".")
     docs_blocks.generated(MD, "shear", "\n".join(lines))
     roses = []
     for name, _, _, folder in curves:
