@@ -165,6 +165,31 @@ TEST(Sweep, ResumesFromTheLastCheckpointWithTheSameSummary) {
   EXPECT_EQ(slurp(s.out + "/summary.csv"), first);
 }
 
+// --only runs the named members' runs and leaves the others pending in the summary; a name no
+// member has is an error that lists the members.
+TEST(Sweep, OnlyRunsTheNamedMembers) {
+  const SweepDir s = make_sweep("sweep_only");
+  Result r = run("sweep " + s.file + " --only g2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("start  g2"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("g1"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(s.out + "/g2/finished"));
+  EXPECT_FALSE(fs::exists(s.out + "/g1/series.csv"));
+  const auto rows = read_csv(s.out + "/summary.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].at("status"), "pending");
+  EXPECT_EQ(rows[1].at("status"), "finished");
+  // g1-again shares g1's run, so naming it runs g1's
+  r = run("sweep " + s.file + " --only g1-again,g2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("start  g1"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("g2 "), std::string::npos) << r.out;  // finished: not run again
+  r = run("sweep " + s.file + " --only g3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--only g3: names no member"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("give one of g1, g2, g1-again"), std::string::npos) << r.out;
+}
+
 TEST(Sweep, RefusesAFolderOfAnotherCaseAndAKeyTheBaseLacks) {
   const SweepDir s = make_sweep("sweep_errors");
   ASSERT_EQ(run("sweep " + s.file + " --summary-only").code, 0);

@@ -86,6 +86,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   sweepcmd->add_option("--out", sw.out, "folder of the runs and the summary (default: the file's out)");
   sweepcmd->add_flag("--summary-only", sw.summary_only, "write summary.csv and the plots of what has finished; run nothing");
+  sweepcmd->add_option("--only", sw.only, "NAME[,NAME...]: run only these members (the others are summarised as they stand)")
+      ->delimiter(',');
 
   auto* packcmd = app.add_subcommand("pack", "Voro-Pack: fill a grain with fragments of a given size distribution");
   emdem::PackArgs pk;

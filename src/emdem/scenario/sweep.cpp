@@ -299,6 +299,12 @@ class Sweep {
     }
     sw.finish();
     if (members_.empty()) throw sw.error("families", "has no members", "add [[sweep.families]] with members = [...]");
+    for (const std::string& name : opt_.only)
+      if (!names.count(name)) {
+        std::string all;
+        for (const Member& m : members_) all += (all.empty() ? "" : ", ") + m.name;
+        throw Error("--only " + name, "names no member of " + file, "give one of " + all);
+      }
     // A shared run is named after the first of its members whose folder already holds it (so
     // that reordering the file keeps finished runs), else after its first member.
     for (std::size_t k = 0; k < runs_.size(); ++k) {
@@ -375,7 +381,7 @@ class Sweep {
   void launch() {
     std::deque<std::size_t> todo;
     for (std::size_t k = 0; k < runs_.size(); ++k)
-      if (runs_[k].state != Run::State::Finished) todo.push_back(k);
+      if (runs_[k].state != Run::State::Finished && selected(runs_[k])) todo.push_back(k);
     std::map<pid_t, std::pair<std::size_t, std::chrono::steady_clock::time_point>> running;
     while (!todo.empty() || !running.empty()) {
       while (static_cast<int>(running.size()) < jobs_ && !todo.empty()) {
@@ -411,6 +417,14 @@ class Sweep {
       std::fflush(stdout);
       write_summary();
     }
+  }
+
+  // Whether --only (when given) names one of the run's members.
+  bool selected(const Run& r) const {
+    if (opt_.only.empty()) return true;
+    for (const std::string& name : r.members)
+      if (std::find(opt_.only.begin(), opt_.only.end(), name) != opt_.only.end()) return true;
+    return false;
   }
 
   void elsewhere(Run& r, long pid) {

@@ -12,6 +12,7 @@ struct SweepOptions {
   std::string out;           // overrides [sweep] out when not empty
   int jobs = 0;              // runs at once; 0: [sweep] jobs, else the cores
   bool summary_only = false; // write the summary and plots of what has finished, run nothing
+  std::vector<std::string> only;  // when not empty: run only the runs of these members
   bool progress = true;
 };
 
