@@ -118,6 +118,40 @@ def class_table(members, rows, runs, bins):
     return out
 
 
+def run_cells(folder):
+    """A finished run's series and its table cells: fragments placed, steps, run time [min], threads,
+    outputs' share [%], first closed path [ms], final R [ohm], CoT at the end."""
+    s = emdem.read_series(os.path.join(folder, "series.csv"))
+    r = np.where(s["open_circuit"] == 1, np.nan, s["resistance_ohm"])
+    closed = s["time_s"][s["open_circuit"] == 0]
+    total, outputs = emdem.read_run_log(folder)
+    threads = emdem.read_run_threads(folder)
+    resumed = emdem.run_log_resumed(folder)
+    minutes = "—" if total is None else (f"resumed (last part {total / 60:.1f})" if resumed else f"{total / 60:.1f}")
+    return s, [f"{s['particles'][0]:,.0f}", f"{int(s['step'][-1]):,}", minutes, str(threads) if threads else "—",
+               f"{100 * outputs / total:.1f}" if total and outputs is not None else "—",
+               f"{closed[0] * 1e3:.2f}" if len(closed) else "never",
+               f"{r[-1]:.3g}" if np.isfinite(r[-1]) else "open", f"{s['cot'][-1]:.3f}"]
+
+
+def plot_r(ax, s, text):
+    """R against time (open circuits left out), a dotted line where the turn starts."""
+    r = np.where(s["open_circuit"] == 1, np.nan, s["resistance_ohm"])
+    line, = ax.plot(s["time_s"] * 1e3, r, lw=1.2, label=text)
+    turn = s["time_s"][s["stage"] >= 2]
+    if len(turn):
+        ax.axvline(turn[0] * 1e3, color=line.get_color(), ls=":", lw=0.8)
+
+
+def finish_r_axes(ax, title):
+    ax.axhline(10, color="grey", lw=0.8, ls="--", label="10 ohm (a track circuit's limit)")
+    ax.set_yscale("log")
+    ax.set_xlabel("time [ms]")
+    ax.set_ylabel("wheel-rail resistance [ohm]")
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=8)
+
+
 # --- a tenth of the grains: cases/hpt/electroactivity.toml ---------------------------------------
 TENTH = "electroactivity"
 tenth_members = [("B-fsd", "Product B"), ("D-fsd", "Product D")]
@@ -161,33 +195,50 @@ else:
             facts.append(f"| {name} | {full[m]['status'] if m in full else 'not run'} |" + " |" * 8)
             continue
         folder = os.path.join(args.out, FULL, full[m]["run"])
-        s = emdem.read_series(os.path.join(folder, "series.csv"))
-        r = np.where(s["open_circuit"] == 1, np.nan, s["resistance_ohm"])
-        line, = ax.plot(s["time_s"] * 1e3, r, lw=1.2, label=f"{name}, {s['particles'][0]:,.0f} fragments")
-        turn = s["time_s"][s["stage"] >= 2]
-        if len(turn):
-            ax.axvline(turn[0] * 1e3, color=line.get_color(), ls=":", lw=0.8)
-        closed = s["time_s"][s["open_circuit"] == 0]
+        s, cells = run_cells(folder)
+        plot_r(ax, s, f"{name}, {s['particles'][0]:,.0f} fragments")
         # the last saved state re-solved at Table 4.4's resistivity (the mechanics do not depend on it)
         table_4_4_r = emdem.network(emdem.latest_checkpoint(folder), {MATERIAL[name]: TABLE_4_4_RHO})[1]
-        total, outputs = emdem.read_run_log(folder)
-        threads = emdem.read_run_threads(folder)
-        resumed = emdem.run_log_resumed(folder)
-        minutes = "—" if total is None else (f"resumed (last part {total / 60:.1f})" if resumed else f"{total / 60:.1f}")
-        facts.append("| " + " | ".join([
-            name, f"{s['particles'][0]:,.0f} ({THESIS_FRAGMENTS[name]:,})", f"{int(s['step'][-1]):,}", minutes,
-            str(threads) if threads else "—",
-            f"{100 * outputs / total:.1f}" if total and outputs is not None else "—",
-            f"{closed[0] * 1e3:.2f}" if len(closed) else "never",
-            f"{r[-1]:.3g}", f"{table_4_4_r:.3g}", f"{s['cot'][-1]:.3f}"]) + " |")
-    ax.axhline(10, color="grey", lw=0.8, ls="--", label="10 ohm (a track circuit's limit)")
-    ax.set_yscale("log")
-    ax.set_xlabel("time [ms]")
-    ax.set_ylabel("wheel-rail resistance [ohm]")
-    ax.set_title("Products B and D alone, Table 4.4's grains, 1e-6 ohm m (cf. thesis Fig. 4.16); dotted: the turn starts",
-                 fontsize=9)
-    ax.legend(fontsize=8)
+        cells[0] = f"{cells[0]} ({THESIS_FRAGMENTS[name]:,})"
+        facts.append("| " + " | ".join([name] + cells[:-1] + [f"{table_4_4_r:.3g}", cells[-1]]) + " |")
+    finish_r_axes(ax, "Products B and D alone, Table 4.4's grains, 1e-6 ohm m (cf. thesis Fig. 4.16); dotted: the turn starts")
     fig.tight_layout()
     fig.savefig(os.path.join(args.docs, "fig_4_16_full.png"), dpi=110)
     plt.close(fig)
     docs_blocks.generated(MD, "electroactivity-full", "\n".join(table + facts))
+
+# --- Table 4.6's mixtures at full size: the same sweep's full-b and full-a families ---------------
+MIXTURES = [("b0-full", "silica alone", 0), ("b1-full", "Product D", 5), ("b2-full", "Product D", 10),
+            ("b3-full", "Product D", 20), ("b4-full", "Product D", 30), ("b5-full", "Product D", 50),
+            ("a1-full", "Product B", 5), ("a2-full", "Product B", 10), ("a3-full", "Product B", 20),
+            ("a4-full", "Product B", 30), ("a5-full", "Product B", 50)]  # Table 4.6, % of the volume
+mix_done = [x for x in MIXTURES if x[0] in full and full[x[0]]["status"] == "finished"]
+if mix_done:
+    rows = ["| member | conductive grains [% of the volume] | fragments placed | steps | run time [min] | threads | network, snapshots, checkpoints [% of the run] | first closed path [ms] | final R [ohm] | CoT (end) |",
+            "|---|---|---|---|---|---|---|---|---|---|"]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.4))
+    points = {}
+    for m, product, percent in MIXTURES:
+        if (m, product, percent) not in mix_done:
+            rows.append(f"| {m} | {percent} {'' if percent == 0 else product} | {full[m]['status'] if m in full else 'not run'} |" + " |" * 7)
+            continue
+        s, cells = run_cells(os.path.join(args.out, FULL, full[m]["run"]))
+        plot_r(ax1, s, f"{m}: {percent} % {product}" if percent else f"{m}: silica alone")
+        rows.append("| " + " | ".join([m, f"{percent} {'' if percent == 0 else product}"] + cells) + " |")
+        r_end = s["resistance_ohm"][-1] if s["open_circuit"][-1] == 0 else np.nan
+        for fam in (["Product D", "Product B"] if percent == 0 else [product]):
+            points.setdefault(fam, []).append((percent, r_end))
+    finish_r_axes(ax1, "Table 4.6's mixtures at full size, 1e-6 ohm m (cf. thesis Fig. 4.32); dotted: the turn starts")
+    for fam, mk in (("Product B", "o-"), ("Product D", "s-")):
+        if fam in points:
+            ax2.plot(*zip(*sorted(points[fam])), mk, label=f"emdem, {fam} + silica")
+    ax2.plot([0], [58e3], "k*", ms=10, label="thesis, silica alone (58 kOhm)")
+    finish_r_axes(ax2, "final resistance by mixture at full size (cf. thesis Fig. 4.33)")
+    ax2.set_xlabel("conductive grains [% of the volume]")
+    ax2.set_ylabel("final resistance [ohm]")
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.docs, "fig_4_33_full.png"), dpi=110)
+    plt.close(fig)
+    docs_blocks.generated(MD, "mixtures-full", "\n".join(rows))
+elif full:
+    print("cases/hpt/full_size.toml: no mixture member has finished yet")
