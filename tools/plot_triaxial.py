@@ -1,14 +1,17 @@
 #!/usr/bin/python3
 """The figures and tables of docs/triaxial.md from the outputs of
     build/emdem sweep cases/triaxial/samples.toml     (out/samples/Iso, Ver, Hor)
+    build/emdem sweep cases/triaxial/samples_30k.toml (30,000 spheres; with --sweep samples_30k)
 Run
-    /usr/bin/python3 tools/plot_triaxial.py [--out OUT] [--docs DOCS] [--partial-to-docs]
+    /usr/bin/python3 tools/plot_triaxial.py [--sweep NAME] [--out OUT] [--docs DOCS] [--partial-to-docs]
 Table 5.2's sample properties at p'0 (the last row before the shear), the drained responses
 against axial strain (Figs. 5.5, 5.6, 5.8, 5.9, 5.11, 5.12), the rose diagrams of contact-normal
 density coloured by the mean branch current (Fig. 5.10) and the normal-force chains (Fig. 5.7)
 from the snapshots the runs write at the strains of those figures. Where a sample's run is
 missing, Iso falls back to out/triaxial_iso (the shipped case). Figures of a run that has not
-reached the end of its shear go to OUT/samples/partial/ unless --partial-to-docs."""
+reached the end of its shear go to OUT/SWEEP/partial/ unless --partial-to-docs. Another sweep
+than samples (--sweep) writes its figures to DOCS/SWEEP/ and its tables to the blocks named
+after it (samples-30k, shear-30k, roses-30k for samples_30k)."""
 import argparse
 import math
 import os
@@ -27,15 +30,21 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 
 ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+ap.add_argument("--sweep", default="samples", help="the sweep's out folder name (samples or samples_30k)")
 ap.add_argument("--out", default="out")
 ap.add_argument("--docs", default="docs/triaxial")
 ap.add_argument("--partial-to-docs", action="store_true")
 args = ap.parse_args()
 MD = os.path.join(os.path.dirname(os.path.abspath(args.docs)), "triaxial.md")
+DEFAULT = args.sweep == "samples"
+SUFFIX = "" if DEFAULT else "-" + args.sweep.replace("samples_", "")  # the docs blocks' names: samples-30k
+if not DEFAULT:
+    args.docs = os.path.join(args.docs, args.sweep)
 THESIS = {"Iso": (0.644, 4.69, 0.333, 0.333, -0.002), "Ver": (0.643, 4.68, 0.351, 0.324, 0.097),
           "Hor": (0.645, 4.69, 0.316, 0.342, -0.098)}  # Table 5.2: e0, CN0, Phi_v0, Phi_h0, a0
 # each sample's run folders (the first that exists) and the index of its shear stage
-RUNS = [("Iso", ("samples/Iso", "triaxial_iso"), 2), ("Ver", ("samples/Ver",), 3), ("Hor", ("samples/Hor",), 3)]
+RUNS = [("Iso", (f"{args.sweep}/Iso",) + (("triaxial_iso",) if DEFAULT else ()), 2), ("Ver", (f"{args.sweep}/Ver",), 3),
+        ("Hor", (f"{args.sweep}/Hor",), 3)]
 END_STRAIN = 0.45
 COLOURS = {"Iso": "tab:blue", "Ver": "tab:red", "Hor": "tab:green"}
 
@@ -69,18 +78,19 @@ for name, folders, shear_stage in RUNS:
                  f"{held['anisotropy_a'][-1]:.3f} | {cell_text(held)} | {reached} | {'finished' if done else 'shearing'} |")
     if shear.rows > 0:
         curves.append((name, shear, done, folder))
-docs_blocks.generated(MD, "samples", "\n".join(table))
+docs_blocks.generated(MD, "samples" + SUFFIX, "\n".join(table))
 
 finished = bool(curves) and all(d for _, _, d, _ in curves) and len(curves) == len(RUNS)
+SPHERES = f"{int(curves[0][1]['particles'][0]):,}" if curves else ""  # the figures' titles
 
 
 def path_for(fname):
-    return docs_blocks.figure_path(fname, finished, args.docs, os.path.join(args.out, "samples", "partial"),
+    return docs_blocks.figure_path(fname, finished, args.docs, os.path.join(args.out, args.sweep, "partial"),
                                    args.partial_to_docs)
 
 
 def title(fig, which):
-    fig.suptitle(f"Drained triaxial compression, 3,000 spheres (cf. thesis Fig. {which})", fontsize=9)
+    fig.suptitle(f"Drained triaxial compression, {SPHERES} spheres (cf. thesis Fig. {which})", fontsize=9)
     fig.tight_layout()
 
 
@@ -257,7 +267,7 @@ if curves:
                          f"{sh['resistance_ohm'][-1] / iso['resistance_ohm'][-1]:.2f})" for n, sh in by_name.items() if n != "Iso"]
                 lines.append("- The cell's shape factor Lz / (Lx Ly), relative to Iso's, with the bulk resistance relative "
                              "to Iso's beside it: " + "; ".join(parts) + ".")
-    docs_blocks.generated(MD, "shear", "\n".join(lines))
+    docs_blocks.generated(MD, "shear" + SUFFIX, "\n".join(lines))
     roses = []
     for name, _, _, folder in curves:
         got = rose_figure(name, folder)
@@ -275,14 +285,14 @@ if curves:
             roses.append(f"- {name} ([figure](triaxial/{fname})): " + "; ".join(row))
         chains_figure(name, folder)
     if roses:
-        docs_blocks.generated(MD, "roses", "At each strain: the share of contact normals within 45 degrees of the vertical "
+        docs_blocks.generated(MD, "roses" + SUFFIX, "At each strain: the share of contact normals within 45 degrees of the vertical "
                               "(isotropic: 50 %) / the mean branch current in those sectors over that in the others.\n\n"
                               + "\n".join(roses))
 
 # The speed-up check: Iso sheared at 1 /s (cases/triaxial/rate_check.toml) beside 0.5 /s.
 fast_path = os.path.join(args.out, "rate_check", "Iso-1", "series.csv")
 iso = next((c for c in curves if c[0] == "Iso"), None)
-if iso and os.path.exists(fast_path):
+if DEFAULT and iso and os.path.exists(fast_path):
     f = emdem.read_series(fast_path)
     fast = f.where(f["stage"] >= 2)
     slow = iso[1]
