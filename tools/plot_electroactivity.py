@@ -211,7 +211,8 @@ else:
 MIXTURES = [("b0-full", "silica alone", 0), ("b1-full", "Product D", 5), ("b2-full", "Product D", 10),
             ("b3-full", "Product D", 20), ("b4-full", "Product D", 30), ("b5-full", "Product D", 50),
             ("a1-full", "Product B", 5), ("a2-full", "Product B", 10), ("a3-full", "Product B", 20),
-            ("a4-full", "Product B", 30), ("a5-full", "Product B", 50)]  # Table 4.6, % of the volume
+            ("a4-full", "Product B", 30), ("a5-full", "Product B", 50),
+            ("a5-full-base", "Product B", 50)]  # Table 4.6, % of the volume; the last under the base case's servo gain
 mix_done = [x for x in MIXTURES if x[0] in full and full[x[0]]["status"] == "finished"]
 if mix_done:
     rows = ["| member | conductive grains [% of the volume] | fragments placed | steps | run time [min] | threads | network, snapshots, checkpoints [% of the run] | first closed path [ms] | final R [ohm] | CoT (end) |",
@@ -226,6 +227,9 @@ if mix_done:
         plot_r(ax1, s, f"{m}: {percent} % {product}" if percent else f"{m}: silica alone")
         rows.append("| " + " | ".join([m, f"{percent} {'' if percent == 0 else product}"] + cells) + " |")
         r_end = s["resistance_ohm"][-1] if s["open_circuit"][-1] == 0 else np.nan
+        if m.endswith("-base"):
+            ax2.plot([percent], [r_end], "kx", ms=8, label=f"{m} (the base case's servo gain)")
+            continue
         for fam in (["Product D", "Product B"] if percent == 0 else [product]):
             points.setdefault(fam, []).append((percent, r_end))
     finish_r_axes(ax1, "Table 4.6's mixtures at full size, 1e-6 ohm m (cf. thesis Fig. 4.32); dotted: the turn starts")
