@@ -213,19 +213,23 @@ MIXTURES = [("b0-full", "silica alone", 0), ("b1-full", "Product D", 5), ("b2-fu
             ("a1-full", "Product B", 5), ("a2-full", "Product B", 10), ("a3-full", "Product B", 20),
             ("a4-full", "Product B", 30), ("a5-full", "Product B", 50),
             ("a5-full-base", "Product B", 50)]  # Table 4.6, % of the volume; the last under the base case's servo gain
+def mixture(percent, product):
+    return f"{percent} % {product}" if percent else "silica alone"
+
+
 mix_done = [x for x in MIXTURES if x[0] in full and full[x[0]]["status"] == "finished"]
 if mix_done:
-    rows = ["| member | conductive grains [% of the volume] | fragments placed | steps | run time [min] | threads | network, snapshots, checkpoints [% of the run] | first closed path [ms] | final R [ohm] | CoT (end) |",
+    rows = ["| member | mixture (Table 4.6, by volume) | fragments placed | steps | run time [min] | threads | network, snapshots, checkpoints [% of the run] | first closed path [ms] | final R [ohm] | CoT (end) |",
             "|---|---|---|---|---|---|---|---|---|---|"]
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.4))
     points = {}
     for m, product, percent in MIXTURES:
         if (m, product, percent) not in mix_done:
-            rows.append(f"| {m} | {percent} {'' if percent == 0 else product} | {full[m]['status'] if m in full else 'not run'} |" + " |" * 7)
+            rows.append(f"| {m} | {mixture(percent, product)} | {full[m]['status'] if m in full else 'not run'} |" + " |" * 7)
             continue
         s, cells = run_cells(os.path.join(args.out, FULL, full[m]["run"]))
         plot_r(ax1, s, f"{m}: {percent} % {product}" if percent else f"{m}: silica alone")
-        rows.append("| " + " | ".join([m, f"{percent} {'' if percent == 0 else product}"] + cells) + " |")
+        rows.append("| " + " | ".join([m, mixture(percent, product)] + cells) + " |")
         r_end = s["resistance_ohm"][-1] if s["open_circuit"][-1] == 0 else np.nan
         if m.endswith("-base"):
             ax2.plot([percent], [r_end], "kx", ms=8, label=f"{m} (the base case's servo gain)")
