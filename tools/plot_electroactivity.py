@@ -213,6 +213,8 @@ MIXTURES = [("b0-full", "silica alone", 0), ("b1-full", "Product D", 5), ("b2-fu
             ("a1-full", "Product B", 5), ("a2-full", "Product B", 10), ("a3-full", "Product B", 20),
             ("a4-full", "Product B", 30), ("a5-full", "Product B", 50),
             ("a5-full-base", "Product B", 50)]  # Table 4.6, % of the volume; the last under the base case's servo gain
+
+
 def mixture(percent, product):
     return f"{percent} % {product}" if percent else "silica alone"
 
@@ -228,7 +230,7 @@ if mix_done:
             rows.append(f"| {m} | {mixture(percent, product)} | {full[m]['status'] if m in full else 'not run'} |" + " |" * 7)
             continue
         s, cells = run_cells(os.path.join(args.out, FULL, full[m]["run"]))
-        plot_r(ax1, s, f"{m}: {percent} % {product}" if percent else f"{m}: silica alone")
+        plot_r(ax1, s, f"{m}: {mixture(percent, product)}")
         rows.append("| " + " | ".join([m, mixture(percent, product)] + cells) + " |")
         r_end = s["resistance_ohm"][-1] if s["open_circuit"][-1] == 0 else np.nan
         if m.endswith("-base"):

@@ -30,21 +30,25 @@ ap.add_argument("--docs", default="docs/hpt-electric", help="folder of the figur
 args = ap.parse_args()
 
 MD = os.path.join(os.path.dirname(os.path.abspath(args.docs)), "hpt-electric.md")
-# sweep folder, block, figure, mixtures, variants (member suffix, label; the first is the
-# reference), the x column and whether the figure shows the turn alone
+# Each check: its sweep's folder, docs block and figure, its mixtures, its variants (member
+# suffix, label; the first is the reference), what the variants vary, the figure's x column,
+# whether the figure shows the turn alone, and the members (if any) whose spread in final R is
+# the placement's own (the same case from other seeds).
 CHECKS = [
-    ("electric_speed", "electric-speed", "speed_check.png", [("b1", "5 % Product D"), ("b4", "30 % Product D")],
-     [("25", "25 deg/s"), ("50", "50 deg/s"), ("100", "100 deg/s")], "turn speed", "sweep_m", True),
-    ("load_check", "load-check", "load_check.png",
-     [("b1", "5 % Product D"), ("b4", "30 % Product D"), ("a5", "50 % Product B")],
-     [("base", "base: descent 0.05 m/s, gain 4e-5"), ("gain", "gain 1.6e-4"), ("descent", "descent 0.2 m/s"),
-      ("quick", "both: 0.2 m/s, gain 1.6e-4")], "load procedure", "time_s", False),
+    dict(folder="electric_speed", block="electric-speed", figure="speed_check.png",
+         mixtures=[("b1", "5 % Product D"), ("b4", "30 % Product D")],
+         variants=[("25", "25 deg/s"), ("50", "50 deg/s"), ("100", "100 deg/s")], ref="25 deg/s",
+         what="turn speed", x="sweep_m", turn_only=True, seeds=[]),
+    dict(folder="load_check", block="load-check", figure="load_check.png",
+         mixtures=[("b1", "5 % Product D"), ("b4", "30 % Product D"), ("a5", "50 % Product B")],
+         variants=[("base", "base: descent 0.05 m/s, gain 4e-5"), ("gain", "gain 1.6e-4"), ("descent", "descent 0.2 m/s"),
+                   ("quick", "both: 0.2 m/s, gain 1.6e-4")], ref="base",
+         what="load procedure", x="time_s", turn_only=False, seeds=["b1-seed3", "b1-seed4", "b1-seed5"]),
 ]
-SEEDS = ("load_check", "b1-seed", [3, 4, 5])  # the placement's own spread: b1 under the base procedure
 X_LABEL = {"sweep_m": "sweep at ERF_avg [mm]", "time_s": "time [ms]"}
 
 
-def check(folder, block, figure, mixtures, variants, what, x, turn_only):
+def check(folder, block, figure, mixtures, variants, ref, what, x, turn_only, seeds):
     sweep = os.path.join(args.out, folder)
     summary = os.path.join(sweep, "summary.csv")
     if not os.path.exists(summary):
@@ -53,46 +57,45 @@ def check(folder, block, figure, mixtures, variants, what, x, turn_only):
     rows = {r["member"]: r for r in emdem.read_summary(summary)}
 
     def series(m):
-        """Member m's rows (the turn's alone where turn_only), or None where it has not finished."""
+        """Member m's rows, or None where it has not finished."""
         if m not in rows or rows[m]["status"] != "finished":
             return None
-        s = emdem.read_series(os.path.join(sweep, rows[m]["run"], "series.csv"))
-        return s.where(s["stage"] >= 2) if turn_only else s
+        return emdem.read_series(os.path.join(sweep, rows[m]["run"], "series.csv"))
 
     fig, axes = plt.subplots(1, len(mixtures), figsize=(5.5 * len(mixtures), 4.2))
-    lines = [f"| mixture | {what} | status | final R [ohm] | against {variants[0][1].split(':')[0]} | CoT (end) | "
+    lines = [f"| mixture | {what} | status | R where the turn starts [ohm] | final R [ohm] | against {ref} | CoT (end) | "
              "largest inertial number (turn) | steps (turn from) |",
-             "|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|"]
     for ax, (mix, label) in zip(axes, mixtures):
-        ref = series(f"{mix}-{variants[0][0]}")
+        first = series(f"{mix}-{variants[0][0]}")
         for suffix, text in variants:
             m = f"{mix}-{suffix}"
             if m not in rows:
                 continue  # a variant this mixture is not run under
             s = series(m)
             if s is None:
-                lines.append(f"| {mix} ({label}) | {text} | {rows[m]['status'] if m in rows else 'not run'} | | | | | |")
+                lines.append(f"| {mix} ({label}) | {text} | {rows[m]['status']} | | | | | | |")
                 continue
-            ok = s["open_circuit"] == 0
-            ax.plot(s[x][ok] * 1e3, s["resistance_ohm"][ok], lw=1.2, label=text)
-            r = s["resistance_ohm"][-1]
-            rel = f"{100 * (r / ref['resistance_ohm'][-1] - 1):+.1f} %" if ref is not None else "—"
             turn = s.where(s["stage"] >= 2)
-            lines.append(f"| {mix} ({label}) | {text} | finished | {r:.3g} | {rel} | {s['cot'][-1]:.3f} | "
-                         f"{np.nanmax(turn['inertial_number']):.2g} | {int(s['step'][-1]):,} ({int(turn['step'][0]):,}) |")
+            shown = turn if turn_only else s
+            ok = shown["open_circuit"] == 0
+            ax.plot(shown[x][ok] * 1e3, shown["resistance_ohm"][ok], lw=1.2, label=text)
+            r = s["resistance_ohm"][-1]
+            rel = f"{100 * (r / first['resistance_ohm'][-1] - 1):+.1f} %" if first is not None else "—"
+            lines.append(f"| {mix} ({label}) | {text} | finished | {turn['resistance_ohm'][0]:.3g} | {r:.3g} | {rel} | "
+                         f"{s['cot'][-1]:.3f} | {np.nanmax(turn['inertial_number']):.2g} | "
+                         f"{int(s['step'][-1]):,} ({int(turn['step'][0]):,}) |")
         ax.set_yscale("log")
         ax.set_xlabel(X_LABEL[x])
         ax.set_ylabel("resistance wheel-rail [ohm]")
         ax.set_title(f"{mix}: {label}, by {what}", fontsize=9)
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=8)
-    if folder == SEEDS[0]:
-        r = [float(rows[f"{SEEDS[1]}{k}"]["resistance_ohm_final"]) for k in SEEDS[2]
-             if rows.get(f"{SEEDS[1]}{k}", {}).get("status") == "finished"]
-        if len(r) == len(SEEDS[2]):
-            lines.append(f"\nb1 under the base procedure with its grains placed from seeds "
-                         f"{', '.join(map(str, SEEDS[2]))}: final R {', '.join(f'{x:.3g}' for x in r)} ohm, "
-                         f"{100 * (min(r) / np.mean(r) - 1):+.1f} % to {100 * (max(r) / np.mean(r) - 1):+.1f} % about their mean.")
+    r = [float(rows[m]["resistance_ohm_final"]) for m in seeds if rows.get(m, {}).get("status") == "finished"]
+    if seeds and len(r) == len(seeds):
+        lines.append(f"\nThe same case placed from other seeds ({', '.join(seeds)}): final R "
+                     f"{', '.join(f'{v:.3g}' for v in r)} ohm, {100 * (min(r) / np.mean(r) - 1):+.1f} % to "
+                     f"{100 * (max(r) / np.mean(r) - 1):+.1f} % about their mean.")
     fig.tight_layout()
     os.makedirs(args.docs, exist_ok=True)
     fig.savefig(os.path.join(args.docs, figure), dpi=110)
@@ -101,4 +104,4 @@ def check(folder, block, figure, mixtures, variants, what, x, turn_only):
 
 
 for c in CHECKS:
-    check(*c)
+    check(**c)

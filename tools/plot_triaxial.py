@@ -282,7 +282,8 @@ if curves:
                 share = density[vert].sum() / density.sum()
                 ratio = np.nanmean(current[vert]) / np.nanmean(current[~vert])
                 row.append(f"{100 * strain:.2f} %: {100 * share:.1f} % / {ratio:.2f}")
-            roses.append(f"- {name} ([figure](triaxial/{fname})): " + "; ".join(row))
+            link = os.path.relpath(os.path.join(args.docs, fname), os.path.dirname(MD))
+            roses.append(f"- {name} ([figure]({link})): " + "; ".join(row))
         chains_figure(name, folder)
     if roses:
         docs_blocks.generated(MD, "roses" + SUFFIX, "At each strain: the share of contact normals within 45 degrees of the vertical "
