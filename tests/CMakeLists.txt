@@ -48,7 +48,7 @@ endif()
 
 # emdem-lammps against emdem's own network and the closed conditions of tests/lammps/check.sh
 # (label mpi); where emdem-lammps is not built each says so and counts as skipped
-set(EMDEM_MPI_CHECKS "same 1" "same 2" "floating 2" "open 1" "run 2" "errors 1" "keys 1" "periodic 1" "periodic 2")
+set(EMDEM_MPI_CHECKS "same 1" "same 2" "floating 2" "open 1" "run 2" "errors 1" "keys 1" "periodic 1" "periodic 2" "servo 1" "servo 2")
 foreach(check IN LISTS EMDEM_MPI_CHECKS)
   string(REPLACE " " "_" name "lammps_${check}")
   separate_arguments(args UNIX_COMMAND "${check}")

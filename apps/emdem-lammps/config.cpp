@@ -19,6 +19,7 @@ const KeyTable kTop{"lammps", nullptr, {
     {"network", K::Table, d::none, "", "", "electrodes, supply, solver and outputs"},
     {"materials", K::Tables, d::none, "", "", "materials of the LAMMPS atom types and of the electrode walls"},
     {"electrodes", K::Tables, d::none, "", "", "the source and sink: a group, region, atom-style variable or plane"},
+    {"servo", K::Table, d::none, "=none", "", "a wall of the input driven to a target load as emdem's servo walls are"},
 }};
 const KeyTable kRun{"lammps.run", nullptr, {
     {"steps", K::Integer, d::none, "0", ">= 0", "steps run after the input, in chunks of interval (0: the input's last state solved once)"},
@@ -57,9 +58,22 @@ const KeyTable kPlane{"lammps.electrodes.plane", nullptr, {
     {"point", K::Vec3, d::length, "", "", "a point of the plane"},
     {"normal", K::Direction, d::none, "", "", "towards the atoms"},
 }};
+const KeyTable kServo{"lammps.servo", nullptr, {
+    {"force", K::String, d::none, "", "", "a global scalar compute of the input (c_ID): the wall's force on the atoms along compress's axis, N (compute reduce sum f_WALL[4] of a z wall/gran/region fix with contacts)"},
+    {"position", K::String, d::none, "", "", "an equal-style variable of the input that the wall's region moves by (move ... v_NAME ...); the driver redefines it as the wall's displacement along its axis, m"},
+    {"compress", K::Choice, d::none, "", "+x | -x | +y | -y | +z | -z", "the way the wall moves to compress the atoms"},
+    {"target_force", K::Quantity, d::force, "", ">= 0", "compressive load to hold"},
+    {"target_force_end", K::Quantity, d::force, "=target_force", ">= 0", "the target ramps linearly to this over ramp_time"},
+    {"ramp_time", K::Quantity, d::time, "0", ">= 0", "length of the ramp"},
+    {"ramp_start", K::Quantity, d::time, "0", ">= 0", "the ramp begins here, from the start of the driver's run"},
+    {"gain", K::Quantity, d::servo_gain, "", "> 0", "wall speed per newton of load error"},
+    {"max_speed", K::Quantity, d::velocity, "", "> 0", "speed limit"},
+    {"approach_speed", K::Quantity, d::velocity, "0", ">= 0", "speed towards the atoms while the wall carries no load (0: the proportional law alone)"},
+    {"interval", K::Integer, d::none, "10", "> 0", "steps between the servo's updates ([run] interval is a multiple of it)"},
+}};
 const KeyTableRegistrar kRegistered[] = {KeyTableRegistrar{kTop}, KeyTableRegistrar{kRun}, KeyTableRegistrar{kNetwork},
                                          KeyTableRegistrar{kMaterials}, KeyTableRegistrar{kElectrodes},
-                                         KeyTableRegistrar{kPlane}};
+                                         KeyTableRegistrar{kPlane}, KeyTableRegistrar{kServo}};
 
 }  // namespace
 
@@ -177,6 +191,33 @@ Config read_config(const std::string& path) {
   c.series = n.str("series");
   c.dump = n.str("dump");
   n.finish();
+
+  if (top.has("servo")) {
+    const Section s = top.sub("servo").as("lammps.servo");
+    ServoConfig& sv = c.servo;
+    sv.on = true;
+    sv.force = s.str("force");
+    if (sv.force.rfind("c_", 0) != 0) throw s.error("force", "'" + sv.force + "' is not a compute", "write c_ID for the compute ID");
+    sv.force = sv.force.substr(2);
+    sv.position = s.str("position");
+    if (sv.position.rfind("v_", 0) == 0) sv.position = sv.position.substr(2);
+    const std::string f = s.choice("compress");
+    sv.sense = f[0] == '+' ? 1 : -1;
+    sv.axis = f[1] - 'x';
+    WallMotion& m = sv.motion;
+    m.servo = true;
+    m.target_force = s.quantity("target_force");
+    m.target_force_end = s.has("target_force_end") ? s.quantity("target_force_end") : m.target_force;
+    m.ramp_time = s.quantity("ramp_time");
+    m.ramp_start = s.quantity("ramp_start");
+    m.gain = s.quantity("gain");
+    m.max_speed = s.quantity("max_speed");
+    m.approach_speed = s.quantity("approach_speed");
+    sv.interval = s.integer("interval");
+    if (c.interval % sv.interval != 0)
+      throw s.error("interval", "[run] interval " + std::to_string(c.interval) + " is not a multiple of it", "make the network's interval a multiple of the servo's");
+    s.finish();
+  }
   top.finish();
   return c;
 }

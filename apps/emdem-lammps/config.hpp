@@ -7,6 +7,7 @@
 
 #include "emdem/core/materials.hpp"
 #include "emdem/core/vec3.hpp"
+#include "emdem/geometry/wall.hpp"
 
 namespace emdem::lmp {
 
@@ -21,11 +22,24 @@ struct ElectrodeConfig {
   std::string where;             // the electrode's place in the file, for messages
 };
 
+// A wall of the LAMMPS input driven as emdem's servo walls are (the same law, WallMotion's),
+// closed by the driver every `interval` steps: it reads the wall's force on the atoms from a
+// LAMMPS compute and redefines the equal-style variable the wall's region moves by.
+struct ServoConfig {
+  bool on = false;
+  std::string force;     // the global scalar compute: the wall's force on the atoms along the axis, N
+  std::string position;  // the equal-style variable: the wall's displacement along its axis since the run began, m
+  int axis = 2, sense = -1;  // the wall compresses moving along sense x axis
+  WallMotion motion;     // target, ramp, gain, speed limit, approach (servo_direction unused)
+  long long interval = 10;
+};
+
 struct Config {
   std::string file;
   long long steps = 0;      // the driver's run after the input (0: solve the input's state once)
   long long interval = 0;   // steps between solves
   ElectrodeConfig source, sink;
+  ServoConfig servo;
   bool current_mode = false;
   double value = 1.0;       // V or A
   double tolerance = 1e-12;

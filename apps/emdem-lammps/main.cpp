@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -68,12 +69,60 @@ std::string electrode_variable(void* lmp, const ElectrodeConfig& e, const std::s
   return "";
 }
 
+// The simulation time of the last step LAMMPS ran.
+double sim_time(void* lmp) {
+  const auto step = *static_cast<std::int64_t*>(lammps_extract_global(lmp, "ntimestep"));
+  return *static_cast<double*>(lammps_extract_global(lmp, "atime")) +
+         (step - *static_cast<std::int64_t*>(lammps_extract_global(lmp, "atimestep"))) *
+             *static_cast<double*>(lammps_extract_global(lmp, "dt"));
+}
+
+// An equal-style variable's value (every rank evaluates it: it may reduce over them).
+double equal_variable(void* lmp, const std::string& name) {
+  void* p = lammps_extract_variable(lmp, name.c_str(), nullptr);
+  if (!p) throw Error("LAMMPS", "variable '" + name + "' is not an equal-style variable", "define it with variable NAME equal ...");
+  const double v = *static_cast<double*>(p);
+  lammps_free(p);
+  return v;
+}
+
+// The servo wall ([servo]): between chunks it reads the wall's load and redefines the
+// position variable so that the wall moves on at the servo's speed until the next update.
+struct Servo {
+  void* lmp;
+  const ServoConfig& c;
+  double load = 0, target = 0, displacement = 0;
+
+  void check() const {
+    if (!lammps_has_id(lmp, "compute", c.force.c_str()))
+      throw Error("[servo] force", "LAMMPS has no compute '" + c.force + "'",
+                  "define it in the input (e.g. compute ID all reduce sum f_WALL[4] of a wall/gran/region fix with contacts)");
+    if (!lammps_has_id(lmp, "variable", c.position.c_str()))
+      throw Error("[servo] position", "LAMMPS has no variable '" + c.position + "'",
+                  "define it in the input (variable " + c.position + " equal 0) and move the wall's region by it");
+  }
+  // the compressive load: the force on the atoms along the way the wall compresses them
+  double read_load() const {
+    auto* p = static_cast<double*>(lammps_extract_compute(lmp, c.force.c_str(), LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR));
+    if (!p) throw Error("[servo] force", "compute '" + c.force + "' has no global scalar", "use a compute that gives one (compute reduce)");
+    return c.sense * *p;
+  }
+  // t: time since the driver's run began (the ramp's clock)
+  void update(double t) {
+    load = read_load();
+    target = c.motion.target_at(t);
+    displacement = equal_variable(lmp, c.position);
+    const double v = c.sense * c.motion.servo_speed(load, t);
+    command(lmp, fmt::format("variable {} equal {:.17g}+({:.17g})*(time-{:.17g})", c.position, displacement, v, sim_time(lmp)));
+  }
+};
+
 // The series' columns; rows go on with util's append_row (one write each: a killed run keeps
 // every row it finished).
 const char* const kSeriesHeader =
     "step,time_s,resistance_ohm,current_A,voltage_V,open_circuit,conducting_particles,branches,component_links,iterations,"
     "residual,kirchhoff_error,source_plane_force_N,sink_plane_force_N,gather_seconds,components_seconds,assembly_seconds,"
-    "hypre_seconds,currents_seconds,network_seconds,lammps_seconds\n";
+    "hypre_seconds,currents_seconds,network_seconds,lammps_seconds\n";  // (the servo's columns follow when there is one)
 
 int run(int argc, char** argv) {
   int me = 0;
@@ -124,7 +173,8 @@ int run(int argc, char** argv) {
   const Config c = read_config(netfile);
   open_input(input, "the LAMMPS input", "check the path");
 
-  std::vector<std::string> args{"emdem-lammps", "-log", log};
+  // LAMMPS' screen output off (its log keeps it): a servo's chunks would print a thermo block each
+  std::vector<std::string> args{"emdem-lammps", "-screen", "none", "-log", log};
   args.insert(args.end(), vars.begin(), vars.end());
   std::vector<char*> av;
   for (auto& s : args) av.push_back(s.data());
@@ -140,7 +190,10 @@ int run(int argc, char** argv) {
   const std::string sv = electrode_variable(lmp, c.source, "emdem_source"), kv = electrode_variable(lmp, c.sink, "emdem_sink");
   command(lmp, "fix emdem_electric all property/atom d_emdem_potential d_emdem_current ghost no");
 
-  if (me == 0) atomic_write(c.series, kSeriesHeader);
+  Servo servo{lmp, c.servo};
+  if (c.servo.on) servo.check();
+  if (me == 0) atomic_write(c.series, std::string(kSeriesHeader, std::strlen(kSeriesHeader) - 1) +
+                                          (c.servo.on ? ",servo_load_N,servo_target_N,servo_displacement_m\n" : "\n"));
   ParNetwork net(MPI_COMM_WORLD);
   ParSettings ps;
   ps.current_mode = c.current_mode;
@@ -173,17 +226,16 @@ int run(int argc, char** argv) {
       cur[i] = r.particle_current[i];
     }
     const auto step = *static_cast<std::int64_t*>(lammps_extract_global(lmp, "ntimestep"));
-    const double time = *static_cast<double*>(lammps_extract_global(lmp, "atime")) +
-                        (step - *static_cast<std::int64_t*>(lammps_extract_global(lmp, "atimestep"))) *
-                            *static_cast<double*>(lammps_extract_global(lmp, "dt"));
+    const double time = sim_time(lmp);
     if (!c.dump.empty())
       command(lmp, "write_dump all custom " + c.dump + " id type x y z radius d_emdem_potential d_emdem_current modify format float %.15g");
     if (me == 0) {
-      append_row(c.series, fmt::format("{},{:.10g},{},{:.15g},{:.15g},{},{},{},{},{},{:.3g},{:.3g},{:.10g},{:.10g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g}\n",
+      append_row(c.series, fmt::format("{},{:.10g},{},{:.15g},{:.15g},{},{},{},{},{},{:.3g},{:.3g},{:.10g},{:.10g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g}",
                               step, time, r.open ? std::string("inf") : fmt::format("{:.15g}", r.resistance), r.current,
                               r.voltage, r.open ? 1 : 0, r.active, r.branches, r.links, r.iterations, r.residual, r.kirchhoff_error, plane_force[0], plane_force[1],
                               gather_seconds, r.components_seconds, r.assembly_seconds, r.solve_seconds, r.currents_seconds,
-                              t2 - t0, lammps_seconds));
+                              t2 - t0, lammps_seconds) +
+                              (c.servo.on ? fmt::format(",{:.10g},{:.10g},{:.10g}\n", servo.load, servo.target, servo.displacement) : "\n"));
       std::printf("emdem-lammps: step %lld  R = %s  (%lld particles, %lld branches, %d iterations)\n",
                   static_cast<long long>(step), r.open ? "open circuit" : fmt::format("{:.6g} ohm", r.resistance).c_str(),
                   static_cast<long long>(r.active), static_cast<long long>(r.branches), r.iterations);
@@ -194,16 +246,20 @@ int run(int argc, char** argv) {
   double t = now();
   command(lmp, "run 0 post no");
   lammps_seconds += now() - t;
+  const double run_start_time = sim_time(lmp);
+  if (c.servo.on) servo.update(0.0);
   solve();
   const auto start = *static_cast<std::int64_t*>(lammps_extract_global(lmp, "ntimestep"));
   const long long stop = start + c.steps;
+  const long long step_chunk = c.servo.on ? c.servo.interval : c.interval;
   for (long long at = start; at < stop;) {
-    const long long chunk = std::min<long long>(c.interval, stop - at);
+    const long long chunk = std::min<long long>(step_chunk, stop - at);
     t = now();
     command(lmp, fmt::format("run {} start {} stop {} pre no post no", chunk, start, stop));
     lammps_seconds += now() - t;
     at += chunk;
-    solve();
+    if (c.servo.on) servo.update(sim_time(lmp) - run_start_time);
+    if ((at - start) % c.interval == 0 || at == stop) solve();
   }
   return 0;
 }

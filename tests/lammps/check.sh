@@ -8,7 +8,11 @@
 #   open         an electrode no atom touches: an open circuit, R written as inf
 #   run NP       a 200-step run solved every 100 steps: three rows, a dump per solve with the
 #                atoms' potentials, the imposed 0.01 A through every solve
-#   errors       a misspelt key and an atom type without material stop with the file and key named
+#   servo NP     a sphere between base and a servoed piston (in.servo): the piston closes in at
+#                its approach speed, then holds the 100 N target, which the network's Hertz
+#                load on both planes equals, and stands at 2 r - 2 delta(100 N) (closed form)
+#   errors       a misspelt key, an atom type without material and a servo's bad force or
+#                interval stop with the file and key named
 #   keys         docs/lammps.md's key tables are the declared ones
 set -euo pipefail
 emdem=$1 driver=$2 what=$3 np=${4:-1}
@@ -16,7 +20,7 @@ src=$(cd "$(dirname "$0")" && pwd)
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-cp "$src"/in.bed "$src"/in.bed_floating "$src"/in.cell "$src"/cell.data "$src"/*.toml "$work"/
+cp "$src"/in.bed "$src"/in.bed_floating "$src"/in.cell "$src"/in.servo "$src"/cell.data "$src"/*.toml "$work"/
 sed -i "s#\.\./\.\./bench#$src/../../bench#" "$work"/in.bed "$work"/bed.toml
 cd "$work"
 lmp() { mpirun -np "$1" "$driver" "$2" "$3" > driver.log 2>&1 || { cat driver.log; exit 1; }; }
@@ -63,13 +67,35 @@ top = [float(l.split()[6]) for l in lines if l.strip() and 0.0345 <= float(l.spl
 assert top and all(abs(p - v) <= 1e-12 * v for p in top), (v, top[:3])
 PY
     ;;
+  servo)
+    lmp "$np" in.servo servo.toml
+    close "$(col servo_displacement_m 1)" -1e-5 1e-9  # 1000 steps of 2e-7 s at 0.05 m/s, not yet touching
+    for c in servo_load_N source_plane_force_N sink_plane_force_N; do close "$(col $c)" 100 1e-5; done
+    /usr/bin/python3 - "$(col servo_displacement_m)" <<'PY'
+import sys
+E, nu, r, F, z0 = 2e11, 0.3, 1e-3, 100.0, 0.00201
+delta = (3 * F / (4 * E / (2 * (1 - nu * nu)) * r ** 0.5)) ** (2 / 3)
+got, want = float(sys.argv[1]), 2 * r - 2 * delta - z0
+print(f"piston displacement {got!r} vs {want!r}: {abs(got - want) / delta:.2e} of delta")
+sys.exit(abs(got - want) > 1e-4 * delta)
+PY
+    ;;
   errors)
     sed 's/^tolerance/tolerence/; s/^mode = "voltage"/mode = "voltage"\ntolerence = 1e-9/' bed_network.toml > typo.toml
     if mpirun -np 1 "$driver" in.bed typo.toml > e.log 2>&1; then echo "a misspelt key ran"; exit 1; fi
     grep -q "typo.toml:[0-9]*: key 'network.tolerence'" e.log || { cat e.log; exit 1; }
     sed 's/^types = \[1\]/types = [2]/' bed_network.toml > notype.toml
     if mpirun -np 2 "$driver" in.bed notype.toml > e.log 2>&1; then echo "a type without material ran"; exit 1; fi
-    grep -q "atom type 1 has no material" e.log || { cat e.log; exit 1; } ;;
+    grep -q "atom type 1 has no material" e.log || { cat e.log; exit 1; }
+    sed 's/^force = "c_pzf"/force = "pzf"/' servo.toml > badservo.toml
+    if mpirun -np 1 "$driver" in.servo badservo.toml > e.log 2>&1; then echo "a servo force that is no compute ran"; exit 1; fi
+    grep -q "badservo.toml:[0-9]*: key 'servo.force'" e.log || { cat e.log; exit 1; }
+    sed 's/^force = "c_pzf"/force = "c_nothing"/' servo.toml > badservo.toml
+    if mpirun -np 1 "$driver" in.servo badservo.toml > e.log 2>&1; then echo "a servo on a missing compute ran"; exit 1; fi
+    grep -q "LAMMPS has no compute 'nothing'" e.log || { cat e.log; exit 1; }
+    sed 's/^interval = 1$/interval = 3/' servo.toml > badservo.toml
+    if mpirun -np 1 "$driver" in.servo badservo.toml > e.log 2>&1; then echo "a network interval off the servo's ran"; exit 1; fi
+    grep -q "badservo.toml:[0-9]*: key 'servo.interval'.*not a multiple" e.log || { cat e.log; exit 1; } ;;
   keys)
     "$driver" --keys --check "$src/../../docs/lammps.md" ;;
   *) echo "unknown check $what"; exit 2 ;;

@@ -995,10 +995,7 @@ void Stepper::servo() {
     if (!wall.motion.servo) continue;
     const Vec3 d = wall.motion.servo_direction;
     wall.servo_load = -dot(wall.force, d);
-    double s = wall.motion.gain * (wall.target_at(w_.time) - wall.servo_load);
-    s = std::clamp(s, -wall.motion.max_speed, wall.motion.max_speed);
-    if (wall.servo_load <= 0 && wall.motion.approach_speed > 0) s = wall.motion.approach_speed;  // closing in
-    wall.vel = wall.motion.velocity + d * s;
+    wall.vel = wall.motion.velocity + d * wall.motion.servo_speed(wall.servo_load, w_.time);
   }
 }
 

@@ -5,12 +5,17 @@
 
 namespace emdem {
 
-double Wall::target_at(double t) const {
-  const double a = motion.ramp_start, b = motion.ramp_start + motion.ramp_time;
-  if (motion.ramp_time <= 0) return t < a ? motion.target_force : motion.target_force_end;
-  if (t <= a) return motion.target_force;
-  if (t >= b) return motion.target_force_end;
-  return motion.target_force + (motion.target_force_end - motion.target_force) * ((t - a) / motion.ramp_time);
+double WallMotion::target_at(double t) const {
+  const double a = ramp_start, b = ramp_start + ramp_time;
+  if (ramp_time <= 0) return t < a ? target_force : target_force_end;
+  if (t <= a) return target_force;
+  if (t >= b) return target_force_end;
+  return target_force + (target_force_end - target_force) * ((t - a) / ramp_time);
+}
+
+double WallMotion::servo_speed(double load, double t) const {
+  if (load <= 0 && approach_speed > 0) return approach_speed;  // closing in
+  return std::clamp(gain * (target_at(t) - load), -max_speed, max_speed);
 }
 
 void Wall::advance(double dt) {

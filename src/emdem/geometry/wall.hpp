@@ -29,6 +29,12 @@ struct WallMotion {
   double gain = 0;           // m/(N s)
   double max_speed = 0;      // m/s
   double approach_speed = 0; // m/s while the wall carries no load (0: proportional law only)
+
+  // Target servo load at time t (linear ramp).
+  double target_at(double t) const;
+  // The servo's speed along servo_direction under compressive load `load` at time t: the gain
+  // times the load error, within max_speed, and approach_speed while the wall carries no load.
+  double servo_speed(double load, double t) const;
 };
 
 // A contact candidate found by a geometric query, in world coordinates.
@@ -131,9 +137,6 @@ struct Wall {
   Vec3 rotated(const Vec3& v, double a) const;
   Vec3 velocity_at(const Vec3& world_point) const;
   Vec3 torque_point() const { return motion.axis_point + disp; }
-  // Target servo load at time t (linear ramp).
-  double target_at(double t) const;
-
   // Analytic walls: one hit or none (gap <= reach). Mesh: hit against triangle `tri`.
   bool query(const Vec3& p, double reach, WallHit& hit) const;
   WallShape shape() const;

@@ -297,7 +297,7 @@ bool Stages::holds(const World& w, const std::map<std::string, double>* columns)
       const double mean = sum / samples_.size();
       if (!(mean > 0) || hi - lo > c.value * mean) return false;
       if (!wl.motion.servo) return true;
-      const double target = wl.target_at(w.time);
+      const double target = wl.motion.target_at(w.time);
       return std::fabs(mean - target) <= c.value * target;
     }
     case EndCondition::Kind::CellStress: {
