@@ -4,7 +4,7 @@
 set -euo pipefail
 pkgs=(g++ cmake make pkg-config libgtest-dev libfmt-dev libcli11-dev libtomlplusplus-dev
       libeigen3-dev voro++-dev zlib1g-dev python3-matplotlib python3-numpy python3-pytest
-      pybind11-dev python3-dev liblammps-dev libhypre-dev python3-scipy "$@")
+      pybind11-dev python3-dev liblammps-dev lammps libhypre-dev python3-scipy "$@")
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

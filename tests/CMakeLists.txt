@@ -48,7 +48,7 @@ endif()
 
 # emdem-lammps against emdem's own network and the closed conditions of tests/lammps/check.sh
 # (label mpi); where emdem-lammps is not built each says so and counts as skipped
-set(EMDEM_MPI_CHECKS "same 1" "same 2" "floating 2" "open 1" "run 2" "errors 1" "keys 1" "periodic 1" "periodic 2" "servo 1" "servo 2")
+set(EMDEM_MPI_CHECKS "same 1" "same 2" "floating 2" "open 1" "run 2" "errors 1" "keys 1" "periodic 1" "periodic 2" "servo 1" "servo 2" "law 1")
 foreach(check IN LISTS EMDEM_MPI_CHECKS)
   string(REPLACE " " "_" name "lammps_${check}")
   separate_arguments(args UNIX_COMMAND "${check}")
@@ -56,7 +56,7 @@ foreach(check IN LISTS EMDEM_MPI_CHECKS)
   if(EMDEM_HAVE_LAMMPS_DRIVER)
     add_test(NAME ${name} COMMAND ${PROJECT_SOURCE_DIR}/tests/lammps/check.sh $<TARGET_FILE:emdem>
                                   $<TARGET_FILE:emdem-lammps> ${args})
-    set_tests_properties(${name} PROPERTIES LABELS mpi PROCESSORS ${ranks})
+    set_tests_properties(${name} PROPERTIES LABELS mpi PROCESSORS ${ranks} SKIP_RETURN_CODE 77)
   else()
     add_test(NAME ${name} COMMAND sh -c "echo 'skipped: emdem-lammps is not built (it needs liblammps-dev, an MPI and libhypre-dev; scripts/bootstrap.sh installs them)'; exit 77")
     set_tests_properties(${name} PROPERTIES LABELS mpi SKIP_RETURN_CODE 77)

@@ -346,3 +346,44 @@ TEST(ContactModels, HistoryFollowsSwappedEnds) {
     EXPECT_EQ(now.hist, (std::vector<double>{s, 2 * s, 5}));
   }
 }
+
+namespace {
+
+// A glass sphere striking a glass plane at 0.1 m/s with tangential speed vt, no gravity; its
+// velocity after the impact (120 us: long past separation).
+Vec3 rebound(const std::string& model, double restitution, double friction, double vt) {
+  std::string s = "[simulation]\nduration = \"120 us\"\ndt_fraction = 0.1\ngravity = [0, 0, 0]\nlocal_damping = 0\n"
+                  "[domain]\nmin = [-0.01, -0.01, -0.01]\nmax = [0.01, 0.01, 0.01]\n"
+                  "[[materials]]\nname = \"glass\"\nyoungs_modulus = " + fmt_num(kE) + "\npoisson_ratio = " + fmt_num(kNu) +
+                  "\ndensity = " + fmt_num(kRho) + "\n";
+  s += "[[interactions]]\nmaterials = [\"glass\", \"glass\"]\nrestitution = " + fmt_num(restitution) +
+       "\nfriction = " + fmt_num(friction) + "\nmodel = \"" + model + "\"\n";
+  s += "[[particles]]\nsource = \"list\"\nmaterial = \"glass\"\nradius = " + fmt_num(kR) + "\npositions = [" +
+       fmt_vec(0, 0, kR * 1.001) + "]\nvelocities = [" + fmt_vec(vt, 0, -0.1) + "]\n";
+  s += "[[walls]]\nname = \"base\"\ntype = \"plane\"\nmaterial = \"glass\"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\n";
+  Sim sim(s);
+  sim.step(static_cast<int>(std::llround(120e-6 / sim.w().dt)));
+  return sim.p().v[0];
+}
+
+}  // namespace
+
+// HML (LAMMPS' friction cap). Without damping the total normal force is the elastic one: a
+// sphere that slides throughout loses mu times its normal momentum change in tangential
+// momentum, to rounding, in both laws. With damping the caps differ, the normal law does not;
+// while nothing slides the two laws are the same. (Sliding with damping HML is checked against
+// LAMMPS itself: tests/lammps/check.sh law.)
+TEST(Hml, SlidesAtTheTotalNormalForce) {
+  const double mu = 0.3, vt = 1.0;
+  for (const char* model : {"hm", "hml"}) {
+    const Vec3 v = rebound(model, 1.0, mu, vt);
+    EXPECT_NEAR(vt - v.x, mu * (v.z + 0.1), 1e-12) << model;
+    EXPECT_NEAR(v.z, 0.1, 1e-6) << model;  // elastic, to the integration error
+  }
+  const Vec3 hml = rebound("hml", 0.5, mu, 0.2), hm = rebound("hm", 0.5, mu, 0.2);
+  EXPECT_EQ(hml.z, hm.z);
+  EXPECT_GT(std::fabs(hml.x - hm.x), 1e-3 * 0.2);
+  const Vec3 stick_hml = rebound("hml", 0.5, 10.0, 0.002), stick_hm = rebound("hm", 0.5, 10.0, 0.002);
+  EXPECT_NEAR(stick_hml.x, stick_hm.x, 1e-12 * 0.002);
+  EXPECT_LT(stick_hml.x, 0.002 * 0.9);  // it did stick: the rebound turned the tangential speed
+}

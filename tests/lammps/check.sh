@@ -11,6 +11,10 @@
 #   servo NP     a sphere between base and a servoed piston (in.servo): the piston closes in at
 #                its approach speed, then holds the 100 N target, which the network's Hertz
 #                load on both planes equals, and stands at 2 r - 2 delta(100 N) (closed form)
+#   law          the contact law of bench/lammps_bed/in.bed3 (emdem's, in LAMMPS' terms) against
+#                emdem's, one impact at a time: normal rebounds to 1e-8; rebounds that stick
+#                (friction 10) to 1e-4 in velocity and spin; with emdem's hml (LAMMPS' friction
+#                cap) sliding ones too, to 5e-4; plain lmp (skipped without it)
 #   errors       a misspelt key, an atom type without material and a servo's bad force or
 #                interval stop with the file and key named
 #   keys         docs/lammps.md's key tables are the declared ones
@@ -80,6 +84,37 @@ print(f"piston displacement {got!r} vs {want!r}: {abs(got - want) / delta:.2e} o
 sys.exit(abs(got - want) > 1e-4 * delta)
 PY
     ;;
+  law)
+    command -v lmp > /dev/null || { echo "skipped: LAMMPS' lmp is not installed (scripts/bootstrap.sh installs it)"; exit 77; }
+    bed="$src/../../bench/lammps_bed"
+    read -r dt etsuji xgt ewall kt _ < <(/usr/bin/python3 "$bed/compare.py" --lammps-params)
+    # emdem's hm where LAMMPS' law is the same (no slide); hml, with LAMMPS' cap, also sliding
+    for g in wall pair; do
+      for c in "0 0.3 hm" "0.002 10 hm" "0 0.3 hml" "0.002 0.3 hml" "0.2 0.3 hml"; do
+        read -r vt mu model <<<"$c"
+        sed -e "s/@VT@/$vt/" -e "s/@MU@/$mu/" -e "s/@MODEL@/$model/" "$bed/impact_$g.toml.in" > "$g.toml"
+        "$emdem" run "$g.toml" --out "$g" --threads 1 --quiet > /dev/null
+        lammps=$(cd "$bed" && command lmp -in "in.impact_$g" -var vt "$vt" -var mu "$mu" -var dt "$dt" -var etsuji "$etsuji" \
+                   -var xgt "$xgt" -var ewall "$ewall" -var kt "$kt" -log none -echo none | sed -n 's/^REBOUND //p')
+        PYTHONPATH="$src/../../python" /usr/bin/python3 - "$g" "$vt" "$model" $lammps <<'PY'
+import glob, sys
+import numpy as np
+import emdem
+run, vt, model, lam = sys.argv[1], float(sys.argv[2]), sys.argv[3], [float(v) for v in sys.argv[4:]]
+P = emdem.read_checkpoint(sorted(glob.glob(f"{run}/checkpoint_*.bin"))[-1])["particles"]
+i = int(np.argmin(P["id"]))
+got = [P["v_m_per_s"][i][0], P["v_m_per_s"][i][2], P["w_rad_per_s"][i][1]]
+print(run, vt, model, "emdem", got, "LAMMPS", lam)
+# the normal rebound: exact but for rounding head on; an oblique contact turns its normal as
+# the spheres pass, by the tangential law's small differences
+assert abs(got[1] / lam[1] - 1) < (1e-8 if vt == 0 else 1e-6), "normal rebound"
+# the tangential rebound: the contact arms differ by delta / r, about 1e-4 here
+if vt > 0:
+    tol = 1e-4 if model == "hm" else 5e-4
+    assert abs(got[0] / lam[0] - 1) < tol and abs(got[2] / lam[2] - 1) < tol, "tangential rebound"
+PY
+      done
+    done ;;
   errors)
     sed 's/^tolerance/tolerence/; s/^mode = "voltage"/mode = "voltage"\ntolerence = 1e-9/' bed_network.toml > typo.toml
     if mpirun -np 1 "$driver" in.bed typo.toml > e.log 2>&1; then echo "a misspelt key ran"; exit 1; fi

@@ -8,6 +8,7 @@
 //         one before F'', [9] its branch (0 first loading, 1 unloading, 2 reloading)
 //   hmt:  [0] twisting moment on i about n
 //   hmdt: hmd's ten, then [10] twisting moment, [11] M', [12] M'', [13] its branch
+//   hml:  [0, 3) tangential displacement of i
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -22,6 +23,7 @@ struct ContactKinematics {
   Vec3 n;         // unit normal from j to i
   double a = 0;   // contact radius sqrt(R* delta)
   double fn = 0;  // elastic (Hertz) normal force
+  double fn_total = 0;  // the normal force with its damping
   Vec3 vt;        // tangential velocity of i's contact point relative to j's
   double spin = 0;  // (w_i - w_j) . n, the twist rate
   double ct = 0;  // tangential damping coefficient of the Hertz-Mindlin stage (< 0)

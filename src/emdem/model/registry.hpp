@@ -1,5 +1,5 @@
 // The contact-model registry: one row per model, chosen per material pair in the case file
-// (`model = "hm" | "hmd" | "hmt" | "hmdt"` in [[interactions]]). A pair's PairParams::model is
+// (`model = "hm" | "hmd" | "hmt" | "hmdt" | "hml"` in [[interactions]]). A pair's PairParams::model is
 // its row. Row 0, Hertz-Mindlin, is the force kernel's own stage; the others run after it on
 // the pairs of their model, block by block (for_each_extended_model), with the history of
 // model/contact_history.hpp.
@@ -12,6 +12,7 @@
 #include "emdem/model/hertz_mindlin.hpp"
 #include "emdem/model/hmd.hpp"
 #include "emdem/model/hmdt.hpp"
+#include "emdem/model/hml.hpp"
 #include "emdem/model/hmt.hpp"
 
 namespace emdem {
@@ -22,7 +23,7 @@ struct Hm {
   static constexpr const char* doc = "Hertz-Mindlin no slip (eqs. 2.11, 2.19), EDEM's default";
 };
 
-using ContactModels = std::tuple<Hm, Hmd, Hmt, Hmdt>;
+using ContactModels = std::tuple<Hm, Hmd, Hmt, Hmdt, Hml>;
 constexpr int kContactModels = std::tuple_size_v<ContactModels>;
 
 // What the rest of the code needs to know of each row.
@@ -73,7 +74,9 @@ inline void extend_contact(const PairParams& p, const ContactGeom& g, double fn,
   k.fn = fn;
   k.vt = g.v_rel - g.n * dot(g.v_rel, g.n);
   k.spin = dot(g.w_i - g.w_j, g.n);
-  k.ct = p.damp * std::sqrt(2.0 * p.e_star * k.a * g.m_star) * p.st_over_sn_sqrt;
+  const double cn = p.damp * std::sqrt(2.0 * p.e_star * k.a * g.m_star);  // Hertz-Mindlin's normal damping
+  k.fn_total = fn + cn * dot(g.v_rel, g.n);
+  k.ct = cn * p.st_over_sn_sqrt;
   k.dt = dt;
   const Vec3 ft_hm = force - g.n * dot(force, g.n);
   Vec3 ft = ft_hm;
