@@ -15,6 +15,7 @@ import glob
 import math
 import os
 import random
+import re
 import sys
 import tomllib
 
@@ -106,82 +107,120 @@ if args.perturb:
     sys.exit(0)
 
 # --- the comparison -----------------------------------------------------------------------
+# The members: the exported bed (0) and copies with the positions moved by up to 1e-12 m, each
+# loaded by emdem with its Hertz-Mindlin (emdem_K), by emdem with LAMMPS' friction cap
+# (model hml, emdem_hml_K) and by LAMMPS on one rank (lammps_K_np1); the bed also on 2 ranks.
 out = args.out
-runs = [  # label, series, load column, colour
-    ("emdem", "emdem/series.csv", "piston_load_N", "k"),
-    ("emdem, positions moved by 1e-12 m (seed 1)", "emdem_p1/series.csv", "piston_load_N", "0.55"),
-    ("emdem, positions moved by 1e-12 m (seed 2)", "emdem_p2/series.csv", "piston_load_N", "0.75"),
-    ("LAMMPS, 1 rank", "lammps1/electric.csv", "servo_load_N", "tab:red"),
-    ("LAMMPS, 2 ranks", "lammps2/electric.csv", "servo_load_N", "tab:orange"),
-    ("the rig itself (local damping 0.3, with its contact history)", None, "piston_load_N", "tab:blue"),
-]
+members = sorted(int(m.group(1)) for d in glob.glob(os.path.join(out, "emdem_*"))
+                 if (m := re.fullmatch(r"emdem_(\d+)", os.path.basename(d))) and os.path.isdir(d))
+members = [k for k in members if all(os.path.exists(os.path.join(out, d)) for d in
+                                     (f"emdem_hml_{k}/series.csv", f"lammps_{k}_np1/electric.csv"))]
+if not members:
+    sys.exit(f"{out}: no member run by every setup (bench/lammps_bed/run.sh makes them)")
 
 
 def curve(path, load_col):
     s = emdem.read_series(path)
-    t = np.asarray(s["time_s"], float)
-    return t, np.asarray(s[load_col], float), np.asarray(s["resistance_ohm"], float)
+    return np.asarray(s[load_col], float), np.asarray(s["resistance_ohm"], float)
 
 
-curves = {}
-for label, path, col, _ in runs:
-    if path is None:
-        rig = emdem.read_series(os.path.join(out, "rig", "series.csv"))
-        ld = rig.where(rig["stage"] >= 1)
-        t = np.asarray(ld["time_s"], float)
-        curves[label] = (t - t[0], np.asarray(ld[col], float), np.asarray(ld["resistance_ohm"], float))
-    else:
-        curves[label] = curve(os.path.join(out, path), col)
+runs = {"hm": {k: curve(os.path.join(out, f"emdem_{k}", "series.csv"), "piston_load_N") for k in members},
+        "hml": {k: curve(os.path.join(out, f"emdem_hml_{k}", "series.csv"), "piston_load_N") for k in members},
+        "lammps": {k: curve(os.path.join(out, f"lammps_{k}_np1", "electric.csv"), "servo_load_N") for k in members}}
+two = os.path.join(out, "lammps_0_np2", "electric.csv")
+lm2 = curve(two, "servo_load_N") if os.path.exists(two) else None
+rig = emdem.read_series(os.path.join(out, "rig", "series.csv"))
+rig = rig.where(rig["stage"] >= 1)
+rig_f, rig_r = np.asarray(rig["piston_load_N"], float), np.asarray(rig["resistance_ohm"], float)
 
-ref_t, ref_f, ref_r = curves["emdem"]
-bands = [(1, 100), (100, 400), (400, 1000)]
-
-
-def rel(label):
-    """R of a run against emdem's at the same rows (the same time, so the same servo target)."""
-    t, f, r = curves[label]
-    n = min(len(t), len(ref_t))
-    ok = np.isfinite(r[:n]) & np.isfinite(ref_r[:n]) & (ref_f[:n] >= 1)
-    return ref_f[:n][ok], r[:n][ok] / ref_r[:n][ok] - 1, f[:n][ok] / ref_f[:n][ok] - 1
+# rows at the same times (so the same servo target) in every run: R compared row by row
+n = min(len(c[0]) for r in runs.values() for c in r.values())
+if lm2:
+    n = min(n, len(lm2[0]))
+f_ref = runs["hm"][members[0]][0][:n]
+logs = {s: np.array([np.log(runs[s][k][1][:n]) for k in members]) for s in runs}
+means = {s: v.mean(axis=0) for s, v in logs.items()}
+spreads = {s: v.std(axis=0, ddof=1) if len(members) > 1 else np.zeros(n) for s, v in logs.items()}
+BANDS = [(1, 10), (10, 100), (100, 400), (400, 1000)]
 
 
-lines = ["| run | " + " | ".join(f"R, {a}-{b} N: max / mean abs. diff." for a, b in bands) + " | F at the end (N) | R at the end (ohm) |",
-         "|---|" + "---|" * (len(bands) + 2)]
-for label, _, _, _ in runs:
-    t, f, r = curves[label]
-    cells = []
-    if label == "emdem" or label.startswith("the rig"):
-        cells = ["reference" if label == "emdem" else ""] * len(bands)
-        if label.startswith("the rig"):
-            # the rig's rows are not the comparison's: interpolate R(F) on the loading curve
-            fr, rr = f[np.isfinite(r)], r[np.isfinite(r)]
-            keep = (ref_f >= 1) & np.isfinite(ref_r)
-            d = np.interp(ref_f[keep], np.maximum.accumulate(fr), rr) / ref_r[keep] - 1
-            cells = [f"{100 * np.max(np.abs(d[(ref_f[keep] >= a) & (ref_f[keep] < b)])):.1f} % / "
-                     f"{100 * np.mean(np.abs(d[(ref_f[keep] >= a) & (ref_f[keep] < b)])):.1f} %" for a, b in bands]
-    else:
-        fr, d, _ = rel(label)
-        cells = [f"{100 * np.max(np.abs(d[(fr >= a) & (fr < b)])):.1f} % / {100 * np.mean(np.abs(d[(fr >= a) & (fr < b)])):.1f} %"
-                 for a, b in bands]
-    lines.append(f"| {label} | " + " | ".join(cells) + f" | {f[-1]:.1f} | {r[-1]:.4g} |")
+def band(a, b):
+    return (f_ref >= a) & (f_ref < (b + 1 if b == BANDS[-1][1] else b))
 
-# the two codes as ensembles: the geometric means of emdem's three runs and LAMMPS' two, and
-# emdem's run-to-run spread (the standard deviation of ln R over its three runs)
-members = {"emdem": [r for r in runs if r[0].startswith("emdem")], "LAMMPS": [r for r in runs if r[0].startswith("LAMMPS")]}
-n = min(len(curves[r[0]][0]) for r in members["emdem"] + members["LAMMPS"])
-logs = {k: np.array([np.log(curves[r[0]][2][:n]) for r in v]) for k, v in members.items()}
-spread = np.std(logs["emdem"], axis=0, ddof=1)
-diff = np.exp(logs["LAMMPS"].mean(axis=0) - logs["emdem"].mean(axis=0)) - 1
-f_ref = ref_f[:n]
-ens = ["", f"| load band | LAMMPS' mean ({len(members['LAMMPS'])} runs) against emdem's ({len(members['emdem'])} runs): "
-           "max / mean abs. diff. | emdem's run-to-run spread (s.d., mean over the band) | "
-           "s.d. of that difference from the spread alone | rows |", "|---|---|---|---|---|"]
-for a, b in [(1, 10), (10, 100)] + bands[1:]:
-    m = (f_ref >= a) & (f_ref < b + (1 if b == bands[-1][1] else 0)) & np.isfinite(diff)
-    sd = spread[m].mean()
-    ens.append(f"| {a}-{b} N | {100 * np.max(np.abs(diff[m])):.1f} % / {100 * np.mean(np.abs(diff[m])):.1f} % | "
-               f"{100 * sd:.2f} % | {100 * sd * math.sqrt(1 / len(members['emdem']) + 1 / len(members['LAMMPS'])):.2f} % | {m.sum()} |")
-table = "\n".join(lines + ens)
+
+def stat(d, m):
+    d = np.abs(d[m & np.isfinite(d)])
+    if not len(d):
+        return "—"
+    return f"{100 * d.max():.1f} % / {100 * d.mean():.1f} %"
+
+
+rule = "|---|" + "---|" * len(BANDS)
+head = "| | " + " | ".join(f"{a}-{b} N" for a, b in BANDS) + " |"
+rows = [head, rule]
+
+
+def row(table, label, d):
+    table.append(f"| {label} | " + " | ".join(stat(d, band(a, b)) for a, b in BANDS) + " |")
+
+
+worst = lambda s: np.max(np.abs(np.exp(logs["lammps"] - logs[s]) - 1), axis=0)  # noqa: E731
+row(rows, f"LAMMPS against emdem (hm) on the same file, the worst of the {len(members)} members", worst("hm"))
+row(rows, f"LAMMPS against emdem (hml) on the same file, the worst of the {len(members)} members", worst("hml"))
+row(rows, "emdem (hm), the members against member 0 (positions moved by up to 1e-12 m), the worst",
+    np.max(np.abs(np.exp(logs["hm"][1:] - logs["hm"][0]) - 1), axis=0) if len(members) > 1 else np.full(n, np.nan))
+if lm2:
+    row(rows, "LAMMPS on 2 ranks against 1 rank, member 0", lm2[1][:n] / runs["lammps"][members[0]][1][:n] - 1)
+keep = np.isfinite(rig_r)
+row(rows, "the rig itself (local damping 0.3, its contact history) against emdem's (hm) mean",
+    np.interp(f_ref, np.maximum.accumulate(rig_f[keep]), rig_r[keep]) / np.exp(means["hm"]) - 1)
+
+ens = [head, rule]
+m = len(members)
+for a_, b_, label in (("lammps", "hm", "LAMMPS' mean against emdem's (hm)"), ("lammps", "hml", "LAMMPS' mean against emdem's (hml)"),
+                      ("hml", "hm", "emdem's hml mean against its hm mean (the friction cap's own effect)")):
+    row(ens, f"{label}, {m} members each: max / mean abs. diff.", np.exp(means[a_] - means[b_]) - 1)
+for s, label in (("hm", "emdem (hm)"), ("hml", "emdem (hml)"), ("lammps", "LAMMPS")):
+    ens.append(f"| {label}: run-to-run spread, s.d. (mean over the band) | "
+               + " | ".join(f"{100 * spreads[s][band(a, b)].mean():.2f} %" for a, b in BANDS) + " |")
+se = np.sqrt((spreads["hml"] ** 2 + spreads["lammps"] ** 2) / m)
+ens.append("| s.d. of the difference of LAMMPS' and emdem's (hml) means from those spreads | "
+           + " | ".join(f"{100 * se[band(a, b)].mean():.2f} %" for a, b in BANDS) + " |")
+ens.append("| rows | " + " | ".join(str(int(band(a, b).sum())) for a, b in BANDS) + " |")
+
+# single impacts: the rebound of the first sphere by LAMMPS and by emdem's two models, and the
+# tangential impulse m (vt0 - vx) each gives (emdem's relative difference from LAMMPS')
+def rebound(run):
+    cks = sorted(glob.glob(os.path.join(run, "checkpoint_*.bin")))
+    if not cks:
+        sys.exit(f"{run}: the impact did not finish")
+    P = emdem.read_checkpoint(cks[-1])["particles"]
+    i = int(np.argmin(P["id"]))
+    return P["v_m_per_s"][i][0], P["v_m_per_s"][i][2], P["w_rad_per_s"][i][1]
+
+
+imp_lines = []
+for path in sorted(glob.glob(os.path.join(out, "impacts", "*.lammps")), key=lambda p: ("pair" in p, p)):
+    name = os.path.basename(path)[:-7]
+    g, vt0, mu = name.split("_")
+    lam = [float(v) for v in open(path).read().split()]
+    if len(lam) != 3:
+        sys.exit(f"{path}: LAMMPS' impact did not finish")
+    hm, hml = (rebound(os.path.join(out, "impacts", f"{name}_{model}")) for model in ("hm", "hml"))
+    jt = lambda r: float(vt0) - r[0]  # noqa: E731
+    cells = [f"{(jt(r) / jt(lam) - 1):+.1e}" if jt(lam) != 0 else "none in either" for r in (hm, hml)]
+    what = {"0": "normal", "0.002": "oblique, slow", "0.2": "oblique, fast"}[vt0]
+    imp_lines.append(f"| {'sphere on the base' if g == 'wall' else 'two spheres'}, {what} (vt {vt0} m/s, mu {mu}) | "
+                     f"{lam[1]:.9g} | {hm[1] / lam[1] - 1:+.1e} | {lam[0]:.6g} | {lam[2]:.6g} | {cells[0]} | {cells[1]} |")
+impacts = ("| impact (normal speed 0.1 m/s) | LAMMPS' rebound vz (m/s) | emdem's (hm) vz against it | LAMMPS' vx (m/s) | LAMMPS' spin (rad/s) | "
+           "tangential impulse, emdem hm against LAMMPS | hml against LAMMPS |\n|---|---|---|---|---|---|---|\n"
+           + "\n".join(imp_lines)) if imp_lines else ""
+table = ("One contact at a time (`impact_wall.toml.in`, `impact_pair.toml.in` against `in.impact_wall`, `in.impact_pair`):\n\n"
+         + impacts + "\n\n" if impacts else "") + (
+    "Run by run (max / mean abs. difference of R over the rows of each load band):\n\n" + "\n".join(rows)
+    + "\n\nThe setups as ensembles (geometric means over the members):\n\n" + "\n".join(ens)
+    + f"\n\nAt the end ({f_ref[-1]:.0f} N): R {math.exp(means['hm'][-1]):.4g} ohm (emdem, hm), "
+    f"{math.exp(means['hml'][-1]):.4g} ohm (emdem, hml), {math.exp(means['lammps'][-1]):.4g} ohm (LAMMPS).")
 print(table)
 
 import matplotlib  # noqa: E402
@@ -189,21 +228,25 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 7.5), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
-for label, _, _, colour in runs:
-    t, f, r = curves[label]
-    ok = np.isfinite(r) & (f > 0)
-    a1.loglog(f[ok], r[ok], color=colour, lw=1.2 if label == "emdem" else 1.0, label=label)
-    if label != "emdem" and not label.startswith("the rig"):
-        fr, d, _ = rel(label)
-        a2.semilogx(fr, 100 * d, color=colour)
-for a, b in bands[1:]:
-    a2.axvline(a, color="0.85", lw=0.8)
-a2.axhspan(-1, 1, color="0.92")
+style = {"hm": ("0.3", "emdem (hm)"), "hml": ("tab:green", "emdem (hml: LAMMPS' friction cap)"), "lammps": ("tab:red", "LAMMPS, 1 rank")}
+for s, (colour, label) in style.items():
+    for i, k in enumerate(members):
+        a1.loglog(runs[s][k][0], runs[s][k][1], color=colour, lw=0.7, alpha=0.7, label=f"{label}, each member" if i == 0 else None)
+        if s != "hml":
+            a2.semilogx(f_ref, 100 * (np.exp(logs[s][i] - means["hml"]) - 1), color=colour, lw=0.5, alpha=0.35)
+if lm2:
+    a1.loglog(lm2[0], lm2[1], color="tab:orange", lw=0.8, label="LAMMPS on 2 ranks, member 0")
+a1.loglog(rig_f[keep], rig_r[keep], color="tab:blue", lw=1.0, label="the rig itself (local damping 0.3)")
+a2.fill_between(f_ref, -200 * se, 200 * se, color="0.88", label="2 s.d. of the means' difference")
+a2.semilogx(f_ref, 100 * (np.exp(means["lammps"] - means["hml"]) - 1), color="tab:red", lw=2, label="LAMMPS' mean")
+a2.semilogx(f_ref, 100 * (np.exp(means["hm"] - means["hml"]) - 1), color="0.3", lw=2, label="emdem's hm mean")
+a2.axhline(0, color="tab:green", lw=1)
 a1.set_ylabel("bed resistance R (ohm)")
 a1.legend(fontsize=7)
-a1.set_title("rig_steel_bed_3's bed loaded from the same exported state (thesis Fig. 4.12's 3 layers)", fontsize=9)
+a1.set_title(f"rig_steel_bed_3's bed loaded from one exported state and {m - 1} copies moved by 1e-12 m", fontsize=9)
 a2.set_xlabel("piston load F (N)")
-a2.set_ylabel("R against emdem's (%)")
+a2.set_ylabel("R against emdem's hml mean (%)")
+a2.legend(fontsize=7, ncol=2)
 a2.set_xlim(1, 1100)
 fig.tight_layout()
 png = docs_blocks.figure_path("bed3_rf.png", True, os.path.join(ROOT, "docs", "lammps"), None)

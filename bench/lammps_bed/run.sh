@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # The thesis' steel bed (rig_steel_bed_3, thesis 4.4.2.2) loaded by LAMMPS beside emdem
-# (issue: LAMMPS under MPI): the rig's bed exported where its load stage begins, then the
-# load stage run from that file by emdem and by LAMMPS through emdem-lammps (the same contact
-# law, servo and network), and by emdem twice more from the file with every position moved by
-# up to 1e-12 m: how far apart two runs of the same code get on this loading sets what a
-# comparison of two codes can show. About 5 min on 2 cores.
+# (issue: LAMMPS under MPI). First single impacts, emdem's contact law against in.bed3's
+# translation of it into LAMMPS' terms; then the rig's bed exported where its load stage
+# begins, and its load stage run from that file and from MEMBERS - 1 copies with every
+# position moved by up to 1e-12 m, each by emdem (its Hertz-Mindlin, hm, and hm with LAMMPS'
+# friction cap, hml) and by LAMMPS through emdem-lammps (the same servo and network): how far
+# apart the copies get sets what a comparison of two codes can show, so the codes are compared
+# as ensembles. About 14 min on 2 cores.
 # Usage: bench/lammps_bed/run.sh [OUT]   (default out/lammps_bed)
 # Writes docs/lammps/bed3_rf.png, the lammps-bed block of docs/lammps.md and
 # bench/lammps_bed/last_comparison.md.
@@ -21,21 +23,52 @@ py() { /usr/bin/python3 bench/lammps_bed/compare.py "$@"; }
 grep -q '^done' "$out/rig.log" 2>/dev/null || build/emdem run cases/rig_steel_bed_3.toml --out "$out/rig" --threads 2 --quiet > "$out/rig.log"
 read -r ck zp < <(py --load-checkpoint "$out/rig")
 read -r dt etsuji xgt ewall kt steps interval < <(py --lammps-params)
-build/emdem export "$ck" --out "$out/bed.data"
-py --perturb "$out/bed.data" 1e-12 1 "$out/bed_p1.data"
-py --perturb "$out/bed.data" 1e-12 2 "$out/bed_p2.data"
-for v in "" _p1 _p2; do
-  sed -e "s|@DATA@|$here/$out/bed$v.data|" -e "s|@ZP@|$zp|" bench/lammps_bed/emdem_load.toml.in > "$out/emdem$v.toml"
+# single contacts first: in.bed3's law against emdem's on one impact at a time (seconds)
+imp="$out/impacts"
+mkdir -p "$imp"
+for g in wall pair; do
+  for c in "0 0.3" "0.002 10" "0.002 0.3" "0.2 0.3"; do
+    read -r vt mu <<<"$c"
+    name="${g}_${vt}_${mu}"
+    for model in hm hml; do
+      sed -e "s/@VT@/$vt/" -e "s/@MU@/$mu/" -e "s/@MODEL@/$model/" "bench/lammps_bed/impact_$g.toml.in" > "$imp/${name}_$model.toml"
+      build/emdem run "$imp/${name}_$model.toml" --out "$imp/${name}_$model" --threads 1 --quiet > /dev/null
+    done
+    (cd bench/lammps_bed && lmp -in "in.impact_$g" -var vt "$vt" -var mu "$mu" -var dt "$dt" -var etsuji "$etsuji" \
+       -var xgt "$xgt" -var ewall "$ewall" -var kt "$kt" -log none -echo none) | sed -n 's/^REBOUND //p' > "$imp/$name.lammps"
+  done
+done
+members=${MEMBERS:-6}  # the exported bed and MEMBERS - 1 copies with the positions moved by up to 1e-12 m
+build/emdem export "$ck" --out "$out/bed_0.data"
+for k in $(seq 1 $((members - 1))); do py --perturb "$out/bed_0.data" 1e-12 "$k" "$out/bed_$k.data"; done
+run_name() { [ "$1" = hm ] && echo "emdem_$2" || echo "emdem_$1_$2"; }  # model member
+for k in $(seq 0 $((members - 1))); do
+  for model in hm hml; do
+    sed -e "s|@DATA@|$here/$out/bed_$k.data|" -e "s|@ZP@|$zp|" -e "s|@MODEL@|$model|" bench/lammps_bed/emdem_load.toml.in \
+      > "$out/$(run_name $model "$k").toml"
+  done
 done
 sed -e "s|\${steps}|$steps|" -e "s|\${interval}|$interval|" -e "s|\${zp}|$zp|" bench/lammps_bed/network.toml.in > "$out/network.toml"
-lammps() {  # ranks
-  mkdir -p "$out/lammps$1"
-  (cd "$out/lammps$1" && mpirun -np "$1" "$here/build/emdem-lammps" "$here/bench/lammps_bed/in.bed3" ../network.toml \
-     -var data ../bed.data -var dt "$dt" -var zp "$zp" -var etsuji "$etsuji" -var xgt "$xgt" -var ewall "$ewall" -var kt "$kt" --log none > run.log 2>&1) ||
-    { tail "$out/lammps$1/run.log"; exit 1; }
+emdem_runs() {  # member: emdem's two models, one after the other
+  for model in hm hml; do
+    local r
+    r=$(run_name $model "$1")
+    build/emdem run "$out/$r.toml" --out "$out/$r" --threads 1 --quiet > "$out/$r.log"
+  done
 }
-emdem_run() { build/emdem run "$out/emdem$1.toml" --out "$out/emdem$1" --threads 1 --quiet > "$out/emdem$1.log"; }
-emdem_run "" & emdem_run _p1 & wait
-emdem_run _p2 & lammps 1 & wait
-lammps 2
+lammps() {  # member ranks
+  local d="$out/lammps_$1_np$2"
+  mkdir -p "$d"
+  (cd "$d" && mpirun -np "$2" "$here/build/emdem-lammps" "$here/bench/lammps_bed/in.bed3" ../network.toml \
+     -var data "../bed_$1.data" -var dt "$dt" -var zp "$zp" -var etsuji "$etsuji" -var xgt "$xgt" -var ewall "$ewall" \
+     -var kt "$kt" --log none > run.log 2>&1) || { tail "$d/run.log"; return 1; }
+}
+# every member by emdem (both models) beside LAMMPS, two runs at a time; then the exported bed
+# by LAMMPS on 2 ranks
+for k in $(seq 0 $((members - 1))); do
+  emdem_runs "$k" & a=$!
+  lammps "$k" 1 & b=$!
+  wait "$a"; wait "$b"
+done
+lammps 0 2
 py --out "$out" | tee bench/lammps_bed/last_comparison.md
