@@ -116,21 +116,21 @@ PY
       done
     done ;;
   errors)
-    sed 's/^tolerance/tolerence/; s/^mode = "voltage"/mode = "voltage"\ntolerence = 1e-9/' bed_network.toml > typo.toml
-    if mpirun -np 1 "$driver" in.bed typo.toml > e.log 2>&1; then echo "a misspelt key ran"; exit 1; fi
-    grep -q "typo.toml:[0-9]*: key 'network.tolerence'" e.log || { cat e.log; exit 1; }
-    sed 's/^types = \[1\]/types = [2]/' bed_network.toml > notype.toml
-    if mpirun -np 2 "$driver" in.bed notype.toml > e.log 2>&1; then echo "a type without material ran"; exit 1; fi
-    grep -q "atom type 1 has no material" e.log || { cat e.log; exit 1; }
-    sed 's/^force = "c_pzf"/force = "pzf"/' servo.toml > badservo.toml
-    if mpirun -np 1 "$driver" in.servo badservo.toml > e.log 2>&1; then echo "a servo force that is no compute ran"; exit 1; fi
-    grep -q "badservo.toml:[0-9]*: key 'servo.force'" e.log || { cat e.log; exit 1; }
-    sed 's/^force = "c_pzf"/force = "c_nothing"/' servo.toml > badservo.toml
-    if mpirun -np 1 "$driver" in.servo badservo.toml > e.log 2>&1; then echo "a servo on a missing compute ran"; exit 1; fi
-    grep -q "LAMMPS has no compute 'nothing'" e.log || { cat e.log; exit 1; }
-    sed 's/^interval = 1$/interval = 3/' servo.toml > badservo.toml
-    if mpirun -np 1 "$driver" in.servo badservo.toml > e.log 2>&1; then echo "a network interval off the servo's ran"; exit 1; fi
-    grep -q "badservo.toml:[0-9]*: key 'servo.interval'.*not a multiple" e.log || { cat e.log; exit 1; } ;;
+    # refused RANKS INPUT FILE SED PATTERN WHAT: FILE edited by SED stops with PATTERN in the message
+    refused() {
+      sed "$4" "$3" > bad.toml
+      if mpirun -np "$1" "$driver" "$2" bad.toml > e.log 2>&1; then echo "$6 ran"; exit 1; fi
+      grep -q "$5" e.log || { cat e.log; exit 1; }
+    }
+    refused 1 in.bed bed_network.toml 's/^tolerance/tolerence/; s/^mode = "voltage"/mode = "voltage"\ntolerence = 1e-9/' \
+      "bad.toml:[0-9]*: key 'network.tolerence'" "a misspelt key"
+    refused 2 in.bed bed_network.toml 's/^types = \[1\]/types = [2]/' "atom type 1 has no material" "a type without material"
+    refused 1 in.servo servo.toml 's/^force = "c_pzf"/force = "pzf"/' "bad.toml:[0-9]*: key 'servo.force'" \
+      "a servo force that is no compute"
+    refused 1 in.servo servo.toml 's/^force = "c_pzf"/force = "c_nothing"/' "LAMMPS has no compute 'nothing'" \
+      "a servo on a missing compute"
+    refused 1 in.servo servo.toml 's/^interval = 1$/interval = 3/' "bad.toml:[0-9]*: key 'servo.interval'.*not a multiple" \
+      "a network interval off the servo's" ;;
   keys)
     "$driver" --keys --check "$src/../../docs/lammps.md" ;;
   *) echo "unknown check $what"; exit 2 ;;
