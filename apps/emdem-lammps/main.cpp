@@ -14,7 +14,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -122,7 +121,7 @@ struct Servo {
 const char* const kSeriesHeader =
     "step,time_s,resistance_ohm,current_A,voltage_V,open_circuit,conducting_particles,branches,component_links,iterations,"
     "residual,kirchhoff_error,source_plane_force_N,sink_plane_force_N,gather_seconds,components_seconds,assembly_seconds,"
-    "hypre_seconds,currents_seconds,network_seconds,lammps_seconds\n";  // (the servo's columns follow when there is one)
+    "hypre_seconds,currents_seconds,network_seconds,lammps_seconds";  // the servo's columns follow when there is one
 
 int run(int argc, char** argv) {
   int me = 0;
@@ -192,8 +191,8 @@ int run(int argc, char** argv) {
 
   Servo servo{lmp, c.servo};
   if (c.servo.on) servo.check();
-  if (me == 0) atomic_write(c.series, std::string(kSeriesHeader, std::strlen(kSeriesHeader) - 1) +
-                                          (c.servo.on ? ",servo_load_N,servo_target_N,servo_displacement_m\n" : "\n"));
+  if (me == 0)
+    atomic_write(c.series, std::string(kSeriesHeader) + (c.servo.on ? ",servo_load_N,servo_target_N,servo_displacement_m\n" : "\n"));
   ParNetwork net(MPI_COMM_WORLD);
   ParSettings ps;
   ps.current_mode = c.current_mode;
