@@ -300,6 +300,40 @@ TEST(Cli, ShippedCaseAndRestart) {
   EXPECT_EQ(sa.str(), sb.str());
 }
 
+// A run cut into parts by --steps (each part stops at a step of its own, between output rows,
+// with a checkpoint there) and continued by --restart ends on the series of the run in one go.
+TEST(Cli, RunCutByStepsContinuesToTheSameSeries) {
+  const fs::path base = fs::temp_directory_path() / "emdem_tests";
+  const std::string whole = (base / "steps_whole").string(), parts = (base / "steps_parts").string();
+  fs::remove_all(whole);
+  fs::remove_all(parts);
+  const std::string kase = std::string(EMDEM_SOURCE_DIR) + "/cases/collision_pair.toml";
+  ASSERT_EQ(run("run " + kase + " --quiet --out " + whole).code, 0);
+  Result r = run("run " + kase + " --quiet --steps 401 --out " + parts);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string first = parts + "/checkpoint_000000401.bin";
+  EXPECT_TRUE(fs::exists(first)) << r.out;
+  EXPECT_NE(r.out.find("done: 401 steps"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("stopped by --steps before the case's end: continue with emdem run --restart " + first),
+            std::string::npos) << r.out;
+  for (const auto& row : emdem::test::read_series(parts + "/series.csv")) EXPECT_LE(row.at("step"), 401) << r.out;
+  r = run("run --restart " + first + " --quiet --steps 300 --out " + parts);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string second = parts + "/checkpoint_000000701.bin";
+  ASSERT_TRUE(fs::exists(second)) << r.out;
+  // more steps than are left: the case's end, and no note
+  r = run("run --restart " + second + " --quiet --steps 100000 --out " + parts);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.find("stopped by --steps"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" s over 3 parts"), std::string::npos) << r.out;
+  std::ifstream fa(whole + "/series.csv"), fb(parts + "/series.csv");
+  std::stringstream sa, sb;
+  sa << fa.rdbuf();
+  sb << fb.rdbuf();
+  EXPECT_EQ(sa.str(), sb.str());
+  EXPECT_NE(run("run " + kase + " --quiet --steps 0 --out " + parts).code, 0);
+}
+
 TEST(Cli, NonClosedStlTemplate) {
   const std::string stl = temp_file("open_shell.stl",
                                     "solid s\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex 0 1 0\n"

@@ -52,6 +52,11 @@ int main(int argc, char** argv) {
                   "the watchdog's overlap bound (fraction of the smaller radius) instead of the case's: to continue a "
                   "checkpoint written before the case set one")
       ->check(CLI::PositiveNumber);
+  std::int64_t max_steps = 0;
+  run->add_option("--steps", max_steps,
+                  "stop after this many steps (a checkpoint there; continue with --restart): a run cut into parts, "
+                  "or a timing of a stretch of one")
+      ->check(CLI::PositiveNumber);
   auto* check = app.add_subcommand("check", "read and validate a case file without running it");
   std::string check_file;
   check->add_option("case", check_file, "case file (TOML)")->required();
@@ -166,6 +171,7 @@ int main(int argc, char** argv) {
     opt.progress = !quiet;
     opt.max_overlap = max_overlap;
     opt.remove_lost = remove_lost;
+    opt.max_steps = max_steps;
     emdem::RunSummary s;
     if (!restart.empty()) {
       if (!case_file.empty()) throw emdem::Error("command line", "give either a case file or --restart, not both", "drop one");
@@ -184,6 +190,7 @@ int main(int argc, char** argv) {
                s.steps, s.seconds, s.threads, s.threads == 1 ? "" : "s", rate, s.step_seconds, s.out_dir, s.out_dir, s.last_checkpoint);
     if (s.whole.parts > 1)
       fmt::print("whole run: {:.3f} s over {} parts (stepping {:.3f} s)\n", s.whole.seconds, s.whole.parts, s.whole.step_seconds);
+    if (s.cut) fmt::print("stopped by --steps before the case's end: continue with emdem run --restart {}\n", s.last_checkpoint);
     if (s.lost > 0) fmt::print("note: {} particles were removed (left the domain, or pressed wholly into another)\n", s.lost);
     return 0;
   } catch (const emdem::Error& e) {

@@ -35,15 +35,11 @@ void wall_block_inputs(const Wall& wall, const Particles& p, const Vec3* spring,
   // the particles' position (into the contact point's rows), speed, spin, radius, mass; the springs
   for (std::size_t o = 0; o < n; ++o) {
     const std::uint32_t i = owner[o];
-    const Vec3 vals[4] = {p.x[i], p.v[i], p.w[i], spring[slot[o]]};
-    const int field[4] = {-1, In::VX, In::WIX, In::SX};
-    for (int c = 0; c < 4; ++c) {
-      double* row[3] = {c ? in->a[field[c]] : cp->a[P::X], c ? in->a[field[c] + 1] : cp->a[P::Y],
-                        c ? in->a[field[c] + 2] : cp->a[P::Z]};
-      row[0][o] = vals[c].x;
-      row[1][o] = vals[c].y;
-      row[2][o] = vals[c].z;
-    }
+    const Vec3 &x = p.x[i], &v = p.v[i], &w = p.w[i], &s = spring[slot[o]];
+    cp->a[P::X][o] = x.x; cp->a[P::Y][o] = x.y; cp->a[P::Z][o] = x.z;
+    in->a[In::VX][o] = v.x; in->a[In::VY][o] = v.y; in->a[In::VZ][o] = v.z;
+    in->a[In::WIX][o] = w.x; in->a[In::WIY][o] = w.y; in->a[In::WIZ][o] = w.z;
+    in->a[In::SX][o] = s.x; in->a[In::SY][o] = s.y; in->a[In::SZ][o] = s.z;
     in->a[In::R][o] = p.r[i];
     in->a[In::M][o] = p.m[i];
   }

@@ -127,6 +127,8 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   RunSummary sum;
   sum.out_dir = dir;
   const std::int64_t first = w.step;
+  // where this call stops: the case's end, or earlier by --steps (a checkpoint there)
+  const std::int64_t stop = opt.max_steps > 0 ? std::min(c.steps, first + opt.max_steps) : c.steps;
   Progress prog(opt.progress, first, c.steps);
   const auto t0 = std::chrono::steady_clock::now();
   const bool timed = before.parts > 0 || !resumed;  // the earlier parts' time is known
@@ -139,7 +141,7 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   // the steps up to the next output (or at most kBatch) go to the stepper in one call
   constexpr std::int64_t kBatch = 1000;
   auto next_stop = [&](std::int64_t st) {
-    std::int64_t next = std::min(c.steps, st + kBatch);
+    std::int64_t next = std::min(stop, st + kBatch);
     for (std::int64_t every : {c.output.series_every, c.output.vtk_every, c.output.checkpoint_every,
                                c.electric.enabled ? c.electric.every : std::int64_t{0},
                                c.stages.empty() ? std::int64_t{0} : c.stages.check_every()})
@@ -147,7 +149,7 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
     return next;
   };
   // the run ends at the case's duration, or earlier when its last stage ends
-  while (w.step < c.steps && !c.stages.finished()) {
+  while (w.step < stop && !c.stages.finished()) {
     const auto ts = std::chrono::steady_clock::now();
     s.steps(next_stop(w.step) - w.step);
     sum.step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
@@ -177,7 +179,7 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
     }
     // a checkpoint also where a stage begins: the state a stage starts from (to continue it
     // otherwise, or to hand it to another code)
-    if ((c.output.checkpoint_every > 0 && st % c.output.checkpoint_every == 0) || st == c.steps || next_stage)
+    if ((c.output.checkpoint_every > 0 && st % c.output.checkpoint_every == 0) || st == stop || next_stage)
       checkpoint();
     prog.update(st, w.time);
   }
@@ -188,6 +190,7 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   sum.steps = w.step - first;
   sum.particles = w.p.size();
   sum.lost = s.lost_particles();
+  sum.cut = w.step < c.steps && !c.stages.finished();
   sum.threads = omp_get_max_threads();
   if (timed)
     sum.whole = {before.seconds + sum.seconds, before.step_seconds + sum.step_seconds, before.parts + 1};

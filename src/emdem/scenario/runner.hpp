@@ -13,6 +13,7 @@ struct RunOptions {
   bool progress = true;  // progress lines on stderr
   double max_overlap = 0;  // > 0: the watchdog's bound instead of the case's (a restart of a run from before the bound)
   bool remove_lost = false;  // particles leaving the domain are removed whatever the case says (likewise)
+  std::int64_t max_steps = 0;  // > 0: stop after this many steps of this call, with a checkpoint to continue from
 };
 
 // The wall time a run has taken over all its parts (a start and every resume) up to a checkpoint.
@@ -34,6 +35,7 @@ struct RunSummary {
   RunClock whole;              // the whole run over all its parts (parts 0: unknown, resumed from an older checkpoint)
   std::string last_checkpoint;
   std::size_t lost = 0;        // particles removed: left the domain, or engulfed (engulfed_particles = "remove")
+  bool cut = false;            // stopped by RunOptions::max_steps before the case's end
 };
 
 // A fresh run of a loaded case.
