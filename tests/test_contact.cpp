@@ -413,11 +413,12 @@ TEST(WallKernel, BlockMatchesContactLaw) {
 // contact's geometry written out here: a moved plane, cylinders met from inside and outside
 // with an axial extent, a tilted annulus (particles over its face, beyond its rims and on its
 // axis), each moving and turning about its own axis (met unturned); particles in reach, beyond
-// it and beyond the cylinder's extent.
+// it and beyond the cylinder's extent. A second block on the annulus has every centre in front
+// of its face and over it, which the kernel meets as the face's plane.
 TEST(WallKernel, BlockInputsMatchWallQuery) {
   Rng rng(11);
   auto rvec = [&](double s) { return Vec3{rng.uniform(-s, s), rng.uniform(-s, s), rng.uniform(-s, s)}; };
-  std::vector<Wall> walls(4);
+  std::vector<Wall> walls(5);
   walls[0].type = WallType::Plane;
   walls[0].point = {0.001, 0, 0.002};
   walls[0].normal = normalized(Vec3{0.1, 0.2, 1});
@@ -433,6 +434,7 @@ TEST(WallKernel, BlockInputsMatchWallQuery) {
   walls[3].normal = normalized(Vec3{0, 0.3, 1});
   walls[3].r_in = 0.002;
   walls[3].r_out = 0.004;
+  walls[4] = walls[3];
   for (Wall& w : walls) {
     w.motion.axis = w.normal;
     w.motion.axis_point = w.point;
@@ -444,7 +446,9 @@ TEST(WallKernel, BlockInputsMatchWallQuery) {
   }
   const double r = 2e-4;
   int hits = 0, misses = 0;
-  for (const Wall& w : walls) {
+  for (std::size_t wi = 0; wi < walls.size(); ++wi) {
+    const Wall& w = walls[wi];
+    const bool over_face = wi == 4;
     Particles p;
     std::vector<Vec3> springs;
     std::uint32_t owner[kWallBlock], slot[kWallBlock];
@@ -458,9 +462,10 @@ TEST(WallKernel, BlockInputsMatchWallQuery) {
       const Vec3 e1 = normalized(cross(n, std::fabs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0})), e2 = cross(n, e1);
       if (w.type == WallType::Plane) at = c + rvec(0.003);
       else if (w.type == WallType::Cylinder) at = c + (e1 * std::cos(t) + e2 * std::sin(t)) * w.radius + n * rng.uniform(-0.004, 0.004);
+      else if (over_face) at = c + (e1 * std::cos(t) + e2 * std::sin(t)) * rng.uniform(0.00201, 0.00399);
       else at = c + (e1 * std::cos(t) + e2 * std::sin(t)) * (o % 9 == 0 ? 0.0 : rng.uniform(0.0015, 0.0045));
       Vec3 x = at;
-      if (w.query(at, 1.0, h)) x = at + h.normal * rng.uniform(-1.5 * r, 1.5 * r);
+      if (w.query(at, 1.0, h)) x = at + h.normal * (over_face ? rng.uniform(0, 1.5 * r) : rng.uniform(-1.5 * r, 1.5 * r));
       p.add(static_cast<std::int64_t>(o), x, r, 2500, 0, rvec(0.5), rvec(100));
       springs.push_back(rvec(1e-6));
       owner[o] = static_cast<std::uint32_t>(o);
@@ -502,8 +507,8 @@ TEST(WallKernel, BlockInputsMatchWallQuery) {
       EXPECT_EQ(in->a[In::WJZ][o], (w.motion.axis * w.motion.angular_velocity).z);
     }
   }
-  EXPECT_GT(hits, 60);
-  EXPECT_GT(misses, 30);
+  EXPECT_GT(hits, 90);
+  EXPECT_GT(misses, 40);
 }
 
 // The watchdog's energy check: two spheres meeting at 0.01 m/s without damping (e = 1), with

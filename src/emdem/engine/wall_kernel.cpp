@@ -25,26 +25,16 @@ void compute_walls(WallInputs& in_ref, const PairParams* __restrict table, doubl
   }
 }
 
+namespace {
+// The geometry of contacts [0, n) of a block whose particle states are staged (the centres in
+// the contact point's rows), against shape s met unturned, written over the staged values.
 template <WallType T>
-void wall_block_inputs(const Wall& wall, const Particles& p, const Vec3* spring, const std::uint32_t* owner,
-                       const std::uint32_t* slot, std::size_t n, WallInputs& in_ref, WallPoints& cp_ref) {
+void block_geometry(const WallShape& shape, const Wall& wall, std::size_t n, WallInputs& in_ref, WallPoints& cp_ref) {
   using In = WallInputs;
   using P = WallPoints;
   WallInputs* __restrict in = &in_ref;
   WallPoints* __restrict cp = &cp_ref;
-  // the particles' position (into the contact point's rows), speed, spin, radius, mass; the springs
-  for (std::size_t o = 0; o < n; ++o) {
-    const std::uint32_t i = owner[o];
-    const Vec3 &x = p.x[i], &v = p.v[i], &w = p.w[i], &s = spring[slot[o]];
-    cp->a[P::X][o] = x.x; cp->a[P::Y][o] = x.y; cp->a[P::Z][o] = x.z;
-    in->a[In::VX][o] = v.x; in->a[In::VY][o] = v.y; in->a[In::VZ][o] = v.z;
-    in->a[In::WIX][o] = w.x; in->a[In::WIY][o] = w.y; in->a[In::WIZ][o] = w.z;
-    in->a[In::SX][o] = s.x; in->a[In::SY][o] = s.y; in->a[In::SZ][o] = s.z;
-    in->a[In::R][o] = p.r[i];
-    in->a[In::M][o] = p.m[i];
-  }
   // the wall's frame and motion as loop constants
-  const WallShape shape = wall.shape();
   const Vec3 disp = wall.disp, ap = wall.motion.axis_point, vel = wall.vel, tp = wall.torque_point();
   const Vec3 spin = wall.motion.axis * wall.motion.angular_velocity;
 #pragma GCC ivdep
@@ -69,6 +59,48 @@ void wall_block_inputs(const Wall& wall, const Particles& p, const Vec3* spring,
     cp->a[P::X][o] = c.x; cp->a[P::Y][o] = c.y; cp->a[P::Z][o] = c.z;
     cp->a[P::HIT][o] = hit ? 1.0 : 0.0;
   }
+}
+
+// Whether every staged centre of the block lies in front of the annulus' face and over it
+// (between its rims): the annulus is then met as its plane, whose closest point, normal and
+// gap are the face's (no rim or side can be nearer).
+bool all_over_face(const WallShape& s, const Wall& wall, std::size_t n, const WallPoints& cp) {
+  using P = WallPoints;
+  const Vec3 origin = s.point + wall.disp;
+  const double in2 = s.r_in * s.r_in, out2 = s.r_out * s.r_out;
+  int over = 1;
+  for (std::size_t o = 0; o < n; ++o) {
+    const Vec3 d = Vec3{cp.a[P::X][o], cp.a[P::Y][o], cp.a[P::Z][o]} - origin;
+    const double h = dot(d, s.normal), rho2 = norm2(d - s.normal * h);
+    over &= (h >= 0) & (rho2 >= in2) & (rho2 <= out2);
+  }
+  return over != 0;
+}
+}  // namespace
+
+template <WallType T>
+void wall_block_inputs(const Wall& wall, const Particles& p, const Vec3* spring, const std::uint32_t* owner,
+                       const std::uint32_t* slot, std::size_t n, WallInputs& in_ref, WallPoints& cp_ref) {
+  using In = WallInputs;
+  using P = WallPoints;
+  WallInputs* __restrict in = &in_ref;
+  WallPoints* __restrict cp = &cp_ref;
+  // the particles' position (into the contact point's rows), speed, spin, radius, mass; the springs
+  for (std::size_t o = 0; o < n; ++o) {
+    const std::uint32_t i = owner[o];
+    const Vec3 &x = p.x[i], &v = p.v[i], &w = p.w[i], &s = spring[slot[o]];
+    cp->a[P::X][o] = x.x; cp->a[P::Y][o] = x.y; cp->a[P::Z][o] = x.z;
+    in->a[In::VX][o] = v.x; in->a[In::VY][o] = v.y; in->a[In::VZ][o] = v.z;
+    in->a[In::WIX][o] = w.x; in->a[In::WIY][o] = w.y; in->a[In::WIZ][o] = w.z;
+    in->a[In::SX][o] = s.x; in->a[In::SY][o] = s.y; in->a[In::SZ][o] = s.z;
+    in->a[In::R][o] = p.r[i];
+    in->a[In::M][o] = p.m[i];
+  }
+  const WallShape shape = wall.shape();
+  if (T == WallType::Annulus && all_over_face(shape, wall, n, *cp))
+    block_geometry<WallType::Plane>(shape, wall, n, *in, *cp);
+  else
+    block_geometry<T>(shape, wall, n, *in, *cp);
 }
 
 template void wall_block_inputs<WallType::Plane>(const Wall&, const Particles&, const Vec3*, const std::uint32_t*,
