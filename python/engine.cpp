@@ -129,11 +129,13 @@ py::dict contacts(Simulation& S) {
 // A run with these options, outside the interpreter's lock (outputs and progress go on while
 // Python waits), and its summary as a dict.
 template <class Run>
-py::dict run_summary(const std::string& out, int threads, bool progress, Run&& run) {
+py::dict run_summary(const std::string& out, int threads, bool progress, std::int64_t steps, Run&& run) {
+  if (steps < 0) throw Error("run", "steps must be >= 0 (0: to the case's end)");
   RunOptions opt;
   opt.out_dir = out;
   opt.threads = threads;
   opt.progress = progress;
+  opt.max_steps = steps;
   RunSummary r;
   {
     py::gil_scoped_release free;
@@ -147,6 +149,7 @@ py::dict run_summary(const std::string& out, int threads, bool progress, Run&& r
   d["particles"] = r.particles;
   d["last_checkpoint"] = r.last_checkpoint;
   d["lost"] = r.lost;
+  d["cut"] = r.cut;
   return d;
 }
 
@@ -235,11 +238,13 @@ PYBIND11_MODULE(_engine, m) {
           py::arg("n") = 1, "advance n steps (stages are not checked; run() checks them)")
       .def(
           "run",
-          [](Simulation& S, const std::string& out, int threads, bool progress) {
-            return run_summary(out, threads, progress, [&](const RunOptions& opt) { return run_stepper(*S.c, *S.s, opt); });
+          [](Simulation& S, const std::string& out, int threads, bool progress, std::int64_t steps) {
+            return run_summary(out, threads, progress, steps,
+                               [&](const RunOptions& opt) { return run_stepper(*S.c, *S.s, opt); });
           },
-          py::arg("out") = "", py::arg("threads") = 0, py::arg("progress") = false,
-          "run on to the case's end (or its last stage's) with its outputs, as emdem run (series from now on)")
+          py::arg("out") = "", py::arg("threads") = 0, py::arg("progress") = false, py::arg("steps") = 0,
+          "run on to the case's end (or its last stage's) with its outputs, as emdem run (series from now on); "
+          "steps > 0: stop after that many, with a checkpoint, as emdem run --steps")
       .def("solve_network",
            [](const py::object& self) {
              Simulation& S = sim(self);
@@ -321,10 +326,10 @@ PYBIND11_MODULE(_engine, m) {
 
   m.def(
       "run",
-      [](const std::string& path, const std::string& out, int threads, bool progress) {
+      [](const std::string& path, const std::string& out, int threads, bool progress, std::int64_t steps) {
         Case c = load_case(path);
-        return run_summary(out, threads, progress, [&](const RunOptions& opt) { return run_case(c, opt); });
+        return run_summary(out, threads, progress, steps, [&](const RunOptions& opt) { return run_case(c, opt); });
       },
-      py::arg("path"), py::arg("out") = "", py::arg("threads") = 0, py::arg("progress") = false,
-      "run a case file as `emdem run` does; returns the run's summary");
+      py::arg("path"), py::arg("out") = "", py::arg("threads") = 0, py::arg("progress") = false, py::arg("steps") = 0,
+      "run a case file as `emdem run` does (steps > 0: as emdem run --steps); returns the run's summary");
 }

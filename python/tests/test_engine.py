@@ -121,6 +121,24 @@ def test_run_continued_from_python_matches_the_cli(tmp_path, emdem_tools):
         np.testing.assert_array_equal(a.particles[k], b.particles[k])
 
 
+def test_run_in_parts_by_steps_ends_as_the_cli_run(tmp_path, emdem_tools):
+    emdem_cli, _ = emdem_tools
+    whole = tmp_path / "cli"
+    emdem_cli("run", os.path.join(CASES, "collision_pair.toml"), "--out", whole, "--threads", 1, "--quiet")
+    sim = emdem.Simulation(os.path.join(CASES, "collision_pair.toml"), threads=1)
+    first = sim.run(out=str(tmp_path / "py"), threads=1, steps=250)
+    assert first["steps"] == 250 and first["cut"]
+    assert first["last_checkpoint"].endswith("checkpoint_000000250.bin")
+    rest = sim.run(out=str(tmp_path / "py2"), threads=1)
+    assert rest["steps"] == sim.steps - 250 and not rest["cut"]
+    a = emdem.read_checkpoint(emdem.latest_checkpoint(str(whole)))
+    b = emdem.read_checkpoint(rest["last_checkpoint"])
+    for k in ("x_m", "v_m_per_s"):
+        np.testing.assert_array_equal(a.particles[k], b.particles[k])
+    with pytest.raises(emdem.Error, match="steps"):
+        sim.run(out=str(tmp_path / "py3"), steps=-1)
+
+
 def test_bad_case_is_an_error_naming_the_place():
     with pytest.raises(emdem.Error, match=r"case.toml:\d+"):
         emdem.Simulation.from_text(LONE.replace('poisson_ratio = 0.23', 'poisson_ratio = 0.5'))
