@@ -135,6 +135,41 @@ TEST(Bonds, BreakAtTheirStrengths) {
   EXPECT_NEAR(bend / kSigma, 1.0, 0.01);
 }
 
+// Two clusters with bonds of two strengths (two parameter sets, as a mixture of two sands has),
+// pulled apart alike: each bond breaks in tension at its own set's sigma_max.
+TEST(Bonds, EachParameterSetBreaksAtItsOwnStrength) {
+  std::string text = pair_case(2 * kR, 1e-8);
+  const auto at = text.find("[[clusters]]");
+  std::string second = text.substr(at);
+  second = replace(second, "tensile_strength = " + fmt_num(kSigma), "tensile_strength = " + fmt_num(2 * kSigma));
+  second = replace(second, "strength_ratio = " + fmt_num(kSigma / kTau), "strength_ratio = " + fmt_num(2 * kSigma / kTau));
+  second = replace(second, "positions = [[0, 0, 0]]", "positions = [[0, 0.01, 0]]");
+  Sim s(text + second);
+  ASSERT_EQ(s.w().bonds.size(), 2u);
+  ASSERT_EQ(s.w().bonds.params.size(), 2u);
+  const double dt = 1e-8, u = kSigma / kKn / 1000 / dt;
+  for (std::size_t i = 0; i < s.p().size(); ++i) {
+    s.p().inv_m[i] = 0;
+    s.p().inv_i[i] = 0;
+    s.p().v[i] = s.p().x[i].x > 0 ? Vec3{u, 0, 0} : Vec3{};
+    s.p().w[i] = Vec3{};
+  }
+  std::map<double, double> at_break;  // sigma_max of the bond's set -> its last intact tensile stress
+  std::map<double, double> last;
+  for (int k = 0; k < 5000 && at_break.size() < 2; ++k) {
+    s.step();
+    const Bonds& b = s.w().bonds;
+    for (std::size_t q = 0; q < b.size(); ++q) {
+      const double strength = b.params[b.param[q]].sigma_max;
+      if (b.broken[q] && !at_break.count(strength)) at_break[strength] = last[strength];
+      if (!b.broken[q]) last[strength] = b.fn[q] / kA;
+    }
+  }
+  ASSERT_EQ(at_break.size(), 2u);
+  EXPECT_NEAR(at_break[kSigma] / kSigma, 1.0, 0.01);
+  EXPECT_NEAR(at_break[2 * kSigma] / (2 * kSigma), 1.0, 0.01);
+}
+
 // A straight chain of bonded fragments clamped at one end, loaded at the tip (a heavy tip
 // fragment under gravity), settles to the deflection of a chain of rotational (k_n J/2) and
 // shear (k_t A) springs; the Euler-Bernoulli cantilever P l^3 / (3 EI) with EI = (k_n J/2) L

@@ -123,7 +123,7 @@ namespace {
 // computed, and what a broken one keeps is chosen by selects; the flags it reads and writes
 // are words (idx.intact), so that a vector holds eight bonds. Bonds that break are marked in
 // Bonds::broken afterwards (those whose end has left the domain, when the index is built).
-template <bool Periodic>
+template <bool Periodic, bool OneSet>
 std::size_t bond_loop(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom_ref, double dt,
                       Vec3* __restrict force_a, Vec3* __restrict torque_a, Vec3* __restrict torque_b, std::size_t k0,
                       std::size_t k1) {
@@ -147,7 +147,7 @@ std::size_t bond_loop(Bonds& bonds, BondIndex& idx, const Particles& p, const Do
   for (std::size_t k = k0; k < k1; ++k) {
     const bool live = intact[k] != 0;
     const std::uint32_t i = live ? sa[k] : 0, j = live ? sb[k] : 0;  // slot 0 exists: p is not empty
-    const BondParams& bp = params[param[k]];
+    const BondParams& bp = params[OneSet ? 0 : param[k]];  // one parameter set: loop constants
     Vec3 d = x[j] - x[i];
     if constexpr (Periodic) d = dom.min_image(d);
     const double L = std::sqrt(norm2(d)) + 1e-300;
@@ -204,9 +204,13 @@ std::size_t update_bond_range(Bonds& bonds, BondIndex& idx, const Particles& p, 
     for (std::size_t k = k0; k < k1; ++k) force_a[k] = torque_a[k] = torque_b[k] = Vec3{};
     return 0;
   }
-  return dom.any_periodic()
-             ? bond_loop<true>(bonds, idx, p, dom, dt, force_a.data(), torque_a.data(), torque_b.data(), k0, k1)
-             : bond_loop<false>(bonds, idx, p, dom, dt, force_a.data(), torque_a.data(), torque_b.data(), k0, k1);
+  Vec3 *fa = force_a.data(), *ta = torque_a.data(), *tb = torque_b.data();
+  const bool one = bonds.params.size() == 1;
+  if (dom.any_periodic())
+    return one ? bond_loop<true, true>(bonds, idx, p, dom, dt, fa, ta, tb, k0, k1)
+               : bond_loop<true, false>(bonds, idx, p, dom, dt, fa, ta, tb, k0, k1);
+  return one ? bond_loop<false, true>(bonds, idx, p, dom, dt, fa, ta, tb, k0, k1)
+             : bond_loop<false, false>(bonds, idx, p, dom, dt, fa, ta, tb, k0, k1);
 }
 
 std::size_t update_bonds(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom, double dt,
