@@ -360,7 +360,8 @@ TEST(PairKernel, BlockMatchesContactLaw) {
 }
 
 // The wall kernel over a block of random contacts (overlaps, velocities, spins, springs, a
-// turning wall) against contact_force() with the wall as j, for each rolling-friction model.
+// turning wall) against contact_force() with the wall as j, for each rolling-friction model:
+// a block mixing the three, and blocks of one (whose parameters the kernel reads once).
 TEST(WallKernel, BlockMatchesContactLaw) {
   Sim sim(sim_block(0.1, 0) + material_block(5e6, 0.3, 0.6, 0.4, 0.05) + two_spheres(0.1));
   const PairParams base = sim.w().materials.pair(0, 0);
@@ -368,45 +369,48 @@ TEST(WallKernel, BlockMatchesContactLaw) {
   table[0].rolling = RollingModel::None;
   table[1].rolling = RollingModel::CdtOwn;
   table[2].rolling = RollingModel::CdtRelative;
-  Rng rng(5);
-  auto in = std::make_unique<WallInputs>();
-  auto out = std::make_unique<WallOutputs>();
-  using In = WallInputs;
-  std::vector<ContactGeom> geoms(kWallBlock);
-  std::vector<Vec3> springs(kWallBlock);
-  auto rvec = [&](double s) { return Vec3{rng.uniform(-s, s), rng.uniform(-s, s), rng.uniform(-s, s)}; };
-  for (std::size_t o = 0; o < kWallBlock; ++o) {
-    ContactGeom& g = geoms[o];
-    g.n = normalized(rvec(1));
-    g.r_star = kR;
-    g.m_star = mass();
-    g.delta = o % 7 == 0 ? 0.0 : rng.uniform(0, 1e-5);  // some not touching
-    g.arm_i = kR - 0.5 * g.delta;
-    g.v_rel = rvec(0.1);
-    g.w_i = o % 5 == 0 ? Vec3{} : rvec(50);  // some not spinning
-    g.w_j = {0, 0, o % 2 ? 3.0 : 0.0};
-    springs[o] = rvec(1e-6);
-    put_wall_contact(*in, o, g, springs[o], static_cast<std::uint32_t>(o % 3));
-  }
-  const double dt = 1e-7;
-  compute_walls(*in, table.data(), dt, kWallBlock, *out);
-  auto near = [](double a, double b, double scale) { return std::fabs(a - b) <= 1e-12 * scale; };
   int rolled = 0;
-  for (std::size_t o = 0; o < kWallBlock; ++o) {
-    Vec3 s = springs[o];
-    const ContactOut want = contact_force(table[o % 3], geoms[o], dt, s, false);
-    using O = WallOutputs;
-    const double fs = norm(want.force) + 1e-30, ts = norm(want.torque_i) + 1e-30, ss = norm(s) + 1e-30;
-    EXPECT_TRUE(near(out->a[O::FX][o], want.force.x, fs) && near(out->a[O::FY][o], want.force.y, fs) &&
-                near(out->a[O::FZ][o], want.force.z, fs)) << "contact " << o;
-    EXPECT_TRUE(near(out->a[O::TX][o], want.torque_i.x, ts) && near(out->a[O::TY][o], want.torque_i.y, ts) &&
-                near(out->a[O::TZ][o], want.torque_i.z, ts)) << "contact " << o;
-    EXPECT_TRUE(near(out->a[O::FN][o], want.fn_elastic, std::fabs(want.fn_elastic) + 1e-30)) << "contact " << o;
-    EXPECT_TRUE(near(in->a[In::SX][o], s.x, ss) && near(in->a[In::SY][o], s.y, ss) && near(in->a[In::SZ][o], s.z, ss))
-        << "contact " << o;
-    rolled += o % 3 != 0 && want.fn_elastic > 0 && norm(geoms[o].w_i - (o % 3 == 2 ? geoms[o].w_j : Vec3{})) > 0;
+  for (int only : {-1, 0, 1, 2}) {  // -1: the three mixed
+    auto row = [&](std::size_t o) { return only < 0 ? static_cast<int>(o % 3) : only; };
+    Rng rng(5);
+    auto in = std::make_unique<WallInputs>();
+    auto out = std::make_unique<WallOutputs>();
+    using In = WallInputs;
+    std::vector<ContactGeom> geoms(kWallBlock);
+    std::vector<Vec3> springs(kWallBlock);
+    auto rvec = [&](double s) { return Vec3{rng.uniform(-s, s), rng.uniform(-s, s), rng.uniform(-s, s)}; };
+    for (std::size_t o = 0; o < kWallBlock; ++o) {
+      ContactGeom& g = geoms[o];
+      g.n = normalized(rvec(1));
+      g.r_star = kR;
+      g.m_star = mass();
+      g.delta = o % 7 == 0 ? 0.0 : rng.uniform(0, 1e-5);  // some not touching
+      g.arm_i = kR - 0.5 * g.delta;
+      g.v_rel = rvec(0.1);
+      g.w_i = o % 5 == 0 ? Vec3{} : rvec(50);  // some not spinning
+      g.w_j = {0, 0, o % 2 ? 3.0 : 0.0};
+      springs[o] = rvec(1e-6);
+      put_wall_contact(*in, o, g, springs[o], static_cast<std::uint32_t>(row(o)));
+    }
+    const double dt = 1e-7;
+    compute_walls(*in, table.data(), dt, kWallBlock, *out);
+    auto near = [](double a, double b, double scale) { return std::fabs(a - b) <= 1e-12 * scale; };
+    for (std::size_t o = 0; o < kWallBlock; ++o) {
+      Vec3 s = springs[o];
+      const ContactOut want = contact_force(table[row(o)], geoms[o], dt, s, false);
+      using O = WallOutputs;
+      const double fs = norm(want.force) + 1e-30, ts = norm(want.torque_i) + 1e-30, ss = norm(s) + 1e-30;
+      EXPECT_TRUE(near(out->a[O::FX][o], want.force.x, fs) && near(out->a[O::FY][o], want.force.y, fs) &&
+                  near(out->a[O::FZ][o], want.force.z, fs)) << "contact " << o << ", rows " << only;
+      EXPECT_TRUE(near(out->a[O::TX][o], want.torque_i.x, ts) && near(out->a[O::TY][o], want.torque_i.y, ts) &&
+                  near(out->a[O::TZ][o], want.torque_i.z, ts)) << "contact " << o << ", rows " << only;
+      EXPECT_TRUE(near(out->a[O::FN][o], want.fn_elastic, std::fabs(want.fn_elastic) + 1e-30)) << "contact " << o;
+      EXPECT_TRUE(near(in->a[In::SX][o], s.x, ss) && near(in->a[In::SY][o], s.y, ss) && near(in->a[In::SZ][o], s.z, ss))
+          << "contact " << o;
+      rolled += row(o) != 0 && want.fn_elastic > 0 && norm(geoms[o].w_i - (row(o) == 2 ? geoms[o].w_j : Vec3{})) > 0;
+    }
   }
-  EXPECT_GT(rolled, 20);  // the rolling torque was exercised
+  EXPECT_GT(rolled, 60);  // the rolling torque was exercised
 }
 
 // The wall kernel's inputs computed over a block (wall_block_inputs) against Wall::query and one

@@ -4,16 +4,20 @@
 
 namespace emdem {
 
-void compute_walls(WallInputs& in_ref, const PairParams* __restrict table, double dt, std::size_t n,
-                   WallOutputs& out_ref) {
+namespace {
+// The contact law over a block; with One every contact has the pair parameters of slot 0 (one
+// material against the wall, the common case), read once as loop constants.
+template <bool One>
+void wall_law(WallInputs& in_ref, const PairParams* __restrict table, double dt, std::size_t n, WallOutputs& out_ref) {
   WallInputs* __restrict in = &in_ref;
   WallOutputs* __restrict out = &out_ref;
   using In = WallInputs;
   using Out = WallOutputs;
+  const PairParams first = table[in->pp[0]];
 #pragma GCC ivdep
   for (std::size_t o = 0; o < n; ++o) {
     const ContactGeom g = wall_geometry(*in, o);
-    const PairParams& pp = table[in->pp[o]];
+    const PairParams& pp = One ? first : table[in->pp[o]];
     Vec3 s{in->a[In::SX][o], in->a[In::SY][o], in->a[In::SZ][o]};
     const ContactOut r = hertz_mindlin(pp, g, dt, s);
     Vec3 ti = r.torque_i, tj;
@@ -23,6 +27,15 @@ void compute_walls(WallInputs& in_ref, const PairParams* __restrict table, doubl
     out->a[Out::TX][o] = ti.x; out->a[Out::TY][o] = ti.y; out->a[Out::TZ][o] = ti.z;
     out->a[Out::FN][o] = r.fn_elastic;
   }
+}
+}  // namespace
+
+void compute_walls(WallInputs& in, const PairParams* table, double dt, std::size_t n, WallOutputs& out) {
+  if (n == 0) return;
+  std::uint32_t differ = 0;
+  for (std::size_t o = 1; o < n; ++o) differ |= in.pp[o] ^ in.pp[0];
+  if (differ == 0) wall_law<true>(in, table, dt, n, out);
+  else wall_law<false>(in, table, dt, n, out);
 }
 
 namespace {
