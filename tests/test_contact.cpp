@@ -301,18 +301,28 @@ TEST(PairKernel, VectorisedGatherEqualsPortable) {
 
 // The block kernel against the contact law evaluated pair by pair from its own geometry
 // (unit normal, overlap, effective radius and mass, contact-point velocity): forces, torques,
-// springs and elastic normal forces agree to rounding, touching or not.
+// springs and elastic normal forces agree to rounding, touching or not. The three materials'
+// pairs differ in friction and damping; a block of pairs of one row (which the kernel reads
+// once) too.
 TEST(PairKernel, BlockMatchesContactLaw) {
   Sim sim(sim_block(0.1, 0) + material_block(5e6, 0.3, 0.6, 0.4, 0.05) + two_spheres(0.1));
-  // without rolling friction, and with each rolling model
-  for (int model = 0; model < 3; ++model) {
-    PairParams pp = sim.w().materials.pair(0, 0);
-    pp.rolling = model == 0 ? RollingModel::None : (model == 1 ? RollingModel::CdtOwn : RollingModel::CdtRelative);
-    std::vector<PairParams> table(9, pp);  // three materials with the same constants
+  // without rolling friction, and with each rolling model; mixed rows, then one row alone
+  for (int run = 0; run < 6; ++run) {
+    const int model = run % 3;
+    const bool one_row = run >= 3;
+    PairParams base = sim.w().materials.pair(0, 0);
+    base.rolling = model == 0 ? RollingModel::None : (model == 1 ? RollingModel::CdtOwn : RollingModel::CdtRelative);
+    std::vector<PairParams> table(9, base);  // three materials: their pairs' friction and damping differ
+    for (int k = 0; k < 9; ++k) {
+      table[k].friction = 0.2 + 0.05 * k;
+      table[k].damp = base.damp * (0.5 + 0.1 * k);
+    }
     const KernelData d(40, kPairBlock, 11);
     auto in = std::make_unique<PairInputs>();
     auto out = std::make_unique<PairOutputs>();
     gather_pairs(d.source(), 0, kPairBlock, *in);
+    if (one_row)
+      for (std::size_t o = 0; o < kPairBlock; ++o) in->pp[o] = 5;
     std::vector<double> sx, sy, sz;  // the springs, updated in place
     for (const Vec3& s : d.spring) {
       sx.push_back(s.x);
@@ -340,6 +350,7 @@ TEST(PairKernel, BlockMatchesContactLaw) {
       g.w_i = d.w[i];
       g.w_j = d.w[j];
       Vec3 s = d.spring[o];
+      const PairParams& pp = table[in->pp[o]];
       const ContactOut want = contact_force(pp, g, dt, s, true);
       touching += g.delta > 0;
       const double fs = norm(want.force) + 1e-30, ts = norm(want.torque_i) + norm(want.torque_j) + 1e-30;

@@ -115,11 +115,13 @@ void gather_pairs(const PairSource& s, std::size_t q0, std::size_t n, PairInputs
 bool gather_pairs_vectorised() { return false; }
 #endif
 
+namespace {
 // Flat over the block and free of branches; every array is read and written in sequence
-// except the pair parameters (gathered through pp).
-template <bool Periodic, bool Rolling>
-void compute_pairs(const PairInputs& in_ref, double* const spring[3], const PairParams* __restrict table,
-                   const Domain& dom, double dt, std::size_t n, PairOutputs& out_ref) {
+// except the pair parameters (gathered through pp, or with One the row of slot 0 for every
+// pair, read once as loop constants).
+template <bool Periodic, bool Rolling, bool One>
+void pair_law(const PairInputs& in_ref, double* const spring[3], const PairParams* __restrict table, const Domain& dom,
+              double dt, std::size_t n, PairOutputs& out_ref) {
   const PairInputs* __restrict in = &in_ref;
   PairOutputs* __restrict out = &out_ref;
   double* __restrict sx = spring[0];
@@ -127,11 +129,12 @@ void compute_pairs(const PairInputs& in_ref, double* const spring[3], const Pair
   double* __restrict sz = spring[2];
   using Out = PairOutputs;
   const Domain cell = dom;  // a local copy: the loop reads the cell without aliasing the outputs
+  const PairParams first = table[in->pp[0]];
 #pragma GCC ivdep
   for (std::size_t o = 0; o < n; ++o) {
     const ContactGeom g = pair_geometry<Periodic>(*in, o, cell);
     Vec3 s{sx[o], sy[o], sz[o]};
-    const PairParams& pp = table[in->pp[o]];
+    const PairParams& pp = One ? first : table[in->pp[o]];
     ContactOut r = hertz_mindlin(pp, g, dt, s);
     if constexpr (Rolling) rolling_cdt(pp, r.fn_elastic, g, true, r.torque_i, r.torque_j);
     sx[o] = s.x; sy[o] = s.y; sz[o] = s.z;
@@ -140,6 +143,17 @@ void compute_pairs(const PairInputs& in_ref, double* const spring[3], const Pair
     out->a[Out::TJX][o] = r.torque_j.x; out->a[Out::TJY][o] = r.torque_j.y; out->a[Out::TJZ][o] = r.torque_j.z;
     out->a[Out::FN][o] = r.fn_elastic;
   }
+}
+}  // namespace
+
+template <bool Periodic, bool Rolling>
+void compute_pairs(const PairInputs& in, double* const spring[3], const PairParams* table, const Domain& dom, double dt,
+                   std::size_t n, PairOutputs& out) {
+  if (n == 0) return;
+  std::uint32_t differ = 0;
+  for (std::size_t o = 1; o < n; ++o) differ |= in.pp[o] ^ in.pp[0];
+  if (differ == 0) pair_law<Periodic, Rolling, true>(in, spring, table, dom, dt, n, out);
+  else pair_law<Periodic, Rolling, false>(in, spring, table, dom, dt, n, out);
 }
 
 #define EMDEM_COMPUTE_PAIRS(P, R)                                                                         \
