@@ -1,6 +1,8 @@
 // Materials and the per-pair interaction table, with the constants the contact laws need
 // resolved once (E*, G*, Tsuji beta), so the force loop never recomputes them.
 #pragma once
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,14 @@ struct PairParams {
   double damp = 0;    // 2 sqrt(5/6) beta: damping force = damp sqrt(S m*) v
   double st_over_sn_sqrt = 0;  // sqrt(S_t / S_n) = sqrt(4 G* / E*)
 };
+
+// Whether the n contacts of a kernel's block (n > 0) all have the pair-parameter row of the
+// first: the kernels then read that row once, as loop constants, instead of per contact.
+inline bool one_pair_row(const std::uint32_t* row, std::size_t n) {
+  std::uint32_t differ = 0;
+  for (std::size_t o = 1; o < n; ++o) differ |= row[o] ^ row[0];
+  return differ == 0;
+}
 
 class MaterialTable {
  public:

@@ -150,9 +150,7 @@ template <bool Periodic, bool Rolling>
 void compute_pairs(const PairInputs& in, double* const spring[3], const PairParams* table, const Domain& dom, double dt,
                    std::size_t n, PairOutputs& out) {
   if (n == 0) return;
-  std::uint32_t differ = 0;
-  for (std::size_t o = 1; o < n; ++o) differ |= in.pp[o] ^ in.pp[0];
-  if (differ == 0) pair_law<Periodic, Rolling, true>(in, spring, table, dom, dt, n, out);
+  if (one_pair_row(in.pp, n)) pair_law<Periodic, Rolling, true>(in, spring, table, dom, dt, n, out);
   else pair_law<Periodic, Rolling, false>(in, spring, table, dom, dt, n, out);
 }
 

@@ -32,9 +32,7 @@ void wall_law(WallInputs& in_ref, const PairParams* __restrict table, double dt,
 
 void compute_walls(WallInputs& in, const PairParams* table, double dt, std::size_t n, WallOutputs& out) {
   if (n == 0) return;
-  std::uint32_t differ = 0;
-  for (std::size_t o = 1; o < n; ++o) differ |= in.pp[o] ^ in.pp[0];
-  if (differ == 0) wall_law<true>(in, table, dt, n, out);
+  if (one_pair_row(in.pp, n)) wall_law<true>(in, table, dt, n, out);
   else wall_law<false>(in, table, dt, n, out);
 }
 
@@ -110,10 +108,9 @@ void wall_block_inputs(const Wall& wall, const Particles& p, const Vec3* spring,
     in->a[In::M][o] = p.m[i];
   }
   const WallShape shape = wall.shape();
-  if (T == WallType::Annulus && all_over_face(shape, wall, n, *cp))
-    block_geometry<WallType::Plane>(shape, wall, n, *in, *cp);
-  else
-    block_geometry<T>(shape, wall, n, *in, *cp);
+  if constexpr (T == WallType::Annulus)
+    if (all_over_face(shape, wall, n, *cp)) return block_geometry<WallType::Plane>(shape, wall, n, *in, *cp);
+  block_geometry<T>(shape, wall, n, *in, *cp);
 }
 
 template void wall_block_inputs<WallType::Plane>(const Wall&, const Particles&, const Vec3*, const std::uint32_t*,
