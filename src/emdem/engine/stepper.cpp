@@ -720,22 +720,23 @@ void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
   const double alpha = w_.local_damping;
   const std::size_t i0 = particle_split_.begin(th), i1 = particle_split_.end(th);
   // the forces of particle i completed: cross-chunk j sides, bonds, damping
-  auto complete = [&](std::size_t i, Vec3& f, Vec3& t) {
+  auto complete = [&](std::size_t i, Vec3& f_out, Vec3& t_out) {
+    // the sums in locals: f_out may be p.f[i], which the compiler cannot tell from the arrays
+    // read below, and would store and reload on every term
+    Vec3 f = f_out, t = t_out;
     for (std::uint32_t q = cross_row_[i]; q < cross_row_[i + 1]; ++q) {
       f -= cross_side_[q].f;
       t += cross_side_[q].tj;
     }
     if (bonded)
       for (std::uint32_t q = bond_index.row[i]; q < bond_index.row[i + 1]; ++q) {
+        // a end: +force, torque on a; b end: -force, torque on b. Chosen by selects, not a branch
+        // (the ends alternate unpredictably); adding -x is subtracting x, to the last bit
         const std::int32_t e = bond_index.entry[q];
+        const bool a_end = e > 0;
         const std::size_t k = static_cast<std::size_t>(std::abs(e) - 1);
-        if (e > 0) {
-          f += bond_f[k];
-          t += bond_ta[k];
-        } else {
-          f -= bond_f[k];
-          t += bond_tb[k];
-        }
+        f += bond_f[k] * (a_end ? 1.0 : -1.0);
+        t += (a_end ? bond_ta : bond_tb)[k];
       }
     if (alpha > 0) {
       // the signs from comparisons, not branches: a velocity's sign is as often one as the other
@@ -746,6 +747,8 @@ void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
         t[a] -= alpha * std::fabs(t[a]) * sw;
       }
     }
+    f_out = f;
+    t_out = t;
   };
   double v2 = 0;
   if (beyond_cache_) {
@@ -1090,8 +1093,13 @@ std::int64_t Stepper::segment(std::int64_t n) {
       if (select) travel = 0;
       pending = false;
       // a bond's update reads the drifted particles and no contact data; the finishing pass
-      // after the barrier adds the bond forces
-      if (nb) update_bond_range(w_.bonds, bond_index, w_.p, w_.domain, dt, bond_f, bond_ta, bond_tb, bond0, bond1);
+      // after the barrier adds the bond forces. Its time counts as the chunks': the bonds follow
+      // the particle split, and the chunk split then evens out the two together
+      if (nb) {
+        const double b0 = omp_get_wtime();
+        update_bond_range(w_.bonds, bond_index, w_.p, w_.domain, dt, bond_f, bond_ta, bond_tb, bond0, bond1);
+        chunk_split_.add(th, omp_get_wtime() - b0);
+      }
       const bool last = k + 1 == n;
       chunk_pass(th, select, last);
       if (th == 0) particle_split_.prepare(w_.p.size(), team);  // nobody uses it until the barrier
