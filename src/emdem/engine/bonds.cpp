@@ -80,7 +80,8 @@ void BondIndex::build(Bonds& bonds, const Particles& p) {
   slot_b.resize(nb);
   param.assign(bonds.param.begin(), bonds.param.end());
   intact.resize(nb);
-  row.assign(p.size() + 1, 0);
+  a_row.assign(p.size() + 1, 0);
+  b_row.assign(p.size() + 1, 0);
   live = 0;
   for (std::size_t k = 0; k < nb; ++k) {
     const auto a = slot(bonds.a[k]), b = slot(bonds.b[k]);
@@ -89,23 +90,22 @@ void BondIndex::build(Bonds& bonds, const Particles& p) {
     intact[k] = !bonds.broken[k];
     if (bonds.broken[k]) continue;
     live = k + 1;
-    ++row[a + 1];
-    ++row[b + 1];
+    ++a_row[a + 1];
+    ++b_row[b + 1];
   }
-  for (std::size_t i = 0; i < p.size(); ++i) row[i + 1] += row[i];
-  entry.assign(row.back(), 0);
-  std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
-  for (std::size_t k = 0; k < nb; ++k) {
-    if (bonds.broken[k]) continue;
-    entry[fill[slot_a[k]]++] = static_cast<std::int32_t>(k + 1);
-    entry[fill[slot_b[k]]++] = -static_cast<std::int32_t>(k + 1);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    a_row[i + 1] += a_row[i];
+    b_row[i + 1] += b_row[i];
   }
+  b_entry.assign(b_row.back(), 0);
+  std::vector<std::uint32_t> fill(b_row.begin(), b_row.end() - 1);
+  for (std::size_t k = 0; k < live; ++k) b_entry[fill[slot_b[k]]++] = static_cast<std::uint32_t>(k);
 }
 
 std::size_t BondIndex::share_begin(std::size_t slot) const {
-  if (slot + 1 >= row.size()) return live;
-  const auto first = std::lower_bound(slot_a.begin(), slot_a.begin() + live, static_cast<std::uint32_t>(slot));
-  return static_cast<std::size_t>(first - slot_a.begin()) & ~std::size_t{63};
+  for (std::size_t s = slot; s + 1 < a_row.size(); ++s)
+    if (a_row[s] % 8 == 0) return a_row[s];
+  return live;
 }
 
 namespace {
@@ -119,14 +119,17 @@ namespace {
   return select(m2 == 0, v, q * keep);
 }
 
-// Bonds [k0, k1) in one flat loop without branches (vectorised by the compiler): every bond is
-// computed, and what a broken one keeps is chosen by selects; the flags it reads and writes
-// are words (idx.intact), so that a vector holds eight bonds. Bonds that break are marked in
-// Bonds::broken afterwards (those whose end has left the domain, when the index is built).
+// Bonds [k0, k1) in blocks of 256: a flat loop without branches (vectorised by the compiler)
+// computes every bond, and what a broken one keeps is chosen by selects; the flags it reads and
+// writes are words (idx.intact), so that a vector holds eight bonds. A scalar pass then adds the
+// block's forces and torques on the a ends into their slots' sums (the bonds are in the order of
+// their a ends, so these sums run along the slots); only the b ends' loads stay per bond. Bonds
+// that break are marked in Bonds::broken afterwards (those whose end has left the domain, when
+// the index is built).
 template <bool Periodic, bool OneSet>
 std::size_t bond_loop(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom_ref, double dt,
-                      Vec3* __restrict force_a, Vec3* __restrict torque_a, Vec3* __restrict torque_b, std::size_t k0,
-                      std::size_t k1) {
+                      BondLoads& out, std::size_t k0, std::size_t k1) {
+  constexpr std::size_t kBlock = 256;
   const Domain dom = dom_ref;  // a local copy: the loop reads the cell without aliasing the outputs
   const Vec3* __restrict x = p.x.data();
   const Vec3* __restrict v = p.v.data();
@@ -134,6 +137,7 @@ std::size_t bond_loop(Bonds& bonds, BondIndex& idx, const Particles& p, const Do
   const double* __restrict r = p.r.data();
   const std::uint32_t* __restrict sa = idx.slot_a.data();
   const std::uint32_t* __restrict sb = idx.slot_b.data();
+  const std::uint32_t* __restrict a_row = idx.a_row.data();
   const std::int32_t* __restrict param = idx.param.data();
   std::int32_t* __restrict intact = idx.intact.data();
   const BondParams* __restrict params = bonds.params.data();
@@ -142,53 +146,68 @@ std::size_t bond_loop(Bonds& bonds, BondIndex& idx, const Particles& p, const Do
   double* __restrict mn = bonds.mn.data();
   Vec3* __restrict ft = bonds.ft.data();
   Vec3* __restrict mt = bonds.mt.data();
+  Vec3* __restrict force_a = out.force.data();
+  Vec3* __restrict torque_b = out.torque_b.data();
+  Vec3* __restrict sum_f = out.sum_f.data();
+  Vec3* __restrict sum_t = out.sum_t.data();
+  Vec3 torque_a[kBlock];
   std::int32_t newly_broken = 0;
+  for (std::size_t kb = k0; kb < k1; kb += kBlock) {
+    const std::size_t ke = std::min(kb + kBlock, k1);
 #pragma GCC ivdep
-  for (std::size_t k = k0; k < k1; ++k) {
-    const bool live = intact[k] != 0;
-    const std::uint32_t i = live ? sa[k] : 0, j = live ? sb[k] : 0;  // slot 0 exists: p is not empty
-    const BondParams& bp = params[OneSet ? 0 : param[k]];  // one parameter set: loop constants
-    Vec3 d = x[j] - x[i];
-    if constexpr (Periodic) d = dom.min_image(d);
-    const double L = std::sqrt(norm2(d)) + 1e-300;
-    const Vec3 n = d / L;
-    const double overlap = r[i] + r[j] - L;
-    const double arm_i = r[i] - 0.5 * overlap, arm_j = r[j] - 0.5 * overlap;
-    Vec3 v_rel = (v[j] + cross(w[j], n * (-arm_j))) - (v[i] + cross(w[i], n * arm_i));
-    if constexpr (Periodic) v_rel += dom.affine_velocity(d);  // a deforming periodic cell
-    const double vn = dot(v_rel, n);
-    const Vec3 vt = v_rel - n * vn;
-    const Vec3 w_rel = w[j] - w[i];
-    const double wn = dot(w_rel, n);
-    const Vec3 wt = w_rel - n * wn;
-    const double R = rb[k];
-    const double A = std::numbers::pi * R * R, J = 0.5 * A * R * R;
-    // increments (2.27-2.30), signs as forces and moments on the a end
-    const double fn1 = fn[k] + bp.kn * A * vn * dt;
-    const Vec3 ft1 = in_plane(ft[k], n) + vt * (bp.kt * A * dt);
-    const double mn1 = mn[k] + bp.kt * J * wn * dt;
-    const Vec3 mt1 = in_plane(mt[k], n) + wt * (bp.kn * 0.5 * J * dt);
-    // breakage (2.31, 2.32): tension positive
-    const double sigma = fn1 / A + std::sqrt(norm2(mt1)) * R / (0.5 * J);
-    const double tau = std::sqrt(norm2(ft1)) / A + std::fabs(mn1) * R / J;
-    const bool breaks = live & ((sigma > bp.sigma_max) | (tau > bp.tau_max));  // | and &: no branch
-    const bool carries = live & !breaks;
-    newly_broken += breaks;
-    intact[k] = carries;
-    // a bond that does not carry load keeps zero forces (a broken one: zero from now on)
-    const Vec3 zero{};
-    fn[k] = carries ? fn1 : 0.0;
-    mn[k] = carries ? mn1 : 0.0;
-    const Vec3 ft2 = select(carries, ft1, zero), mt2 = select(carries, mt1, zero);
-    ft[k].x = ft2.x; ft[k].y = ft2.y; ft[k].z = ft2.z;
-    mt[k].x = mt2.x; mt[k].y = mt2.y; mt[k].z = mt2.z;
-    const Vec3 nxf = cross(n, ft1);
-    const Vec3 fa = select(carries, n * fn1 + ft1, zero);
-    const Vec3 ta = select(carries, n * mn1 + mt1 + nxf * arm_i, zero);
-    const Vec3 tb = select(carries, -(n * mn1) - mt1 + nxf * arm_j, zero);
-    force_a[k].x = fa.x; force_a[k].y = fa.y; force_a[k].z = fa.z;
-    torque_a[k].x = ta.x; torque_a[k].y = ta.y; torque_a[k].z = ta.z;
-    torque_b[k].x = tb.x; torque_b[k].y = tb.y; torque_b[k].z = tb.z;
+    for (std::size_t k = kb; k < ke; ++k) {
+      const bool live = intact[k] != 0;
+      const std::uint32_t i = live ? sa[k] : 0, j = live ? sb[k] : 0;  // slot 0 exists: p is not empty
+      const BondParams& bp = params[OneSet ? 0 : param[k]];  // one parameter set: loop constants
+      Vec3 d = x[j] - x[i];
+      if constexpr (Periodic) d = dom.min_image(d);
+      const double L = std::sqrt(norm2(d)) + 1e-300;
+      const Vec3 n = d / L;
+      const double overlap = r[i] + r[j] - L;
+      const double arm_i = r[i] - 0.5 * overlap, arm_j = r[j] - 0.5 * overlap;
+      Vec3 v_rel = (v[j] + cross(w[j], n * (-arm_j))) - (v[i] + cross(w[i], n * arm_i));
+      if constexpr (Periodic) v_rel += dom.affine_velocity(d);  // a deforming periodic cell
+      const double vn = dot(v_rel, n);
+      const Vec3 vt = v_rel - n * vn;
+      const Vec3 w_rel = w[j] - w[i];
+      const double wn = dot(w_rel, n);
+      const Vec3 wt = w_rel - n * wn;
+      const double R = rb[k];
+      const double A = std::numbers::pi * R * R, J = 0.5 * A * R * R;
+      // increments (2.27-2.30), signs as forces and moments on the a end
+      const double fn1 = fn[k] + bp.kn * A * vn * dt;
+      const Vec3 ft1 = in_plane(ft[k], n) + vt * (bp.kt * A * dt);
+      const double mn1 = mn[k] + bp.kt * J * wn * dt;
+      const Vec3 mt1 = in_plane(mt[k], n) + wt * (bp.kn * 0.5 * J * dt);
+      // breakage (2.31, 2.32): tension positive
+      const double sigma = fn1 / A + std::sqrt(norm2(mt1)) * R / (0.5 * J);
+      const double tau = std::sqrt(norm2(ft1)) / A + std::fabs(mn1) * R / J;
+      const bool breaks = live & ((sigma > bp.sigma_max) | (tau > bp.tau_max));  // | and &: no branch
+      const bool carries = live & !breaks;
+      newly_broken += breaks;
+      intact[k] = carries;
+      // a bond that does not carry load keeps zero forces (a broken one: zero from now on)
+      const Vec3 zero{};
+      fn[k] = carries ? fn1 : 0.0;
+      mn[k] = carries ? mn1 : 0.0;
+      const Vec3 ft2 = select(carries, ft1, zero), mt2 = select(carries, mt1, zero);
+      ft[k].x = ft2.x; ft[k].y = ft2.y; ft[k].z = ft2.z;
+      mt[k].x = mt2.x; mt[k].y = mt2.y; mt[k].z = mt2.z;
+      const Vec3 nxf = cross(n, ft1);
+      const Vec3 fa = select(carries, n * fn1 + ft1, zero);
+      const Vec3 ta = select(carries, n * mn1 + mt1 + nxf * arm_i, zero);
+      const Vec3 tb = select(carries, -(n * mn1) - mt1 + nxf * arm_j, zero);
+      force_a[k].x = fa.x; force_a[k].y = fa.y; force_a[k].z = fa.z;
+      torque_a[k - kb].x = ta.x; torque_a[k - kb].y = ta.y; torque_a[k - kb].z = ta.z;
+      torque_b[k].x = tb.x; torque_b[k].y = tb.y; torque_b[k].z = tb.z;
+    }
+    // the a ends' sums, each in the order of its bonds (a broken bond adds zeros)
+    for (std::size_t k = kb; k < ke; ++k) {
+      const std::uint32_t a = sa[k];
+      const bool first = k == a_row[a];
+      sum_f[a] = (first ? Vec3{} : sum_f[a]) + force_a[k];
+      sum_t[a] = (first ? Vec3{} : sum_t[a]) + torque_a[k - kb];
+    }
   }
   if (newly_broken > 0)
     for (std::size_t k = k0; k < k1; ++k)
@@ -198,34 +217,25 @@ std::size_t bond_loop(Bonds& bonds, BondIndex& idx, const Particles& p, const Do
 }  // namespace
 
 std::size_t update_bond_range(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom, double dt,
-                              std::vector<Vec3>& force_a, std::vector<Vec3>& torque_a, std::vector<Vec3>& torque_b,
-                              std::size_t k0, std::size_t k1) {
-  if (p.size() == 0) {  // no slot to read (every bond is lost)
-    for (std::size_t k = k0; k < k1; ++k) force_a[k] = torque_a[k] = torque_b[k] = Vec3{};
-    return 0;
-  }
-  Vec3 *fa = force_a.data(), *ta = torque_a.data(), *tb = torque_b.data();
+                              BondLoads& out, std::size_t k0, std::size_t k1) {
+  if (p.size() == 0) return 0;  // no slot to read (every bond is lost, live = 0)
   const bool one = bonds.params.size() == 1;
   if (dom.any_periodic())
-    return one ? bond_loop<true, true>(bonds, idx, p, dom, dt, fa, ta, tb, k0, k1)
-               : bond_loop<true, false>(bonds, idx, p, dom, dt, fa, ta, tb, k0, k1);
-  return one ? bond_loop<false, true>(bonds, idx, p, dom, dt, fa, ta, tb, k0, k1)
-             : bond_loop<false, false>(bonds, idx, p, dom, dt, fa, ta, tb, k0, k1);
+    return one ? bond_loop<true, true>(bonds, idx, p, dom, dt, out, k0, k1)
+               : bond_loop<true, false>(bonds, idx, p, dom, dt, out, k0, k1);
+  return one ? bond_loop<false, true>(bonds, idx, p, dom, dt, out, k0, k1)
+             : bond_loop<false, false>(bonds, idx, p, dom, dt, out, k0, k1);
 }
 
-std::size_t update_bonds(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom, double dt,
-                         std::vector<Vec3>& force_a, std::vector<Vec3>& torque_a, std::vector<Vec3>& torque_b) {
-  const std::size_t nb = bonds.size();
-  force_a.resize(nb);
-  torque_a.resize(nb);
-  torque_b.resize(nb);
+std::size_t update_bonds(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom, double dt, BondLoads& out) {
+  out.resize(bonds.size(), p.size());
   const std::size_t n = p.size();
   std::size_t newly_broken = 0;
 #pragma omp parallel reduction(+ : newly_broken)
   {
     const std::size_t th = omp_get_thread_num(), nt = omp_get_num_threads();
-    newly_broken += update_bond_range(bonds, idx, p, dom, dt, force_a, torque_a, torque_b,
-                                      idx.share_begin(n * th / nt), idx.share_begin(n * (th + 1) / nt));
+    newly_broken += update_bond_range(bonds, idx, p, dom, dt, out, idx.share_begin(n * th / nt),
+                                      idx.share_begin(n * (th + 1) / nt));
   }
   return newly_broken;
 }

@@ -43,38 +43,52 @@ struct Bonds {
   double stored_energy() const;
 };
 
-// Per-slot lookup of bonds, rebuilt when slots change: for slot k the bonds where it is the
-// a end (sign +1) or the b end (sign -1).
+// Per-slot lookup of bonds, rebuilt when slots change: for slot s the bonds of which it is the
+// a end (a range of bonds) and those of which it is the b end.
 struct BondIndex {
   std::size_t live = 0;  // bonds [0, live) were intact at the build, in the order of their a ends' slots
   std::vector<std::uint32_t> slot_a, slot_b;  // per bond, current slots of its ends
-  std::vector<std::uint32_t> row{0};          // per slot
-  std::vector<std::int32_t> entry;            // bond index + 1, negated for the b end
+  std::vector<std::uint32_t> a_row{0};        // per slot s: bonds [a_row[s], a_row[s + 1]) have s as a end
+  std::vector<std::uint32_t> b_row{0};        // per slot s: b_entry[b_row[s] .. b_row[s + 1]) have s as b end
+  std::vector<std::uint32_t> b_entry;         // bond indices
   // per bond, in words the vectorised update reads: its parameter set, and 1 while it is intact
   // with both ends present (the update clears it when the bond breaks)
   std::vector<std::int32_t> param, intact;
   // Slots of the particles' current order; a bond whose end has left the domain is marked
   // Bonds::kLost here. The bonds themselves are put in the order of their a ends' slots
   // (stable), broken and lost ones last: the bonds of a range of particles are then a range of
-  // bonds (first_of), which a thread updates reading the particles it integrates.
+  // bonds (share_begin), which a thread updates reading the particles it integrates.
   void build(Bonds& bonds, const Particles& p);
-  // Where the share of the bonds of particles [slot, ...) begins: the first bond whose a end's
-  // slot is at least `slot`, rounded down to a multiple of 64 so that no vector of the update
-  // and no cache line spans two threads' shares (live for slot = the particle count).
+  // Where the share of the bonds of particles [slot, ...) begins: the first bond of the first
+  // slot from `slot` on whose bonds begin at a multiple of 8 (live if none does). A particle's
+  // bonds as the a end are then all in one share, so one thread sums them; and the update's
+  // vectors of eight bonds are the same whatever the shares, so a bond rounds alike in the
+  // vector loop and in its remainder for any thread count.
   std::size_t share_begin(std::size_t slot) const;
 };
 
+// What a bond update leaves for the particles: per bond the force on its a end (the b end takes
+// its negative) and the torque on its b end; per slot the force and torque summed over the
+// bonds of which it is the a end (written only for slots that have such bonds).
+struct BondLoads {
+  std::vector<Vec3> force, torque_b;  // per bond
+  std::vector<Vec3> sum_f, sum_t;     // per slot
+  void resize(std::size_t bonds, std::size_t slots) {
+    force.resize(bonds);
+    torque_b.resize(bonds);
+    sum_f.resize(slots);
+    sum_t.resize(slots);
+  }
+};
+
 // Bond forces: updates every intact bond's forces from the relative motion over dt, breaks
-// bonds whose stresses exceed their strengths, and writes per-bond force/torque records
-// (on the a end; torque on b end separately). Returns the number of bonds broken this step.
-std::size_t update_bonds(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom, double dt,
-                         std::vector<Vec3>& force_a, std::vector<Vec3>& torque_a, std::vector<Vec3>& torque_b);
-// (Bonds [live, size) are broken: their records are not updated.)
-// The same for bonds [k0, k1) only, for a thread inside a parallel region (the result arrays
-// already hold one entry per bond); each bond's update depends on that bond alone.
+// bonds whose stresses exceed their strengths, and writes the loads on the bonds' ends. Returns
+// the number of bonds broken this step. (Bonds [live, size) are broken: not updated.)
+std::size_t update_bonds(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom, double dt, BondLoads& out);
+// The same for bonds [k0, k1) only, for a thread inside a parallel region (out already sized);
+// k0 and k1 from share_begin, so that the range holds whole a ends.
 std::size_t update_bond_range(Bonds& bonds, BondIndex& idx, const Particles& p, const Domain& dom, double dt,
-                              std::vector<Vec3>& force_a, std::vector<Vec3>& torque_a, std::vector<Vec3>& torque_b,
-                              std::size_t k0, std::size_t k1);
+                              BondLoads& out, std::size_t k0, std::size_t k1);
 
 // Pieces of the clustered particles held together by intact bonds (a fragment alone counts).
 std::size_t count_fragments(const Bonds& bonds, const BondIndex& idx, const Particles& p);

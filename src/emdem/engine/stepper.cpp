@@ -728,16 +728,19 @@ void Stepper::finish_pass(std::size_t th, double kick, bool drift) {
       f -= cross_side_[q].f;
       t += cross_side_[q].tj;
     }
-    if (bonded)
-      for (std::uint32_t q = bond_index.row[i]; q < bond_index.row[i + 1]; ++q) {
-        // a end: +force, torque on a; b end: -force, torque on b. Chosen by selects, not a branch
-        // (the ends alternate unpredictably); adding -x is subtracting x, to the last bit
-        const std::int32_t e = bond_index.entry[q];
-        const bool a_end = e > 0;
-        const std::size_t k = static_cast<std::size_t>(std::abs(e) - 1);
-        f += bond_f[k] * (a_end ? 1.0 : -1.0);
-        t += (a_end ? bond_ta : bond_tb)[k];
+    if (bonded) {
+      // as a end: the sums the bond update left in the slot; as b end: each bond's -force and
+      // torque on b
+      if (bond_index.a_row[i] < bond_index.a_row[i + 1]) {
+        f += bond_loads.sum_f[i];
+        t += bond_loads.sum_t[i];
       }
+      for (std::uint32_t q = bond_index.b_row[i]; q < bond_index.b_row[i + 1]; ++q) {
+        const std::uint32_t k = bond_index.b_entry[q];
+        f -= bond_loads.force[k];
+        t += bond_loads.torque_b[k];
+      }
+    }
     if (alpha > 0) {
       // the signs from comparisons, not branches: a velocity's sign is as often one as the other
       for (int a = 0; a < 3; ++a) {
@@ -953,7 +956,7 @@ void Stepper::evaluate(double kick, bool select) {
   select_ = select || select_;
   if (select_) select_travel_ = 0;
   if (w_.bonds.size())
-    update_bonds(w_.bonds, bond_index, w_.p, w_.domain, w_.dt, bond_f, bond_ta, bond_tb);
+    update_bonds(w_.bonds, bond_index, w_.p, w_.domain, w_.dt, bond_loads);
   const int nt = omp_get_max_threads();
   chunk_split_.prepare(chunk_.size() - 1, nt);
   particle_split_.prepare(w_.p.size(), nt);
@@ -1022,9 +1025,7 @@ std::int64_t Stepper::segment(std::int64_t n) {
   chunk_split_.prepare(chunk_.size() - 1, nt);
   drift_max_.resize(nt);
   const std::size_t nb = w_.bonds.size();
-  bond_f.resize(nb);
-  bond_ta.resize(nb);
-  bond_tb.resize(nb);
+  bond_loads.resize(nb, w_.p.size());
   std::int64_t done = 0;
   bool rebuild_due = false, select_due = false, blew_up = false;
   // a deforming cell closes a pair at distance up to the listing reach by at most this per step
@@ -1097,7 +1098,7 @@ std::int64_t Stepper::segment(std::int64_t n) {
       // the particle split, and the chunk split then evens out the two together
       if (nb) {
         const double b0 = omp_get_wtime();
-        update_bond_range(w_.bonds, bond_index, w_.p, w_.domain, dt, bond_f, bond_ta, bond_tb, bond0, bond1);
+        update_bond_range(w_.bonds, bond_index, w_.p, w_.domain, dt, bond_loads, bond0, bond1);
         chunk_split_.add(th, omp_get_wtime() - b0);
       }
       const bool last = k + 1 == n;

@@ -81,7 +81,7 @@ class Stepper {
   double cell_strain = 0;
   // Bonds: slot lookup (rebuilt with the neighbour list) and per-bond results.
   BondIndex bond_index;
-  std::vector<Vec3> bond_f, bond_ta, bond_tb;
+  BondLoads bond_loads;
   // The bound on any particle's displacement since the last rebuild, which decides when the
   // next one is due: checkpoints carry it, so a restarted run rebuilds at the same steps.
   double& displacement_bound() { return disp_bound_; }
