@@ -1,6 +1,7 @@
 // Bonded particle model: stiffnesses, strengths, a bonded cantilever, a crushed grain.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -8,6 +9,7 @@
 
 #include "emdem/pack/cluster.hpp"
 #include "emdem/core/error.hpp"
+#include "emdem/engine/bonds.hpp"
 #include "emdem/io/output.hpp"
 #include "emdem/scenario/runner.hpp"
 #include "helpers_sim.hpp"
@@ -386,4 +388,49 @@ TEST(Bonds, BondsOfParticlesThatLeaveAreNotCountedAsBroken) {
   EXPECT_EQ(rows.back().at("bonds"), 0);
   EXPECT_EQ(rows.back().at("broken_bonds"), 0);
   EXPECT_EQ(cs.world.bonds.lost_count(), 1u);
+}
+
+// The index's shares: a share begins where a slot's bonds as a end begin, at a multiple of 8
+// bonds (or at live), so that no particle's a-end bonds are split between two threads and the
+// vectors of eight bonds are the same for every split; the loads on the a ends summed per slot
+// equal the per-bond forces summed over that slot's range.
+TEST(Bonds, SharesHoldWholeAEndsAndStartAtMultiplesOfEight) {
+  Particles p;
+  const int n = 400;
+  for (int i = 0; i < n; ++i) p.add(i, {1e-3 * i, 0.2e-3 * (i % 7), 0}, 0.6e-3, 2500, 0);
+  Bonds bonds;
+  bonds.params.push_back({1e10, 5e9, 1e12, 1e12, 1.0, 1.05});
+  for (int i = 0; i < n; ++i)
+    for (int q = 1; q <= i % 6; ++q)
+      if (i + q < n) bonds.add(i, i + q, 0.2e-3, 0);
+  BondIndex idx;
+  idx.build(bonds, p);
+  ASSERT_EQ(idx.live, bonds.size());
+  std::size_t last = 0;
+  for (std::size_t s = 0; s <= static_cast<std::size_t>(n); ++s) {
+    const std::size_t b = idx.share_begin(s);
+    EXPECT_GE(b, last);  // shares do not overlap
+    last = b;
+    EXPECT_TRUE(b == idx.live || b % 8 == 0) << "slot " << s;
+    EXPECT_TRUE(std::find(idx.a_row.begin(), idx.a_row.end(), b) != idx.a_row.end()) << "slot " << s;
+  }
+  EXPECT_EQ(idx.share_begin(0), 0u);
+  EXPECT_EQ(idx.share_begin(n), idx.live);
+  for (std::size_t s = 0; s < static_cast<std::size_t>(n); ++s)
+    for (std::uint32_t k = idx.a_row[s]; k < idx.a_row[s + 1]; ++k) EXPECT_EQ(idx.slot_a[k], s);
+  // one update, moving particle 5 only: the per-slot sums against the per-bond forces
+  p.v[5] = {0.01, 0.02, -0.03};
+  p.w[5] = {5, -3, 1};
+  BondLoads out;
+  update_bonds(bonds, idx, p, Domain{}, 1e-7, out);
+  update_bonds(bonds, idx, p, Domain{}, 1e-7, out);  // the second writes its sums afresh
+  for (std::size_t s = 0; s < static_cast<std::size_t>(n); ++s) {
+    if (idx.a_row[s] == idx.a_row[s + 1]) continue;
+    Vec3 f{};
+    for (std::uint32_t k = idx.a_row[s]; k < idx.a_row[s + 1]; ++k) f += out.force[k];
+    EXPECT_EQ(out.sum_f[s].x, f.x);
+    EXPECT_EQ(out.sum_f[s].y, f.y);
+    EXPECT_EQ(out.sum_f[s].z, f.z);
+  }
+  EXPECT_GT(norm(out.sum_f[5]), 0.0);  // particle 5 is the a end of five bonds
 }
