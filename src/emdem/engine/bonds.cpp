@@ -100,12 +100,14 @@ void BondIndex::build(Bonds& bonds, const Particles& p) {
   b_entry.assign(b_row.back(), 0);
   std::vector<std::uint32_t> fill(b_row.begin(), b_row.end() - 1);
   for (std::size_t k = 0; k < live; ++k) b_entry[fill[slot_b[k]]++] = static_cast<std::uint32_t>(k);
+  // each slot's share start, from the last slot back: its own a_row where that is a multiple of
+  // 8, else the next slot's (a run of slots without bonds then costs nothing per step)
+  share_at.assign(p.size() + 1, static_cast<std::uint32_t>(live));
+  for (std::size_t s = p.size(); s-- > 0;) share_at[s] = a_row[s] % 8 == 0 ? a_row[s] : share_at[s + 1];
 }
 
 std::size_t BondIndex::share_begin(std::size_t slot) const {
-  for (std::size_t s = slot; s + 1 < a_row.size(); ++s)
-    if (a_row[s] % 8 == 0) return a_row[s];
-  return live;
+  return slot < share_at.size() ? share_at[slot] : live;
 }
 
 namespace {

@@ -51,6 +51,7 @@ struct BondIndex {
   std::vector<std::uint32_t> a_row{0};        // per slot s: bonds [a_row[s], a_row[s + 1]) have s as a end
   std::vector<std::uint32_t> b_row{0};        // per slot s: b_entry[b_row[s] .. b_row[s + 1]) have s as b end
   std::vector<std::uint32_t> b_entry;         // bond indices
+  std::vector<std::uint32_t> share_at;        // per slot: share_begin's answer, made by build
   // per bond, in words the vectorised update reads: its parameter set, and 1 while it is intact
   // with both ends present (the update clears it when the bond breaks)
   std::vector<std::int32_t> param, intact;

@@ -79,7 +79,7 @@ class Stepper {
   // sum of its largest strain rate times dt (pairs close by that times their distance).
   Vec3 cell_stretch{1, 1, 1};
   double cell_strain = 0;
-  // Bonds: slot lookup (rebuilt with the neighbour list) and per-bond results.
+  // Bonds: slot lookup (rebuilt with the neighbour list) and the loads on their ends.
   BondIndex bond_index;
   BondLoads bond_loads;
   // The bound on any particle's displacement since the last rebuild, which decides when the
