@@ -413,6 +413,13 @@ TEST(Bonds, SharesHoldWholeAEndsAndStartAtMultiplesOfEight) {
     last = b;
     EXPECT_TRUE(b == idx.live || b % 8 == 0) << "slot " << s;
     EXPECT_TRUE(std::find(idx.a_row.begin(), idx.a_row.end(), b) != idx.a_row.end()) << "slot " << s;
+    std::size_t first = idx.live;  // the first slot from s on whose bonds begin at a multiple of 8
+    for (std::size_t t = s; t < static_cast<std::size_t>(n); ++t)
+      if (idx.a_row[t] % 8 == 0) {
+        first = idx.a_row[t];
+        break;
+      }
+    EXPECT_EQ(b, first) << "slot " << s;
   }
   EXPECT_EQ(idx.share_begin(0), 0u);
   EXPECT_EQ(idx.share_begin(n), idx.live);
