@@ -2,6 +2,7 @@
 <!-- /generated:NAME --> in a Markdown file is replaced by what a script computed from a
 case's outputs, so that no number there goes stale by hand. And where a figure goes: a
 figure of runs that have not all finished never replaces the documentation's."""
+import math
 import os
 import sys
 
@@ -30,3 +31,12 @@ def figure_path(name, complete, docs, partial_dir, to_docs=False):
     if d != docs:
         print(f"{name}: not every run has finished; written to {d}")
     return os.path.join(d, name)
+
+
+def fmt_ohm(v):
+    """A resistance for a table: 3 significant digits, 'open' for an open circuit, '—' for none."""
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "—"
+    if math.isinf(v):
+        return "open"
+    return f"{v:.3g}"

@@ -9,7 +9,8 @@ run's last electroactivity_*.csv (the end of the turn), into docs/hpt-electric/f
 tenth) and fig_4_18_full.png (full size), and the tables between the
 <!-- generated:electroactivity --> and <!-- generated:electroactivity-full --> markers of
 docs/hpt-electric.md; for the full-size runs also R against time (fig_4_16_full.png) and their
-run times. A tenth's figure of runs that have not all finished goes to OUT/electroactivity/partial/
+run times, the mixtures (fig_4_33_full.png) and the Product D mixtures' heat map re-solved on their
+final states (fig_4_35_full.png, with Product D alone as the 100 % column). A tenth's figure of runs that have not all finished goes to OUT/electroactivity/partial/
 instead; the full-size figures show the members that finished and the table names the others."""
 import argparse
 import glob
@@ -25,6 +26,7 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import heatmap  # noqa: E402
 
 ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 ap.add_argument("--out", default="out", help="folder holding electroactivity/ (the sweep's out)")
@@ -252,3 +254,23 @@ if mix_done:
     docs_blocks.generated(MD, "mixtures-full", "\n".join(rows))
 elif full:
     print("cases/hpt/full_size.toml: no mixture member has finished yet")
+
+# --- Fig. 4.35 at full size: the Product D mixtures (and D alone) re-solved for Table 4.7 ------------
+D_FRACTIONS = [("b0-full", 0), ("b1-full", 5), ("b2-full", 10), ("b3-full", 20), ("b4-full", 30), ("b5-full", 50),
+               ("D-full", 100)]
+percent = dict(D_FRACTIONS)
+heat_done = [m for m, _ in D_FRACTIONS if m in full and full[m]["status"] == "finished"]
+if heat_done:
+    grid, solves, seconds = heatmap.solve(
+        [(m, emdem.latest_checkpoint(os.path.join(args.out, FULL, full[m]["run"])), full[m]["resistance_ohm_final"],
+          percent[m] > 0) for m in heat_done])
+    heatmap.write_csv(os.path.join(args.out, FULL, "heatmap.csv"), grid, percent)
+    lines = heatmap.table(grid, heat_done, percent, solves, seconds, "tools/plot_electroactivity.py",
+                          lambda v: f"{v:.3g}")
+    missing = [m for m, _ in D_FRACTIONS if m not in heat_done]
+    if missing:
+        lines.append("Not finished yet, so not in the table: " + ", ".join(f"{m} ({percent[m]} %)" for m in missing) + ".")
+    if len(heat_done) >= 3:  # a mixture between silica and D alone, or the map would only interpolate
+        heatmap.figure(grid, heat_done, percent, os.path.join(args.docs, "fig_4_35_full.png"),
+                       "Resistance by resistivity and fraction at full size (cf. thesis Fig. 4.35)")
+    docs_blocks.generated(MD, "heatmap-full", "\n".join(lines))

@@ -12,7 +12,6 @@ import argparse
 import math
 import os
 import sys
-import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
@@ -23,6 +22,7 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import heatmap  # noqa: E402
 
 ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 ap.add_argument("--out", default="out", help="folder holding mixtures/ (the sweep's out)")
@@ -35,11 +35,10 @@ SWEEP = os.path.join(args.out, "mixtures")
 MD = os.path.join(os.path.dirname(os.path.abspath(args.docs)), "hpt-electric.md")
 ANNULUS = math.pi * (9e-3 ** 2 - 5.25e-3 ** 2)  # m^2, the contact annulus
 RHO = {"silica": 5.56e6, "conductive": 1e-6}  # ohm m, the sweep's resistivities (ch. 4.6.3.1)
-TABLE_4_7 = [4.31e-5, 5e-6, 1e-6, 1e-7, 1.66e-8]  # ohm m, Product D
-# beyond Table 4.7, up to where emdem's 10 ohm contour lies
-EXTENDED = [1e-4, 1e-3, 1e-2, 1e-1, 1.0]
 THRESHOLD = 10.0  # ohm, good electrical contact (ch. 4.6.3.4)
 
+if not os.path.exists(os.path.join(SWEEP, "summary.csv")):
+    sys.exit(f"{os.path.join(SWEEP, 'summary.csv')} not found: run emdem sweep cases/hpt/mixtures.toml first")
 rows = {r["member"]: r for r in emdem.read_summary(os.path.join(SWEEP, "summary.csv"))}
 B_FAMILY = ["b0", "b1", "b2", "b3", "b4", "b5", "b6"]
 A_FAMILY = ["b0", "a1", "a2", "a3", "a4", "a5", "a6"]
@@ -112,12 +111,7 @@ def gap(m):
     return 2.01e-3 + s["wheel_dz_m"][-1] - s["rail_dz_m"][-1]
 
 
-def fmt_ohm(v):
-    if v is None or (isinstance(v, float) and math.isnan(v)):
-        return "—"
-    if math.isinf(v):
-        return "open"
-    return f"{v:.3g}"
+fmt_ohm = docs_blocks.fmt_ohm
 
 
 # --- Fig. 4.16: the single products and the silica alone, R against time ------------------------
@@ -176,40 +170,13 @@ ax.legend(fontsize=8)
 save(fig, "fig_4_33.png", A_FAMILY + B_FAMILY)
 
 # --- Fig. 4.35: resistivity x fraction, re-solved on the saved final states --------------------
-t0 = time.monotonic()
-grid = {}
-for m in B_FAMILY:
-    if not finished(m):
-        continue
-    ckpt = emdem.latest_checkpoint(run_dir(m))
-    for rho in TABLE_4_7 + EXTENDED:
-        grid[(m, rho)] = network(ckpt, rho)[1] if m != "b0" else rows[m]["resistance_ohm_final"]
-heat_seconds = time.monotonic() - t0
-with open(os.path.join(SWEEP, "heatmap.csv.tmp"), "w") as f:
-    f.write("member,percent_productD,resistivity_ohm_m,resistance_ohm\n")
-    for (m, rho), r in sorted(grid.items(), key=lambda kv: (PERCENT[kv[0][0]], kv[0][1])):
-        f.write(f"{m},{PERCENT[m]},{rho:.6g},{r:.9g}\n")
-os.replace(os.path.join(SWEEP, "heatmap.csv.tmp"), os.path.join(SWEEP, "heatmap.csv"))
 members = [m for m in B_FAMILY if finished(m)]
+grid, solves, heat_seconds = heatmap.solve(
+    [(m, emdem.latest_checkpoint(run_dir(m)), rows[m]["resistance_ohm_final"], m != "b0") for m in members], args.emdem)
+heatmap.write_csv(os.path.join(SWEEP, "heatmap.csv"), grid, PERCENT)
 if len(members) >= 2:
-    xs = [PERCENT[m] for m in members]
-    ys = sorted(TABLE_4_7 + EXTENDED)
-    z = np.array([[math.log10(grid[(m, rho)]) for m in members] for rho in ys])
-    fig, ax = plt.subplots(figsize=(7, 4.6))
-    mesh = ax.pcolormesh(xs, ys, z, shading="gouraud", cmap="viridis")
-    cb = fig.colorbar(mesh, ax=ax)
-    cb.set_label("log10 resistance [ohm]")
-    if z.min() < 1 < z.max():
-        cs = ax.contour(xs, ys, z, levels=[1.0], colors="w", linewidths=1.5)
-        ax.clabel(cs, fmt={1.0: "10 ohm"}, fontsize=8)
-    ax.plot(np.repeat(xs, len(TABLE_4_7)), np.tile(TABLE_4_7, len(xs)), "k.", ms=4, label="Table 4.7")
-    ax.plot(np.repeat(xs, len(EXTENDED)), np.tile(EXTENDED, len(xs)), "kx", ms=3, label="beyond Table 4.7")
-    ax.legend(fontsize=7, loc="lower right", bbox_to_anchor=(1.0, 1.0), ncol=2, frameon=False)
-    ax.set_yscale("log")
-    ax.set_xlabel("Product D [% of the volume]")
-    ax.set_ylabel("Product D resistivity [ohm m]")
-    ax.set_title("Resistance by resistivity and fraction (cf. thesis Fig. 4.35)", fontsize=9, loc="left", pad=14)
-    save(fig, "fig_4_35.png", B_FAMILY)
+    fig_path = figure_path("fig_4_35.png", B_FAMILY)
+    heatmap.figure(grid, members, PERCENT, fig_path, "Resistance by resistivity and fraction (cf. thesis Fig. 4.35)")
 
 
 # --- Fig. 4.15 / 4.30: potential in the layer, unrolled side view of a quarter of the annulus ----
@@ -286,87 +253,13 @@ for m in B_FAMILY + A_FAMILY[1:] + ["b1-fine", "b4-fine"]:
 docs_blocks.generated(MD, "mixtures", "\n".join(lines))
 
 if grid:
-    ys = sorted(TABLE_4_7 + EXTENDED)
-    ms = [m for m in B_FAMILY if finished(m)]
-    out = ["| Product D resistivity [ohm m] | " + " | ".join(f"{PERCENT[m]} %" for m in ms) + " |",
-           "|---|" + "---|" * len(ms)]
-    for rho in ys:
-        out.append(f"| {rho:.3g}{'' if rho in TABLE_4_7 else ' (beyond Table 4.7)'} | " + " | ".join(fmt_ohm(grid[(m, rho)]) for m in ms) + " |")
-    out.append(f"\nResistance in ohm; {len(grid)} network solves on the saved final states in {heat_seconds:.1f} s "
-               f"(`tools/plot_hpt_electric.py`, one `emdem network` process per solve).")
-    docs_blocks.generated(MD, "heatmap", "\n".join(out))
+    docs_blocks.generated(MD, "heatmap", "\n".join(
+        heatmap.table(grid, members, PERCENT, solves, heat_seconds, "tools/plot_hpt_electric.py", fmt_ohm)))
 
 if single_lines:
     docs_blocks.generated(MD, "singles", "\n".join(
         f"- {lab}: final resistance {fmt_ohm(r)} ohm at Table 4.4's 4.31e-5 ohm m (re-solved on the last saved state)."
         for lab, r in single_lines))
-
-# --- The compression test (ch. 4.6.2): Figs. 4.23, 4.24 from emdem sweep cases/compression/table_4_5.toml
-COMP = os.path.join(args.out, "table_4_5")
-comp_path = os.path.join(COMP, "summary.csv")
-comp = {r["member"]: r for r in emdem.read_summary(comp_path)} if os.path.exists(comp_path) else {}
-C_PERCENT = {"c0": 0, "c5": 5, "c10": 10, "c20": 20, "c30": 30, "c50": 50, "c100": 100}
-SLICE4 = list(C_PERCENT)
-SLICE6 = [m + "-6mm" for m in ("c0", "c5", "c30", "c100")]
-MEASURED = {0: 55e3, 5: 220.0}  # ohm, Fig. 4.24 (text of ch. 4.6.2.4)
-
-
-def comp_done(m):
-    return m in comp and comp[m]["status"] == "finished"
-
-
-def comp_series(m):
-    return emdem.read_series(os.path.join(COMP, comp[m]["run"], "series.csv"))
-
-
-if comp:
-    fig, ax = plt.subplots(figsize=(7.5, 4.6))
-    for m in SLICE4:
-        if not comp_done(m):
-            continue
-        s = comp_series(m)
-        ok = (s["open_circuit"] == 0) & (s["face_load_N"] > 0)
-        ax.plot(s["face_load_N"][ok] / 1e3, s["face_resistance_ohm"][ok], label=f"{C_PERCENT[m]} % Product D", lw=1.2)
-    ax.set_yscale("log")
-    ax.set_xlabel("load on the 35 mm piston face [kN] (model pressure x 100 x face)")
-    ax.set_ylabel("resistance piston-base [ohm]")
-    ax.set_title("Compression test, 4 mm slice (cf. thesis Fig. 4.23): ramp to 577 kN, then held", fontsize=9)
-    ax.legend(fontsize=7)
-    save(fig, "fig_4_23.png", SLICE4, comp_done, COMP)
-
-    fig, ax = plt.subplots(figsize=(6.5, 4.4))
-    for fam, lab, mk in ((SLICE4, "emdem, 4 mm slice", "o-"), (SLICE6, "emdem, 6 mm slice", "s--")):
-        pts = [(C_PERCENT[m.replace("-6mm", "")], comp[m]["face_resistance_ohm_final"]) for m in fam if comp_done(m)]
-        if pts:
-            ax.plot(*zip(*pts), mk, label=lab)
-    ax.plot(list(MEASURED), list(MEASURED.values()), "k*", ms=10, label="thesis, measured (55 kOhm, 220 Ohm)")
-    ax.set_yscale("log")
-    ax.set_xlabel("Product D [% of the mass]")
-    ax.set_ylabel("final resistance [ohm]")
-    ax.set_title("Compression test at 577 kN (cf. thesis Fig. 4.24)", fontsize=9)
-    ax.legend(fontsize=8)
-    save(fig, "fig_4_24.png", SLICE4 + SLICE6, comp_done, COMP)
-
-    head = ["member", "Product D [% of mass]", "slice", "status", "particles", "final face load [kN]",
-            "layer height (end) [mm]", "final R of the face [ohm]", "measured [ohm]", "run time [s]"]
-    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for m in SLICE4 + SLICE6:
-        if m not in comp:
-            continue
-        r = comp[m]
-        pc = C_PERCENT[m.replace("-6mm", "")]
-        sl = "6 mm" if m.endswith("-6mm") else "4 mm"
-        if not comp_done(m):
-            out.append(f"| {m} | {pc} | {sl} | {r['status']} |" + " |" * (len(head) - 4))
-            continue
-        total = emdem.read_run_log(os.path.join(COMP, r["run"]))[0]
-        out.append("| " + " | ".join([
-            m, str(pc), sl, "finished", f"{r['particles_final']:.0f}", f"{r['face_load_N_final'] / 1e3:.0f}",
-            f"{r['layer_height_m_final'] * 1e3:.2f}", fmt_ohm(r["face_resistance_ohm_final"]),
-            fmt_ohm(MEASURED.get(pc, float("nan"))) if pc in MEASURED else "—",
-            f"{total:.0f}" if total else "—"]) + " |")
-    docs_blocks.generated(MD, "compression", "\n".join(out))
-
 
 # --- emdem beside the thesis: the numbers the explanations in the docs refer to --------------
 def final(m):
@@ -398,25 +291,3 @@ if grid:
         lines.append(f"- In emdem the 10 ohm contour lies between 0 and 5 % Product D below about 1e-2 ohm m: 5 % "
                      f"reaches {fmt_ohm(grid[('b1', 1e-2)])} ohm at 1e-2 ohm m and {fmt_ohm(grid[('b1', 1e-1)])} ohm at 1e-1 ohm m.")
 docs_blocks.generated(MD, "comparison", "\n".join(x for x in lines if x))
-
-# the compression test's numbers in a block of their own, rewritten only where its sweep's
-# outputs are here (the HPT and compression sweeps run apart)
-lines = []
-if comp_done("c0"):
-    lines.append(f"- Compression test, silica alone: {fmt_ohm(comp['c0']['face_resistance_ohm_final'])} ohm over the face "
-                 f"(measured about 55 kOhm).")
-first_conducting = [m for m in SLICE4 if comp_done(m) and m != "c0" and
-                    comp[m]["face_resistance_ohm_final"] < 1e-3 * comp["c0"]["face_resistance_ohm_final"]] if comp_done("c0") else []
-if first_conducting:
-    m = first_conducting[0]
-    lines.append(f"- Compression test: in the 4 mm slice the Product D grains first connect piston to base at "
-                 f"{C_PERCENT[m]} % ({fmt_ohm(comp[m]['face_resistance_ohm_final'])} ohm); below that the layer "
-                 f"conducts through the silica.")
-for m in SLICE6:
-    base = m.replace("-6mm", "")
-    if comp_done(m) and comp_done(base):
-        a, b = comp[base]["face_resistance_ohm_final"], comp[m]["face_resistance_ohm_final"]
-        lines.append(f"- Slice check, {C_PERCENT[base]} % Product D: the 6 mm slice gives {fmt_ohm(b)} ohm against the "
-                     f"4 mm slice's {fmt_ohm(a)} ohm ({100 * (b / a - 1):+.0f} %).")
-if comp:
-    docs_blocks.generated(MD, "comparison-compression", "\n".join(x for x in lines if x))
