@@ -80,6 +80,27 @@ for name, folders, shear_stage in RUNS:
         curves.append((name, shear, done, folder))
 docs_blocks.generated(MD, "samples" + SUFFIX, "\n".join(table))
 
+# The fabric where Ver's and Hor's one-dimensional stage (to 1 kPa) ends, beside the same sample at p'0
+prep = []
+for name, folders, shear_stage in RUNS[1:]:
+    folder = next((os.path.join(args.out, f) for f in folders if os.path.exists(os.path.join(args.out, f, "series.csv"))), None)
+    if folder is None:
+        continue
+    s = emdem.read_series(os.path.join(folder, "series.csv"))
+    one_d, held = s.where(s["stage"] == 0), s.where(s["stage"] == shear_stage - 1)
+    if one_d.rows == 0 or held.rows == 0:
+        continue
+    axes = "z reaches" if name == "Ver" else "x and y reach"
+    stress = one_d["sigma_z_Pa"][-1] if name == "Ver" else 0.5 * (one_d["sigma_x_Pa"][-1] + one_d["sigma_y_Pa"][-1])
+    prep.append(f"- {name}: where {axes} 1 kPa (the last row of the one-dimensional stage, {axes.split(' rea')[0]} at "
+                f"{stress / 1e3:.2f} kPa): e {one_d['void_ratio'][-1]:.3f}, CN {one_d['coordination_number'][-1]:.2f}, "
+                f"Phi_v {one_d['phi_v'][-1]:.3f}, Phi_h {one_d['phi_h'][-1]:.3f}, a {one_d['anisotropy_a'][-1]:.3f}; "
+                f"at p'0 = 100 kPa: e {held['void_ratio'][-1]:.3f}, CN {held['coordination_number'][-1]:.2f}, "
+                f"Phi_v {held['phi_v'][-1]:.3f}, Phi_h {held['phi_h'][-1]:.3f}, a {held['anisotropy_a'][-1]:.3f} "
+                f"(Table 5.2: a0 {THESIS[name][4]:.3f}).")
+if prep:
+    docs_blocks.generated(MD, "preparation" + SUFFIX, "\n".join(prep))
+
 finished = bool(curves) and all(d for _, _, d, _ in curves) and len(curves) == len(RUNS)
 SPHERES = f"{int(curves[0][1]['particles'][0]):,}" if curves else ""  # the figures' titles
 
