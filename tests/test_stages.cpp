@@ -174,6 +174,94 @@ TEST(Stages, RestartInsideAStageIsBitIdentical) {
   }
 }
 
+// A case run from the checkpoint where the turn begins, with the turn and the lift as its own
+// stages, continues the run that wrote the checkpoint: every series row from there on is the
+// full run's, bit for bit, but for the stage index (two stages fewer before it).
+TEST(Stages, ACaseRunFromAStageCheckpointContinuesTheRunThatWroteIt) {
+  const std::string base = (fs::temp_directory_path() / "emdem_tests").string();
+  const StagedRun full = run_fresh(base + "/stages_from_ref");
+  std::int64_t turn_begins = -1;  // the step of the load stage's last row: the turn's checkpoint
+  for (const auto& r : full.rows)
+    if (r.at("stage") == 1) turn_begins = static_cast<std::int64_t>(r.at("step"));
+  const std::string ckpt = checkpoint_path(base + "/stages_from_ref", turn_begins);
+  ASSERT_TRUE(fs::exists(ckpt)) << ckpt;
+  std::string text = kCase;
+  text.erase(text.find("[[stages]]\nname = \"approach\""), text.find("[[stages]]\nname = \"turn\"") - text.find("[[stages]]\nname = \"approach\""));
+  Case c = test::make_case(text, "stages_from.toml");
+  ASSERT_EQ(c.stages.size(), 2u);
+  const std::string dir = base + "/stages_from";
+  fs::remove_all(dir);
+  RunOptions opt;
+  opt.out_dir = dir;
+  opt.progress = false;
+  opt.threads = 1;
+  run_from_state(c, ckpt, opt);
+  const auto rows = test::read_series(dir + "/series.csv");
+  std::map<double, const std::map<std::string, double>*> by_step;
+  for (const auto& r : full.rows) by_step[r.at("step")] = &r;
+  ASSERT_GT(rows.size(), 50u);
+  EXPECT_GT(rows.front().at("step"), static_cast<double>(turn_begins));  // the first row after the state
+  EXPECT_LE(rows.front().at("step"), turn_begins + 100.0);               // a series interval on
+  EXPECT_EQ(rows.back().at("step"), full.rows.back().at("step"));
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    ASSERT_TRUE(by_step.count(rows[k].at("step"))) << "row " << k;
+    const auto& f = *by_step[rows[k].at("step")];
+    for (const auto& [name, v] : rows[k]) {
+      if (name == "stage") {
+        EXPECT_EQ(v, f.at("stage") - 2) << "row " << k;
+      } else {
+        EXPECT_EQ(v, f.at(name)) << name << " at row " << k;
+      }
+    }
+  }
+}
+
+// A state is refused by a case whose materials or walls are not the ones it was written with,
+// or whose time step is above the Rayleigh step of the state's particles.
+TEST(Stages, AStateIsRefusedByACaseItDoesNotFit) {
+  const std::string base = (fs::temp_directory_path() / "emdem_tests").string();
+  run_fresh(base + "/stages_fit_ref");
+  const std::string ckpt = latest_checkpoint(base + "/stages_fit_ref");
+  auto error_of = [&](const std::string& text) {
+    Case c = test::make_case(text, "stages_fit.toml");
+    RunOptions opt;
+    opt.out_dir = base + "/stages_fit";
+    opt.progress = false;
+    opt.threads = 1;
+    try {
+      run_from_state(c, ckpt, opt);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const auto with = [&](const std::string& from, const std::string& to) {
+    std::string s = kCase;
+    s.replace(s.find(from), from.size(), to);
+    return s;
+  };
+  std::string e = error_of([&] {
+    std::string s = kCase;
+    for (std::size_t at; (at = s.find("\"steel\"")) != std::string::npos;) s.replace(at, 7, "\"iron\"");
+    return s;
+  }());
+  EXPECT_NE(e.find("materials (steel) are not"), std::string::npos) << e;
+  EXPECT_NE(e.find("same [[materials]]"), std::string::npos) << e;
+  e = error_of([&] {
+    std::string s = kCase;
+    for (std::size_t at; (at = s.find("\"top\"")) != std::string::npos;) s.replace(at, 5, "\"lid\"");
+    s.replace(s.find("top_fz_N"), 8, "lid_fz_N");
+    return s;
+  }());
+  EXPECT_NE(e.find("walls (base, top) are not"), std::string::npos) << e;
+  // no particles of its own (so its dt passes when it is read), a dt above the state's sphere's
+  std::string s = with("dt = \"2e-7 s\"", "dt = \"5e-5 s\"");
+  s.erase(s.find("[[particles]]"), s.find("[[walls]]") - s.find("[[particles]]"));
+  e = error_of(s);
+  EXPECT_NE(e.find("simulation.dt"), std::string::npos) << e;
+  EXPECT_NE(e.find("Rayleigh step"), std::string::npos) << e;
+}
+
 TEST(Stages, BadStagesAreErrorsNamingTheKey) {
   auto error_of = [](const std::string& text) {
     try {

@@ -40,6 +40,10 @@ int main(int argc, char** argv) {
   bool quiet = false;
   run->add_option("case", case_file, "case file (TOML)");
   run->add_option("--restart", restart, "continue from DIR/checkpoint_*.bin");
+  std::string from_state;
+  run->add_option("--from", from_state,
+                  "run the case from the state in this checkpoint_*.bin (its particles, contacts, bonds, walls and "
+                  "cell) instead of its own particles: the case's stages begin at the state's time");
   run->add_option("--out", out, "output directory (default: the case's output.directory)");
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "no progress lines");
@@ -175,14 +179,23 @@ int main(int argc, char** argv) {
     emdem::RunSummary s;
     if (!restart.empty()) {
       if (!case_file.empty()) throw emdem::Error("command line", "give either a case file or --restart, not both", "drop one");
+      if (!from_state.empty())
+        throw emdem::Error("command line", "--from starts a case file from a checkpoint; --restart continues a checkpoint's own case",
+                           "give a case file with --from, or --restart alone");
       s = emdem::restart_run(restart, opt);
     } else {
       if (case_file.empty()) throw emdem::Error("command line", "no case file given", "run: emdem run cases/settle_box.toml");
       emdem::Case c = emdem::load_case(case_file);
-      fmt::print("emdem: {} — {} particles, {} walls, dt = {:.4g} s, {} steps\n", c.name, c.world.p.size(),
-                 c.world.walls.size(), c.world.dt, c.steps);
-      std::fflush(stdout);
-      s = emdem::run_case(c, opt);
+      if (!from_state.empty()) {
+        fmt::print("emdem: {} from the state in {}, dt = {:.4g} s, to step {}\n", c.name, from_state, c.world.dt, c.steps);
+        std::fflush(stdout);
+        s = emdem::run_from_state(c, from_state, opt);
+      } else {
+        fmt::print("emdem: {} — {} particles, {} walls, dt = {:.4g} s, {} steps\n", c.name, c.world.p.size(),
+                   c.world.walls.size(), c.world.dt, c.steps);
+        std::fflush(stdout);
+        s = emdem::run_case(c, opt);
+      }
     }
     const double rate = s.seconds > 0 ? s.steps * static_cast<double>(s.particles) / s.seconds : 0;
     fmt::print("done: {} steps in {:.3f} s on {} thread{} ({:.3g} particle-steps/s)\nstepping: {:.3f} s, outputs and checkpoints the rest\n"

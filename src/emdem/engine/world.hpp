@@ -30,6 +30,9 @@ struct World {
 
   // Smallest Rayleigh step over the particles present (eq. 2.3), 0 when there are none.
   double rayleigh_step() const;
+  // The stability limit sqrt(m / (k A)) of the stiffest bond on its lighter fragment, infinity
+  // without bonds.
+  double bond_step_limit() const;
 };
 
 }  // namespace emdem

@@ -764,15 +764,7 @@ Case read_case(const std::string& text, const std::string& path, const toml::tab
   }
   // bonds: the stiffest bond on the lightest fragment sets a second stability limit
   if (w.bonds.size() > 0 && w.dt > 0) {
-    std::unordered_map<std::int64_t, double> mass;
-    for (std::size_t i = 0; i < w.p.size(); ++i) mass[w.p.id[i]] = w.p.m[i];
-    double limit = std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; k < w.bonds.size(); ++k) {
-      const BondParams& bp = w.bonds.params[w.bonds.param[k]];
-      const double A = std::numbers::pi * w.bonds.rb[k] * w.bonds.rb[k];
-      const double m = std::min(mass[w.bonds.a[k]], mass[w.bonds.b[k]]);
-      limit = std::min(limit, std::sqrt(m / (std::max(bp.kn, bp.kt) * A)));
-    }
+    const double limit = w.bond_step_limit();
     if (w.dt > limit)
       throw sim.error(sim.has("dt") ? "dt" : "dt_fraction",
                       fmt::format("time step {:.4g} s exceeds the stability limit {:.4g} s of the stiffest bond "

@@ -13,11 +13,13 @@
 #include <zlib.h>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "emdem/core/error.hpp"
 #include "emdem/util/csv.hpp"
 #include "emdem/util/files.hpp"
 #include "emdem/engine/packing.hpp"
+#include "emdem/util/section.hpp"
 #include "emdem/util/vtk_xml.hpp"
 
 namespace emdem {
@@ -584,8 +586,9 @@ void motion_state(S& io, WallMotion& m) {
   m.servo = servo != 0;
 }
 
+// with_stages false (reading only): the stages' and the rig's bytes are read past, not applied
 template <class S>
-void state(S& io, Case& c, Stepper& s) {
+void state(S& io, Case& c, Stepper& s, bool with_stages = true) {
   World& w = c.world;
   Particles& p = w.p;
   io(w.step); io(w.time); io(w.dt);
@@ -609,10 +612,20 @@ void state(S& io, Case& c, Stepper& s) {
   io(stages);
   io(rig);
   if constexpr (S::reading) {
+    if (!with_stages) return;
     c.stages.load(stages);
     c.stages.resume(c.world);
     if (c.rig) c.rig->load(rig);
   }
+}
+
+// The names of a case text's [[NAME]] tables, in order (materials, walls).
+std::vector<std::string> names_of(const toml::table& t, const char* what) {
+  std::vector<std::string> out;
+  if (const toml::array* a = t[what].as_array())
+    for (const toml::node& n : *a)
+      if (const toml::table* e = n.as_table()) out.push_back((*e)["name"].value_or(std::string()));
+  return out;
 }
 
 }  // namespace
@@ -631,6 +644,49 @@ void write_checkpoint(const std::string& path, const Case& c, const Stepper& s) 
     f.write(reinterpret_cast<const char*>(&length), 8);
     f.write(reinterpret_cast<const char*>(&crc), 4);
   });
+}
+
+void read_checkpoint_mechanics(const std::string& path, Case& c, Stepper& s) {
+  In in = load(path);
+  std::string cpath, text;
+  in.get(cpath);
+  in.get(text);
+  // the state's material and wall indices mean what they meant in the case that wrote it
+  const toml::table saved = parse_toml(text, cpath);
+  World& w = c.world;
+  std::vector<std::string> mats, walls;
+  for (int k = 0; k < w.materials.size(); ++k) mats.push_back(w.materials[k].name);
+  for (const Wall& wl : w.walls) walls.push_back(wl.name);
+  const auto list = [](const std::vector<std::string>& v) { return v.empty() ? std::string("none") : fmt::format("{}", fmt::join(v, ", ")); };
+  if (names_of(saved, "materials") != mats)
+    throw Error(path, fmt::format("its case's materials ({}) are not {}'s ({})", list(names_of(saved, "materials")), c.path, list(mats)),
+                "give the case the same [[materials]], in the same order, as the case that wrote the checkpoint");
+  if (names_of(saved, "walls") != walls)
+    throw Error(path, fmt::format("its case's walls ({}) are not {}'s ({})", list(names_of(saved, "walls")), c.path, list(walls)),
+                "give the case the same [[walls]], in the same order, as the case that wrote the checkpoint");
+  const auto periodic = w.domain.periodic;
+  const double dt = w.dt;
+  std::vector<WallMotion> motions;
+  for (const Wall& wl : w.walls) motions.push_back(wl.motion);
+  Reader get{in};
+  state(get, c, s, false);
+  if (in.pos != in.buf.size())
+    throw Error(path, fmt::format("checkpoint has {} bytes after its state", in.buf.size() - in.pos), "give another checkpoint");
+  if (w.domain.periodic != periodic)
+    throw Error(path, "its domain is periodic along other axes than the case's", "give the case the checkpoint's [domain] periodic");
+  // the case's time step and wall motions (its stages begin afresh); the state's time and step
+  w.dt = dt;
+  for (std::size_t k = 0; k < w.walls.size(); ++k) w.walls[k].motion = motions[k];
+  c.stages.begin(w);  // the case's first stage, from the state's time
+  const double tr = w.rayleigh_step();
+  if (tr > 0 && w.dt > tr)
+    throw Error(c.path + ": simulation.dt", fmt::format("time step {:.4g} s exceeds the Rayleigh step {:.4g} s of the smallest particle in {}", w.dt, tr, path),
+                fmt::format("use dt <= {:.3g} s", 0.2 * tr));
+  if (w.dt > w.bond_step_limit())
+    throw Error(c.path + ": simulation.dt", fmt::format("time step {:.4g} s exceeds the stability limit {:.4g} s of the stiffest bond in {}", w.dt, w.bond_step_limit(), path),
+                fmt::format("use dt <= {:.3g} s", 0.5 * w.bond_step_limit()));
+  check_state(c, s, path);
+  s.restore_derived();
 }
 
 std::string checkpoint_path(const std::string& dir, std::int64_t step) {

@@ -101,5 +101,12 @@ std::string checkpoint_path(const std::string& dir, std::int64_t step);
 // The checkpoint of the latest step in dir, "" when there is none.
 std::string latest_checkpoint(const std::string& dir);
 void read_checkpoint_state(const std::string& path, Case& c, Stepper& s);
+// The mechanical state of a checkpoint (particles, contacts with their history, bonds, the walls'
+// positions and loads, the periodic cell, the time and step) into another case c, for a run of
+// c's stages from it: c keeps its time step, rig and wall motions, and its first stage begins
+// at the state's time. c must have the
+// checkpoint's materials and walls (by name, in order) and periodic axes; its dt is checked
+// against the loaded particles and bonds.
+void read_checkpoint_mechanics(const std::string& path, Case& c, Stepper& s);
 
 }  // namespace emdem

@@ -46,6 +46,12 @@ RunSummary run_case(Case& c, const RunOptions& opt);
 RunSummary run_stepper(Case& c, Stepper& s, const RunOptions& opt);
 // Continues from a checkpoint written by run_case, bit-identically.
 RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt);
+// Runs case c from the mechanical state saved in a checkpoint (read_checkpoint_mechanics)
+// instead of c's own particles: c's stages from its first, at the state's time and step, with
+// a fresh series in c's output folder whose first row is the first after the state (the state
+// holds no contact forces: they are computed by its first step). A sample prepared once is
+// loaded in other ways so.
+RunSummary run_from_state(Case& c, const std::string& checkpoint, const RunOptions& opt);
 // `emdem network`: solves the network of a case's initial state (or a checkpoint's state),
 // prints the result and optionally exports the reduced system. `resistivity` entries
 // "MATERIAL=VALUE" (VALUE with its unit) replace that material's resistivity first: the
