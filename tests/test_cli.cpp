@@ -734,7 +734,7 @@ TEST(Cli, DamagedCheckpointsAreRefused) {
   ASSERT_EQ(r.code, 0) << r.out;
   fs::path ck;
   for (const auto& e : fs::directory_iterator(a))
-    if (e.path().extension() == ".bin") ck = e.path();
+    if (e.path().extension() == ".bin" && e.path().filename().string().rfind("checkpoint_", 0) == 0) ck = e.path();
   std::string bytes;
   {
     std::ifstream f(ck, std::ios::binary);

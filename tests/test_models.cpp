@@ -290,7 +290,7 @@ TEST(ContactModels, HistoryIsThreadIndependentAndRestartsExactly) {
   run(base + "/hmdt_2", 2);
   std::vector<fs::path> cks;
   for (const auto& e : fs::directory_iterator(base + "/hmdt_1"))
-    if (e.path().extension() == ".bin") cks.push_back(e.path());
+    if (e.path().extension() == ".bin" && e.path().filename().string().rfind("checkpoint_", 0) == 0) cks.push_back(e.path());
   std::sort(cks.begin(), cks.end());
   ASSERT_GE(cks.size(), 3u);
   const std::string final_name = cks.back().filename().string();

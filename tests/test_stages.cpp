@@ -153,7 +153,7 @@ TEST(Stages, RestartInsideAStageIsBitIdentical) {
   const StagedRun full = run_fresh(base + "/stages_ref");
   std::vector<fs::path> cks;
   for (const auto& e : fs::directory_iterator(base + "/stages_ref"))
-    if (e.path().extension() == ".bin") cks.push_back(e.path());
+    if (e.path().extension() == ".bin" && e.path().filename().string().rfind("checkpoint_", 0) == 0) cks.push_back(e.path());
   std::sort(cks.begin(), cks.end());
   ASSERT_GE(cks.size(), 4u);
   const fs::path last = cks.back();
@@ -183,8 +183,12 @@ TEST(Stages, ACaseRunFromAStageCheckpointContinuesTheRunThatWroteIt) {
   std::int64_t turn_begins = -1;  // the step of the load stage's last row: the turn's checkpoint
   for (const auto& r : full.rows)
     if (r.at("stage") == 1) turn_begins = static_cast<std::int64_t>(r.at("step"));
-  const std::string ckpt = checkpoint_path(base + "/stages_from_ref", turn_begins);
+  // the checkpoint there has the stage's name as well
+  const std::string ckpt = stage_checkpoint_path(base + "/stages_from_ref", 2, "turn");
   ASSERT_TRUE(fs::exists(ckpt)) << ckpt;
+  EXPECT_EQ(ckpt, base + "/stages_from_ref/stage2_turn.bin");
+  EXPECT_TRUE(test::slurp(ckpt) == test::slurp(checkpoint_path(base + "/stages_from_ref", turn_begins)));
+  for (const char* other : {"stage1_load.bin", "stage3_lift.bin"}) EXPECT_TRUE(fs::exists(base + "/stages_from_ref/" + other)) << other;
   std::string text = kCase;
   text.erase(text.find("[[stages]]\nname = \"approach\""), text.find("[[stages]]\nname = \"turn\"") - text.find("[[stages]]\nname = \"approach\""));
   Case c = test::make_case(text, "stages_from.toml");
@@ -378,7 +382,7 @@ TEST(Stages, SnapshotsAtValuesOfAColumn) {
   // restarted from the checkpoint after the first snapshot and before the second
   std::vector<fs::path> cks;
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".bin") cks.push_back(e.path());
+    if (e.path().extension() == ".bin" && e.path().filename().string().rfind("checkpoint_", 0) == 0) cks.push_back(e.path());
   std::sort(cks.begin(), cks.end());
   fs::path mid;
   for (const auto& p : cks) {
@@ -420,7 +424,7 @@ TEST(Stages, InconsistentCheckpointStateIsRefused) {
   const StagedRun full = run_fresh(base + "/stages_inconsistent");
   std::vector<fs::path> cks;
   for (const auto& e : fs::directory_iterator(base + "/stages_inconsistent"))
-    if (e.path().extension() == ".bin") cks.push_back(e.path());
+    if (e.path().extension() == ".bin" && e.path().filename().string().rfind("checkpoint_", 0) == 0) cks.push_back(e.path());
   std::sort(cks.begin(), cks.end());
   ASSERT_FALSE(cks.empty());
   auto refused = [&](auto spoil, const std::string& needle) {

@@ -271,3 +271,31 @@ TEST(Sweep, AMemberRunsOnTheThreadsTheFileGives) {
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.out.find("threads"), std::string::npos) << bad.out;
 }
+
+// With from, every member starts from that state: a member of g1's case from g1's checkpoint at
+// 1 ms goes on as g1 did (its rows from there on are g1's), and a from naming no file is an
+// error naming the key.
+TEST(Sweep, MembersStartFromTheStateFromNames) {
+  const SweepDir s = make_sweep("sweep_from");
+  ASSERT_EQ(run("sweep " + s.file + " --only g1").code, 0);
+  const std::string state = s.out + "/g1/checkpoint_000001000.bin";
+  ASSERT_TRUE(fs::exists(state));
+  const std::string file = (fs::path(s.file).parent_path() / "from.toml").string();
+  const std::string out = s.out + "_from";
+  fs::remove_all(out);
+  std::ofstream(file) << "[sweep]\nbase = \"base.toml\"\nout = \"" << out << "\"\nfrom = \"" << state
+                      << "\"\ncolumns = [\"kinetic_energy_J\"]\n\n[[sweep.families]]\nname = \"g\"\n"
+                         "key = \"simulation.gravity\"\nmembers = [{ name = \"g1\", value = [0, 0, \"-9.81 m/s^2\"] }]\n";
+  const Result r = run("sweep " + file);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto from = read_series(out + "/g1/series.csv"), whole = read_series(s.out + "/g1/series.csv");
+  ASSERT_EQ(from.size(), 10u);  // the rows after 1 ms: 1.1 ms to 2 ms
+  for (std::size_t k = 0; k < from.size(); ++k) EXPECT_EQ(from[k], whole[whole.size() - from.size() + k]) << "row " << k;
+  std::ofstream(file) << "[sweep]\nbase = \"base.toml\"\nout = \"" << out << "_none\"\nfrom = \"" << s.out
+                      << "/nope.bin\"\ncolumns = [\"kinetic_energy_J\"]\n\n[[sweep.families]]\nname = \"g\"\n"
+                         "key = \"simulation.gravity\"\nmembers = [{ name = \"g1\", value = [0, 0, \"-9.81 m/s^2\"] }]\n";
+  const Result bad = run("sweep " + file);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("sweep.from"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("no checkpoint"), std::string::npos) << bad.out;
+}

@@ -236,7 +236,7 @@ TEST(Cell, RestartInMidShearIsBitIdentical) {
   EXPECT_EQ(rows.back().at("stage"), 2);  // the shear's last row ends the run
   std::vector<fs::path> cks;
   for (const auto& e : fs::directory_iterator(opt.out_dir))
-    if (e.path().extension() == ".bin") cks.push_back(e.path());
+    if (e.path().extension() == ".bin" && e.path().filename().string().rfind("checkpoint_", 0) == 0) cks.push_back(e.path());
   std::sort(cks.begin(), cks.end());
   const fs::path last = cks.back();
   int restarted = 0;

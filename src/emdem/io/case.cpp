@@ -212,7 +212,7 @@ const KeyTable kOutput{"output", nullptr, {
     {"series_interval", K::Quantity, d::time, "=duration / 200", "> 0", "rows of series.csv"},
     {"vtk_interval", K::Quantity, d::time, "=duration / 20", ">= 0", "VTK snapshots (0: none)"},
     {"vtk_format", K::Choice, d::none, "\"binary\"", "binary | ascii", "snapshots as zlib-compressed appended binary (Float32 values; ParaView reads both) or as text"},
-    {"checkpoint_interval", K::Quantity, d::time, "=duration / 4", ">= 0", "checkpoints (0: only the final one; a case with stages has one where each stage begins as well)"},
+    {"checkpoint_interval", K::Quantity, d::time, "=duration / 4", ">= 0", "checkpoints (0: only the final one; a case with stages has one where each stage begins as well, named stageK_NAME.bin too)"},
     {"final_csv", K::Bool, d::none, "false", "", "also write particles_final.csv (x,y,z,radius,material), a packing to start another case from"},
     {"snapshots_at", K::Table, d::none, "{}", "", "snapshots also where a series column reaches given values (e.g. an axial strain)"},
 }};

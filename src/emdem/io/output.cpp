@@ -1,6 +1,7 @@
 #include "emdem/io/output.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -691,6 +692,13 @@ void read_checkpoint_mechanics(const std::string& path, Case& c, Stepper& s) {
 
 std::string checkpoint_path(const std::string& dir, std::int64_t step) {
   return (fs::path(dir) / fmt::format("checkpoint_{:09d}.bin", step)).string();
+}
+
+std::string stage_checkpoint_path(const std::string& dir, int stage, const std::string& name) {
+  std::string n = name;
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_') ch = '_';
+  return (fs::path(dir) / fmt::format("stage{}_{}.bin", stage, n)).string();
 }
 
 std::string latest_checkpoint(const std::string& dir) {

@@ -98,6 +98,9 @@ void write_checkpoint(const std::string& path, const Case& c, const Stepper& s);
 Case read_checkpoint_case(const std::string& path);
 // DIR/checkpoint_STEP.bin, the one name a run gives its checkpoints.
 std::string checkpoint_path(const std::string& dir, std::int64_t step);
+// DIR/stageK_NAME.bin: the name the checkpoint where stage K (named NAME) begins has besides
+// its step's (characters other than letters, digits, '-' and '_' in NAME become '_').
+std::string stage_checkpoint_path(const std::string& dir, int stage, const std::string& name);
 // The checkpoint of the latest step in dir, "" when there is none.
 std::string latest_checkpoint(const std::string& dir);
 void read_checkpoint_state(const std::string& path, Case& c, Stepper& s);

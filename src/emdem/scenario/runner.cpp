@@ -184,6 +184,8 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
     // otherwise, or to hand it to another code)
     if ((c.output.checkpoint_every > 0 && st % c.output.checkpoint_every == 0) || st == stop || next_stage)
       checkpoint();
+    if (next_stage && !c.stages.finished())  // the same checkpoint by the stage's name, for --from
+      atomic_link(sum.last_checkpoint, stage_checkpoint_path(dir, c.stages.current(), c.stages.name()));
     prog.update(st, w.time);
   }
   if (w.step == first) checkpoint();

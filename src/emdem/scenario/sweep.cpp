@@ -42,6 +42,7 @@ const KeyTable kSweep{"sweep", nullptr, {
     {"out", K::String, d::none, "=out/ + the sweep file's stem", "", "folder of the members' runs, summary.csv and the plots"},
     {"jobs", K::Integer, d::none, "=the cores / threads", "> 0", "members run at once"},
     {"threads", K::Integer, d::none, "1", "> 0", "OpenMP threads each member runs on (a full-size member on 2 cores: jobs = 1, threads = 2)"},
+    {"from", K::String, d::none, "\"\"", "", "a checkpoint every member starts from instead of its case's particles (emdem run --from), relative to the working folder as out is: out/samples/Iso/stage2_shear.bin"},
     {"set", K::Table, d::none, "{}", "", "case keys set in every member: { \"stages[2].walls[0].angular_velocity\" = \"100 deg/s\" }"},
     {"columns", K::Strings, d::none, "", "", "series columns summarised per member: mean and max over the window, and the final value"},
     {"window_column", K::String, d::none, "\"\"", "", "the summary's rows are those where this column is at least window_from (every row when empty)"},
@@ -229,6 +230,10 @@ class Sweep {
     const std::string base = (here / sw.str("base")).lexically_normal().string();
     out_ = !opt_.out.empty() ? opt_.out : sw.str("out", "out/" + fs::path(file).stem().string());
     threads_ = static_cast<int>(sw.integer("threads"));
+    from_ = sw.str("from");
+    if (!from_.empty() && !opt_.summary_only && !fs::is_regular_file(from_))
+      throw sw.error("from", "no checkpoint " + from_ + " (from the working folder " + fs::current_path().string() + ")",
+                     "run what writes it first (the sweep or case that prepares the state), or give its path");
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const int file_jobs = sw.has("jobs") ? static_cast<int>(sw.integer("jobs")) : 0;  // read even when --jobs wins
     jobs_ = opt_.jobs > 0 ? opt_.jobs : file_jobs > 0 ? file_jobs : std::max(1, cores / threads_);
@@ -353,6 +358,7 @@ class Sweep {
     std::vector<std::string> args{"emdem", "run"};
     const std::string ckpt = latest_checkpoint(r.dir);
     if (ckpt.empty()) args.push_back((fs::path(r.dir) / "case.toml").string());
+    if (ckpt.empty() && !from_.empty()) args.insert(args.end(), {"--from", from_});
     else args.insert(args.end(), {"--restart", ckpt});
     args.insert(args.end(), {"--threads", std::to_string(threads_), "--out", r.dir});
     if (opt_.progress) fmt::print("{} {}\n", ckpt.empty() ? "start " : "resume", r.name);
@@ -522,6 +528,7 @@ class Sweep {
   std::string out_;
   int jobs_ = 1;
   int threads_ = 1;
+  std::string from_;  // the state every member starts from ("": their own particles)
   std::vector<std::string> columns_;
   std::string window_column_, plot_x_, plot_y_;
   double window_from_ = 0;

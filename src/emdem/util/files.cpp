@@ -50,6 +50,15 @@ void atomic_write(const std::string& path, const std::string& content) {
   atomic_write(path, [&](std::ostream& f) { f.write(content.data(), static_cast<std::streamsize>(content.size())); });
 }
 
+void atomic_link(const std::string& target, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  std::error_code ec;
+  std::filesystem::remove(tmp, ec);
+  std::filesystem::create_hard_link(target, tmp, ec);
+  if (ec) std::filesystem::copy_file(target, tmp, std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::rename(tmp, path);
+}
+
 std::ifstream open_input(const std::string& path, const std::string& what, const std::string& fix,
                          std::ios::openmode mode) {
   std::error_code ec;

@@ -12,6 +12,9 @@ namespace emdem {
 void atomic_write(const std::string& path, const std::string& content);
 // Same, with the content written by `fill` into the temporary file (no copy in memory).
 void atomic_write(const std::string& path, const std::function<void(std::ostream&)>& fill);
+// path becomes a second name of the file `target` (a hard link, or a copy where the file system
+// has none), replacing whatever path named before in one rename.
+void atomic_link(const std::string& target, const std::string& path);
 // The whole file (bytes as they are) into `out`; false when it cannot be opened.
 bool read_file(const std::string& path, std::string& out);
 // An input file opened for reading: an error naming the path unless it is a regular file that
