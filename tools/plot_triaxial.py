@@ -98,6 +98,21 @@ for name, folders, shear_stage in RUNS[1:]:
                 f"at p'0 = 100 kPa: e {held['void_ratio'][-1]:.3f}, CN {held['coordination_number'][-1]:.2f}, "
                 f"Phi_v {held['phi_v'][-1]:.3f}, Phi_h {held['phi_h'][-1]:.3f}, a {held['anisotropy_a'][-1]:.3f} "
                 f"(Table 5.2: a0 {THESIS[name][4]:.3f}).")
+# Ver's recompression loaded other ways from the state it began with (cases/triaxial/recompression.toml)
+RECOMPRESSION = {"as-run": "as Ver ran it", "slow": "at a tenth of the largest strain rate",
+                 "hold": "after 50 ms more at 1 kPa"}
+recomp = os.path.join(args.out, "recompression", "summary.csv")
+if DEFAULT and os.path.exists(recomp):
+    rows = {r["member"]: r for r in emdem.read_summary(recomp)}
+    parts = []
+    for m, how in RECOMPRESSION.items():
+        if m in rows and rows[m]["status"] == "finished":
+            r = rows[m]
+            parts.append(f"{how} ({m}): a {r['anisotropy_a_final']:.3f}, CN {r['coordination_number_final']:.2f}, "
+                         f"e {r['void_ratio_final']:.3f}")
+    if parts:
+        prep.append("- Ver's recompression from the state it began with, at p'0 after 10 ms at 100 kPa "
+                    "(`cases/triaxial/recompression.toml`): " + "; ".join(parts) + ".")
 if prep:
     docs_blocks.generated(MD, "preparation" + SUFFIX, "\n".join(prep))
 
