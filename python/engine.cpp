@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "emdem/core/error.hpp"
@@ -31,10 +32,14 @@ struct Simulation {
   std::unique_ptr<Network> net;
   NetworkResult last;
 
-  Simulation(Case&& loaded, int threads, const std::string* checkpoint) : c(std::make_unique<Case>(std::move(loaded))) {
+  // checkpoint: continue its state (from_state false) or start the case's stages from it (true)
+  Simulation(Case&& loaded, int threads, const std::string* checkpoint, bool from_state = false)
+      : c(std::make_unique<Case>(std::move(loaded))) {
     if (threads > 0) omp_set_num_threads(threads);
     s = std::make_unique<Stepper>(c->world);
-    if (checkpoint) {
+    if (checkpoint && from_state) {
+      read_checkpoint_mechanics(*checkpoint, *c, *s);
+    } else if (checkpoint) {
       read_checkpoint_state(*checkpoint, *c, *s);
     } else {
       c->stages.begin(c->world);  // the first stage's wall motions, as emdem run starts them
@@ -210,8 +215,12 @@ PYBIND11_MODULE(_engine, m) {
   py::class_<Simulation>(m, "Simulation",
                          "A case loaded into the engine. Arrays are views of the engine's memory: valid until the "
                          "next step (a neighbour rebuild reorders the slots; `id` follows the particles).")
-      .def(py::init([](const std::string& path, int threads) { return new Simulation(load_case(path), threads, nullptr); }),
-           py::arg("path"), py::arg("threads") = 0, "load and check a case file (TOML)")
+      .def(py::init([](const std::string& path, int threads, const std::optional<std::string>& from_state) {
+             return new Simulation(load_case(path), threads, from_state ? &*from_state : nullptr, true);
+           }),
+           py::arg("path"), py::arg("threads") = 0, py::arg("from_state") = py::none(),
+           "load and check a case file (TOML); with from_state (a checkpoint_*.bin), its stages start from that "
+           "state instead of its own particles, as emdem run --from")
       .def_static(
           "from_text",
           [](const std::string& text, const std::string& path, int threads) {

@@ -3,7 +3,8 @@ a head-on collision keeps momentum and returns e^2 of its kinetic energy; arrays
 (a velocity written from Python moves the particle by v dt); a wall motion set between steps
 moves the wall by v t exactly; the network of a state solved from Python is the one
 `emdem network` solves for the same state's checkpoint; a run continued from Python ends
-bit-identical to an uninterrupted `emdem run`."""
+bit-identical to an uninterrupted `emdem run`, also straight from a checkpoint (continued, or
+as the case's start with from_state)."""
 import os
 import re
 import subprocess
@@ -137,6 +138,28 @@ def test_run_in_parts_by_steps_ends_as_the_cli_run(tmp_path, emdem_tools):
         np.testing.assert_array_equal(a.particles[k], b.particles[k])
     with pytest.raises(emdem.Error, match="steps"):
         sim.run(out=str(tmp_path / "py3"), steps=-1)
+
+
+def test_checkpoint_run_without_a_step_ends_as_the_cli_run(tmp_path, emdem_tools):
+    """A state with pressed contacts, run straight from its checkpoint (no step from Python first),
+    both continued (from_checkpoint) and as its own case's start (from_state): the series begins
+    with the first row after the state, and the run ends on the uninterrupted run's state."""
+    emdem_cli, _ = emdem_tools
+    case = os.path.join(CASES, "rig_particle_pair.toml")
+    whole = tmp_path / "cli"
+    emdem_cli("run", case, "--out", whole, "--threads", 1, "--quiet")
+    cks = sorted(f for f in os.listdir(whole) if f.startswith("checkpoint_"))
+    mid = str(whole / cks[len(cks) // 2])
+    end = emdem.read_checkpoint(emdem.latest_checkpoint(str(whole)))
+    for tag, sim in (("continued", emdem.Simulation.from_checkpoint(mid, threads=1)),
+                     ("from_state", emdem.Simulation(case, threads=1, from_state=mid))):
+        start = sim.step_count
+        r = sim.run(out=str(tmp_path / tag), threads=1)
+        s = emdem.read_series(str(tmp_path / tag / "series.csv"))
+        assert s["step"][0] > start, tag
+        b = emdem.read_checkpoint(r["last_checkpoint"])
+        for k in ("x_m", "v_m_per_s"):
+            np.testing.assert_array_equal(end.particles[k], b.particles[k], err_msg=tag)
 
 
 def test_bad_case_is_an_error_naming_the_place():

@@ -226,6 +226,7 @@ void Stepper::restore_derived() {
   wc.point.assign(wc.size(), Vec3{});
   wc.fn.assign(wc.size(), 0.0);
   compute_extent();
+  forces_known_ = false;
 }
 
 void Stepper::build_wall_contacts(const std::vector<std::uint32_t>& perm, std::size_t old_n) {
@@ -970,6 +971,7 @@ void Stepper::evaluate(double kick, bool select) {
   select_ = false;
   sync_springs();
   wall_loads();
+  forces_known_ = true;
 }
 
 void Stepper::advance_walls() {
@@ -1140,6 +1142,7 @@ std::int64_t Stepper::segment(std::int64_t n) {
   disp_bound_ = bound_out;  // 0 after a rebuild (below)
   if (!rebuild_due || done > 0) select_ = false;  // a chunk pass selected, if it was pending
   sync_springs();
+  forces_known_ = forces_known_ || done > 0;
   if (!rebuild_due) return done;
   rebuild();
   evaluate(h, select_due);

@@ -94,6 +94,9 @@ class Stepper {
   // After restoring `pairs`, `wc`, `x_ref` (and the bound) from a checkpoint: rebuild the
   // derived indexes.
   void restore_derived();
+  // Whether the contact forces of the present state are computed (false after a restore until
+  // the first step: a checkpoint holds the springs, not the forces they give).
+  bool forces_known() const { return forces_known_; }
 
  private:
   void build_wall_contacts(const std::vector<std::uint32_t>& perm, std::size_t old_n);
@@ -190,6 +193,7 @@ class Stepper {
   void put_back_springs(std::size_t c);
   void sync_springs();
   bool select_ = true;
+  bool forces_known_ = false;
   double select_travel_ = 0;  // bound on any particle's travel since the last selection, m
   double select_fraction_ = 0.1;  // margin, as a fraction of the skin (only speed depends on it)
   double select_margin() const { return select_fraction_ * skin_; }

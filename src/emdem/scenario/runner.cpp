@@ -86,9 +86,9 @@ RunClock clock_at(const std::string& dir, std::int64_t step) {
 
 // `before`: the earlier parts' time (zero for a fresh run, as read from run_time.csv on a resume).
 // resumed: the series and snapshots go on from the folder's; else they begin afresh, with a
-// row of the present state when first_row (a loaded state has no contact forces until it steps)
-RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const RunClock& before, const RunOptions& opt,
-                bool first_row = true) {
+// row of the present state where its contact forces are known (a loaded state's are not until
+// it steps: its series begins with the first row after it)
+RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const RunClock& before, const RunOptions& opt) {
   const FolderLock claim(dir);  // no second run writes this folder while this one does
   World& w = c.world;
   SeriesWriter series((fs::path(dir) / "series.csv").string(), w, c.electric.enabled, !c.stages.empty(),
@@ -121,7 +121,7 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   snaps_at.open(resumed, w.step);
   if (resumed) {
     vtk.resume(w, w.step);
-  } else if (first_row) {
+  } else if (s.forces_known()) {
     solve_if(true);
     write_row();
     const bool at_due = snaps_at.active() && snaps_at.due(w, c.stages.current(), named);
@@ -246,7 +246,7 @@ RunSummary run_from_state(Case& c, const std::string& checkpoint, const RunOptio
   apply_options(c.world, opt);
   Stepper s(c.world);
   read_checkpoint_mechanics(checkpoint, c, s);
-  return loop(c, s, out_dir(opt, c.output.directory), false, RunClock{}, opt, false);
+  return loop(c, s, out_dir(opt, c.output.directory), false, RunClock{}, opt);
 }
 
 int export_command(const std::string& input, const std::string& format, const std::string& out) {

@@ -42,7 +42,8 @@ struct RunSummary {
 RunSummary run_case(Case& c, const RunOptions& opt);
 // The run loop of run_case on a case whose stepper is set up (or restored): from the world's
 // step to the case's end (or its last stage's), with a fresh series in the output folder (the
-// Python module's Simulation.run, after steps taken from Python).
+// Python module's Simulation.run, after steps taken from Python); a restored stepper that has
+// not stepped yet has no row of its own state (its contact forces are not known).
 RunSummary run_stepper(Case& c, Stepper& s, const RunOptions& opt);
 // Continues from a checkpoint written by run_case, bit-identically.
 RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt);
