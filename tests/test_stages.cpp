@@ -262,6 +262,21 @@ TEST(Stages, AStateIsRefusedByACaseItDoesNotFit) {
   std::string s = with("dt = \"2e-7 s\"", "dt = \"5e-5 s\"");
   s.erase(s.find("[[particles]]"), s.find("[[walls]]") - s.find("[[particles]]"));
   e = error_of(s);
+  // a case of two spheres runs the state's one, and counts none lost
+  {
+    std::string ok = kCase;
+    ok.replace(ok.find("positions = [[0, 0, \"1 mm\"]]"), 28, "positions = [[0, 0, \"1 mm\"], [\"3 mm\", 0, \"1 mm\"]]");
+    Case c = test::make_case(ok, "stages_fit_ok.toml");
+    ASSERT_EQ(c.world.p.size(), 2u);
+    RunOptions opt;
+    opt.out_dir = base + "/stages_fit_ok";
+    fs::remove_all(opt.out_dir);
+    opt.progress = false;
+    opt.threads = 1;
+    run_from_state(c, checkpoint_path(base + "/stages_fit_ref", 2500), opt);
+    EXPECT_EQ(c.world.p.size(), 1u);
+    for (const auto& r : test::read_series(opt.out_dir + "/series.csv")) EXPECT_EQ(r.at("lost_particles"), 0.0);
+  }
   EXPECT_NE(e.find("simulation.dt"), std::string::npos) << e;
   EXPECT_NE(e.find("Rayleigh step"), std::string::npos) << e;
 }

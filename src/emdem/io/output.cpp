@@ -675,8 +675,10 @@ void read_checkpoint_mechanics(const std::string& path, Case& c, Stepper& s) {
     throw Error(path, fmt::format("checkpoint has {} bytes after its state", in.buf.size() - in.pos), "give another checkpoint");
   if (w.domain.periodic != periodic)
     throw Error(path, "its domain is periodic along other axes than the case's", "give the case the checkpoint's [domain] periodic");
-  // the case's time step and wall motions (its stages begin afresh); the state's time and step
+  // the case's time step and wall motions (its stages begin afresh); the state's time and step,
+  // and its particles as those the run starts with (lost_particles counts from them)
   w.dt = dt;
+  w.initial_particles = w.p.size();
   for (std::size_t k = 0; k < w.walls.size(); ++k) w.walls[k].motion = motions[k];
   c.stages.begin(w);  // the case's first stage, from the state's time
   const double tr = w.rayleigh_step();
