@@ -262,6 +262,28 @@ TEST(Cli, MissingInteraction) {
                {"steel"});
 }
 
+// A restart from any checkpoint of a servo-driven shipped case ends on the uninterrupted run's
+// final checkpoint, byte for byte: the restored displacement bound is the one the run had (a
+// bound recomputed on restoring differed in its last digits and moved a later rebuild).
+TEST(Cli, RestartFromEveryCheckpointOfAServoRunIsByteIdentical) {
+  const fs::path base = fs::temp_directory_path() / "emdem_tests";
+  const std::string a = (base / "rpp_full").string();
+  fs::remove_all(a);
+  const std::string kase = std::string(EMDEM_SOURCE_DIR) + "/cases/rig_particle_pair.toml";
+  ASSERT_EQ(run("run " + kase + " --quiet --threads 1 --out " + a).code, 0);
+  std::vector<fs::path> cks;
+  for (const auto& e : fs::directory_iterator(a))
+    if (e.path().filename().string().rfind("checkpoint_", 0) == 0) cks.push_back(e.path());
+  std::sort(cks.begin(), cks.end());
+  ASSERT_GE(cks.size(), 3u);
+  for (std::size_t k = 0; k + 1 < cks.size(); ++k) {
+    const std::string b = (base / "rpp_restart").string();
+    fs::remove_all(b);
+    ASSERT_EQ(run("run --restart " + cks[k].string() + " --quiet --threads 1 --out " + b).code, 0);
+    EXPECT_TRUE(emdem::test::slurp(b + "/" + cks.back().filename().string()) == emdem::test::slurp(cks.back().string())) << "from " << cks[k];
+  }
+}
+
 // The shipped case runs; a restart from its mid-run checkpoint ends on the same final state and
 // reports the time of the whole run over its two parts.
 TEST(Cli, ShippedCaseAndRestart) {

@@ -220,7 +220,6 @@ void Stepper::restore_derived() {
   if (w_.bonds.size()) bond_index.build(w_.bonds, w_.p);
   build_chunks();
   reset_pair_results();
-  disp_bound_ = std::max(disp_bound_, std::sqrt(max_displacement2(0, w_.p.size())));
   wc.force.assign(wc.size(), Vec3{});
   wc.torque.assign(wc.size(), Vec3{});
   wc.point.assign(wc.size(), Vec3{});
