@@ -140,14 +140,14 @@ def test_run_in_parts_by_steps_ends_as_the_cli_run(tmp_path, emdem_tools):
         sim.run(out=str(tmp_path / "py3"), steps=-1)
 
 
-def test_checkpoint_run_without_a_step_ends_as_the_cli_run(tmp_path, emdem_tools):
+def test_checkpoint_run_without_a_step_ends_as_the_uninterrupted_run(tmp_path):
     """A state with pressed contacts, run straight from its checkpoint (no step from Python first),
     both continued (from_checkpoint) and as its own case's start (from_state): the series begins
-    with the first row after the state, and the run ends on the uninterrupted run's state."""
-    emdem_cli, _ = emdem_tools
+    with the first row after the state, and the run ends on the uninterrupted run's state (made
+    by this module too: the CLI under test may be another build, whose last digits differ)."""
     case = os.path.join(CASES, "rig_particle_pair.toml")
-    whole = tmp_path / "cli"
-    emdem_cli("run", case, "--out", whole, "--threads", 1, "--quiet")
+    whole = tmp_path / "whole"
+    emdem.Simulation(case, threads=1).run(out=str(whole), threads=1)
     cks = sorted(f for f in os.listdir(whole) if f.startswith("checkpoint_"))
     mid = str(whole / cks[len(cks) // 2])
     end = emdem.read_checkpoint(emdem.latest_checkpoint(str(whole)))
