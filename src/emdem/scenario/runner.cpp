@@ -28,7 +28,7 @@ namespace {
 class Progress {
  public:
   Progress(bool on, std::int64_t first, std::int64_t last)
-      : on_(on), tty_(isatty(fileno(stderr))), first_(first), last_(last), step_l_(first), tl_(clock::now()) {}
+      : on_(on), tty_(isatty(fileno(stderr))), last_(last), step_l_(first), tl_(clock::now()) {}
   void update(std::int64_t step, double sim_time, bool force = false) {
     if (!on_) return;
     const auto now = clock::now();
@@ -52,7 +52,7 @@ class Progress {
  private:
   using clock = std::chrono::steady_clock;
   bool on_, tty_;
-  std::int64_t first_, last_, step_l_ = 0;
+  std::int64_t last_, step_l_ = 0;
   double rate_ = 0;  // steps per second, recent
   clock::time_point tl_;
 };
