@@ -291,6 +291,16 @@ TEST(Sweep, MembersStartFromTheStateFromNames) {
   const auto from = read_series(out + "/g1/series.csv"), whole = read_series(s.out + "/g1/series.csv");
   ASSERT_EQ(from.size(), 10u);  // the rows after 1 ms: 1.1 ms to 2 ms
   for (std::size_t k = 0; k < from.size(); ++k) EXPECT_EQ(from[k], whole[whole.size() - from.size() + k]) << "row " << k;
+  // the same folder with another starting state is another run: refused, not resumed
+  const std::string other = s.out + "/g1/checkpoint_000000500.bin";
+  ASSERT_TRUE(fs::exists(other));
+  std::ofstream(file) << "[sweep]\nbase = \"base.toml\"\nout = \"" << out << "\"\nfrom = \"" << other
+                      << "\"\ncolumns = [\"kinetic_energy_J\"]\n\n[[sweep.families]]\nname = \"g\"\n"
+                         "key = \"simulation.gravity\"\nmembers = [{ name = \"g1\", value = [0, 0, \"-9.81 m/s^2\"] }]\n";
+  const Result moved = run("sweep " + file);
+  EXPECT_EQ(moved.code, 2) << moved.out;
+  EXPECT_NE(moved.out.find("from another starting state"), std::string::npos) << moved.out;
+  EXPECT_NE(moved.out.find("checkpoint_000001000.bin"), std::string::npos) << moved.out;
   std::ofstream(file) << "[sweep]\nbase = \"base.toml\"\nout = \"" << out << "_none\"\nfrom = \"" << s.out
                       << "/nope.bin\"\ncolumns = [\"kinetic_energy_J\"]\n\n[[sweep.families]]\nname = \"g\"\n"
                          "key = \"simulation.gravity\"\nmembers = [{ name = \"g1\", value = [0, 0, \"-9.81 m/s^2\"] }]\n";

@@ -351,6 +351,15 @@ class Sweep {
       fs::create_directories(r.dir);
       atomic_write(path, r.text);
     }
+    // the state a member started from belongs to its run as much as its case does
+    const std::string from_file = (fs::path(r.dir) / "from.txt").string(), from = from_.empty() ? "" : from_ + "\n";
+    std::string old_from;
+    const bool had_from = read_file(from_file, old_from);
+    if (had_from ? old_from != from : !from.empty() && fs::exists(fs::path(r.dir) / "series.csv"))
+      throw Error(r.dir, "holds a run of member " + r.name + " from another starting state than the sweep's from (" +
+                             (had_from ? old_from.substr(0, old_from.size() - 1) : std::string("its case's own particles")) + ")",
+                  "delete " + r.dir + " to run the member afresh, or restore the sweep file's from");
+    if (!had_from && !from.empty() && !opt_.summary_only) atomic_write(from_file, from);
     if (fs::exists(fs::path(r.dir) / "finished")) r.state = Run::State::Finished;
   }
 
