@@ -685,9 +685,10 @@ void read_checkpoint_mechanics(const std::string& path, Case& c, Stepper& s) {
   if (tr > 0 && w.dt > tr)
     throw Error(c.path + ": simulation.dt", fmt::format("time step {:.4g} s exceeds the Rayleigh step {:.4g} s of the smallest particle in {}", w.dt, tr, path),
                 fmt::format("use dt <= {:.3g} s", 0.2 * tr));
-  if (w.dt > w.bond_step_limit())
-    throw Error(c.path + ": simulation.dt", fmt::format("time step {:.4g} s exceeds the stability limit {:.4g} s of the stiffest bond in {}", w.dt, w.bond_step_limit(), path),
-                fmt::format("use dt <= {:.3g} s", 0.5 * w.bond_step_limit()));
+  const double bond_limit = w.bond_step_limit();  // a pass over every bond: once
+  if (w.dt > bond_limit)
+    throw Error(c.path + ": simulation.dt", fmt::format("time step {:.4g} s exceeds the stability limit {:.4g} s of the stiffest bond in {}", w.dt, bond_limit, path),
+                fmt::format("use dt <= {:.3g} s", 0.5 * bond_limit));
   check_state(c, s, path);
   s.restore_derived();
 }
