@@ -65,13 +65,19 @@ RunRows run_with_sim_line(const std::string& name, const std::string& text, cons
   return r;
 }
 
-// LAMMPS (/usr/bin/lmp) on an input file, run in `dir`: its exit status and output.
-Result run_lammps(const fs::path& dir, const std::string& input) {
-  FILE* p = popen(("cd " + dir.string() + " && /usr/bin/lmp -in " + input + " -log none 2>&1").c_str(), "r");
+// A command run in `dir`: its exit status and output.
+Result run_in(const fs::path& dir, const std::string& command) {
+  FILE* p = popen(("cd " + dir.string() + " && " + command + " 2>&1").c_str(), "r");
   std::string out;
   char buf[4096];
   while (std::size_t k = fread(buf, 1, sizeof buf, p)) out.append(buf, k);
-  return {pclose(p), out};
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+// LAMMPS (/usr/bin/lmp) on an input file, run in `dir`: its exit status and output.
+Result run_lammps(const fs::path& dir, const std::string& input) {
+  return run_in(dir, "/usr/bin/lmp -in " + input + " -log none");
 }
 
 std::string last_line(const std::string& file) {
@@ -527,6 +533,36 @@ TEST(Cli, FinalCsvStartsAnotherCase) {
 }
 
 
+// A run started in a project folder, its case reading a file by a relative name: its checkpoint
+// is read (exported, restarted) from the output folder too, where that relative name does not
+// lead to the file.
+TEST(Cli, ACheckpointIsReadFromItsOwnFolder) {
+  const fs::path dir = fs::temp_directory_path() / "emdem_tests" / "moved_cwd";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "cases");
+  std::ofstream(dir / "cases" / "pair.csv") << "x,y,z,radius\n-0.00101,0,0,0.001\n0.00101,0,0,0.001\n";
+  std::ofstream(dir / "cases" / "pair.toml")
+      << replace(std::string(kGood), "source = \"list\"\nmaterial = \"glass\"\nradius = \"1 mm\"\npositions = [[\"-1.01 mm\", 0, 0], [\"1.01 mm\", 0, 0]]\n",
+                 "source = \"csv\"\nmaterial = \"glass\"\nfile = \"pair.csv\"\n");
+  const auto in = [](const fs::path& cwd, const std::string& args) {
+    return run_in(cwd, std::string(EMDEM_BIN) + " " + args);
+  };
+  const Result r = in(dir, "run cases/pair.toml --quiet --out out/pair");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const fs::path out = dir / "out" / "pair";
+  const std::string ckpt = fs::path(emdem::latest_checkpoint(out.string())).filename().string();
+  ASSERT_FALSE(ckpt.empty());
+  const Result ex = in(out, "export " + ckpt + " --format csv --out here.csv");
+  ASSERT_EQ(ex.code, 0) << ex.out;
+  EXPECT_NE(ex.out.find("2 particles"), std::string::npos) << ex.out;
+  const Result again = in(out, "run --restart " + ckpt + " --quiet");
+  EXPECT_EQ(again.code, 0) << again.out;
+  // a checkpoint given as a case file is named as such, with the commands that take it
+  const Result wrong = in(out, "run " + ckpt + " --quiet");
+  EXPECT_NE(wrong.code, 0);
+  EXPECT_NE(wrong.out.find("is an emdem checkpoint"), std::string::npos) << wrong.out;
+  EXPECT_NE(wrong.out.find("--restart"), std::string::npos) << wrong.out;
+}
 
 // Two glass spheres stacked on a floor, settled: the contact snapshot holds the one pair
 // branch, carrying the top sphere's weight m g; each sphere's compressive force is the sum of

@@ -878,6 +878,9 @@ std::string case_keys_markdown() {
 Case load_case(const std::string& path) {
   std::string text;
   if (!read_file(path, text)) throw Error(path, "cannot open case file", "check the path");
+  if (is_checkpoint(text))
+    throw Error(path, "is an emdem checkpoint, not a case file",
+                "continue its run with `emdem run --restart " + path + "`, or start a case from its state with `emdem run CASE --from " + path + "`");
   return parse_case(text, path);
 }
 

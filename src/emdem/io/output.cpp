@@ -715,12 +715,34 @@ std::string latest_checkpoint(const std::string& dir) {
   return best;
 }
 
+namespace {
+
+// The case file a checkpoint names, found from wherever the checkpoint is read: a relative name
+// is relative to the folder its run started in, which is the working folder or, when that has
+// moved (a user in the output folder), the nearest folder above the checkpoint that holds it.
+std::string stored_case_path(const std::string& stored, const std::string& checkpoint) {
+  const fs::path p(stored);
+  std::error_code ec;
+  if (p.is_absolute() || fs::exists(p, ec)) return stored;
+  for (fs::path d = fs::absolute(checkpoint, ec).parent_path(); !d.empty(); d = d.parent_path()) {
+    if (fs::exists(d / p, ec)) return (d / p).string();
+    if (d == d.root_path()) break;
+  }
+  return stored;
+}
+
+}  // namespace
+
+bool is_checkpoint(const std::string& contents) {
+  return contents.size() >= 8 && std::memcmp(contents.data(), kMagic, 7) == 0;
+}
+
 Case read_checkpoint_case(const std::string& path) {
   In in = load(path);
   std::string cpath, text;
   in.get(cpath);
   in.get(text);
-  return parse_case(text, cpath);
+  return parse_case(text, stored_case_path(cpath, path));
 }
 
 void read_checkpoint_state(const std::string& path, Case& c, Stepper& s) {

@@ -92,10 +92,13 @@ class SnapshotsAt {
 // Checkpoint: the case text, the full mechanical state and the neighbour data (with contact
 // history), so a restarted run is bit-identical to an uninterrupted one.
 void write_checkpoint(const std::string& path, const Case& c, const Stepper& s);
-// Rebuilds the case from the stored text and restores the state into c.world / s.
+// Rebuilds the case from the stored text (a relative case name looked up from the working
+// folder, then from the folders above the checkpoint) and restores the state into c.world / s.
 // Returns the case; the stepper must be constructed on the returned case's world afterwards,
 // so this is split in two calls.
 Case read_checkpoint_case(const std::string& path);
+// Whether a file's contents begin as an emdem checkpoint's (of any version).
+bool is_checkpoint(const std::string& contents);
 // DIR/checkpoint_STEP.bin, the one name a run gives its checkpoints.
 std::string checkpoint_path(const std::string& dir, std::int64_t step);
 // DIR/stageK_NAME.bin: the name the checkpoint where stage K (named NAME) begins has besides

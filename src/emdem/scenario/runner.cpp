@@ -238,7 +238,8 @@ RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt) {
   apply_options(c.world, opt);
   Stepper s(c.world);
   read_checkpoint_state(checkpoint, c, s);
-  const std::string from = fs::path(checkpoint).parent_path().string();
+  const fs::path folder = fs::path(checkpoint).parent_path();
+  const std::string from = folder.empty() ? "." : folder.string();  // a checkpoint named in its own folder
   return loop(c, s, out_dir(opt, from), true, clock_at(from, c.world.step), opt);
 }
 

@@ -72,9 +72,14 @@ std::ifstream open_input(const std::string& path, const std::string& what, const
 bool read_file(const std::string& path, std::string& out) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return false;
-  std::ifstream f(path, std::ios::binary);
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
   if (!f) return false;
-  out.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  // one read of the whole file (a checkpoint is tens of MB; a character at a time is slow)
+  const std::streamoff size = f.tellg();
+  if (size < 0) return false;
+  out.resize(static_cast<std::size_t>(size));
+  f.seekg(0);
+  if (size > 0 && !f.read(out.data(), size)) return false;
   return true;
 }
 
