@@ -100,7 +100,8 @@ for name, folders, shear_stage in RUNS[1:]:
                 f"(Table 5.2: a0 {THESIS[name][4]:.3f}).")
 # Ver's recompression loaded other ways from the state it began with (cases/triaxial/recompression.toml)
 RECOMPRESSION = {"as-run": "as Ver ran it", "slow": "at a tenth of the largest strain rate",
-                 "hold": "after 50 ms more at 1 kPa"}
+                 "hold": "after 50 ms more at 1 kPa",
+                 "equal-strain": "all three axes shortened at one rate to p' = 100 kPa, then each held there"}
 recomp = os.path.join(args.out, "recompression", "summary.csv")
 if DEFAULT and os.path.exists(recomp):
     rows = {r["member"]: r for r in emdem.read_summary(recomp)}
