@@ -10,6 +10,18 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 EMDEM = os.environ.get("EMDEM_BIN", os.path.join(HERE, "..", "..", "build", "emdem"))
 
+# the tests' material (thesis-independent) and its self-interaction, as case-file text
+GLASS = """[[materials]]
+name = "glass"
+youngs_modulus = "63 GPa"
+poisson_ratio = 0.23
+density = "2500 kg/m^3"
+[[interactions]]
+materials = ["glass", "glass"]
+restitution = 0.5
+friction = 0.3
+"""
+
 
 def emdem_cli(*args):
     """emdem with these arguments; its output discarded, a failure raised."""

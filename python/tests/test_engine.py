@@ -13,6 +13,8 @@ import emdem
 import numpy as np
 import pytest
 
+from conftest import GLASS
+
 if not hasattr(emdem, "Simulation"):
     pytest.skip("emdem._engine was not built (pybind11-dev missing)", allow_module_level=True)
 
@@ -28,16 +30,7 @@ gravity = [0, 0, 0]
 [domain]
 min = ["-5 mm", "-5 mm", "-5 mm"]
 max = ["5 mm", "5 mm", "5 mm"]
-[[materials]]
-name = "glass"
-youngs_modulus = "63 GPa"
-poisson_ratio = 0.23
-density = "2500 kg/m^3"
-[[interactions]]
-materials = ["glass", "glass"]
-restitution = 0.5
-friction = 0.3
-[[particles]]
+""" + GLASS + """[[particles]]
 source = "list"
 material = "glass"
 radius = "0.5 mm"

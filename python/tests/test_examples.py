@@ -12,7 +12,7 @@ import sys
 
 import pytest
 
-from conftest import EMDEM
+from conftest import EMDEM, GLASS
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
@@ -65,16 +65,7 @@ local_damping = 0.5
 [domain]
 min = ["-10 mm", "-10 mm", "-1 mm"]
 max = ["10 mm", "10 mm", "10 mm"]
-[[materials]]
-name = "glass"
-youngs_modulus = "63 GPa"
-poisson_ratio = 0.23
-density = "2500 kg/m^3"
-[[interactions]]
-materials = ["glass", "glass"]
-restitution = 0.1
-friction = 0.3
-[[particles]]
+""" + GLASS + """[[particles]]
 source = "list"
 material = "glass"
 radius = "1 mm"

@@ -7,6 +7,8 @@ import emdem
 import numpy as np
 import pytest
 
+from conftest import GLASS
+
 CASE = """
 [simulation]
 name = "fall"
@@ -16,16 +18,7 @@ gravity = [0, 0, "-9.81 m/s^2"]
 [domain]
 min = ["-5 mm", "-5 mm", "-50 mm"]
 max = ["5 mm", "5 mm", "5 mm"]
-[[materials]]
-name = "glass"
-youngs_modulus = "63 GPa"
-poisson_ratio = 0.23
-density = "2500 kg/m^3"
-[[interactions]]
-materials = ["glass", "glass"]
-restitution = 0.5
-friction = 0.3
-[[particles]]
+""" + GLASS + """[[particles]]
 source = "list"
 material = "glass"
 radius = "1 mm"
