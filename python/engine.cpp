@@ -85,6 +85,15 @@ Vec3 to_vec3(const std::vector<double>& v, const std::string& what) {
 
 Simulation& sim(const py::object& o) { return o.cast<Simulation&>(); }
 
+// The contact forces a call reads: known after setup and after every step, not for a state just
+// read from a checkpoint (it holds the springs, not the forces they give).
+void need_forces(Simulation& S, const std::string& what) {
+  if (!S.s->forces_known())
+    throw Error(what, "the contact forces of a state read from a checkpoint are not known before its first step",
+                "step() first, or evaluate_forces() to compute them for this state as emdem network does (a run "
+                "continued after that no longer repeats the uninterrupted run bit for bit)");
+}
+
 // The touching contacts of the last force evaluation (copies: the pair list holds candidates
 // too): particle pairs by slot and id with their normal and whole force on i, and the
 // particle-wall contacts.
@@ -259,6 +268,7 @@ PYBIND11_MODULE(_engine, m) {
              Simulation& S = sim(self);
              if (!S.c->electric.enabled)
                throw Error(S.c->path, "the case has no [electric] section", "add one naming source and sink electrodes");
+             need_forces(S, "solve_network");
              S.last = S.net->solve(S.w(), S.s->contacts());
              py::dict d;
              d["solved"] = S.last.solved;
@@ -272,6 +282,19 @@ PYBIND11_MODULE(_engine, m) {
              return d;
            },
            "the resistor network of the present contacts (the case's [electric]); arrays per particle slot")
+      .def(
+          "set_resistivity",
+          [](Simulation& S, const std::string& material, double rho) {
+            S.w().materials.set_resistivity(material, rho, "set_resistivity");
+          },
+          py::arg("material"), py::arg("ohm_m"),
+          "a material's electrical resistivity (ohm m) from now on; the network alone uses it (the electrical "
+          "model does not act on the mechanics), so one saved state serves every resistivity")
+      .def(
+          "evaluate_forces", [](Simulation& S) { S.s->compute_forces(); },
+          "the contact forces of the present state, for contacts() and solve_network() on a state read from a "
+          "checkpoint before its first step, as emdem network computes them (the springs advance by that "
+          "evaluation: a run continued after it no longer repeats the uninterrupted run bit for bit)")
       .def(
           "write_vtk",
           [](Simulation& S, const std::string& dir) {
@@ -290,7 +313,11 @@ PYBIND11_MODULE(_engine, m) {
                                for (std::size_t k = 0; k < sim(self).w().walls.size(); ++k) v.push_back({self, k});
                                return v;
                              })
-      .def("contacts", [](Simulation& S) { return contacts(S); },
+      .def("contacts",
+           [](Simulation& S) {
+             need_forces(S, "contacts");
+             return contacts(S);
+           },
            "the touching contacts of the last step (copies): i, j, id_i, id_j, normal_force_N, force_N (on i), and "
            "wall_particle, wall, wall_normal_force_N, wall_force_N, wall_point_m")
       .def_property_readonly("name", [](Simulation& S) { return S.c->name; })

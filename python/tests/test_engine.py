@@ -2,7 +2,9 @@
 a head-on collision keeps momentum and returns e^2 of its kinetic energy; arrays are views
 (a velocity written from Python moves the particle by v dt); a wall motion set between steps
 moves the wall by v t exactly; the network of a state solved from Python is the one
-`emdem network` solves for the same state's checkpoint; a run continued from Python ends
+`emdem network` solves for the same state's checkpoint, also read back into Python and
+re-solved at another resistivity (a checkpoint's contact forces refused until evaluated); a run
+continued from Python ends
 bit-identical to an uninterrupted `emdem run`, also straight from a checkpoint (continued, or
 as the case's start with from_state)."""
 import os
@@ -93,10 +95,36 @@ def test_network_from_python_is_the_cli_network(tmp_path):
     assert net["potential_V"].shape == (2,)
     ck = str(tmp_path / "state.bin")
     sim.write_checkpoint(ck)
-    out = subprocess.run([os.environ.get("EMDEM_BIN", os.path.join(ROOT, "build", "emdem")), "network", ck],
+    assert net["resistance_ohm"] == pytest.approx(cli_network(ck), rel=1e-9)
+
+
+def cli_network(*args):
+    out = subprocess.run([os.environ.get("EMDEM_BIN", os.path.join(ROOT, "build", "emdem")), "network", *args],
                          check=True, capture_output=True, text=True).stdout
-    cli = float(re.search(r"resistance_ohm = ([0-9.eE+-]+)", out).group(1))
-    assert net["resistance_ohm"] == pytest.approx(cli, rel=1e-9)
+    return float(re.search(r"resistance_ohm = ([0-9.eE+-]+)", out).group(1))
+
+
+def test_network_of_a_checkpoint_and_another_resistivity(tmp_path):
+    sim = emdem.Simulation(os.path.join(CASES, "rig_particle_pair.toml"), threads=1)
+    sim.step(20000)
+    ck = str(tmp_path / "state.bin")
+    sim.write_checkpoint(ck)
+    saved = emdem.Simulation.from_checkpoint(ck, threads=1)
+    # a checkpoint holds the springs, not the contact forces: asked before they are known, it says so
+    for ask in (saved.solve_network, saved.contacts):
+        with pytest.raises(emdem.Error, match="not known before its first step"):
+            ask()
+    saved.evaluate_forces()
+    assert saved.solve_network()["resistance_ohm"] == pytest.approx(cli_network(ck), rel=1e-9)
+    assert len(saved.contacts()["wall"]) == 2  # each ball on its pad
+    # the same state at another resistivity, as emdem network --resistivity solves it
+    saved.set_resistivity("nickel", 3e-7)
+    assert saved.solve_network()["resistance_ohm"] == pytest.approx(
+        cli_network(ck, "--resistivity", "nickel=3e-7 ohm m"), rel=1e-9)
+    with pytest.raises(emdem.Error, match="no material named 'nickle'.*nickel, copper"):
+        saved.set_resistivity("nickle", 1e-7)
+    with pytest.raises(emdem.Error, match="positive and finite"):
+        saved.set_resistivity("nickel", -1.0)
 
 
 def test_run_continued_from_python_matches_the_cli(tmp_path, emdem_tools):

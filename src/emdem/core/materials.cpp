@@ -24,6 +24,17 @@ int MaterialTable::index(const std::string& name) const {
   return -1;
 }
 
+void MaterialTable::set_resistivity(const std::string& name, double rho, const std::string& where) {
+  const int m = index(name);
+  if (m < 0) {
+    std::string names;
+    for (const Material& x : mats_) names += (names.empty() ? "" : ", ") + x.name;
+    throw Error(where, "no material named '" + name + "'", "the case's materials are " + names);
+  }
+  if (!(rho > 0) || !std::isfinite(rho)) throw Error(where, "resistivity must be positive and finite", "give e.g. \"1e-6 ohm m\"");
+  mats_[m].resistivity = rho;
+}
+
 void MaterialTable::set_pair(int a, int b, const PairParams& p) {
   PairParams q = p;
   q.defined = true;

@@ -45,6 +45,9 @@ class MaterialTable {
  public:
   int add(const Material& m);  // returns index; name must be unique
   int index(const std::string& name) const;  // -1 if unknown
+  // The material's electrical resistivity (ohm m, positive and finite), which the network alone
+  // uses: a saved state re-solved for another resistivity. `where` names the setting in errors.
+  void set_resistivity(const std::string& name, double rho, const std::string& where);
   int size() const { return static_cast<int>(mats_.size()); }
   const Material& operator[](int i) const { return mats_[i]; }
   Material& operator[](int i) { return mats_[i]; }

@@ -274,16 +274,7 @@ int network_command(const std::string& input, const std::string& export_dir, con
     const std::string where = "--resistivity " + kv;
     const auto eq = kv.find('=');
     if (eq == std::string::npos) throw Error(where, "expected MATERIAL=VALUE", "e.g. --resistivity \"productD=1e-7 ohm m\"");
-    const std::string name = kv.substr(0, eq);
-    const int m = c.world.materials.index(name);
-    if (m < 0) {
-      std::vector<std::string> names;
-      for (int k = 0; k < c.world.materials.size(); ++k) names.push_back(c.world.materials[k].name);
-      throw Error(where, "no material named '" + name + "'", "the case's materials are " + fmt::format("{}", fmt::join(names, ", ")));
-    }
-    const double rho = parse_in(kv.substr(eq + 1), dims::resistivity, where);
-    if (!(rho > 0) || !std::isfinite(rho)) throw Error(where, "resistivity must be positive and finite", "give e.g. \"1e-6 ohm m\"");
-    c.world.materials[m].resistivity = rho;
+    c.world.materials.set_resistivity(kv.substr(0, eq), parse_in(kv.substr(eq + 1), dims::resistivity, where), where);
   }
   Stepper s(c.world);
   if (ckpt) {
