@@ -562,6 +562,11 @@ TEST(Cli, ACheckpointIsReadFromItsOwnFolder) {
   EXPECT_NE(wrong.code, 0);
   EXPECT_NE(wrong.out.find("is an emdem checkpoint"), std::string::npos) << wrong.out;
   EXPECT_NE(wrong.out.find("--restart"), std::string::npos) << wrong.out;
+  // and a case file given as a checkpoint
+  const Result reversed = in(dir, "run --restart cases/pair.toml --quiet");
+  EXPECT_NE(reversed.code, 0);
+  EXPECT_NE(reversed.out.find("cases/pair.toml: not an emdem checkpoint"), std::string::npos) << reversed.out;
+  EXPECT_NE(reversed.out.find("emdem run CASE"), std::string::npos) << reversed.out;
 }
 
 // Two glass spheres stacked on a floor, settled: the contact snapshot holds the one pair

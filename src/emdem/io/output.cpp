@@ -487,8 +487,11 @@ In load(const std::string& path) {
   in.path = path;
   if (!read_file(path, in.buf)) throw Error(path, "cannot open checkpoint", "give a checkpoint_*.bin file from an output directory");
   const int version = in.buf.size() >= 8 ? in.buf[7] - '0' : -1;
-  if (in.buf.size() < 8 || std::memcmp(in.buf.data(), kMagic, 7) != 0 || version < kOldestVersion || version > kVersion)
-    throw Error(path, "not an emdem checkpoint of this version", "give a checkpoint_*.bin written by this build of emdem run");
+  if (!is_checkpoint(in.buf))
+    throw Error(path, "not an emdem checkpoint", "give a checkpoint_*.bin from a run's output folder (a case file is run as emdem run CASE)");
+  if (version < kOldestVersion || version > kVersion)
+    throw Error(path, fmt::format("a checkpoint of version {}, which this build does not read (it reads {} to {})", version, kOldestVersion, kVersion),
+                "give a checkpoint_*.bin written by this build of emdem run");
   in.version = version;
   in.pos = 8;
   if (version >= 6) {  // the trailer: the length and CRC-32 of everything before it
