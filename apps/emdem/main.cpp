@@ -187,9 +187,11 @@ int main(int argc, char** argv) {
       if (case_file.empty()) throw emdem::Error("command line", "no case file given", "run: emdem run cases/settle_box.toml");
       emdem::Case c = emdem::load_case(case_file);
       if (!from_state.empty()) {
-        fmt::print("emdem: {} from the state in {}, dt = {:.4g} s, to step {}\n", c.name, from_state, c.world.dt, c.steps);
-        std::fflush(stdout);
-        s = emdem::run_from_state(c, from_state, opt);
+        s = emdem::run_from_state(c, from_state, opt, [&](const emdem::World& w) {
+          fmt::print("emdem: {} from the state in {} ({} particles at step {}), dt = {:.4g} s, to step {}\n", c.name,
+                     from_state, w.p.size(), w.step, w.dt, c.steps);
+          std::fflush(stdout);
+        });
       } else {
         fmt::print("emdem: {} — {} particles, {} walls, dt = {:.4g} s, {} steps\n", c.name, c.world.p.size(),
                    c.world.walls.size(), c.world.dt, c.steps);

@@ -243,10 +243,12 @@ RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt) {
   return loop(c, s, out_dir(opt, from), true, clock_at(from, c.world.step), opt);
 }
 
-RunSummary run_from_state(Case& c, const std::string& checkpoint, const RunOptions& opt) {
+RunSummary run_from_state(Case& c, const std::string& checkpoint, const RunOptions& opt,
+                          const std::function<void(const World&)>& loaded) {
   apply_options(c.world, opt);
   Stepper s(c.world);
   read_checkpoint_mechanics(checkpoint, c, s);
+  if (loaded) loaded(c.world);
   return loop(c, s, out_dir(opt, c.output.directory), false, RunClock{}, opt);
 }
 

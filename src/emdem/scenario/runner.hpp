@@ -1,5 +1,6 @@
 // Runs a case: the stepping loop, outputs at their intervals, progress, checkpoints.
 #pragma once
+#include <functional>
 #include <string>
 
 #include "emdem/engine/stepper.hpp"
@@ -51,8 +52,10 @@ RunSummary restart_run(const std::string& checkpoint, const RunOptions& opt);
 // instead of c's own particles: c's stages from its first, at the state's time and step, with
 // a fresh series in c's output folder whose first row is the first after the state (the state
 // holds no contact forces: they are computed by its first step). A sample prepared once is
-// loaded in other ways so.
-RunSummary run_from_state(Case& c, const std::string& checkpoint, const RunOptions& opt);
+// loaded in other ways so. `loaded`, when given, is called once the state is read, before the
+// first step (the command line's banner, which then names the state's particles and step).
+RunSummary run_from_state(Case& c, const std::string& checkpoint, const RunOptions& opt,
+                          const std::function<void(const World&)>& loaded = {});
 // `emdem network`: solves the network of a case's initial state (or a checkpoint's state),
 // prints the result and optionally exports the reduced system. `resistivity` entries
 // "MATERIAL=VALUE" (VALUE with its unit) replace that material's resistivity first: the
