@@ -16,6 +16,7 @@ import argparse
 import glob
 import os
 import sys
+import tomllib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
@@ -221,6 +222,23 @@ def mixture(percent, product):
     return f"{percent} % {product}" if percent else "silica alone"
 
 
+def grain_contacts(ckpt, material):
+    """At a saved state: the grains of `material` (bonded clusters), how many of them touch another
+    grain of it, and the touching fragment pairs between two such grains (overlap from positions and
+    radii over the neighbour list the checkpoint holds)."""
+    ck = emdem.read_checkpoint(ckpt)
+    names = [m["name"] for m in tomllib.loads(ck["case_text"])["materials"]]
+    p, pairs = ck["particles"], ck["pairs"]
+    i = np.repeat(np.arange(len(pairs["row"]) - 1), np.diff(pairs["row"]))
+    j = pairs["j"].astype(np.int64)
+    x, r, mat, cl = p["x_m"], p["radius_m"], p["material"], p["cluster"]
+    m = names.index(material)
+    between = ((mat[i] == m) & (mat[j] == m) & (cl[i] != cl[j]) & (cl[i] >= 0) & (cl[j] >= 0)
+               & (np.linalg.norm(x[i] - x[j], axis=1) < r[i] + r[j]))
+    grains = np.unique(cl[(mat == m) & (cl >= 0)])
+    return len(grains), len(np.union1d(cl[i[between]], cl[j[between]])), int(between.sum())
+
+
 mix_done = [x for x in MIXTURES if x[0] in full and full[x[0]]["status"] == "finished"]
 if mix_done:
     rows = ["| member | mixture (Table 4.6, by volume) | fragments placed | steps | run time [min] | threads | network, snapshots, checkpoints [% of the run] | first closed path [ms] | final R [ohm] | CoT (end) |",
@@ -251,7 +269,15 @@ if mix_done:
     fig.tight_layout()
     fig.savefig(os.path.join(args.docs, "fig_4_33_full.png"), dpi=110)
     plt.close(fig)
-    docs_blocks.generated(MD, "mixtures-full", "\n".join(rows))
+    # where the conductive grains meet one another at the end of the turn (paths from grain to grain)
+    meet = []
+    for m, product, percent in mix_done:
+        if percent and not m.endswith("-base"):
+            n, meeting, pairs = grain_contacts(emdem.latest_checkpoint(os.path.join(args.out, FULL, full[m]["run"])),
+                                               MATERIAL[product])
+            meet.append(f"- {m}: {meeting} of its {n} {product} grains touch another {product} grain at the end, "
+                        f"through {pairs} fragment contacts ({pairs / n:.1f} a grain).")
+    docs_blocks.generated(MD, "mixtures-full", "\n".join(rows + ([""] + meet if meet else [])))
 elif full:
     print("cases/hpt/full_size.toml: no mixture member has finished yet")
 
