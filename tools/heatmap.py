@@ -74,3 +74,29 @@ def table(grid, names, percent, solves, seconds, tool, fmt):
     out.append(f"\nResistance in ohm; {solves} network solves on the saved final states in {seconds:.1f} s "
                f"(`{tool}`, one `emdem network` process per solve).")
     return out
+
+
+def rho_text(rho):
+    """A resistivity as the text writes it: 4.31e-5, 1e-2."""
+    mant, exp = f"{rho:.2e}".split("e")
+    return f"{mant.rstrip('0').rstrip('.')}e{int(exp)}"
+
+
+def threshold_lines(grid, members, percent, fmt):
+    """Where the 10 ohm of a track circuit falls in the grid, for the members holding Product D: the
+    largest resistance at Table 4.7's resistivities (the largest resistivity, the resistance rising
+    with it), and the resistivities between which the smallest fraction crosses 10 ohm."""
+    top = max(TABLE_4_7)
+    worst = max(members, key=lambda m: grid[(m, top)])
+    r = grid[(worst, top)]
+    out = [f"- Every Product D mixture of Table 4.6 at every resistivity of Table 4.7 stays below {fmt(r)} ohm "
+           f"(the largest: {percent[worst]} % at {rho_text(top)} ohm m){', far below 10 ohm' if r < 1 else ''}."]
+    least = min(members, key=lambda m: percent[m])
+    below = [rho for rho in RESISTIVITIES if grid[(least, rho)] < 10]
+    above = [rho for rho in RESISTIVITIES if grid[(least, rho)] >= 10]
+    if below and above:
+        a, b = max(below), min(above)
+        out.append(f"- In emdem the 10 ohm contour lies between 0 and {percent[least]} % Product D below about "
+                   f"{rho_text(a)} ohm m: {percent[least]} % reaches {fmt(grid[(least, a)])} ohm at {rho_text(a)} ohm m "
+                   f"and {fmt(grid[(least, b)])} ohm at {rho_text(b)} ohm m.")
+    return out

@@ -293,6 +293,7 @@ if heat_done:
     heatmap.write_csv(os.path.join(args.out, FULL, "heatmap.csv"), grid, percent)
     lines = heatmap.table(grid, heat_done, percent, solves, seconds, "tools/plot_electroactivity.py",
                           lambda v: f"{v:.3g}")
+    lines += [""] + heatmap.threshold_lines(grid, [m for m in heat_done if percent[m] > 0], percent, lambda v: f"{v:.3g}")
     missing = [m for m, _ in D_FRACTIONS if m not in heat_done]
     if missing:
         lines.append("Not finished yet, so not in the table: " + ", ".join(f"{m} ({percent[m]} %)" for m in missing) + ".")

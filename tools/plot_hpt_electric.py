@@ -283,11 +283,5 @@ for m, f in (("b1", "b1-fine"), ("b4", "b4-fine")):
         lines.append(f"- Reduction check, {m}: fragments two thirds the size give {fmt_ohm(final(f))} ohm against "
                      f"{fmt_ohm(final(m))} ohm ({100 * (final(f) / final(m) - 1):+.0f} %).")
 if grid:
-    ms = [m for m in B_FAMILY if finished(m) and m != "b0"]
-    worst = max(grid[(m, 4.31e-5)] for m in ms)
-    lines.append(f"- Every Product D mixture of Table 4.6 at every resistivity of Table 4.7 stays below "
-                 f"{fmt_ohm(worst)} ohm (the largest: 5 % at 4.31e-5 ohm m), far below 10 ohm.")
-    if ("b1", 1e-2) in grid:
-        lines.append(f"- In emdem the 10 ohm contour lies between 0 and 5 % Product D below about 1e-2 ohm m: 5 % "
-                     f"reaches {fmt_ohm(grid[('b1', 1e-2)])} ohm at 1e-2 ohm m and {fmt_ohm(grid[('b1', 1e-1)])} ohm at 1e-1 ohm m.")
+    lines += heatmap.threshold_lines(grid, [m for m in B_FAMILY if finished(m) and m != "b0"], PERCENT, fmt_ohm)
 docs_blocks.generated(MD, "comparison", "\n".join(x for x in lines if x))
