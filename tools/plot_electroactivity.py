@@ -222,21 +222,27 @@ def mixture(percent, product):
     return f"{percent} % {product}" if percent else "silica alone"
 
 
-def grain_contacts(ckpt, material):
-    """At a saved state: the grains of `material` (bonded clusters), how many of them touch another
-    grain of it, and the touching fragment pairs between two such grains (overlap from positions and
-    radii over the neighbour list the checkpoint holds)."""
-    ck = emdem.read_checkpoint(ckpt)
-    names = [m["name"] for m in tomllib.loads(ck["case_text"])["materials"]]
-    p, pairs = ck["particles"], ck["pairs"]
-    i = np.repeat(np.arange(len(pairs["row"]) - 1), np.diff(pairs["row"]))
-    j = pairs["j"].astype(np.int64)
-    x, r, mat, cl = p["x_m"], p["radius_m"], p["material"], p["cluster"]
+def grain_contacts(folder, material):
+    """In a run's last network snapshot (the end of the turn): the grains of `material` (bonded
+    clusters), how many of them touch another grain of it, the conducting contacts between two such
+    grains, the current through those contacts summed, and the current from wheel to rail."""
+    names = [m["name"] for m in tomllib.load(open(os.path.join(folder, "case.toml"), "rb"))["materials"]]
+    last = emdem.read_pvd(os.path.join(folder, "branches.pvd"))[-1][1]
+    b = emdem.read_vtp(last)
+    p = emdem.read_vtp(last.replace("branches_", "particles_"))
+    # branch ends are particle centres (or a wall's contact point), written as the particles' points are
+    slot = {tuple(x): k for k, x in enumerate(p["points"])}
+    ends = np.array([[slot.get(tuple(b["points"][q]), -1) for q in line] for line in b["lines"]])
+    both = (ends >= 0).all(axis=1)
+    a, c = ends[both, 0], ends[both, 1]
+    mat, cl = p["material"], p["cluster"]
     m = names.index(material)
-    between = ((mat[i] == m) & (mat[j] == m) & (cl[i] != cl[j]) & (cl[i] >= 0) & (cl[j] >= 0)
-               & (np.linalg.norm(x[i] - x[j], axis=1) < r[i] + r[j]))
+    between = (mat[a] == m) & (mat[c] == m) & (cl[a] != cl[c]) & (cl[a] >= 0) & (cl[c] >= 0)
     grains = np.unique(cl[(mat == m) & (cl >= 0)])
-    return len(grains), len(np.union1d(cl[i[between]], cl[j[between]])), int(between.sum())
+    meeting = np.union1d(cl[a[between]], cl[c[between]])
+    current = float(np.abs(b["current_A"][both][between]).sum())
+    total = float(emdem.read_series(os.path.join(folder, "series.csv"))["current_A"][-1])
+    return len(grains), len(meeting), int(between.sum()), current, total
 
 
 mix_done = [x for x in MIXTURES if x[0] in full and full[x[0]]["status"] == "finished"]
@@ -273,10 +279,12 @@ if mix_done:
     meet = []
     for m, product, percent in mix_done:
         if percent and not m.endswith("-base"):
-            n, meeting, pairs = grain_contacts(emdem.latest_checkpoint(os.path.join(args.out, FULL, full[m]["run"])),
-                                               MATERIAL[product])
+            n, meeting, pairs, current, total = grain_contacts(os.path.join(args.out, FULL, full[m]["run"]),
+                                                               MATERIAL[product])
             meet.append(f"- {m}: {meeting} of its {n} {product} grains touch another {product} grain at the end, "
-                        f"through {pairs} fragment contacts ({pairs / n:.1f} a grain).")
+                        f"through {pairs} fragment contacts ({pairs / n:.1f} a grain), which carry {current:.3g} A "
+                        f"summed of the {total:.4g} A from wheel to rail ({100 * current / total:.1f} %; "
+                        f"{total / n:.0f} A a grain).")
     docs_blocks.generated(MD, "mixtures-full", "\n".join(rows + ([""] + meet if meet else [])))
 elif full:
     print("cases/hpt/full_size.toml: no mixture member has finished yet")
