@@ -285,6 +285,16 @@ if mix_done:
                         f"through {pairs} fragment contacts ({pairs / n:.1f} a grain), which carry {current:.3g} A "
                         f"summed of the {total:.4g} A from wheel to rail ({100 * current / total:.1f} %; "
                         f"{total / n:.0f} A a grain).")
+    # against the reduced mixture placed from three seeds (cases/hpt/load_check.toml's seed families)
+    seeds = {r["member"]: r for r in emdem.read_summary(os.path.join(args.out, "load_check", "summary.csv"))} \
+        if os.path.exists(os.path.join(args.out, "load_check", "summary.csv")) else {}
+    for m, product, percent in mix_done:
+        group = [seeds.get(f"{m[:-5]}-seed{k}") for k in (3, 4, 5)]
+        if all(g is not None and g["status"] == "finished" for g in group):
+            mean = float(np.mean([g["resistance_ohm_final"] for g in group]))
+            r_full = full[m]["resistance_ohm_final"]
+            meet.append(f"- {m}: {r_full:.3g} ohm against {mean:.3g} ohm, the mean of the reduced {m[:-5]} placed from "
+                        f"three seeds ({100 * (r_full / mean - 1):+.0f} %; the load check's placement lines).")
     docs_blocks.generated(MD, "mixtures-full", "\n".join(rows + ([""] + meet if meet else [])))
 elif full:
     print("cases/hpt/full_size.toml: no mixture member has finished yet")

@@ -32,8 +32,8 @@ args = ap.parse_args()
 MD = os.path.join(os.path.dirname(os.path.abspath(args.docs)), "hpt-electric.md")
 # Each check: its sweep's folder, docs block and figure, its mixtures, its variants (member
 # suffix, label; the first is the reference), what the variants vary, the figure's x column,
-# whether the figure shows the turn alone, and the members (if any) whose spread in final R is
-# the placement's own (the same case from other seeds).
+# whether the figure shows the turn alone, and the groups of members (if any) whose spread in
+# final R is the placement's own (one case from other seeds).
 CHECKS = [
     dict(folder="electric_speed", block="electric-speed", figure="speed_check.png",
          mixtures=[("b1", "5 % Product D"), ("b4", "30 % Product D")],
@@ -43,7 +43,8 @@ CHECKS = [
          mixtures=[("b1", "5 % Product D"), ("b4", "30 % Product D"), ("a5", "50 % Product B")],
          variants=[("base", "base: descent 0.05 m/s, gain 4e-5"), ("gain", "gain 1.6e-4"), ("descent", "descent 0.2 m/s"),
                    ("quick", "both: 0.2 m/s, gain 1.6e-4")], ref="base",
-         what="load procedure", x="time_s", turn_only=False, seeds=["b1-seed3", "b1-seed4", "b1-seed5"]),
+         what="load procedure", x="time_s", turn_only=False,
+         seeds=[[f"{m}-seed{k}" for k in (3, 4, 5)] for m in ("b1", "b4", "b5")]),
 ]
 X_LABEL = {"sweep_m": "sweep at ERF_avg [mm]", "time_s": "time [ms]"}
 
@@ -91,11 +92,15 @@ def check(folder, block, figure, mixtures, variants, ref, what, x, turn_only, se
         ax.set_title(f"{mix}: {label}, by {what}", fontsize=9)
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=8)
-    r = [float(rows[m]["resistance_ohm_final"]) for m in seeds if rows.get(m, {}).get("status") == "finished"]
-    if seeds and len(r) == len(seeds):
-        lines.append(f"\nThe same case placed from other seeds ({', '.join(seeds)}): final R "
-                     f"{', '.join(f'{v:.3g}' for v in r)} ohm, {100 * (min(r) / np.mean(r) - 1):+.1f} % to "
-                     f"{100 * (max(r) / np.mean(r) - 1):+.1f} % about their mean.")
+    placed = []
+    for group in seeds:
+        r = [float(rows[m]["resistance_ohm_final"]) for m in group if rows.get(m, {}).get("status") == "finished"]
+        if len(r) == len(group):
+            placed.append(f"- The same case placed from other seeds ({', '.join(group)}): final R "
+                          f"{', '.join(f'{v:.3g}' for v in r)} ohm, {100 * (min(r) / np.mean(r) - 1):+.1f} % to "
+                          f"{100 * (max(r) / np.mean(r) - 1):+.1f} % about their mean.")
+    if placed:
+        lines += [""] + placed
     fig.tight_layout()
     os.makedirs(args.docs, exist_ok=True)
     fig.savefig(os.path.join(args.docs, figure), dpi=110)
