@@ -1,0 +1,39 @@
+"""The docs' generators where they state a result in words: tools/heatmap.py's lines on where the
+10 ohm of a track circuit falls, on a grid whose crossing is known by construction (resistance
+proportional to resistivity over fraction, as for parallel bridges of one resistivity)."""
+import os
+import sys
+
+import pytest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+heatmap = pytest.importorskip("heatmap")
+
+
+def grid_of(k):
+    """R = k rho / (fraction / 5 %) for the 5, 10 and 30 % members at every resistivity of the map."""
+    percent = {"m5": 5, "m10": 10, "m30": 30}
+    return {(m, rho): k * rho / (p / 5) for m, p in percent.items() for rho in heatmap.RESISTIVITIES}, percent
+
+
+def test_threshold_lines_name_the_largest_and_the_crossing():
+    grid, percent = grid_of(2000.0)  # 5 %: 2 ohm at 1e-3 ohm m, 20 ohm at 1e-2 ohm m
+    lines = heatmap.threshold_lines(grid, ["m30", "m5", "m10"], percent, lambda v: f"{v:.3g}")
+    # the largest at Table 4.7's resistivities is the 5 % member at its largest, 4.31e-5 ohm m
+    assert lines[0] == ("- Every Product D mixture of Table 4.6 at every resistivity of Table 4.7 stays below "
+                        "0.0862 ohm (the largest: 5 % at 4.31e-5 ohm m), far below 10 ohm.")
+    assert lines[1] == ("- In emdem the 10 ohm contour lies between 0 and 5 % Product D below about 1e-3 ohm m: "
+                        "5 % reaches 2 ohm at 1e-3 ohm m and 20 ohm at 1e-2 ohm m.")
+
+
+def test_threshold_lines_without_a_crossing():
+    grid, percent = grid_of(1.0)  # never reaches 10 ohm on the map
+    lines = heatmap.threshold_lines(grid, ["m5", "m10"], percent, lambda v: f"{v:.3g}")
+    assert len(lines) == 1 and lines[0].endswith("far below 10 ohm.")
+    grid, percent = grid_of(1e6)  # above 1 ohm at Table 4.7's largest: not "far below"
+    lines = heatmap.threshold_lines(grid, ["m5"], percent, lambda v: f"{v:.3g}")
+    assert lines[0].endswith("(the largest: 5 % at 4.31e-5 ohm m).")
+
+
+def test_rho_text():
+    assert [heatmap.rho_text(r) for r in (4.31e-5, 1e-2, 1.66e-8, 1.0)] == ["4.31e-5", "1e-2", "1.66e-8", "1e0"]
