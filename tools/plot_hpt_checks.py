@@ -44,7 +44,7 @@ CHECKS = [
          variants=[("base", "base: descent 0.05 m/s, gain 4e-5"), ("gain", "gain 1.6e-4"), ("descent", "descent 0.2 m/s"),
                    ("quick", "both: 0.2 m/s, gain 1.6e-4")], ref="base",
          what="load procedure", x="time_s", turn_only=False,
-         seeds=[[f"{m}-seed{k}" for k in (3, 4, 5)] for m in ("b1", "b4", "b5")]),
+         seeds=[[f"{m}-seed{k}" for k in (3, 4, 5)] for m in ("b1", "b4", "b5", "a1")]),
 ]
 X_LABEL = {"sweep_m": "sweep at ERF_avg [mm]", "time_s": "time [ms]"}
 
