@@ -23,6 +23,7 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "python"))
 import docs_blocks  # noqa: E402
 import emdem  # noqa: E402
+from emdem import fabric  # noqa: E402
 import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -230,11 +231,9 @@ def grain_contacts(folder, material):
     last = emdem.read_pvd(os.path.join(folder, "branches.pvd"))[-1][1]
     b = emdem.read_vtp(last)
     p = emdem.read_vtp(last.replace("branches_", "particles_"))
-    # branch ends are particle centres (or a wall's contact point), written as the particles' points are
-    slot = {tuple(x): k for k, x in enumerate(p["points"])}
-    ends = np.array([[slot.get(tuple(b["points"][q]), -1) for q in line] for line in b["lines"]])
-    both = (ends >= 0).all(axis=1)
-    a, c = ends[both, 0], ends[both, 1]
+    a, c = fabric.branch_ends(p, b)  # -1 at a wall's contact point
+    both = (a >= 0) & (c >= 0)
+    a, c = a[both], c[both]
     mat, cl = p["material"], p["cluster"]
     m = names.index(material)
     between = (mat[a] == m) & (mat[c] == m) & (cl[a] != cl[c]) & (cl[a] >= 0) & (cl[c] >= 0)
@@ -286,8 +285,7 @@ if mix_done:
                         f"summed of the {total:.4g} A from wheel to rail ({100 * current / total:.1f} %; "
                         f"{total / n:.0f} A a grain).")
     # against the reduced mixture placed from three seeds (cases/hpt/load_check.toml's seed families)
-    seeds = {r["member"]: r for r in emdem.read_summary(os.path.join(args.out, "load_check", "summary.csv"))} \
-        if os.path.exists(os.path.join(args.out, "load_check", "summary.csv")) else {}
+    seeds = sweep_rows("load_check")
     for m, product, percent in mix_done:
         group = [seeds.get(f"{m[:-5]}-seed{k}") for k in (3, 4, 5)]
         if all(g is not None and g["status"] == "finished" for g in group):

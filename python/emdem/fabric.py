@@ -47,19 +47,27 @@ def rose(directions, bins=36, values=None, planes=("xz", "yz")):
     return centres, density, mean
 
 
+def branch_ends(particles, snapshot):
+    """The particle slots at the two ends of each line of a contacts_*.vtp or branches_*.vtp
+    snapshot, from the particles_*.vtp of the same step (a line's ends are written as the
+    particles' points are): -1 where an end is no particle's centre (a periodic image, or the
+    point where a particle meets a wall). Returns two int arrays, one value per line."""
+    slot = {tuple(v): k for k, v in enumerate(np.asarray(particles["points"]).tolist())}
+    p = np.asarray(snapshot["points"]).tolist()
+    lines = np.asarray(snapshot["lines"]).reshape(-1, 2)
+    ends = np.array([[slot.get(tuple(p[i]), -1) for i in line] for line in lines], dtype=int).reshape(-1, 2)
+    return ends[:, 0], ends[:, 1]
+
+
 def overlaps(particles, contacts):
     """Each contact branch's overlap r_a + r_b - |branch| over the smaller radius, from a
     particles_*.vtp and the contacts_*.vtp of the same step (its lines' ends are particle
     centres, or a centre and its periodic image). Returns an array, one value per branch."""
-    x = np.asarray(particles["points"], dtype=float)
     r = np.asarray(particles["radius"], dtype=float)
-    slot = {tuple(v): k for k, v in enumerate(np.asarray(particles["points"]).tolist())}
+    a, b = branch_ends(particles, contacts)
     p = np.asarray(contacts["points"])
     lines = np.asarray(contacts["lines"])
-    a = np.array([slot[tuple(p[i].tolist())] for i in lines[:, 0]], dtype=int)
-    # the second end may be an image: its particle is the one whose radius closes the branch
-    b = np.array([slot.get(tuple(p[i].tolist()), -1) for i in lines[:, 1]], dtype=int)
     length = np.linalg.norm(p[lines[:, 1]].astype(float) - p[lines[:, 0]].astype(float), axis=1)
-    if np.any(b < 0):
+    if np.any(a < 0) or np.any(b < 0):
         raise ValueError("a branch ends at a periodic image; give its radii another way")
     return (r[a] + r[b] - length) / np.minimum(r[a], r[b])

@@ -8,14 +8,12 @@ continued from Python ends
 bit-identical to an uninterrupted `emdem run`, also straight from a checkpoint (continued, or
 as the case's start with from_state)."""
 import os
-import re
-import subprocess
 
 import emdem
 import numpy as np
 import pytest
 
-from conftest import GLASS
+from conftest import EMDEM, GLASS
 
 if not hasattr(emdem, "Simulation"):
     pytest.skip("emdem._engine was not built (pybind11-dev missing)", allow_module_level=True)
@@ -95,13 +93,7 @@ def test_network_from_python_is_the_cli_network(tmp_path):
     assert net["potential_V"].shape == (2,)
     ck = str(tmp_path / "state.bin")
     sim.write_checkpoint(ck)
-    assert net["resistance_ohm"] == pytest.approx(cli_network(ck), rel=1e-9)
-
-
-def cli_network(*args):
-    out = subprocess.run([os.environ.get("EMDEM_BIN", os.path.join(ROOT, "build", "emdem")), "network", *args],
-                         check=True, capture_output=True, text=True).stdout
-    return float(re.search(r"resistance_ohm = ([0-9.eE+-]+)", out).group(1))
+    assert net["resistance_ohm"] == pytest.approx(emdem.network(ck, binary=EMDEM)[1], rel=1e-9)
 
 
 def test_network_of_a_checkpoint_and_another_resistivity(tmp_path):
@@ -115,12 +107,12 @@ def test_network_of_a_checkpoint_and_another_resistivity(tmp_path):
         with pytest.raises(emdem.Error, match="not known before its first step"):
             ask()
     saved.evaluate_forces()
-    assert saved.solve_network()["resistance_ohm"] == pytest.approx(cli_network(ck), rel=1e-9)
+    assert saved.solve_network()["resistance_ohm"] == pytest.approx(emdem.network(ck, binary=EMDEM)[1], rel=1e-9)
     assert len(saved.contacts()["wall"]) == 2  # each ball on its pad
     # the same state at another resistivity, as emdem network --resistivity solves it
     saved.set_resistivity("nickel", 3e-7)
     assert saved.solve_network()["resistance_ohm"] == pytest.approx(
-        cli_network(ck, "--resistivity", "nickel=3e-7 ohm m"), rel=1e-9)
+        emdem.network(ck, {"nickel": 3e-7}, EMDEM)[1], rel=1e-9)
     with pytest.raises(emdem.Error, match="no material named 'nickle'.*nickel, copper"):
         saved.set_resistivity("nickle", 1e-7)
     with pytest.raises(emdem.Error, match="positive and finite"):
