@@ -209,6 +209,26 @@ TEST(Sweep, RefusesAFolderOfAnotherCaseAndAKeyTheBaseLacks) {
 
 // A member folder another process writes (held here by this test's claim on it): `emdem run`
 // into it stops with an error naming the holder, and a sweep leaves that member to it, runs the
+
+// A summary or plot column the members' series lack is refused before anything runs, at its
+// line of the sweep file, with the columns there are.
+TEST(Sweep, RefusesAColumnTheSeriesLacksBeforeRunning) {
+  for (const std::string key : {"columns = [\"kinetic_energy_J\"]", "plot_y = \"kinetic_energy_J\"", "window_column = \"time_s\""}) {
+    const SweepDir s = make_sweep("sweep_column");
+    std::string text = slurp(s.file);
+    const std::string bad = key.substr(0, key.find('=') + 1) + (key[0] == 'c' ? " [\"kinetic_energy\"]" : " \"time\"");
+    text.replace(text.find(key), key.size(), bad);
+    std::ofstream(s.file) << text;
+    const Result r = run("sweep " + s.file);
+    EXPECT_EQ(r.code, 2) << key;
+    const std::string name = key.substr(0, key.find(' '));
+    EXPECT_NE(r.out.find("sweep.toml:"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("'sweep." + name + "'"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("is not a column of member g1's series.csv"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("name one of time_s, step, kinetic_energy_J"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(s.out + "/g1/series.csv")) << key;  // nothing ran
+  }
+}
 // rest and says so; once the folder is free the next sweep runs the member.
 TEST(Sweep, LeavesAMemberAnotherProcessRunsAndRunRefusesItsFolder) {
   const SweepDir s = make_sweep("sweep_busy");

@@ -812,8 +812,9 @@ Case read_case(const std::string& text, const std::string& path, const toml::tab
     s.finish();
     c.probes.push_back(pr);
   }
-  const std::vector<std::string> columns =
+  c.output.series_columns =
       series_columns(w, c.electric.enabled, !c.stages.empty(), c.rig ? c.rig->columns() : std::vector<std::string>{}, c.probes);
+  const std::vector<std::string>& columns = c.output.series_columns;
   c.stages.check_columns(columns);
   Section out = top.sub("output");
   c.output.directory = out.str("directory", "out/" + c.name);

@@ -19,6 +19,7 @@ struct OutputSettings {
   std::int64_t checkpoint_every = 0; // 0 = only at the end
   bool final_csv = false;            // particles_final.csv at the end (x,y,z,radius,material)
   vtk::Format vtk_format = vtk::Format::Binary;
+  std::vector<std::string> series_columns;  // the columns of the case's series.csv, in order
   // Snapshots at chosen values of a series column as well: one at the first row whose
   // `column` reaches each of `values` (ascending), from the stage named `stage` on (any stage
   // when empty).

@@ -331,14 +331,28 @@ class Sweep {
       r.dir = (fs::path(out_) / r.name).string();
       r.text = text_for(r.name);
     }
-    for (Run& r : runs_) prepare(r);
+    for (Run& r : runs_) {
+      const std::vector<std::string> series = prepare(r);
+      // a column the member's series lacks would leave its summary or plot empty after the whole run
+      auto need = [&](const char* key, const std::string& column) {
+        if (!column.empty() && std::find(series.begin(), series.end(), column) == series.end())
+          throw sw.error(key, fmt::format("'{}' is not a column of member {}'s series.csv", column, r.name),
+                         fmt::format("name one of {}", fmt::join(series, ", ")));
+      };
+      for (const std::string& c : columns_) need("columns", c);
+      need("window_column", window_column_);
+      need("plot_x", plot_x_);
+      need("plot_y", plot_y_);
+    }
   }
 
-  // Checks the member's case (before anything runs), and finds what its folder already holds.
-  void prepare(Run& r) {
+  // Checks the member's case (before anything runs), finds what its folder already holds, and
+  // returns the columns its series will have.
+  std::vector<std::string> prepare(Run& r) {
     const std::string path = (fs::path(r.dir) / "case.toml").string();
+    std::vector<std::string> series;
     try {
-      parse_case(r.text, path);
+      series = parse_case(r.text, path).output.series_columns;
     } catch (const Error& e) {
       throw Error("sweep member " + r.name + " (its values or the base case)", std::string("its case is not valid: ") + e.what());
     }
@@ -361,6 +375,7 @@ class Sweep {
                   "delete " + r.dir + " to run the member afresh, or restore the sweep file's from");
     if (!had_from && !from.empty() && !opt_.summary_only) atomic_write(from_file, from);
     if (fs::exists(fs::path(r.dir) / "finished")) r.state = Run::State::Finished;
+    return series;
   }
 
   pid_t start(const Run& r) {
