@@ -284,15 +284,25 @@ if mix_done:
                         f"through {pairs} fragment contacts ({pairs / n:.1f} a grain), which carry {current:.3g} A "
                         f"summed of the {total:.4g} A from wheel to rail ({100 * current / total:.1f} %; "
                         f"{total / n:.0f} A a grain).")
-    # against the reduced mixture placed from three seeds (cases/hpt/load_check.toml's seed families)
-    seeds = sweep_rows("load_check")
+    # against the reduced mixture placed from three seeds, under the base case's servo gain
+    # (cases/hpt/load_check.toml's seed families) and, where run, under the full size's
+    # (cases/hpt/reduction_check.toml's)
+    placements = [("load_check", lambda mix: [f"{mix}-seed{k}" for k in (3, 4, 5)], "the base case's gain",
+                   "the load check's placement lines"),
+                  ("reduction_check", lambda mix: [f"{mix}-gain", f"{mix}-gain-seed4", f"{mix}-gain-seed5"],
+                   "the full size's gain", "the reduction check's placement lines")]
     for m, product, percent in mix_done:
-        group = [seeds.get(f"{m[:-5]}-seed{k}") for k in (3, 4, 5)]
-        if all(g is not None and g["status"] == "finished" for g in group):
-            mean = float(np.mean([g["resistance_ohm_final"] for g in group]))
-            r_full = full[m]["resistance_ohm_final"]
-            meet.append(f"- {m}: {r_full:.3g} ohm against {mean:.3g} ohm, the mean of the reduced {m[:-5]} placed from "
-                        f"three seeds ({100 * (r_full / mean - 1):+.0f} %; the load check's placement lines).")
+        against = []
+        for folder, names, gain, where in placements:
+            rows_of = sweep_rows(folder)
+            group = [rows_of.get(name) for name in names(m[:-5])]
+            if all(g is not None and g["status"] == "finished" for g in group):
+                mean = float(np.mean([g["resistance_ohm_final"] for g in group]))
+                r_full = full[m]["resistance_ohm_final"]
+                against.append(f"{mean:.3g} ohm under {gain} ({100 * (r_full / mean - 1):+.0f} %; {where})")
+        if against:
+            meet.append(f"- {m}: {full[m]['resistance_ohm_final']:.3g} ohm against the mean of the reduced {m[:-5]} "
+                        f"placed from three seeds, {' and '.join(against)}.")
     docs_blocks.generated(MD, "mixtures-full", "\n".join(rows + ([""] + meet if meet else [])))
 elif full:
     print("cases/hpt/full_size.toml: no mixture member has finished yet")

@@ -2,13 +2,15 @@
 """The HPT-with-current procedure checked, from the outputs of
     emdem sweep cases/hpt/electric_speed.toml   (the turn at 25, 50 and 100 deg/s)
     emdem sweep cases/hpt/load_check.toml       (the base and the quick load procedure)
+    emdem sweep cases/hpt/reduction_check.toml  (the reduction's parts, against the full size)
 Run
     /usr/bin/python3 tools/plot_hpt_checks.py [--out OUT] [--docs DOCS]
 For each sweep that has been run: the resistance of its mixtures under each variant
 (docs/hpt-electric/speed_check.png, load_check.png) and, between the <!-- generated:electric-speed -->
-and <!-- generated:load-check --> markers of docs/hpt-electric.md, each variant's resistance at
+and <!-- generated:load-check --> and <!-- generated:reduction-check --> markers of docs/hpt-electric.md, each variant's resistance at
 the end of the turn beside the reference variant's (the first), its CoT, its largest inertial
-number and the steps it took. Members that have not finished are named as such and left out of
+number and the steps it took, and where a check names full-size runs, each variant's final R
+against the full-size run's (cases/hpt/full_size.toml). Members that have not finished are named as such and left out of
 the figure."""
 import argparse
 import os
@@ -33,7 +35,8 @@ MD = os.path.join(os.path.dirname(os.path.abspath(args.docs)), "hpt-electric.md"
 # Each check: its sweep's folder, docs block and figure, its mixtures, its variants (member
 # suffix, label; the first is the reference), what the variants vary, the figure's x column,
 # whether the figure shows the turn alone, and the groups of members (if any) whose spread in
-# final R is the placement's own (one case from other seeds).
+# final R is the placement's own (one case from other seeds); full: for each mixture, the
+# full-size member its variants are compared with.
 CHECKS = [
     dict(folder="electric_speed", block="electric-speed", figure="speed_check.png",
          mixtures=[("b1", "5 % Product D"), ("b4", "30 % Product D")],
@@ -45,11 +48,28 @@ CHECKS = [
                    ("quick", "both: 0.2 m/s, gain 1.6e-4")], ref="base",
          what="load procedure", x="time_s", turn_only=False,
          seeds=[[f"{m}-seed{k}" for k in (3, 4, 5)] for m in ("b1", "b4", "b5", "a1")]),
+    dict(folder="reduction_check", block="reduction-check", figure="reduction_check.png",
+         mixtures=[("a1", "5 % Product B"), ("b4", "30 % Product D")],
+         variants=[("reduced", "reduced: one fragment size"), ("gain", "servo gain 1.6e-4"),
+                   ("engulfed", "overlaps to 2 r, engulfed removed"), ("numerics", "both: the full size's numerics"),
+                   ("psd", "those + spread fragments (sizes x 1.5)")], ref="reduced",
+         what="reduction", x="time_s", turn_only=False, seeds=[["a1-gain", "a1-gain-seed4", "a1-gain-seed5"]],
+         full={"a1": "a1-full", "b4": "b4-full"}),
 ]
 X_LABEL = {"sweep_m": "sweep at ERF_avg [mm]", "time_s": "time [ms]"}
 
 
-def check(folder, block, figure, mixtures, variants, ref, what, x, turn_only, seeds):
+def relative(r, ref, digits):
+    """r against ref as a signed percentage, or as a factor where r is over ten times ref."""
+    return f"{r / ref:.2g} times" if r > 10 * ref else f"{100 * (r / ref - 1):+.{digits}f} %"
+
+
+def gap(folder):
+    """The wheel-rail distance at the end of the run in folder, in mm."""
+    return emdem.wall_gap(folder, "wheel", "rail")[-1] * 1e3
+
+
+def check(folder, block, figure, mixtures, variants, ref, what, x, turn_only, seeds, full=None):
     sweep = os.path.join(args.out, folder)
     summary = os.path.join(sweep, "summary.csv")
     if not os.path.exists(summary):
@@ -82,7 +102,7 @@ def check(folder, block, figure, mixtures, variants, ref, what, x, turn_only, se
             ok = shown["open_circuit"] == 0
             ax.plot(shown[x][ok] * 1e3, shown["resistance_ohm"][ok], lw=1.2, label=text)
             r = s["resistance_ohm"][-1]
-            rel = f"{100 * (r / first['resistance_ohm'][-1] - 1):+.1f} %" if first is not None else "—"
+            rel = relative(r, first["resistance_ohm"][-1], 1) if first is not None else "—"
             lines.append(f"| {mix} ({label}) | {text} | finished | {turn['resistance_ohm'][0]:.3g} | {r:.3g} | {rel} | "
                          f"{s['cot'][-1]:.3f} | {np.nanmax(turn['inertial_number']):.2g} | "
                          f"{int(s['step'][-1]):,} ({int(turn['step'][0]):,}) |")
@@ -101,6 +121,25 @@ def check(folder, block, figure, mixtures, variants, ref, what, x, turn_only, se
                           f"{100 * (max(r) / np.mean(r) - 1):+.1f} % about their mean.")
     if placed:
         lines += [""] + placed
+    full_rows = {}
+    full_summary = os.path.join(args.out, "full_size", "summary.csv")
+    if full and os.path.exists(full_summary):
+        full_rows = {r["member"]: r for r in emdem.read_summary(full_summary)}
+    against = []
+    for mix, fm in (full or {}).items():
+        if full_rows.get(fm, {}).get("status") != "finished":
+            continue
+        rf = float(full_rows[fm]["resistance_ohm_final"])
+        done = [(text, rows[f"{mix}-{suffix}"]) for suffix, text in variants
+                if rows.get(f"{mix}-{suffix}", {}).get("status") == "finished"]
+        if done:
+            against.append(f"- {mix} against {fm} ({rf:.3g} ohm, {int(float(full_rows[fm]['particles_final'])):,} fragments at "
+                           f"the end, gap {gap(os.path.join(args.out, 'full_size', full_rows[fm]['run'])):.3f} mm), each variant's "
+                           "fragments at the end, gap and final R against it: " + "; ".join(
+                               f"{text} ({int(float(r['particles_final'])):,}, {gap(os.path.join(sweep, r['run'])):.3f} mm) "
+                               f"{relative(float(r['resistance_ohm_final']), rf, 0)}" for text, r in done) + ".")
+    if against:
+        lines += [""] + against
     fig.tight_layout()
     os.makedirs(args.docs, exist_ok=True)
     fig.savefig(os.path.join(args.docs, figure), dpi=110)

@@ -107,8 +107,7 @@ def plot_resistance(ax, m, label, color=None):
 
 def gap(m):
     """Wheel-rail distance at the end of the run (m)."""
-    s = series(m)
-    return 2.01e-3 + s["wheel_dz_m"][-1] - s["rail_dz_m"][-1]
+    return emdem.wall_gap(run_dir(m), "wheel", "rail")[-1]
 
 
 fmt_ohm = docs_blocks.fmt_ohm

@@ -204,3 +204,49 @@ def latest_checkpoint(folder):
         if m and int(m.group(1)) > step:
             best, step = p, int(m.group(1))
     return best
+
+
+_LENGTH_UNITS = {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "um": 1e-6}
+
+
+def _length(value, where):
+    """A case file's length (a number in m, or text "2.01 mm") in m."""
+    if isinstance(value, (int, float)):
+        return float(value)
+    m = re.fullmatch(r"\s*([-+0-9.eE]+)\s*([a-z]*)\s*", str(value))
+    if not m or m.group(2) not in _LENGTH_UNITS:
+        raise ValueError(f"{where}: '{value}' is not a length in m, cm, mm or um")
+    return float(m.group(1)) * _LENGTH_UNITS[m.group(2) or "m"]
+
+
+def _run_case_text(folder):
+    """The text of the case the run in folder ran."""
+    path = os.path.join(folder, "case.toml")
+    if os.path.exists(path):
+        with open(path) as f:
+            return f.read()
+    ck = latest_checkpoint(folder)
+    if ck is None:
+        raise ValueError(f"{folder}: no case.toml and no checkpoint holding the run's case")
+    from .checkpoint import read_checkpoint
+    return read_checkpoint(ck).case_text
+
+
+def wall_gap(folder, upper, lower):
+    """The distance along z (m) between walls `upper` and `lower` of the run in folder, at every
+    row of its series: the walls' places in the run's case.toml (a plane's point, an annulus'
+    centre) plus their displacement columns (NAME_dz_m). For plates facing each other across z,
+    such as the HPT specimens or a piston over its base. The case is the folder's case.toml (a
+    sweep member's) or, for a run of `emdem run`, the one its latest checkpoint holds."""
+    import tomllib
+    walls = {w.get("name"): w for w in tomllib.loads(_run_case_text(folder)).get("walls", [])}
+    s = read_series(os.path.join(folder, "series.csv"))
+    z = {}
+    for name in (upper, lower):
+        if name not in walls:
+            raise ValueError(f"{folder}: its case has no wall '{name}' (its walls: {', '.join(map(str, walls))})")
+        place = walls[name].get("center", walls[name].get("point"))
+        if place is None:
+            raise ValueError(f"{folder}: its case's wall '{name}' has neither point nor center")
+        z[name] = _length(place[2], f"{folder}: its case's wall '{name}'") + s[f"{name}_dz_m"]
+    return z[upper] - z[lower]

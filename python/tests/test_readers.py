@@ -141,3 +141,48 @@ def test_run_log_resumed(tmp_path):
         f.write("done: 0 steps in 0.01 s on 1 thread (0 particle-steps/s)\nstepping: 0.000 s, outputs and checkpoints the rest\n"
                 "whole run: 9.26 s over 3 parts (stepping 8.5 s)\n")
     assert emdem.read_run_log(str(tmp_path)) == (9.25, 0.75)
+
+
+PLATES = """
+[simulation]
+name = "plates"
+duration = "2 ms"
+dt = "1e-6 s"
+[domain]
+min = ["-5 mm", "-5 mm", "-1 mm"]
+max = ["5 mm", "5 mm", "12 mm"]
+""" + GLASS + """[[particles]]
+source = "list"
+material = "glass"
+radius = "1 mm"
+positions = [[0, 0, "5 mm"]]
+[[walls]]
+name = "base"
+type = "plane"
+material = "glass"
+point = [0, 0, 0]
+normal = [0, 0, 1]
+[[walls]]
+name = "piston"
+type = "annulus"
+material = "glass"
+center = [0, 0, "10 mm"]
+normal = [0, 0, -1]
+outer_radius = "4 mm"
+motion = { type = "velocity", velocity = [0, 0, "-0.5 m/s"] }
+[output]
+series_interval = "0.1 ms"
+"""
+
+
+def test_wall_gap_of_a_piston_moving_at_constant_speed(tmp_path, emdem_tools):
+    # the piston starts 10 mm above the base and comes down at 0.5 m/s, touching nothing
+    _, run_case = emdem_tools
+    out = run_case(tmp_path, "plates", PLATES)
+    s = emdem.read_series(str(out / "series.csv"))
+    gap = emdem.wall_gap(str(out), "piston", "base")  # the case from the run's checkpoint
+    assert np.allclose(gap, 10e-3 - 0.5 * s["time_s"], rtol=0, atol=1e-12)
+    (out / "case.toml").write_text(PLATES.replace('"10 mm"', '"12 mm"'))  # a sweep member's case.toml wins
+    assert emdem.wall_gap(str(out), "piston", "base")[0] == pytest.approx(12e-3, abs=1e-12)
+    with pytest.raises(ValueError, match="no wall 'lid'"):
+        emdem.wall_gap(str(out), "lid", "base")
