@@ -210,6 +210,29 @@ TEST(Sweep, RefusesAFolderOfAnotherCaseAndAKeyTheBaseLacks) {
 // A member folder another process writes (held here by this test's claim on it): `emdem run`
 // into it stops with an error naming the holder, and a sweep leaves that member to it, runs the
 
+// A value the sweep file sets that the member's case does not accept (a wrong unit, a misspelt
+// key) is reported at the line of the sweep file that sets it, with the case's own error.
+TEST(Sweep, AnInvalidValueIsNamedAtTheSweepLineThatSetsIt) {
+  const SweepDir s = make_sweep("sweep_bad_value");
+  const std::string text = slurp(s.file);
+  std::string unit = text;
+  unit.replace(unit.find("\"-19.62 m/s^2\""), 14, "\"-19.62 m/s\"");  // g2's gravity in the wrong unit
+  std::ofstream(s.file) << unit;
+  Result r = run("sweep " + s.file + " --summary-only");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("sweep.toml:15: key 'sweep.families[0].members[1].value': sets simulation.gravity of member g2's case"),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("but m s^-2 is expected"), std::string::npos) << r.out;  // the case's own error
+  std::string key = text;
+  key.replace(key.find("simulation.gravity"), 18, "simulation.gravty");
+  std::ofstream(s.file) << key;
+  r = run("sweep " + s.file + " --summary-only");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("sweep.toml:14: key 'sweep.families[0].members[0].value': sets simulation.gravty of member g1's case"),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("did you mean 'gravity'"), std::string::npos) << r.out;
+}
+
 // A summary or plot column the members' series lack is refused before anything runs, at its
 // line of the sweep file, with the columns there are.
 TEST(Sweep, RefusesAColumnTheSeriesLacksBeforeRunning) {

@@ -171,6 +171,8 @@ struct Family {
 struct Run {
   std::string name, dir, text;
   std::vector<std::string> members;  // the members whose case this is, in file order
+  // the case keys the sweep file sets for it, each with the place in the file that sets it
+  std::vector<std::pair<std::string, std::string>> sets;
   enum class State { Pending, Finished, Failed, Elsewhere } state = State::Pending;  // Elsewhere: another process runs it
 };
 
@@ -268,16 +270,23 @@ class Sweep {
         if (m.name.find_first_of("/\\ ") != std::string::npos || m.name == "." || m.name == "..")
           throw ms.error("name", "'" + m.name + "' cannot name a folder", "use letters, digits, '.', '-' and '_'");
         toml::table tree = base_tree;
+        std::vector<std::pair<std::string, std::string>> sets;
         auto apply = [&](const toml::node* set, const Section& where, const char* k) {
           if (!set) return;
-          for (const auto& [sk, sv] : *set->as_table()) set_key(tree, std::string(sk.str()), sv, where.where(k));
+          for (const auto& [sk, sv] : *set->as_table()) {
+            set_key(tree, std::string(sk.str()), sv, where.where(k));
+            sets.emplace_back(std::string(sk.str()), where.where(k));
+          }
         };
         apply(common, sw, "set");
         apply(family_set, fam_s, "set");
         const toml::node* value = ms.raw("value");
         if (!key.empty() && !value) throw ms.error("value", "is missing", "give the value of " + key + " in this member");
         if (key.empty() && value) throw ms.error("value", "is given but the family has no key", "add key = \"...\" to the family, or use set");
-        if (value) set_key(tree, key, *value, ms.where("value"));
+        if (value) {
+          set_key(tree, key, *value, ms.where("value"));
+          sets.emplace_back(key, ms.where("value"));
+        }
         m.value = value_text(value);
         apply(ms.raw("set"), ms, "set");
         if (const toml::node* th = ms.raw("thesis"))
@@ -293,6 +302,7 @@ class Sweep {
         if (it == run_of_text.end()) {
           it = run_of_text.emplace(same, runs_.size()).first;
           runs_.emplace_back();
+          runs_.back().sets = sets;
           trees.push_back(tree);
         }
         runs_[it->second].members.push_back(m.name);
@@ -354,6 +364,15 @@ class Sweep {
     try {
       series = parse_case(r.text, path).output.series_columns;
     } catch (const Error& e) {
+      // an error at a key the sweep file sets (or inside a table it sets) is that line's
+      const std::string& at = e.where();
+      const auto q = at.find(": key '");
+      const std::string bad = q == std::string::npos ? "" : at.substr(q + 7, at.size() - q - 8);
+      for (auto it = r.sets.rbegin(); it != r.sets.rend(); ++it) {
+        const std::string& k = it->first;
+        if (!bad.empty() && bad.compare(0, k.size(), k) == 0 && (bad.size() == k.size() || bad[k.size()] == '.' || bad[k.size()] == '['))
+          throw Error(it->second, "sets " + k + " of member " + r.name + "'s case, where it is not valid: " + e.what());
+      }
       throw Error("sweep member " + r.name + " (its values or the base case)", std::string("its case is not valid: ") + e.what());
     }
     std::string old;
