@@ -2,15 +2,16 @@
 """The HPT-with-current procedure checked, from the outputs of
     emdem sweep cases/hpt/electric_speed.toml   (the turn at 25, 50 and 100 deg/s)
     emdem sweep cases/hpt/load_check.toml       (the base and the quick load procedure)
-    emdem sweep cases/hpt/reduction_check.toml  (the reduction's parts, against the full size)
+    emdem sweep cases/hpt/reduction_check.toml  (the reduction's parts and the gain, against the full size)
 Run
     /usr/bin/python3 tools/plot_hpt_checks.py [--out OUT] [--docs DOCS]
-For each sweep that has been run: the resistance of its mixtures under each variant
-(docs/hpt-electric/speed_check.png, load_check.png) and, between the <!-- generated:electric-speed -->
-and <!-- generated:load-check --> and <!-- generated:reduction-check --> markers of docs/hpt-electric.md, each variant's resistance at
-the end of the turn beside the reference variant's (the first), its CoT, its largest inertial
-number and the steps it took, and where a check names full-size runs, each variant's final R
-against the full-size run's (cases/hpt/full_size.toml). Members that have not finished are named as such and left out of
+For each check whose sweep has been run: the resistance of its mixtures under each variant
+(docs/hpt-electric/speed_check.png, load_check.png, reduction_check.png, reduction_gain.png)
+and, in the check's generated block of docs/hpt-electric.md (electric-speed, load-check,
+reduction-check, reduction-gain), each variant's resistance at the end of the turn beside the
+reference variant's (the first), its CoT, its largest inertial number and the steps it took;
+where a check names full-size runs, each variant's final R against the full-size run's
+(cases/hpt/full_size.toml). Members that have not finished are named as such and left out of
 the figure."""
 import argparse
 import os
@@ -55,6 +56,11 @@ CHECKS = [
                    ("psd", "those + spread fragments (sizes x 1.5)")], ref="reduced",
          what="reduction", x="time_s", turn_only=False, seeds=[["a1-gain", "a1-gain-seed4", "a1-gain-seed5"]],
          full={"a1": "a1-full", "b4": "b4-full"}),
+    dict(folder="reduction_check", block="reduction-gain", figure="reduction_gain.png",
+         mixtures=[("a2", "10 % Product B"), ("a3", "20 % Product B"), ("a4", "30 % Product B")],
+         variants=[("reduced", "reduced, base gain 4e-5"), ("gain", "reduced, servo gain 1.6e-4")], ref="reduced",
+         what="servo gain", x="time_s", turn_only=False, seeds=[],
+         full={"a2": "a2-full", "a3": "a3-full", "a4": "a4-full"}),
 ]
 X_LABEL = {"sweep_m": "sweep at ERF_avg [mm]", "time_s": "time [ms]"}
 
