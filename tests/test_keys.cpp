@@ -103,3 +103,14 @@ TEST(Keys, RangesAndUndeclaredKeys) {
   EXPECT_EQ(sim.quantity("skin", 0.25), 0.25);
   EXPECT_EQ(sim.number("dt_fraction"), 0.2);
 }
+
+// The key an error names is read back from its place: what `emdem sweep` maps to the sweep
+// file's line that set the key.
+TEST(Keys, TheKeyOfAPlaceReadsBack) {
+  toml::table tbl = toml::parse("dt = 1e-6\n");
+  const Section sim(&tbl, "simulation", "case.toml", 1);
+  EXPECT_EQ(Section::key_of(sim.where("dt")), "simulation.dt");
+  EXPECT_EQ(Section::key_of(Section(&tbl, "clusters[1].template", "c.toml", 3).where("psd")), "clusters[1].template.psd");
+  EXPECT_EQ(Section::key_of("particle 17"), "");
+  EXPECT_EQ(Section::key_of("mesh.stl"), "");
+}

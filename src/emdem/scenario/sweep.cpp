@@ -365,9 +365,7 @@ class Sweep {
       series = parse_case(r.text, path).output.series_columns;
     } catch (const Error& e) {
       // an error at a key the sweep file sets (or inside a table it sets) is that line's
-      const std::string& at = e.where();
-      const auto q = at.find(": key '");
-      const std::string bad = q == std::string::npos ? "" : at.substr(q + 7, at.size() - q - 8);
+      const std::string bad = Section::key_of(e.where());
       for (auto it = r.sets.rbegin(); it != r.sets.rend(); ++it) {
         const std::string& k = it->first;
         if (!bad.empty() && bad.compare(0, k.size(), k) == 0 && (bad.size() == k.size() || bad[k.size()] == '.' || bad[k.size()] == '['))

@@ -75,6 +75,12 @@ std::string Section::where(const std::string& key) const {
   return file_ + ":" + std::to_string(line) + ": key '" + full + "'";
 }
 
+std::string Section::key_of(const std::string& where) {
+  const auto q = where.find(": key '");
+  if (q == std::string::npos || where.back() != '\'') return "";
+  return where.substr(q + 7, where.size() - q - 8);
+}
+
 Error Section::error(const std::string& key, const std::string& what, const std::string& fix) const {
   return Error(where(key), what, fix);
 }

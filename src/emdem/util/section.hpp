@@ -58,6 +58,9 @@ class Section {
   void finish() const;
   // "case.toml:12: key 'materials[0].poisson_ratio'"
   std::string where(const std::string& key) const;
+  // The key a where() text names ("case.toml:12: key 'simulation.dt'" -> "simulation.dt"), or ""
+  // when the text names no key (an error about a particle, a file).
+  static std::string key_of(const std::string& where);
   Error error(const std::string& key, const std::string& what, const std::string& fix) const;
   // "is missing" for a required key, or, where the table (or one below it) holds an undeclared
   // key, that key as unknown (misspelling()): a misspelling is the likelier mistake.
