@@ -35,7 +35,7 @@ MD = os.path.join(os.path.dirname(os.path.abspath(args.docs)), "hpt-electric.md"
 summary = os.path.join(COMP, "summary.csv")
 if not os.path.exists(summary):
     sys.exit(f"{summary} not found: run emdem sweep cases/compression/table_4_5.toml first")
-comp = {r["member"]: r for r in emdem.read_summary(summary)}
+comp = emdem.summary_members(summary)
 C_PERCENT = {"c0": 0, "c5": 5, "c10": 10, "c20": 20, "c30": 30, "c50": 50, "c100": 100}
 MEASURED = {0: 55e3, 5: 220.0}  # ohm, Fig. 4.24 (text of ch. 4.6.2.4)
 SLICE4 = list(C_PERCENT)

@@ -46,7 +46,7 @@ TABLE_4_4_RHO = 4.31e-5  # ohm m, the products' measured resistivity (Table 4.4)
 def sweep_rows(folder):
     """The members of a sweep's summary.csv by name ({} when the sweep has not been run)."""
     path = os.path.join(args.out, folder, "summary.csv")
-    return {r["member"]: r for r in emdem.read_summary(path)} if os.path.exists(path) else {}
+    return emdem.summary_members(path) if os.path.exists(path) else {}
 
 
 def classes(folder, row):

@@ -81,7 +81,7 @@ def check(folder, block, figure, mixtures, variants, ref, what, x, turn_only, se
     if not os.path.exists(summary):
         print(f"{summary} not found: run emdem sweep cases/hpt/{folder}.toml for its figure and table")
         return
-    rows = {r["member"]: r for r in emdem.read_summary(summary)}
+    rows = emdem.summary_members(summary)
 
     def series(m):
         """Member m's rows, or None where it has not finished."""
@@ -120,7 +120,7 @@ def check(folder, block, figure, mixtures, variants, ref, what, x, turn_only, se
         ax.legend(fontsize=8)
     placed = []
     for group in seeds:
-        r = [float(rows[m]["resistance_ohm_final"]) for m in group if rows.get(m, {}).get("status") == "finished"]
+        r = [rows[m]["resistance_ohm_final"] for m in group if rows.get(m, {}).get("status") == "finished"]
         if len(r) == len(group):
             placed.append(f"- The same case placed from other seeds ({', '.join(group)}): final R "
                           f"{', '.join(f'{v:.3g}' for v in r)} ohm, {100 * (min(r) / np.mean(r) - 1):+.1f} % to "
@@ -130,20 +130,20 @@ def check(folder, block, figure, mixtures, variants, ref, what, x, turn_only, se
     full_rows = {}
     full_summary = os.path.join(args.out, "full_size", "summary.csv")
     if full and os.path.exists(full_summary):
-        full_rows = {r["member"]: r for r in emdem.read_summary(full_summary)}
+        full_rows = emdem.summary_members(full_summary)
     against = []
     for mix, fm in (full or {}).items():
         if full_rows.get(fm, {}).get("status") != "finished":
             continue
-        rf = float(full_rows[fm]["resistance_ohm_final"])
+        rf = full_rows[fm]["resistance_ohm_final"]
         done = [(text, rows[f"{mix}-{suffix}"]) for suffix, text in variants
                 if rows.get(f"{mix}-{suffix}", {}).get("status") == "finished"]
         if done:
-            against.append(f"- {mix} against {fm} ({rf:.3g} ohm, {int(float(full_rows[fm]['particles_final'])):,} fragments at "
+            against.append(f"- {mix} against {fm} ({rf:.3g} ohm, {int(full_rows[fm]['particles_final']):,} fragments at "
                            f"the end, gap {gap(os.path.join(args.out, 'full_size', full_rows[fm]['run'])):.3f} mm), each variant's "
                            "fragments at the end, gap and final R against it: " + "; ".join(
-                               f"{text} ({int(float(r['particles_final'])):,}, {gap(os.path.join(sweep, r['run'])):.3f} mm) "
-                               f"{relative(float(r['resistance_ohm_final']), rf, 0)}" for text, r in done) + ".")
+                               f"{text} ({int(r['particles_final']):,}, {gap(os.path.join(sweep, r['run'])):.3f} mm) "
+                               f"{relative(r['resistance_ohm_final'], rf, 0)}" for text, r in done) + ".")
     if against:
         lines += [""] + against
     fig.tight_layout()

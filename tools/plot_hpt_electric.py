@@ -39,7 +39,7 @@ THRESHOLD = 10.0  # ohm, good electrical contact (ch. 4.6.3.4)
 
 if not os.path.exists(os.path.join(SWEEP, "summary.csv")):
     sys.exit(f"{os.path.join(SWEEP, 'summary.csv')} not found: run emdem sweep cases/hpt/mixtures.toml first")
-rows = {r["member"]: r for r in emdem.read_summary(os.path.join(SWEEP, "summary.csv"))}
+rows = emdem.summary_members(os.path.join(SWEEP, "summary.csv"))
 B_FAMILY = ["b0", "b1", "b2", "b3", "b4", "b5", "b6"]
 A_FAMILY = ["b0", "a1", "a2", "a3", "a4", "a5", "a6"]
 PERCENT = {"b0": 0, "b1": 5, "b2": 10, "b3": 20, "b4": 30, "b5": 50, "b6": 100,

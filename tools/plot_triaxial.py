@@ -104,7 +104,7 @@ RECOMPRESSION = {"as-run": "as Ver ran it", "slow": "at a tenth of the largest s
                  "equal-strain": "all three axes shortened at one rate to p' = 100 kPa, then each held there"}
 recomp = os.path.join(args.out, "recompression", "summary.csv")
 if DEFAULT and os.path.exists(recomp):
-    rows = {r["member"]: r for r in emdem.read_summary(recomp)}
+    rows = emdem.summary_members(recomp)
     parts = []
     for m, how in RECOMPRESSION.items():
         if m in rows and rows[m]["status"] == "finished":

@@ -59,6 +59,11 @@ def read_summary(path):
     return out
 
 
+def summary_members(path):
+    """A sweep's summary.csv as read_summary reads it, by member name."""
+    return {r["member"]: r for r in read_summary(path)}
+
+
 _DTYPES = {"Float32": "<f4", "Float64": "<f8", "Int32": "<i4", "Int64": "<i8", "UInt8": "u1",
            "UInt32": "<u4", "UInt64": "<u8", "Int8": "i1"}
 

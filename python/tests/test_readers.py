@@ -79,6 +79,7 @@ def test_latest_checkpoint_and_summary(runs, tmp_path):
     rows = emdem.read_summary(str(p))
     assert rows[0] == {"family": "d", "member": "d.1", "rows": 12.0, "cot_mean": 0.25, "cot_final": 0.3}
     assert rows[1]["cot_mean"] is None
+    assert emdem.summary_members(str(p))["d.1"] == rows[0]
 
 
 def test_run_log(tmp_path):
