@@ -8,8 +8,12 @@ Table 5.2's sample properties at p'0 (the last row before the shear), the draine
 against axial strain (Figs. 5.5, 5.6, 5.8, 5.9, 5.11, 5.12), the rose diagrams of contact-normal
 density coloured by the mean branch current (Fig. 5.10) and the normal-force chains (Fig. 5.7)
 from the snapshots the runs write at the strains of those figures. Where a sample's run is
-missing, Iso falls back to out/triaxial_iso (the shipped case). Figures of a run that has not
-reached the end of its shear go to OUT/SWEEP/partial/ unless --partial-to-docs. Another sweep
+missing, Iso falls back to out/triaxial_iso (the shipped case), and any sample to the run kept in
+RESULTS/SWEEP/NAME (emdem.kept): every run that has reached the end of its shear is kept there,
+its series and the rose diagrams' data, so that the docs can be regenerated, and a sweep run over
+several checkouts drawn whole, without out/ (the force-chain figure needs the run's snapshots and
+is left as it is for a kept run). Figures of a run that has not reached the end of its shear go
+to OUT/SWEEP/partial/ unless --partial-to-docs. Another sweep
 than samples (--sweep) writes its figures to DOCS/SWEEP/ and its tables to the blocks named
 after it (samples-30k, shear-30k, roses-30k for samples_30k)."""
 import argparse
@@ -32,6 +36,7 @@ from matplotlib.collections import LineCollection  # noqa: E402
 ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 ap.add_argument("--sweep", default="samples", help="the sweep's out folder name (samples or samples_30k)")
 ap.add_argument("--out", default="out")
+ap.add_argument("--results", default="results", help="where finished runs are kept (emdem.kept)")
 ap.add_argument("--docs", default="docs/triaxial")
 ap.add_argument("--partial-to-docs", action="store_true")
 args = ap.parse_args()
@@ -42,9 +47,18 @@ if not DEFAULT:
     args.docs = os.path.join(args.docs, args.sweep)
 THESIS = {"Iso": (0.644, 4.69, 0.333, 0.333, -0.002), "Ver": (0.643, 4.68, 0.351, 0.324, 0.097),
           "Hor": (0.645, 4.69, 0.316, 0.342, -0.098)}  # Table 5.2: e0, CN0, Phi_v0, Phi_h0, a0
-# each sample's run folders (the first that exists) and the index of its shear stage
+# each sample's run folders under OUT (the first that has a series) and the index of its shear stage
 RUNS = [("Iso", (f"{args.sweep}/Iso",) + (("triaxial_iso",) if DEFAULT else ()), 2), ("Ver", (f"{args.sweep}/Ver",), 3),
         ("Hor", (f"{args.sweep}/Hor",), 3)]
+
+
+def kept_folder(name):
+    return os.path.join(args.results, args.sweep, name)
+
+
+def run_folder(name, folders):
+    """The sample's run: in OUT where it is there, else the kept one (None when neither)."""
+    return emdem.first_run([os.path.join(args.out, f) for f in folders] + [kept_folder(name)])
 END_STRAIN = 0.45
 COLOURS = {"Iso": "tab:blue", "Ver": "tab:red", "Hor": "tab:green"}
 
@@ -61,7 +75,7 @@ curves = []  # (name, shear rows, finished, run folder)
 for name, folders, shear_stage in RUNS:
     t = THESIS[name]
     table.append(f"| {name} | thesis (Table 5.2) | {t[0]:.3f} | {t[1]:.2f} | {t[2]:.3f} | {t[3]:.3f} | {t[4]:.3f} | not given | 45 % | |")
-    folder = next((os.path.join(args.out, f) for f in folders if os.path.exists(os.path.join(args.out, f, "series.csv"))), None)
+    folder = run_folder(name, folders)
     if folder is None:
         table.append(f"| {name} | emdem | | | | | | | | not run |")
         continue
@@ -72,6 +86,8 @@ for name, folders, shear_stage in RUNS:
         table.append(f"| {name} | emdem | | | | | | | | preparing |")
         continue
     done = shear.rows > 0 and shear["axial_strain"][-1] >= END_STRAIN * (1 - 1e-9)
+    if done and folder != kept_folder(name):
+        emdem.keep(folder, kept_folder(name), full_from_stage=shear_stage)
     reached = f"{100 * shear['axial_strain'][-1]:.1f} %" if shear.rows else "0 %"
     table.append(f"| {name} | emdem (p' = {held['p_Pa'][-1] / 1e3:.2f} kPa) | {held['void_ratio'][-1]:.3f} | "
                  f"{held['coordination_number'][-1]:.2f} | {held['phi_v'][-1]:.3f} | {held['phi_h'][-1]:.3f} | "
@@ -83,7 +99,7 @@ docs_blocks.generated(MD, "samples" + SUFFIX, "\n".join(table))
 # The fabric where Ver's and Hor's one-dimensional stage (to 1 kPa) ends, beside the same sample at p'0
 prep = []
 for name, folders, shear_stage in RUNS[1:]:
-    folder = next((os.path.join(args.out, f) for f in folders if os.path.exists(os.path.join(args.out, f, "series.csv"))), None)
+    folder = run_folder(name, folders)
     if folder is None:
         continue
     s = emdem.read_series(os.path.join(folder, "series.csv"))
@@ -168,13 +184,21 @@ def snapshots(folder):
     return [(at["value"][k], at["axial_strain"][k], int(at["step"][k])) for k in range(at.rows)]
 
 
-def rose_figure(name, folder):
+ROSE_COLUMNS = ("asked_strain", "axial_strain", "centre_rad", "density_per_rad", "mean_current_A")
+
+
+def rose_data(name, folder, done):
+    """[(strain asked, strain at the row, sector centres, contact-normal density, mean branch
+    current)] at each snapshot of the run, from its contact and branch snapshots; for a finished
+    run also written to the kept run's roses.csv, which is read where the snapshots are gone."""
+    kept_csv = os.path.join(kept_folder(name), "roses.csv")
     snaps = [s for s in snapshots(folder) if os.path.exists(os.path.join(folder, f"branches_{s[2]:09d}.vtp"))]
     if not snaps:
-        return None
-    cols = 5
-    rows = (len(snaps) + cols - 1) // cols
-    fig = plt.figure(figsize=(3.0 * cols, 3.1 * rows + 0.6))
+        if not os.path.exists(kept_csv):
+            return []
+        t = emdem.read_series(kept_csv)
+        return [(a, t["axial_strain"][t["asked_strain"] == a][0], *(t[c][t["asked_strain"] == a] for c in ROSE_COLUMNS[2:]))
+                for a in dict.fromkeys(t["asked_strain"])]
     data = []
     for asked, got, step in snaps:
         contacts = emdem.read_vtp(os.path.join(folder, f"contacts_{step:09d}.vtp"))
@@ -182,6 +206,23 @@ def rose_figure(name, folder):
         centres, density, _ = fabric.rose(fabric.branch_directions(contacts))
         _, _, current = fabric.rose(fabric.branch_directions(branches), values=np.abs(branches["current_A"]))
         data.append((asked, got, centres, density, current))
+    if done:
+        rows = [",".join(repr(float(v)) for v in (asked, got, c, d, i)) for asked, got, cs, ds, cur in data
+                for c, d, i in zip(cs, ds, cur)]
+        tmp = kept_csv + ".tmp"
+        with open(tmp, "w") as f:
+            f.write(",".join(ROSE_COLUMNS) + "\n" + "\n".join(rows) + "\n")
+        os.replace(tmp, kept_csv)
+    return data
+
+
+def rose_figure(name, folder, done):
+    data = rose_data(name, folder, done)
+    if not data:
+        return None
+    cols = 5
+    rows = (len(data) + cols - 1) // cols
+    fig = plt.figure(figsize=(3.0 * cols, 3.1 * rows + 0.6))
     hi = max(np.nanmax(c) for *_, c in data)
     norm = matplotlib.colors.Normalize(vmin=0, vmax=hi)
     cmap = plt.get_cmap("viridis")
@@ -306,8 +347,8 @@ if curves:
                              "to Iso's beside it: " + "; ".join(parts) + ".")
     docs_blocks.generated(MD, "shear" + SUFFIX, "\n".join(lines))
     roses = []
-    for name, _, _, folder in curves:
-        got = rose_figure(name, folder)
+    for name, _, done, folder in curves:
+        got = rose_figure(name, folder, done)
         if got:
             fname, data = got
             # the share of contact normals within 45 deg of the vertical, and the current there

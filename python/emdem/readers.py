@@ -1,6 +1,7 @@
 """Readers of emdem's output files into NumPy arrays (no copies beyond the decode)."""
 import csv
 import glob
+import gzip
 import os
 import re
 import struct
@@ -29,8 +30,10 @@ class Series(dict):
 
 
 def read_series(path):
-    """series.csv as a Series. A row is written whole or not at all, so every row is complete."""
-    with open(path, newline="") as f:
+    """series.csv as a Series. A row is written whole or not at all, so every row is complete.
+    Where path is missing but path.gz (a kept run, emdem.kept) is there, that is read."""
+    gz = not os.path.exists(path) and os.path.exists(path + ".gz")
+    with (gzip.open(path + ".gz", "rt", newline="") if gz else open(path, newline="")) as f:
         reader = csv.reader(f)
         names = next(reader)
         data = [row for row in reader if len(row) == len(names)]

@@ -187,3 +187,28 @@ def test_wall_gap_of_a_piston_moving_at_constant_speed(tmp_path, emdem_tools):
     assert emdem.wall_gap(str(out), "piston", "base")[0] == pytest.approx(12e-3, abs=1e-12)
     with pytest.raises(ValueError, match="no wall 'lid'"):
         emdem.wall_gap(str(out), "lid", "base")
+
+
+def test_a_kept_run_reads_back_as_its_rows(tmp_path):
+    # stages 0, 1, 2 of 25, 7 and 12 rows, then a row the run was cut off in the middle of
+    run = tmp_path / "out" / "Iso"
+    run.mkdir(parents=True)
+    stages = [0] * 25 + [1] * 7 + [2] * 12
+    rows = [f"{k * 1e-4:.17g},{s},{math.sin(k) / 3:.17g}" for k, s in enumerate(stages)]
+    (run / "series.csv").write_text("time_s,stage,q_over_p\n" + "\n".join(rows) + "\n0.0045,2")
+    (run / "case.toml").write_text("[simulation]\n")
+    kept = tmp_path / "results" / "samples" / "Iso"
+    emdem.keep(str(run), str(kept), full_from_stage=2, every=10)
+    assert not (kept / "series.csv").exists() and (kept / "case.toml").read_text() == "[simulation]\n"
+    s = emdem.read_series(str(kept / "series.csv"))  # read from series.csv.gz
+    # every row of stage 2; before it rows 0, 10, 20, 30 and each stage's first and last (24, 25, 31)
+    want = [0, 10, 20, 24, 25, 30, 31] + list(range(32, 44))
+    full = emdem.read_series(str(run / "series.csv"))
+    for name in full.names:
+        assert np.array_equal(s[name], full[name][want])  # the same numbers, to the last digit
+    first = (kept / "series.csv.gz").read_bytes()
+    emdem.keep(str(run), str(kept), full_from_stage=2, every=10)
+    assert (kept / "series.csv.gz").read_bytes() == first  # kept again: the same bytes for git
+    assert emdem.first_run([str(tmp_path / "out" / "Ver"), str(kept)]) == str(kept)
+    assert emdem.first_run([str(run), str(kept)]) == str(run)
+    assert emdem.first_run([str(tmp_path / "none")]) is None

@@ -1,7 +1,10 @@
 """The docs' generators where they state a result in words: tools/heatmap.py's lines on where the
 10 ohm of a track circuit falls, on a grid whose crossing is known by construction (resistance
-proportional to resistivity over fraction, as for parallel bridges of one resistivity)."""
+proportional to resistivity over fraction, as for parallel bridges of one resistivity); and
+tools/plot_triaxial.py drawing a run from what it kept of it in results/ as it drew the run."""
 import os
+import shutil
+import subprocess
 import sys
 
 import pytest
@@ -37,3 +40,39 @@ def test_threshold_lines_without_a_crossing():
 
 def test_rho_text():
     assert [heatmap.rho_text(r) for r in (4.31e-5, 1e-2, 1.66e-8, 1.0)] == ["4.31e-5", "1e-2", "1.66e-8", "1e0"]
+
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def tiny_triaxial():
+    """The shipped Iso case with 100 spheres in a cell of the same gas density, sheared at 5 /s."""
+    text = open(os.path.join(ROOT, "cases", "triaxial_iso.toml")).read()
+    for a, b in (("count = 3000", "count = 100"), ('"33 mm"', '"10.6 mm"'), ('"-0.5 1/s"', '"-5 1/s"'),
+                 ('max_rate = "2 1/s"', 'max_rate = "20 1/s"'), ('vtk_interval = "50 ms"', 'vtk_interval = "1 s"'),
+                 ('checkpoint_interval = "50 ms"', 'checkpoint_interval = "1 s"')):
+        assert a in text, a
+        text = text.replace(a, b)
+    return text
+
+
+def test_plot_triaxial_draws_a_kept_run_as_it_drew_the_run(tmp_path, emdem_tools):
+    # a finished shear is kept in RESULTS; with out/ gone the tool regenerates the same blocks from it
+    _, run_case = emdem_tools
+    run = run_case(tmp_path, "Iso", tiny_triaxial())
+    (tmp_path / "out" / "samples").mkdir(parents=True)
+    run.rename(tmp_path / "out" / "samples" / "Iso")
+    md = tmp_path / "triaxial.md"
+    shipped = open(os.path.join(ROOT, "docs", "triaxial.md")).read()  # its blocks from other runs
+    md.write_text(shipped)
+    tool = [sys.executable, os.path.join(ROOT, "tools", "plot_triaxial.py"), "--out", str(tmp_path / "out"),
+            "--results", str(tmp_path / "results"), "--docs", str(tmp_path / "docs")]
+    subprocess.run(tool, check=True, capture_output=True)
+    drawn = md.read_text()
+    kept = tmp_path / "results" / "samples" / "Iso"
+    assert (kept / "series.csv.gz").exists() and (kept / "roses.csv").exists()
+    assert "| Iso | emdem (p' = " in drawn and "- Iso ([figure]" in drawn  # the table row and the roses' line
+    shutil.rmtree(tmp_path / "out")
+    md.write_text(shipped)
+    subprocess.run(tool, check=True, capture_output=True)
+    assert md.read_text() == drawn != shipped

@@ -1,0 +1,65 @@
+"""Finished runs kept in the repository (results/). out/ is a work area that a fresh checkout does
+not have, so the docs' tools keep, beside the figures they write, what a run's numbers come from:
+its series (compressed, every row from a chosen stage on and the earlier rows thinned, each
+stage's first and last row always kept), its case and its small CSV records. A tool then reads
+the run from out/ when it is there and from results/ when it is not, and a sweep that runs over
+several checkouts can still be drawn whole."""
+import gzip
+import os
+import shutil
+
+import numpy as np
+
+from .readers import read_series
+
+SMALL_FILES = ("case.toml", "run_time.csv", "snapshots_at.csv")
+
+
+def has_series(folder):
+    """Whether folder holds a run's series (series.csv, or series.csv.gz as keep writes it)."""
+    return any(os.path.exists(os.path.join(folder, n)) for n in ("series.csv", "series.csv.gz"))
+
+
+def first_run(folders):
+    """The first of folders that holds a series, or None."""
+    return next((f for f in folders if has_series(f)), None)
+
+
+def kept_rows(stage, full_from_stage, every):
+    """The rows keep writes: all from stage full_from_stage on; before it every every-th row and
+    each stage's first and last."""
+    stage = np.asarray(stage)
+    n = len(stage)
+    keep = stage >= full_from_stage
+    keep[::every] = True
+    if n:
+        change = np.flatnonzero(np.diff(stage) != 0)
+        keep[change] = True
+        keep[change + 1] = True
+        keep[[0, n - 1]] = True
+    return keep
+
+
+def keep(run_folder, dest, full_from_stage=0, every=10):
+    """Writes run_folder's series (rows as kept_rows chooses, each row's text as the run wrote it)
+    to dest/series.csv.gz and copies its small files; dest is replaced only when all is written."""
+    with open(os.path.join(run_folder, "series.csv")) as f:
+        header, *lines = f.read().splitlines()
+    s = read_series(os.path.join(run_folder, "series.csv"))
+    lines = lines[:s.rows]  # a row is written whole, so the text rows are the series' rows
+    stage = s["stage"] if "stage" in s.names else np.zeros(s.rows)
+    rows = kept_rows(stage, full_from_stage, every)
+    tmp = dest.rstrip("/") + ".tmp"
+    shutil.rmtree(tmp, ignore_errors=True)
+    os.makedirs(tmp)
+    # mtime 0: the same run kept twice gives the same bytes, so git sees no change
+    with open(os.path.join(tmp, "series.csv.gz"), "wb") as raw, \
+            gzip.GzipFile(fileobj=raw, mode="wb", mtime=0, filename="") as out:
+        out.write(("\n".join([header] + [l for l, k in zip(lines, rows) if k]) + "\n").encode())
+    for name in SMALL_FILES:
+        if os.path.exists(os.path.join(run_folder, name)):
+            shutil.copyfile(os.path.join(run_folder, name), os.path.join(tmp, name))
+    if os.path.exists(dest):
+        shutil.rmtree(dest)
+    os.makedirs(os.path.dirname(os.path.abspath(dest)), exist_ok=True)
+    os.replace(tmp, dest)
