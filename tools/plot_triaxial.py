@@ -10,7 +10,7 @@ density coloured by the mean branch current (Fig. 5.10) and the normal-force cha
 from the snapshots the runs write at the strains of those figures. Where a sample's run is
 missing, Iso falls back to out/triaxial_iso (the shipped case), and any sample to the run kept in
 RESULTS/SWEEP/NAME (emdem.kept): every run that has reached the end of its shear is kept there,
-its series and the rose diagrams' data, so that the docs can be regenerated, and a sweep run over
+its series and the rose diagrams' data (emdem.derived), so that the docs can be regenerated, and a sweep run over
 several checkouts drawn whole, without out/ (the force-chain figure needs the run's snapshots and
 is left as it is for a kept run). Figures of a run that has not reached the end of its shear go
 to OUT/SWEEP/partial/ unless --partial-to-docs. Another sweep
@@ -184,36 +184,23 @@ def snapshots(folder):
     return [(at["value"][k], at["axial_strain"][k], int(at["step"][k])) for k in range(at.rows)]
 
 
-ROSE_COLUMNS = ("asked_strain", "axial_strain", "centre_rad", "density_per_rad", "mean_current_A")
-
-
 def rose_data(name, folder, done):
     """[(strain asked, strain at the row, sector centres, contact-normal density, mean branch
-    current)] at each snapshot of the run, from its contact and branch snapshots; for a finished
-    run also written to the kept run's roses.csv, which is read where the snapshots are gone."""
-    kept_csv = os.path.join(kept_folder(name), "roses.csv")
-    snaps = [s for s in snapshots(folder) if os.path.exists(os.path.join(folder, f"branches_{s[2]:09d}.vtp"))]
-    if not snaps:
-        if not os.path.exists(kept_csv):
-            return []
-        t = emdem.read_series(kept_csv)
-        return [(a, t["axial_strain"][t["asked_strain"] == a][0], *(t[c][t["asked_strain"] == a] for c in ROSE_COLUMNS[2:]))
-                for a in dict.fromkeys(t["asked_strain"])]
-    data = []
-    for asked, got, step in snaps:
-        contacts = emdem.read_vtp(os.path.join(folder, f"contacts_{step:09d}.vtp"))
-        branches = emdem.read_vtp(os.path.join(folder, f"branches_{step:09d}.vtp"))
-        centres, density, _ = fabric.rose(fabric.branch_directions(contacts))
-        _, _, current = fabric.rose(fabric.branch_directions(branches), values=np.abs(branches["current_A"]))
-        data.append((asked, got, centres, density, current))
-    if done:
-        rows = [",".join(repr(float(v)) for v in (asked, got, c, d, i)) for asked, got, cs, ds, cur in data
-                for c, d, i in zip(cs, ds, cur)]
-        tmp = kept_csv + ".tmp"
-        with open(tmp, "w") as f:
-            f.write(",".join(ROSE_COLUMNS) + "\n" + "\n".join(rows) + "\n")
-        os.replace(tmp, kept_csv)
-    return data
+    current)] at each snapshot of the run, from its contact and branch snapshots (kept with a
+    finished run, emdem.derived, for when the snapshots are gone)."""
+    def compute():
+        data = []
+        for asked, got, step in snapshots(folder):
+            if not os.path.exists(os.path.join(folder, f"branches_{step:09d}.vtp")):
+                continue
+            contacts = emdem.read_vtp(os.path.join(folder, f"contacts_{step:09d}.vtp"))
+            branches = emdem.read_vtp(os.path.join(folder, f"branches_{step:09d}.vtp"))
+            centres, density, _ = fabric.rose(fabric.branch_directions(contacts))
+            _, _, current = fabric.rose(fabric.branch_directions(branches), values=np.abs(branches["current_A"]))
+            data.append([float(asked), float(got), centres.tolist(), density.tolist(), current.tolist()])
+        return data
+    data = emdem.derived(folder, kept_folder(name) if done else None, "roses", compute) or []
+    return [(asked, got, *map(np.asarray, arrays)) for asked, got, *arrays in data]
 
 
 def rose_figure(name, folder, done):

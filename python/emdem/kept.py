@@ -1,10 +1,12 @@
 """Finished runs kept in the repository (results/). out/ is a work area that a fresh checkout does
 not have, so the docs' tools keep, beside the figures they write, what a run's numbers come from:
 its series (compressed, every row from a chosen stage on and the earlier rows thinned, each
-stage's first and last row always kept), its case and its small CSV records. A tool then reads
+stage's first and last row always kept), its case, log and small CSV records, and the values a
+tool derives from the run's snapshots and checkpoints (derived.json), which are too large to keep. A tool then reads
 the run from out/ when it is there and from results/ when it is not, and a sweep that runs over
 several checkouts can still be drawn whole."""
 import gzip
+import json
 import os
 import shutil
 
@@ -12,7 +14,7 @@ import numpy as np
 
 from .readers import read_series
 
-SMALL_FILES = ("case.toml", "run_time.csv", "snapshots_at.csv")
+SMALL_FILES = ("case.toml", "log.txt", "run_time.csv", "snapshots_at.csv")
 
 
 def has_series(folder):
@@ -42,7 +44,8 @@ def kept_rows(stage, full_from_stage, every):
 
 def keep(run_folder, dest, full_from_stage=0, every=10):
     """Writes run_folder's series (rows as kept_rows chooses, each row's text as the run wrote it)
-    to dest/series.csv.gz and copies its small files; dest is replaced only when all is written."""
+    to dest/series.csv.gz and copies its small files; dest is replaced only when all is written,
+    and the values derived (derived.json) it held are kept."""
     with open(os.path.join(run_folder, "series.csv")) as f:
         header, *lines = f.read().splitlines()
     s = read_series(os.path.join(run_folder, "series.csv"))
@@ -59,7 +62,34 @@ def keep(run_folder, dest, full_from_stage=0, every=10):
     for name in SMALL_FILES:
         if os.path.exists(os.path.join(run_folder, name)):
             shutil.copyfile(os.path.join(run_folder, name), os.path.join(tmp, name))
+    if os.path.exists(os.path.join(dest, DERIVED)):
+        shutil.copyfile(os.path.join(dest, DERIVED), os.path.join(tmp, DERIVED))
     if os.path.exists(dest):
         shutil.rmtree(dest)
     os.makedirs(os.path.dirname(os.path.abspath(dest)), exist_ok=True)
     os.replace(tmp, dest)
+
+
+DERIVED = "derived.json"
+
+
+def derived(folder, kept, name, compute):
+    """A value a tool derives from a run's large files (snapshots, checkpoints): compute() where
+    folder is the run's own folder, the value then stored in kept/derived.json under name (kept:
+    the folder the run was kept in, None for a run not kept, which stores nothing); where folder
+    is the kept one, the value stored there (None if none was). Values are JSON: numbers (NaN and
+    inf too), text, lists and dicts of them."""
+    if kept is None:
+        return compute()
+    path = os.path.join(kept, DERIVED)
+    values = json.load(open(path)) if os.path.exists(path) else {}
+    if os.path.abspath(folder) == os.path.abspath(kept):
+        return values.get(name)
+    value = compute()
+    if os.path.isdir(kept):
+        values[name] = value
+        tmp = path + ".tmp"
+        with open(tmp, "w") as f:
+            json.dump(values, f, indent=0, sort_keys=True)
+        os.replace(tmp, path)
+    return value

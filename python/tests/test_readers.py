@@ -212,3 +212,22 @@ def test_a_kept_run_reads_back_as_its_rows(tmp_path):
     assert emdem.first_run([str(tmp_path / "out" / "Ver"), str(kept)]) == str(kept)
     assert emdem.first_run([str(run), str(kept)]) == str(run)
     assert emdem.first_run([str(tmp_path / "none")]) is None
+
+
+def test_a_derived_value_is_kept_with_its_run(tmp_path):
+    run, kept = tmp_path / "out" / "m", tmp_path / "results" / "m"
+    run.mkdir(parents=True)
+    calls = []
+
+    def compute():
+        calls.append(1)
+        return {"r": [1.5, float("nan"), float("inf")]}
+    assert emdem.derived(str(run), None, "x", compute)["r"][0] == 1.5  # a run not kept: nothing stored
+    kept.mkdir(parents=True)
+    emdem.derived(str(run), str(kept), "x", compute)
+    got = emdem.derived(str(kept), str(kept), "x", compute)  # the kept run: read, not computed
+    assert len(calls) == 2 and got["r"][0] == 1.5 and math.isnan(got["r"][1]) and math.isinf(got["r"][2])
+    assert emdem.derived(str(kept), str(kept), "y", compute) is None
+    (run / "series.csv").write_text("time_s,stage\n0,0\n")
+    emdem.keep(str(run), str(kept))  # keeping the run again keeps what was derived from it
+    assert emdem.derived(str(kept), str(kept), "x", compute)["r"][0] == 1.5

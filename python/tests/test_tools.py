@@ -70,7 +70,7 @@ def test_plot_triaxial_draws_a_kept_run_as_it_drew_the_run(tmp_path, emdem_tools
     subprocess.run(tool, check=True, capture_output=True)
     drawn = md.read_text()
     kept = tmp_path / "results" / "samples" / "Iso"
-    assert (kept / "series.csv.gz").exists() and (kept / "roses.csv").exists()
+    assert (kept / "series.csv.gz").exists() and (kept / "derived.json").exists()
     assert "| Iso | emdem (p' = " in drawn and "- Iso ([figure]" in drawn  # the table row and the roses' line
     shutil.rmtree(tmp_path / "out")
     md.write_text(shipped)
