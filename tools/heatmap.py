@@ -16,20 +16,23 @@ EXTENDED = [1e-4, 1e-3, 1e-2, 1e-1, 1.0]
 RESISTIVITIES = sorted(TABLE_4_7 + EXTENDED)
 
 
-def solve(members, binary=None):
+def solve(members, binary=None, kept=None):
     """The grid {(name, resistivity): resistance_ohm}, the number of network solves and the seconds
     they took, for members [(name, final checkpoint, resistance of the run, holds Product D)]; a member
-    without Product D (the silica alone) keeps the run's own resistance at every resistivity."""
-    t0 = time.monotonic()
-    grid, solves = {}, 0
+    without Product D (the silica alone) keeps the run's own resistance at every resistivity. Where
+    kept(name, compute) is given, each member's solves go through it (emdem.derived with the
+    member's kept run: a kept run's resistances, solves and seconds, with no checkpoint)."""
+    grid, solves, seconds = {}, 0, 0.0
     for name, ckpt, run_r, has_d in members:
-        for rho in RESISTIVITIES:
-            if has_d:
-                grid[(name, rho)] = emdem.network(ckpt, {"productD": rho}, binary)[1]
-                solves += 1
-            else:
-                grid[(name, rho)] = run_r
-    return grid, solves, time.monotonic() - t0
+        def compute():
+            t0 = time.monotonic()
+            rs = [emdem.network(ckpt, {"productD": rho}, binary)[1] if has_d else run_r for rho in RESISTIVITIES]
+            return {"resistance_ohm": rs, "solves": len(rs) if has_d else 0, "seconds": time.monotonic() - t0}
+        got = kept(name, compute) if kept else compute()
+        grid.update(zip([(name, rho) for rho in RESISTIVITIES], got["resistance_ohm"]))
+        solves += got["solves"]
+        seconds += got["seconds"]
+    return grid, solves, seconds
 
 
 def write_csv(path, grid, percent):

@@ -11,7 +11,10 @@ tenth) and fig_4_18_full.png (full size), and the tables between the
 docs/hpt-electric.md; for the full-size runs also R against time (fig_4_16_full.png) and their
 run times, the mixtures (fig_4_33_full.png) and the Product D mixtures' heat map re-solved on their
 final states (fig_4_35_full.png, with Product D alone as the 100 % column). A tenth's figure of runs that have not all finished goes to OUT/electroactivity/partial/
-instead; the full-size figures show the members that finished and the table names the others."""
+instead; the full-size figures show the members that finished and the table names the others.
+Every finished member is kept in RESULTS/SWEEP/MEMBER (emdem.kept: its summary row, series and
+log, and what this tool derives from its snapshots and checkpoints) and drawn from there where
+out/ does not have it, so the full size, a sweep of many sessions, is drawn whole."""
 import argparse
 import glob
 import os
@@ -33,6 +36,7 @@ import heatmap  # noqa: E402
 ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 ap.add_argument("--out", default="out", help="folder holding electroactivity/ (the sweep's out)")
 ap.add_argument("--docs", default="docs/hpt-electric", help="folder of the figures")
+ap.add_argument("--results", default="results", help="where finished members are kept (emdem.kept)")
 ap.add_argument("--partial-to-docs", action="store_true", help="write the figure of unfinished runs to the docs too")
 args = ap.parse_args()
 
@@ -43,20 +47,25 @@ MATERIAL = {"Product B": "productB", "Product D": "productD"}
 TABLE_4_4_RHO = 4.31e-5  # ohm m, the products' measured resistivity (Table 4.4); the runs use 1e-6
 
 
-def sweep_rows(folder):
-    """The members of a sweep's summary.csv by name ({} when the sweep has not been run)."""
-    path = os.path.join(args.out, folder, "summary.csv")
-    return emdem.summary_members(path) if os.path.exists(path) else {}
+def sweep_rows(folder, series=True):
+    """The members of a sweep by name, from its summary.csv and the members kept in RESULTS
+    (emdem.sweep_members; {} when neither has any); series=False keeps only the summary rows."""
+    return emdem.sweep_members(args.out, args.results, folder, series)
 
 
-def classes(folder, row):
+def classes(row):
     """The sieve classes of the run's last electroactivity CSV: (lower, upper, fragments, active), and its step."""
-    files = sorted(glob.glob(os.path.join(args.out, folder, row["run"], "electroactivity_*.csv")))
-    if not files:
+    def compute():
+        files = sorted(glob.glob(os.path.join(row["folder"], "electroactivity_*.csv")))
+        if not files:
+            return None
+        data = np.genfromtxt(files[-1], delimiter=",", names=True)
+        step = int(os.path.basename(files[-1]).split("_")[1].split(".")[0])
+        return {"step": step, "classes": {n: np.atleast_1d(data[n]).tolist() for n in data.dtype.names}}
+    got = emdem.derived(row["folder"], row["kept"], "electroactivity_classes", compute)
+    if got is None:
         return None, None
-    data = np.genfromtxt(files[-1], delimiter=",", names=True)
-    step = int(os.path.basename(files[-1]).split("_")[1].split(".")[0])
-    return data, step
+    return {n: np.asarray(v) for n, v in got["classes"].items()}, got["step"]
 
 
 def label(lo, hi):
@@ -164,7 +173,7 @@ if not tenth:
     print(f"{os.path.join(args.out, TENTH, 'summary.csv')} not found: run emdem sweep cases/hpt/electroactivity.toml "
           "for the tenth's figure and table")
 else:
-    runs = {m: classes(TENTH, tenth[m]) for m, _ in tenth_members if m in tenth}
+    runs = {m: classes(tenth[m]) for m, _ in tenth_members if m in tenth}
     complete = all(m in tenth and tenth[m]["status"] == "finished" for m, _ in tenth_members)
     bins = figure_4_18(tenth_members, runs,
                        docs_blocks.figure_path("fig_4_18.png", complete, args.docs, os.path.join(args.out, TENTH, "partial"),
@@ -186,7 +195,7 @@ if not full:
 elif not done:
     print("cases/hpt/full_size.toml: no member has finished yet")
 else:
-    runs = {m: classes(FULL, full[m]) for m, _ in done}
+    runs = {m: classes(full[m]) for m, _ in done}
     os.makedirs(args.docs, exist_ok=True)
     bins = figure_4_18(done, runs, os.path.join(args.docs, "fig_4_18_full.png"), ", Table 4.4's grains")
     table = class_table(full_members, full, runs, bins)
@@ -198,11 +207,12 @@ else:
         if (m, name) not in done:
             facts.append(f"| {name} | {full[m]['status'] if m in full else 'not run'} |" + " |" * 8)
             continue
-        folder = os.path.join(args.out, FULL, full[m]["run"])
+        folder = full[m]["folder"]
         s, cells = run_cells(folder)
         plot_r(ax, s, f"{name}, {s['particles'][0]:,.0f} fragments")
         # the last saved state re-solved at Table 4.4's resistivity (the mechanics do not depend on it)
-        table_4_4_r = emdem.network(emdem.latest_checkpoint(folder), {MATERIAL[name]: TABLE_4_4_RHO})[1]
+        table_4_4_r = emdem.derived(folder, full[m]["kept"], "resistance_at_table_4_4_ohm", lambda: emdem.network(
+            emdem.latest_checkpoint(folder), {MATERIAL[name]: TABLE_4_4_RHO})[1])
         cells[0] = f"{cells[0]} ({THESIS_FRAGMENTS[name]:,})"
         facts.append("| " + " | ".join([name] + cells[:-1] + [f"{table_4_4_r:.3g}", cells[-1]]) + " |")
     finish_r_axes(ax, "Products B and D alone, Table 4.4's grains, 1e-6 ohm m (cf. thesis Fig. 4.16); dotted: the turn starts")
@@ -254,7 +264,7 @@ if mix_done:
         if (m, product, percent) not in mix_done:
             rows.append(f"| {m} | {mixture(percent, product)} | {full[m]['status'] if m in full else 'not run'} |" + " |" * 7)
             continue
-        s, cells = run_cells(os.path.join(args.out, FULL, full[m]["run"]))
+        s, cells = run_cells(full[m]["folder"])
         plot_r(ax1, s, f"{m}: {mixture(percent, product)}")
         rows.append("| " + " | ".join([m, mixture(percent, product)] + cells) + " |")
         r_end = s["resistance_ohm"][-1] if s["open_circuit"][-1] == 0 else np.nan
@@ -278,8 +288,9 @@ if mix_done:
     meet = []
     for m, product, percent in mix_done:
         if percent and not m.endswith("-base"):
-            n, meeting, pairs, current, total = grain_contacts(os.path.join(args.out, FULL, full[m]["run"]),
-                                                               MATERIAL[product])
+            n, meeting, pairs, current, total = emdem.derived(
+                full[m]["folder"], full[m]["kept"], "grain_contacts",
+                lambda: list(grain_contacts(full[m]["folder"], MATERIAL[product])))
             meet.append(f"- {m}: {meeting} of its {n} {product} grains touch another {product} grain at the end, "
                         f"through {pairs} fragment contacts ({pairs / n:.1f} a grain), which carry {current:.3g} A "
                         f"summed of the {total:.4g} A from wheel to rail ({100 * current / total:.1f} %; "
@@ -294,7 +305,7 @@ if mix_done:
     for m, product, percent in mix_done:
         against = []
         for folder, names, gain, where in placements:
-            rows_of = sweep_rows(folder)
+            rows_of = sweep_rows(folder, series=False)
             group = [rows_of.get(name) for name in names(m[:-5])]
             if all(g is not None and g["status"] == "finished" for g in group):
                 mean = float(np.mean([g["resistance_ohm_final"] for g in group]))
@@ -314,8 +325,9 @@ percent = dict(D_FRACTIONS)
 heat_done = [m for m, _ in D_FRACTIONS if m in full and full[m]["status"] == "finished"]
 if heat_done:
     grid, solves, seconds = heatmap.solve(
-        [(m, emdem.latest_checkpoint(os.path.join(args.out, FULL, full[m]["run"])), full[m]["resistance_ohm_final"],
-          percent[m] > 0) for m in heat_done])
+        [(m, emdem.latest_checkpoint(full[m]["folder"]), full[m]["resistance_ohm_final"], percent[m] > 0)
+         for m in heat_done], kept=lambda m, compute: emdem.derived(full[m]["folder"], full[m]["kept"], "heatmap", compute))
+    os.makedirs(os.path.join(args.out, FULL), exist_ok=True)
     heatmap.write_csv(os.path.join(args.out, FULL, "heatmap.csv"), grid, percent)
     lines = heatmap.table(grid, heat_done, percent, solves, seconds, "tools/plot_electroactivity.py",
                           lambda v: f"{v:.3g}")

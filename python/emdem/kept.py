@@ -93,3 +93,31 @@ def derived(folder, kept, name, compute):
             json.dump(values, f, indent=0, sort_keys=True)
         os.replace(tmp, path)
     return value
+
+
+def sweep_members(out, results, sweep, series=True, full_from_stage=0):
+    """A sweep's members by name, each its summary row (summary_members) with two more fields:
+    'folder', the run's folder (OUT/SWEEP/RUN, or RESULTS/SWEEP/MEMBER for a kept member), and
+    'kept', where the run is kept (None while it has not finished). A member finished in out/ is
+    kept first, its summary row with it (and its series, unless series is False: a tool that reads
+    only the summary keeps only that); a kept member stands for one that out/ has not finished."""
+    from .readers import summary_members
+    summary = os.path.join(out, sweep, "summary.csv")
+    rows = {}
+    for m, row in (summary_members(summary) if os.path.exists(summary) else {}).items():
+        folder, kept = os.path.join(out, sweep, row["run"] or m), None
+        if row["status"] == "finished":
+            kept = os.path.join(results, sweep, m)
+            if series:
+                keep(folder, kept, full_from_stage)
+            else:
+                os.makedirs(kept, exist_ok=True)
+            derived(folder, kept, "summary", lambda: row)
+        rows[m] = dict(row, folder=folder, kept=kept)
+    root = os.path.join(results, sweep)
+    for m in sorted(os.listdir(root)) if os.path.isdir(root) else []:
+        kept = os.path.join(root, m)
+        row = derived(kept, kept, "summary", None)
+        if row and (m not in rows or rows[m]["status"] != "finished"):
+            rows[m] = dict(row, folder=kept, kept=kept)
+    return rows

@@ -2,6 +2,8 @@
 snapshots), the same snapshot written as text and as compressed binary (the same numbers),
 and the series' own bookkeeping (time = step x dt, kinetic energy m v^2 / 2 with v = g t)."""
 import math
+import os
+import shutil
 
 import emdem
 import numpy as np
@@ -231,3 +233,22 @@ def test_a_derived_value_is_kept_with_its_run(tmp_path):
     (run / "series.csv").write_text("time_s,stage\n0,0\n")
     emdem.keep(str(run), str(kept))  # keeping the run again keeps what was derived from it
     assert emdem.derived(str(kept), str(kept), "x", compute)["r"][0] == 1.5
+
+
+def test_sweep_members_are_kept_when_finished_and_read_back_without_out(tmp_path):
+    out, results = tmp_path / "out", tmp_path / "results"
+    (out / "fam" / "a1").mkdir(parents=True)
+    (out / "fam" / "a2").mkdir(parents=True)
+    (out / "fam" / "a1" / "series.csv").write_text("time_s,stage,resistance_ohm\n0,0,inf\n1e-4,1,2.5\n")
+    (out / "fam" / "summary.csv").write_text("family,member,run,status,resistance_ohm_final\n"
+                                             "f,a1,a1,finished,2.5\nf,a2,a2,running,\n")
+    live = emdem.sweep_members(str(out), str(results), "fam")
+    assert live["a1"]["folder"] == str(out / "fam" / "a1") and live["a1"]["kept"] == str(results / "fam" / "a1")
+    assert live["a2"]["kept"] is None and not (results / "fam" / "a2").exists()  # not finished: not kept
+    shutil.rmtree(out)
+    gone = emdem.sweep_members(str(out), str(results), "fam")
+    assert list(gone) == ["a1"] and gone["a1"]["folder"] == gone["a1"]["kept"] == str(results / "fam" / "a1")
+    assert {k: v for k, v in gone["a1"].items() if k not in ("folder", "kept")} == \
+        {k: v for k, v in live["a1"].items() if k not in ("folder", "kept")}
+    s = emdem.read_series(os.path.join(gone["a1"]["folder"], "series.csv"))
+    assert math.isinf(s["resistance_ohm"][0]) and s["resistance_ohm"][1] == 2.5

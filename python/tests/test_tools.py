@@ -76,3 +76,40 @@ def test_plot_triaxial_draws_a_kept_run_as_it_drew_the_run(tmp_path, emdem_tools
     md.write_text(shipped)
     subprocess.run(tool, check=True, capture_output=True)
     assert md.read_text() == drawn != shipped
+
+
+TINY_FULL_SIZE = """[sweep]
+base = "{base}"
+jobs = 1
+columns = ["resistance_ohm", "open_circuit", "cot", "particles"]
+window_column = "stage"
+window_from = 2
+set = {{ "clusters[0].count" = 0, "stages[2].until" = {{ column = "sweep_m", at_least = 2.5e-5 }} }}
+
+[[sweep.families]]
+name = "full"
+key = "clusters[1].count"
+members = [{{ name = "D-full", value = 3 }}, {{ name = "b1-full", value = 2, set = {{ "clusters[0].count" = 1 }} }}]
+"""
+
+
+def test_plot_electroactivity_draws_kept_members_as_it_drew_them(tmp_path, emdem_tools):
+    # the full-size sweep's members, few grains and a short turn: kept with what the tool derives
+    # from their checkpoints and snapshots (the heat map's solves, the grains that meet), then drawn
+    # again from results/ alone
+    emdem_cli, _ = emdem_tools
+    sweep = tmp_path / "full_size.toml"
+    sweep.write_text(TINY_FULL_SIZE.format(base=os.path.join(ROOT, "cases", "hpt_electric.toml")))
+    emdem_cli("sweep", sweep, "--out", tmp_path / "out" / "full_size")
+    md = tmp_path / "hpt-electric.md"
+    shipped = open(os.path.join(ROOT, "docs", "hpt-electric.md")).read()
+    md.write_text(shipped)
+    tool = [sys.executable, os.path.join(ROOT, "tools", "plot_electroactivity.py"), "--out", str(tmp_path / "out"),
+            "--results", str(tmp_path / "results"), "--docs", str(tmp_path / "docs")]
+    subprocess.run(tool, check=True, capture_output=True)
+    drawn = md.read_text()
+    assert "| b1-full | 5 % Product D |" in drawn and "- b1-full: " in drawn and "| 100 % |" in drawn
+    shutil.rmtree(tmp_path / "out")
+    md.write_text(shipped)
+    subprocess.run(tool, check=True, capture_output=True)
+    assert md.read_text() == drawn != shipped
