@@ -5,6 +5,7 @@
     emdem sweep cases/hpt/reduction_check.toml  (the reduction's parts and the gain, against the full size)
 Run
     /usr/bin/python3 tools/plot_hpt_checks.py [--out OUT] [--docs DOCS]
+Finished members are kept in results/ and read from there where out/ lacks them (emdem.kept).
 For each check whose sweep has been run: the resistance of its mixtures under each variant
 (docs/hpt-electric/speed_check.png, load_check.png, reduction_check.png, reduction_gain.png)
 and, in the check's generated block of docs/hpt-electric.md (electric-speed, load-check,
@@ -30,6 +31,7 @@ import numpy as np  # noqa: E402
 ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 ap.add_argument("--out", default="out", help="folder holding the sweeps' outputs (their out)")
 ap.add_argument("--docs", default="docs/hpt-electric", help="folder of the figures")
+ap.add_argument("--results", default="results", help="where finished members are kept (emdem.kept)")
 args = ap.parse_args()
 
 MD = os.path.join(os.path.dirname(os.path.abspath(args.docs)), "hpt-electric.md")
@@ -76,18 +78,17 @@ def gap(folder):
 
 
 def check(folder, block, figure, mixtures, variants, ref, what, x, turn_only, seeds, full=None):
-    sweep = os.path.join(args.out, folder)
-    summary = os.path.join(sweep, "summary.csv")
-    if not os.path.exists(summary):
-        print(f"{summary} not found: run emdem sweep cases/hpt/{folder}.toml for its figure and table")
+    rows = emdem.sweep_members(args.out, args.results, folder)  # finished members kept in results/
+    if not rows:
+        print(f"{os.path.join(args.out, folder, 'summary.csv')} not found: run emdem sweep cases/hpt/{folder}.toml "
+              "for its figure and table")
         return
-    rows = emdem.summary_members(summary)
 
     def series(m):
         """Member m's rows, or None where it has not finished."""
         if m not in rows or rows[m]["status"] != "finished":
             return None
-        return emdem.read_series(os.path.join(sweep, rows[m]["run"], "series.csv"))
+        return emdem.read_series(os.path.join(rows[m]["folder"], "series.csv"))
 
     fig, axes = plt.subplots(1, len(mixtures), figsize=(5.5 * len(mixtures), 4.2))
     lines = [f"| mixture | {what} | status | R where the turn starts [ohm] | final R [ohm] | against {ref} | CoT (end) | "
@@ -127,10 +128,7 @@ def check(folder, block, figure, mixtures, variants, ref, what, x, turn_only, se
                           f"{100 * (max(r) / np.mean(r) - 1):+.1f} % about their mean.")
     if placed:
         lines += [""] + placed
-    full_rows = {}
-    full_summary = os.path.join(args.out, "full_size", "summary.csv")
-    if full and os.path.exists(full_summary):
-        full_rows = emdem.summary_members(full_summary)
+    full_rows = emdem.sweep_members(args.out, args.results, "full_size") if full else {}
     against = []
     for mix, fm in (full or {}).items():
         if full_rows.get(fm, {}).get("status") != "finished":
@@ -140,9 +138,9 @@ def check(folder, block, figure, mixtures, variants, ref, what, x, turn_only, se
                 if rows.get(f"{mix}-{suffix}", {}).get("status") == "finished"]
         if done:
             against.append(f"- {mix} against {fm} ({rf:.3g} ohm, {int(full_rows[fm]['particles_final']):,} fragments at "
-                           f"the end, gap {gap(os.path.join(args.out, 'full_size', full_rows[fm]['run'])):.3f} mm), each variant's "
+                           f"the end, gap {gap(full_rows[fm]['folder']):.3f} mm), each variant's "
                            "fragments at the end, gap and final R against it: " + "; ".join(
-                               f"{text} ({int(r['particles_final']):,}, {gap(os.path.join(sweep, r['run'])):.3f} mm) "
+                               f"{text} ({int(r['particles_final']):,}, {gap(r['folder']):.3f} mm) "
                                f"{relative(r['resistance_ohm_final'], rf, 0)}" for text, r in done) + ".")
     if against:
         lines += [""] + against

@@ -7,7 +7,10 @@ It re-solves the network of each mixture's final state for the resistivities of 
 `emdem network CHECKPOINT --resistivity productD=...` (the electrical model does not act on the
 mechanics, so the saved states serve every resistivity) and writes heatmap.csv beside the runs.
 A figure whose runs have not all finished goes to OUT/mixtures/partial/ instead of the docs,
-unless --partial-to-docs is given; the tables in the docs say which members are missing."""
+unless --partial-to-docs is given; the tables in the docs say which members are missing. Every
+finished member is kept in RESULTS/mixtures/MEMBER (emdem.kept, with what this tool derives from
+its checkpoints) and read from there where out/ lacks it; the potential figure (Figs. 4.15, 4.30)
+needs the runs' snapshots and is left as it is when they are gone."""
 import argparse
 import math
 import os
@@ -27,6 +30,7 @@ import heatmap  # noqa: E402
 ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 ap.add_argument("--out", default="out", help="folder holding mixtures/ (the sweep's out)")
 ap.add_argument("--docs", default="docs/hpt-electric", help="folder of the figures")
+ap.add_argument("--results", default="results", help="where finished members are kept (emdem.kept)")
 ap.add_argument("--emdem", default=os.path.join(os.path.dirname(HERE), "build", "emdem"))
 ap.add_argument("--partial-to-docs", action="store_true", help="write figures of unfinished sweeps to the docs too")
 args = ap.parse_args()
@@ -37,9 +41,9 @@ ANNULUS = math.pi * (9e-3 ** 2 - 5.25e-3 ** 2)  # m^2, the contact annulus
 RHO = {"silica": 5.56e6, "conductive": 1e-6}  # ohm m, the sweep's resistivities (ch. 4.6.3.1)
 THRESHOLD = 10.0  # ohm, good electrical contact (ch. 4.6.3.4)
 
-if not os.path.exists(os.path.join(SWEEP, "summary.csv")):
+rows = emdem.sweep_members(args.out, args.results, "mixtures")
+if not rows:
     sys.exit(f"{os.path.join(SWEEP, 'summary.csv')} not found: run emdem sweep cases/hpt/mixtures.toml first")
-rows = emdem.summary_members(os.path.join(SWEEP, "summary.csv"))
 B_FAMILY = ["b0", "b1", "b2", "b3", "b4", "b5", "b6"]
 A_FAMILY = ["b0", "a1", "a2", "a3", "a4", "a5", "a6"]
 PERCENT = {"b0": 0, "b1": 5, "b2": 10, "b3": 20, "b4": 30, "b5": 50, "b6": 100,
@@ -51,7 +55,7 @@ def finished(m):
 
 
 def run_dir(m):
-    return os.path.join(SWEEP, rows[m]["run"])
+    return rows[m]["folder"]
 
 
 def series(m):
@@ -124,8 +128,8 @@ if any(finished(m) for m, _ in singles):
         rho = "5.56e6" if m == "b0" else "1e-6"
         line = plot_resistance(ax, m, f"{lab}, {rho} ohm m")
         if m != "b0":  # Table 4.4's resistivity of the products, from the saved states
-            pts = [(t, network(p, 4.31e-5)) for t, p in checkpoints(m)]
-            pts = [(t, r) for t, (op, r) in pts if not op]
+            pts = emdem.derived(run_dir(m), rows[m]["kept"], "saved_states_at_table_4_4", lambda: [
+                [t, r] for t, (op, r) in ((t, network(p, 4.31e-5)) for t, p in checkpoints(m)) if not op])
             ax.plot([t * 1e3 for t, _ in pts], [r for _, r in pts], "s", ms=3, mfc="none", color=line.get_color(),
                     label=f"{lab}, 4.31e-5 ohm m (saved states)")
             if pts:
@@ -171,7 +175,9 @@ save(fig, "fig_4_33.png", A_FAMILY + B_FAMILY)
 # --- Fig. 4.35: resistivity x fraction, re-solved on the saved final states --------------------
 members = [m for m in B_FAMILY if finished(m)]
 grid, solves, heat_seconds = heatmap.solve(
-    [(m, emdem.latest_checkpoint(run_dir(m)), rows[m]["resistance_ohm_final"], m != "b0") for m in members], args.emdem)
+    [(m, emdem.latest_checkpoint(run_dir(m)), rows[m]["resistance_ohm_final"], m != "b0") for m in members], args.emdem,
+    kept=lambda m, compute: emdem.derived(run_dir(m), rows[m]["kept"], "heatmap", compute))
+os.makedirs(SWEEP, exist_ok=True)
 heatmap.write_csv(os.path.join(SWEEP, "heatmap.csv"), grid, PERCENT)
 if len(members) >= 2:
     fig_path = figure_path("fig_4_35.png", B_FAMILY)
@@ -200,7 +206,9 @@ def side_view(ax, m, title):
 
 
 shown = [m for m in ("b0", "b1", "b3", "b6") if finished(m)]
-if shown:
+if not all(os.path.exists(os.path.join(run_dir(m), "particles.pvd")) for m in shown):
+    print("fig_4_30.png left as it is: the snapshots of " + ", ".join(shown) + " are not all in out/")
+elif shown:
     fig, axes = plt.subplots(len(shown), 1, figsize=(10, 1.9 * len(shown) + 0.9), squeeze=False)
     fig.subplots_adjust(hspace=0.65)
     for ax, m in zip(axes[:, 0], shown):

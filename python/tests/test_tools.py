@@ -56,60 +56,75 @@ def tiny_triaxial():
     return text
 
 
+def drawn_twice(tmp_path, tool, doc, args=()):
+    """The tool run on tmp_path/out (its blocks written into a copy of docs/DOC), then again with
+    out/ gone and the copy back to the shipped text: (the first doc, the second, the shipped)."""
+    md = tmp_path / doc
+    shipped = open(os.path.join(ROOT, "docs", doc)).read()  # its blocks from other runs
+    md.write_text(shipped)
+    cmd = [sys.executable, os.path.join(ROOT, "tools", tool), "--out", str(tmp_path / "out"),
+           "--results", str(tmp_path / "results"), "--docs", str(tmp_path / "docs"), *args]
+    subprocess.run(cmd, check=True, capture_output=True)
+    first = md.read_text()
+    shutil.rmtree(tmp_path / "out")
+    md.write_text(shipped)
+    subprocess.run(cmd, check=True, capture_output=True)
+    return first, md.read_text(), shipped
+
+
 def test_plot_triaxial_draws_a_kept_run_as_it_drew_the_run(tmp_path, emdem_tools):
     # a finished shear is kept in RESULTS; with out/ gone the tool regenerates the same blocks from it
     _, run_case = emdem_tools
     run = run_case(tmp_path, "Iso", tiny_triaxial())
     (tmp_path / "out" / "samples").mkdir(parents=True)
     run.rename(tmp_path / "out" / "samples" / "Iso")
-    md = tmp_path / "triaxial.md"
-    shipped = open(os.path.join(ROOT, "docs", "triaxial.md")).read()  # its blocks from other runs
-    md.write_text(shipped)
-    tool = [sys.executable, os.path.join(ROOT, "tools", "plot_triaxial.py"), "--out", str(tmp_path / "out"),
-            "--results", str(tmp_path / "results"), "--docs", str(tmp_path / "docs")]
-    subprocess.run(tool, check=True, capture_output=True)
-    drawn = md.read_text()
+    first, again, shipped = drawn_twice(tmp_path, "plot_triaxial.py", "triaxial.md")
     kept = tmp_path / "results" / "samples" / "Iso"
     assert (kept / "series.csv.gz").exists() and (kept / "derived.json").exists()
-    assert "| Iso | emdem (p' = " in drawn and "- Iso ([figure]" in drawn  # the table row and the roses' line
-    shutil.rmtree(tmp_path / "out")
-    md.write_text(shipped)
-    subprocess.run(tool, check=True, capture_output=True)
-    assert md.read_text() == drawn != shipped
+    assert "| Iso | emdem (p' = " in first and "- Iso ([figure]" in first  # the table row and the roses' line
+    assert again == first != shipped
 
 
-TINY_FULL_SIZE = """[sweep]
+# the HPT-with-current sweeps' members with few grains and a short turn
+TINY_HPT = """[sweep]
 base = "{base}"
 jobs = 1
-columns = ["resistance_ohm", "open_circuit", "cot", "particles"]
+columns = ["resistance_ohm", "open_circuit", "cot", "particles", "conducting_particles"]
 window_column = "stage"
 window_from = 2
-set = {{ "clusters[0].count" = 0, "stages[2].until" = {{ column = "sweep_m", at_least = 2.5e-5 }} }}
+set = {{ "stages[2].until" = {{ column = "sweep_m", at_least = 2.5e-5 }} }}
 
 [[sweep.families]]
-name = "full"
+name = "m"
 key = "clusters[1].count"
-members = [{{ name = "D-full", value = 3 }}, {{ name = "b1-full", value = 2, set = {{ "clusters[0].count" = 1 }} }}]
+members = [{members}]
 """
 
 
+def tiny_hpt_sweep(tmp_path, emdem_cli, name, members):
+    sweep = tmp_path / f"{name}.toml"
+    sweep.write_text(TINY_HPT.format(base=os.path.join(ROOT, "cases", "hpt_electric.toml"), members=members))
+    emdem_cli("sweep", sweep, "--out", tmp_path / "out" / name)
+
+
 def test_plot_electroactivity_draws_kept_members_as_it_drew_them(tmp_path, emdem_tools):
-    # the full-size sweep's members, few grains and a short turn: kept with what the tool derives
-    # from their checkpoints and snapshots (the heat map's solves, the grains that meet), then drawn
-    # again from results/ alone
-    emdem_cli, _ = emdem_tools
-    sweep = tmp_path / "full_size.toml"
-    sweep.write_text(TINY_FULL_SIZE.format(base=os.path.join(ROOT, "cases", "hpt_electric.toml")))
-    emdem_cli("sweep", sweep, "--out", tmp_path / "out" / "full_size")
-    md = tmp_path / "hpt-electric.md"
-    shipped = open(os.path.join(ROOT, "docs", "hpt-electric.md")).read()
-    md.write_text(shipped)
-    tool = [sys.executable, os.path.join(ROOT, "tools", "plot_electroactivity.py"), "--out", str(tmp_path / "out"),
-            "--results", str(tmp_path / "results"), "--docs", str(tmp_path / "docs")]
-    subprocess.run(tool, check=True, capture_output=True)
-    drawn = md.read_text()
-    assert "| b1-full | 5 % Product D |" in drawn and "- b1-full: " in drawn and "| 100 % |" in drawn
-    shutil.rmtree(tmp_path / "out")
-    md.write_text(shipped)
-    subprocess.run(tool, check=True, capture_output=True)
-    assert md.read_text() == drawn != shipped
+    # kept with what the tool derives from their checkpoints and snapshots (the heat map's solves,
+    # the re-solve at Table 4.4's resistivity, the grains that meet), then drawn from results/ alone
+    tiny_hpt_sweep(tmp_path, emdem_tools[0], "full_size",
+                   '{ name = "D-full", value = 3, set = { "clusters[0].count" = 0 } }, '
+                   '{ name = "b1-full", value = 2, set = { "clusters[0].count" = 1 } }')
+    first, again, shipped = drawn_twice(tmp_path, "plot_electroactivity.py", "hpt-electric.md")
+    assert "| b1-full | 5 % Product D |" in first and "- b1-full: " in first and "| 100 % |" in first
+    assert again == first != shipped
+
+
+def test_plot_hpt_electric_draws_kept_members_as_it_drew_them(tmp_path, emdem_tools):
+    # the reduced mixtures, with the saved states re-solved at Table 4.4's resistivity (b6)
+    tiny_hpt_sweep(tmp_path, emdem_tools[0], "mixtures",
+                   '{ name = "b0", value = 0, set = { "clusters[0].count" = 1 } }, '
+                   '{ name = "b1", value = 2, set = { "clusters[0].count" = 1 } }, '
+                   '{ name = "b6", value = 3, set = { "clusters[0].count" = 0 } }')
+    first, again, shipped = drawn_twice(tmp_path, "plot_hpt_electric.py", "hpt-electric.md",
+                                        ("--emdem", os.environ.get("EMDEM_BIN", os.path.join(ROOT, "build", "emdem"))))
+    assert "| b6 | 100 % Product D | finished |" in first and "- Product D (180 grains): final resistance" in first
+    assert again == first != shipped
