@@ -8,7 +8,9 @@ It writes fig_4_23.png (R against the face load, 4 mm slice) and fig_4_24.png (f
 % Product D, both slices and every placement) and the <!-- generated:compression --> and
 <!-- generated:comparison-compression --> blocks: the members' table, and the slice check set
 beside the spread of one slice between placements of the grains (seeds). A figure whose runs
-have not all finished goes to OUT/table_4_5/partial/ instead of the docs, unless --partial-to-docs."""
+have not all finished goes to OUT/table_4_5/partial/ instead of the docs, unless --partial-to-docs.
+Every finished member is kept in RESULTS/table_4_5/MEMBER (emdem.kept) and read from there where
+out/ lacks it."""
 import argparse
 import math
 import os
@@ -27,15 +29,15 @@ import matplotlib.pyplot as plt  # noqa: E402
 ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 ap.add_argument("--out", default="out", help="folder holding table_4_5/ (the sweep's out)")
 ap.add_argument("--docs", default="docs/hpt-electric", help="folder of the figures")
+ap.add_argument("--results", default="results", help="where finished members are kept (emdem.kept)")
 ap.add_argument("--partial-to-docs", action="store_true", help="write figures of unfinished sweeps to the docs too")
 args = ap.parse_args()
 
 COMP = os.path.join(args.out, "table_4_5")
 MD = os.path.join(os.path.dirname(os.path.abspath(args.docs)), "hpt-electric.md")
-summary = os.path.join(COMP, "summary.csv")
-if not os.path.exists(summary):
-    sys.exit(f"{summary} not found: run emdem sweep cases/compression/table_4_5.toml first")
-comp = emdem.summary_members(summary)
+comp = emdem.sweep_members(args.out, args.results, "table_4_5")
+if not comp:
+    sys.exit(f"{os.path.join(COMP, 'summary.csv')} not found: run emdem sweep cases/compression/table_4_5.toml first")
 C_PERCENT = {"c0": 0, "c5": 5, "c10": 10, "c20": 20, "c30": 30, "c50": 50, "c100": 100}
 MEASURED = {0: 55e3, 5: 220.0}  # ohm, Fig. 4.24 (text of ch. 4.6.2.4)
 SLICE4 = list(C_PERCENT)
@@ -54,7 +56,7 @@ def done(m):
 
 
 def run_dir(m):
-    return os.path.join(COMP, comp[m]["run"])
+    return comp[m]["folder"]
 
 
 def seed(m):
