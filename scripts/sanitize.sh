@@ -12,4 +12,5 @@ cmake --build build-sanitize -j"$(nproc)"
 # allocator_may_return_null: the tests that ask for impossible memory get bad_alloc, as without
 # the sanitizer, instead of the sanitizer's abort
 export ASAN_OPTIONS=allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1
-OMP_NUM_THREADS=1 ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)" "$@"
+# the docs' tools' tests (label tools) are Python run on ordinary sweeps: the plain build runs them
+OMP_NUM_THREADS=1 ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)" -LE tools "$@"

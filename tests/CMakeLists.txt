@@ -40,8 +40,14 @@ if(EMDEM_SYSTEM_PYTHON)
 endif()
 if(EMDEM_SYSTEM_PYTHON AND NOT EMDEM_PYTEST_MISSING)
   add_test(NAME python_package
-           COMMAND ${EMDEM_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+           COMMAND ${EMDEM_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests
+                   --ignore=${PROJECT_SOURCE_DIR}/python/tests/test_tools.py)
   set_tests_properties(python_package PROPERTIES LABELS python ENVIRONMENT "EMDEM_BIN=$<TARGET_FILE:emdem>")
+  # the docs' tools (tools/*.py) on small runs: Python code, whose emdem runs are ordinary sweeps,
+  # so the sanitizer build leaves them out (label tools)
+  add_test(NAME python_tools
+           COMMAND ${EMDEM_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests/test_tools.py)
+  set_tests_properties(python_tools PROPERTIES LABELS "python;tools" ENVIRONMENT "EMDEM_BIN=$<TARGET_FILE:emdem>")
 else()
   message(WARNING "python3-pytest or python3-numpy missing for /usr/bin/python3: the Python reader tests are left out (scripts/bootstrap.sh installs them)")
 endif()
