@@ -2,9 +2,9 @@
 not have, so the docs' tools keep, beside the figures they write, what a run's numbers come from:
 its series (compressed, every row from a chosen stage on and the earlier rows thinned, each
 stage's first and last row always kept), its case, log and small CSV records, and the values a
-tool derives from the run's snapshots and checkpoints (derived.json), which are too large to keep. A tool then reads
-the run from out/ when it is there and from results/ when it is not, and a sweep that runs over
-several checkouts can still be drawn whole."""
+tool derives from the run's snapshots and checkpoints (derived.json), which are too large to
+keep. A tool then reads the run from out/ when it is there and from results/ when it is not, and
+a sweep that runs over several checkouts can still be drawn whole."""
 import gzip
 import json
 import os
@@ -12,7 +12,7 @@ import shutil
 
 import numpy as np
 
-from .readers import read_series
+from .readers import read_series, summary_members
 
 SMALL_FILES = ("case.toml", "log.txt", "run_time.csv", "snapshots_at.csv")
 
@@ -101,7 +101,6 @@ def sweep_members(out, results, sweep, series=True, full_from_stage=0):
     'kept', where the run is kept (None while it has not finished). A member finished in out/ is
     kept first, its summary row with it (and its series, unless series is False: a tool that reads
     only the summary keeps only that); a kept member stands for one that out/ has not finished."""
-    from .readers import summary_members
     summary = os.path.join(out, sweep, "summary.csv")
     rows = {}
     for m, row in (summary_members(summary) if os.path.exists(summary) else {}).items():
