@@ -118,13 +118,12 @@ for name, folders, shear_stage in RUNS[1:]:
 RECOMPRESSION = {"as-run": "as Ver ran it", "slow": "at a tenth of the largest strain rate",
                  "hold": "after 50 ms more at 1 kPa",
                  "equal-strain": "all three axes shortened at one rate to p' = 100 kPa, then each held there"}
-recomp = os.path.join(args.out, "recompression", "summary.csv")
-if DEFAULT and os.path.exists(recomp):
-    rows = emdem.summary_members(recomp)
+recomp = emdem.sweep_members(args.out, args.results, "recompression", series=False) if DEFAULT else {}
+if recomp:
     parts = []
     for m, how in RECOMPRESSION.items():
-        if m in rows and rows[m]["status"] == "finished":
-            r = rows[m]
+        if m in recomp and recomp[m]["status"] == "finished":
+            r = recomp[m]
             parts.append(f"{how} ({m}): a {r['anisotropy_a_final']:.3f}, CN {r['coordination_number_final']:.2f}, "
                          f"e {r['void_ratio_final']:.3f}")
     if parts:
@@ -356,10 +355,10 @@ if curves:
                               + "\n".join(roses))
 
 # The speed-up check: Iso sheared at 1 /s (cases/triaxial/rate_check.toml) beside 0.5 /s.
-fast_path = os.path.join(args.out, "rate_check", "Iso-1", "series.csv")
+rate = emdem.sweep_members(args.out, args.results, "rate_check").get("Iso-1") if DEFAULT else None
 iso = next((c for c in curves if c[0] == "Iso"), None)
-if DEFAULT and iso and os.path.exists(fast_path):
-    f = emdem.read_series(fast_path)
+if iso and rate and emdem.has_series(rate["folder"]):
+    f = emdem.read_series(os.path.join(rate["folder"], "series.csv"))
     fast = f.where(f["stage"] >= 2)
     slow = iso[1]
     if fast.rows > 1:
