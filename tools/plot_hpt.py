@@ -10,9 +10,14 @@ then
 Writes docs/hpt/speed_check.png, docs/hpt/fig_3_2.png, fig_3_5.png, fig_3_7.png, fig_3_9.png,
 fig_3_13.png, fig_3_19_3_20.png and the tables between docs/hpt.md's <!-- generated:... --> markers, for what has finished.
 A figure of a family whose members have not all finished goes to OUT_DIR/SWEEP/partial/
-instead of the docs, unless --partial-to-docs; the tables say which members are missing."""
+instead of the docs, unless --partial-to-docs; the tables say which members are missing. Every
+finished sweep member is kept in results/SWEEP/MEMBER (emdem.kept: its summary row, its series
+one row in ten, and the overlaps this tool measures in its last snapshot) and read from there
+where OUT_DIR lacks it."""
 import argparse
 import csv
+import gzip
+import math
 import os
 import sys
 
@@ -28,22 +33,39 @@ ap = argparse.ArgumentParser()
 ap.add_argument("out", nargs="?", default="out", help="folder of the sweeps' outputs")
 ap.add_argument("docs", nargs="?", default="docs/hpt", help="folder of the figures")
 ap.add_argument("--partial-to-docs", action="store_true", help="write figures of unfinished families to the docs too")
+ap.add_argument("--results", default="results", help="where finished members are kept (emdem.kept)")
 args = ap.parse_args()
 OUT, DOCS = args.out, args.docs
 MD = os.path.join(os.path.dirname(os.path.abspath(DOCS)), "hpt.md")
 os.makedirs(DOCS, exist_ok=True)
 
 
+def text(v):
+    """A summary value back as summary.csv writes it ('' for none, whole numbers without a point)."""
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return str(int(v)) if v.is_integer() else repr(v)
+    return v
+
+
 def summary(sweep):
-    path = os.path.join(OUT, sweep, "summary.csv")
-    if not os.path.exists(path):
-        return []
-    return list(csv.DictReader(open(path)))
+    """The sweep's members, out/'s and the kept ones (emdem.sweep_members; the series kept one row
+    in ten), as text rows as summary.csv has them, each with its run's 'folder' and 'kept'."""
+    members = emdem.sweep_members(OUT, args.results, sweep, full_from_stage=math.inf, every=10)
+    return [{k: v if k in ("folder", "kept") else text(v) for k, v in r.items()} for r in members.values()]
 
 
-def series(sweep, run):
-    rows = list(csv.DictReader(open(os.path.join(OUT, sweep, run, "series.csv"))))
-    return [r for r in rows if float(r["sweep_m"]) > 1e-6]
+def series_rows(folder):
+    """The rows of the run's series as text (series.csv, or a kept run's series.csv.gz)."""
+    path = os.path.join(folder, "series.csv")
+    with (open(path) if os.path.exists(path) else gzip.open(path + ".gz", "rt")) as f:
+        return list(csv.DictReader(f))
+
+
+def series(folder):
+    """The run's rows of the turn (the sweep at ERF_avg begun)."""
+    return [r for r in series_rows(folder) if float(r["sweep_m"]) > 1e-6]
 
 
 def num(row, key, scale=1.0, fmt="{:.3g}"):
@@ -57,7 +79,7 @@ def family_figure(rows, sweep, family, name, title, thesis_note):
         return False
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
     for r in members:
-        s = series(sweep, r["run"])
+        s = series(r["folder"])
         x = [float(q["sweep_m"]) * 1e3 for q in s]
         line, = ax1.plot(x, [float(q["cot"]) for q in s], label=f"{r['member']}: {shown(r['value'])}")
         ax2.plot(x, [float(q["fragments_in_bin"]) for q in s], color=line.get_color())
@@ -105,12 +127,12 @@ def family_table(rows, family, sweep, extra=()):
             out.append(f"| {r['member']} | {shown(r['value'])} | {r['status']} |" + " |" * (len(head) - 3))
             continue
         if r["rows"] == "0":  # the rail never turned with fragments in the bin
-            all_rows = list(csv.DictReader(open(os.path.join(OUT, sweep, r["run"], "series.csv"))))
+            all_rows = series_rows(r["folder"])
             first, last = int(all_rows[0]["particles"]), int(all_rows[-1]["particles"])
             out.append(f"| {r['member']} | {shown(r['value'])} | {r['run']} | failed: {first - last} of {first} fragments "
                        f"left the domain during loading |" + " |" * (len(head) - 4))
             continue
-        secs = emdem.read_run_log(os.path.join(OUT, sweep, r["run"]))[0]
+        secs = emdem.read_run_log(r["folder"])[0]
         cells = [r["member"], shown(r["value"]), r["run"], num(r, "cot_mean"), num(r, "cot_max"), num(r, "cot_final"),
                  num(r, "fragments_in_bin_final", fmt="{:.0f}"), num(r, "broken_bonds_final", fmt="{:.0f}"),
                  lost(r),
@@ -126,7 +148,7 @@ def finished_run(folder):
     log = os.path.join(OUT, folder, "log.txt")
     if not os.path.exists(log) or not any(line.startswith("done:") for line in open(log)):
         return None
-    return series("", folder)
+    return series(os.path.join(OUT, folder))
 
 
 # the thesis' own turning speed, 1 deg/s: cases/hpt_c2.toml run to its end
@@ -150,7 +172,7 @@ if speed and any(r["status"] == "finished" for r in speed):
     speeds = [(deg_per_s(r), r) for r in done.values()]
     fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(15, 4.2))
     for _, r in speeds:
-        s = series("speed_check", r["run"])
+        s = series(r["folder"])
         x = [float(q["sweep_m"]) * 1e3 for q in s]
         ax1.plot(x, [float(q["cot"]) for q in s], label=r["value"])
         ax2.plot(x, [float(q["inertial_number"]) for q in s], label=r["value"])
@@ -291,15 +313,21 @@ import numpy as np  # noqa: E402
 import emdem.fabric as fabric  # noqa: E402
 if rows:
     over = []
+    def overlaps(folder):
+        """Median, 90th percentile and largest overlap over the smaller radius in the run's last
+        snapshot (None without one)."""
+        snaps = sorted(glob.glob(os.path.join(folder, "contacts_*.vtp")))
+        if not snaps:
+            return None
+        f = fabric.overlaps(emdem.read_vtp(snaps[-1].replace("contacts_", "particles_")), emdem.read_vtp(snaps[-1]))
+        return [float(np.median(f)), float(np.percentile(f, 90)), float(f.max())] if len(f) else None
+
     for r in rows:  # each run once (members that are one case share the run folder)
-        run = os.path.join(OUT, "table_3_2", r["run"])
-        snaps = sorted(glob.glob(os.path.join(run, "contacts_*.vtp")))
-        if r["status"] != "finished" or not snaps or r["run"] != r["member"]:
+        if r["status"] != "finished" or r["run"] != r["member"]:
             continue
-        parts = snaps[-1].replace("contacts_", "particles_")
-        f = fabric.overlaps(emdem.read_vtp(parts), emdem.read_vtp(snaps[-1]))
-        if len(f):
-            over.append((r["member"], np.median(f), np.percentile(f, 90), f.max()))
+        got = emdem.derived(r["folder"], r["kept"], "overlaps", lambda: overlaps(r["folder"]))
+        if got:
+            over.append((r["member"], *got))
     if over:
         worst = max(over, key=lambda o: o[3])
         c2_run = next((r["run"] for r in rows if r["member"] == "c.2"), "c.2")

@@ -95,12 +95,13 @@ def derived(folder, kept, name, compute):
     return value
 
 
-def sweep_members(out, results, sweep, series=True, full_from_stage=0):
+def sweep_members(out, results, sweep, series=True, full_from_stage=0, every=10):
     """A sweep's members by name, each its summary row (summary_members) with two more fields:
     'folder', the run's folder (OUT/SWEEP/RUN, or RESULTS/SWEEP/MEMBER for a kept member), and
     'kept', where the run is kept (None while it has not finished). A member finished in out/ is
     kept first, its summary row with it (and its series, unless series is False: a tool that reads
-    only the summary keeps only that); a kept member stands for one that out/ has not finished."""
+    only the summary keeps only that; full_from_stage and every as keep takes them); a kept member
+    stands for one that out/ has not finished."""
     summary = os.path.join(out, sweep, "summary.csv")
     rows = {}
     for m, row in (summary_members(summary) if os.path.exists(summary) else {}).items():
@@ -108,7 +109,7 @@ def sweep_members(out, results, sweep, series=True, full_from_stage=0):
         if row["status"] == "finished":
             kept = os.path.join(results, sweep, m)
             if series:
-                keep(folder, kept, full_from_stage)
+                keep(folder, kept, full_from_stage, every)
             else:
                 os.makedirs(kept, exist_ok=True)
             derived(folder, kept, "summary", lambda: row)

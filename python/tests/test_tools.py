@@ -56,14 +56,16 @@ def tiny_triaxial():
     return text
 
 
-def drawn_twice(tmp_path, tool, doc, args=()):
+def drawn_twice(tmp_path, tool, doc, args=(), positional=False):
     """The tool run on tmp_path/out (its blocks written into a copy of docs/DOC), then again with
-    out/ gone and the copy back to the shipped text: (the first doc, the second, the shipped)."""
+    out/ gone and the copy back to the shipped text: (the first doc, the second, the shipped).
+    positional: the tool takes OUT and DOCS as its first arguments."""
     md = tmp_path / doc
     shipped = open(os.path.join(ROOT, "docs", doc)).read()  # its blocks from other runs
     md.write_text(shipped)
-    cmd = [sys.executable, os.path.join(ROOT, "tools", tool), "--out", str(tmp_path / "out"),
-           "--results", str(tmp_path / "results"), "--docs", str(tmp_path / "docs"), *args]
+    out, docs = str(tmp_path / "out"), str(tmp_path / "docs")
+    cmd = [sys.executable, os.path.join(ROOT, "tools", tool), *([out, docs] if positional else ["--out", out, "--docs", docs]),
+           "--results", str(tmp_path / "results"), *args]
     subprocess.run(cmd, check=True, capture_output=True)
     first = md.read_text()
     shutil.rmtree(tmp_path / "out")
@@ -127,4 +129,26 @@ def test_plot_hpt_electric_draws_kept_members_as_it_drew_them(tmp_path, emdem_to
     first, again, shipped = drawn_twice(tmp_path, "plot_hpt_electric.py", "hpt-electric.md",
                                         ("--emdem", os.environ.get("EMDEM_BIN", os.path.join(ROOT, "build", "emdem"))))
     assert "| b6 | 100 % Product D | finished |" in first and "- Product D (180 grains): final resistance" in first
+    assert again == first != shipped
+
+
+def test_plot_hpt_draws_kept_members_as_it_drew_them(tmp_path, emdem_tools):
+    # a Table 3.2 member of two grains turned through 0.01 mm: its row, the claims and the
+    # overlaps of its last snapshot, drawn again from results/ alone
+    sweep = tmp_path / "table_3_2.toml"
+    sweep.write_text(f"""[sweep]
+base = "{os.path.join(ROOT, "cases", "hpt_c2.toml")}"
+columns = ["cot", "fragments_in_bin", "erf_avg_m", "broken_bonds", "inertial_number", "normal_force_N", "particles"]
+window_column = "sweep_m"
+window_from = 1e-6
+set = {{ "stages[2].walls[0].angular_velocity" = "100 deg/s", "stages[2].until" = {{ column = "sweep_m", at_least = 1e-5 }}, "output.series_interval" = "10 us" }}
+
+[[sweep.families]]
+name = "d"
+key = "clusters[0].count"
+members = [{{ name = "d.2", value = 2, thesis = {{ cot = 0.21, erf_avg_m = 0.00711 }} }}]
+""")
+    emdem_tools[0]("sweep", sweep, "--out", tmp_path / "out" / "table_3_2")
+    first, again, shipped = drawn_twice(tmp_path, "plot_hpt.py", "hpt.md", positional=True)
+    assert "| d.2 | 2 | d.2 |" in first and "over the 1 finished runs of Table 3.2" in first
     assert again == first != shipped
