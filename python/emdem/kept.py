@@ -106,7 +106,8 @@ def sweep_members(out, results, sweep, series=True, full_from_stage=0, every=10)
     rows = {}
     for m, row in (summary_members(summary) if os.path.exists(summary) else {}).items():
         folder, kept = os.path.join(out, sweep, row["run"] or m), None
-        if row["status"] == "finished":
+        # a finished row whose run folder is gone (removed by hand) has nothing to keep
+        if row["status"] == "finished" and (not series or os.path.exists(os.path.join(folder, "series.csv"))):
             kept = os.path.join(results, sweep, m)
             if series:
                 keep(folder, kept, full_from_stage, every)
