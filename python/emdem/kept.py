@@ -101,7 +101,7 @@ def sweep_members(out, results, sweep, series=True, full_from_stage=0, every=10)
     'kept', where the run is kept (None while it has not finished). A member finished in out/ is
     kept first, its summary row with it (and its series, unless series is False: a tool that reads
     only the summary keeps only that; full_from_stage and every as keep takes them); a kept member
-    stands for one that out/ has not finished."""
+    stands for one that out/ has not finished or whose folder is gone."""
     summary = os.path.join(out, sweep, "summary.csv")
     rows = {}
     for m, row in (summary_members(summary) if os.path.exists(summary) else {}).items():
@@ -119,6 +119,6 @@ def sweep_members(out, results, sweep, series=True, full_from_stage=0, every=10)
     for m in sorted(os.listdir(root)) if os.path.isdir(root) else []:
         kept = os.path.join(root, m)
         row = derived(kept, kept, "summary", None)
-        if row and (m not in rows or rows[m]["status"] != "finished"):
+        if row and (m not in rows or rows[m]["kept"] is None):
             rows[m] = dict(row, folder=kept, kept=kept)
     return rows

@@ -252,3 +252,7 @@ def test_sweep_members_are_kept_when_finished_and_read_back_without_out(tmp_path
         {k: v for k, v in live["a1"].items() if k not in ("folder", "kept")}
     s = emdem.read_series(os.path.join(gone["a1"]["folder"], "series.csv"))
     assert math.isinf(s["resistance_ohm"][0]) and s["resistance_ohm"][1] == 2.5
+    # the summary still there but the member's folder removed: the kept run stands for it
+    (out / "fam").mkdir(parents=True)
+    (out / "fam" / "summary.csv").write_text("family,member,run,status,resistance_ohm_final\nf,a1,a1,finished,2.5\n")
+    assert emdem.sweep_members(str(out), str(results), "fam")["a1"]["folder"] == str(results / "fam" / "a1")
