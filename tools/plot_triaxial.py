@@ -10,11 +10,11 @@ density coloured by the mean branch current (Fig. 5.10) and the normal-force cha
 from the snapshots the runs write at the strains of those figures. Where a sample's run is
 missing, Iso falls back to out/triaxial_iso (the shipped case), and any sample to the run kept in
 RESULTS/SWEEP/NAME (emdem.kept): every run that has reached the end of its shear is kept there,
-its series and the rose diagrams' data (emdem.derived), so that the docs can be regenerated, and a sweep run over
-several checkouts drawn whole, without out/ (the force-chain figure needs the run's snapshots and
-is left as it is for a kept run). Figures of a run that has not reached the end of its shear go
-to OUT/SWEEP/partial/ unless --partial-to-docs. Another sweep
-than samples (--sweep) writes its figures to DOCS/SWEEP/ and its tables to the blocks named
+its series and the rose diagrams' data (emdem.derived), so that the docs can be regenerated,
+and a sweep run over several checkouts drawn whole, without out/ (the force-chain figure needs
+the run's snapshots and is left as it is for a kept run). Figures of a run that has not reached
+the end of its shear go to OUT/SWEEP/partial/ unless --partial-to-docs. Another sweep than
+samples (--sweep) writes its figures to DOCS/SWEEP/ and its tables to the blocks named
 after it (samples-30k, shear-30k, roses-30k for samples_30k)."""
 import argparse
 import math
