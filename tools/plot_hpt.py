@@ -16,7 +16,6 @@ one row in ten, and the overlaps this tool measures in its last snapshot) and re
 where OUT_DIR lacks it."""
 import argparse
 import csv
-import gzip
 import math
 import os
 import sys
@@ -58,8 +57,7 @@ def summary(sweep):
 
 def series_rows(folder):
     """The rows of the run's series as text (series.csv, or a kept run's series.csv.gz)."""
-    path = os.path.join(folder, "series.csv")
-    with (open(path) if os.path.exists(path) else gzip.open(path + ".gz", "rt")) as f:
+    with emdem.open_series(os.path.join(folder, "series.csv")) as f:
         return list(csv.DictReader(f))
 
 

@@ -22,7 +22,7 @@ The engine itself, where the build made emdem/_engine (pybind11-dev present):
     sim.run(out="out/x")                       # on to the case's end, with its outputs
     emdem.run("cases/settle_box.toml")         # as `emdem run` does
 """
-from .readers import Series, read_series, read_summary, summary_members, read_vtp, read_pvd, read_run_log, read_run_threads, run_log_resumed, latest_checkpoint, wall_gap  # noqa: F401
+from .readers import Series, open_series, read_series, read_summary, summary_members, read_vtp, read_pvd, read_run_log, read_run_threads, run_log_resumed, latest_checkpoint, wall_gap  # noqa: F401
 from .checkpoint import Checkpoint, read_checkpoint  # noqa: F401,E402
 from . import fabric  # noqa: F401,E402
 from .kept import keep, derived, has_series, first_run, sweep_members  # noqa: F401,E402

@@ -12,7 +12,7 @@ import shutil
 
 import numpy as np
 
-from .readers import read_series, summary_members
+from .readers import summary_members
 
 SMALL_FILES = ("case.toml", "log.txt", "run_time.csv", "snapshots_at.csv")
 
@@ -48,9 +48,10 @@ def keep(run_folder, dest, full_from_stage=0, every=10):
     and the values derived (derived.json) it held are kept."""
     with open(os.path.join(run_folder, "series.csv")) as f:
         header, *lines = f.read().splitlines()
-    s = read_series(os.path.join(run_folder, "series.csv"))
-    lines = lines[:s.rows]  # a row is written whole, so the text rows are the series' rows
-    stage = s["stage"] if "stage" in s.names else np.zeros(s.rows)
+    names = header.split(",")
+    lines = [l for l in lines if l.count(",") == len(names) - 1]  # whole rows, as read_series takes
+    k = names.index("stage") if "stage" in names else None
+    stage = [float(l.split(",")[k]) for l in lines] if k is not None else np.zeros(len(lines))
     rows = kept_rows(stage, full_from_stage, every)
     tmp = dest.rstrip("/") + ".tmp"
     shutil.rmtree(tmp, ignore_errors=True)
@@ -82,7 +83,10 @@ def derived(folder, kept, name, compute):
     if kept is None:
         return compute()
     path = os.path.join(kept, DERIVED)
-    values = json.load(open(path)) if os.path.exists(path) else {}
+    values = {}
+    if os.path.exists(path):
+        with open(path) as f:
+            values = json.load(f)
     if os.path.abspath(folder) == os.path.abspath(kept):
         return values.get(name)
     value = compute()

@@ -29,11 +29,18 @@ class Series(dict):
         return Series(self.names, [self[n][mask] for n in self.names])
 
 
+def open_series(path):
+    """A series.csv opened as text; where path is missing but path.gz (a kept run, emdem.kept) is
+    there, that one, decompressed."""
+    if not os.path.exists(path) and os.path.exists(path + ".gz"):
+        return gzip.open(path + ".gz", "rt", newline="")
+    return open(path, newline="")
+
+
 def read_series(path):
-    """series.csv as a Series. A row is written whole or not at all, so every row is complete.
-    Where path is missing but path.gz (a kept run, emdem.kept) is there, that is read."""
-    gz = not os.path.exists(path) and os.path.exists(path + ".gz")
-    with (gzip.open(path + ".gz", "rt", newline="") if gz else open(path, newline="")) as f:
+    """series.csv as a Series (open_series: a kept run's series.csv.gz too). A row is written
+    whole or not at all, so every row is complete."""
+    with open_series(path) as f:
         reader = csv.reader(f)
         names = next(reader)
         data = [row for row in reader if len(row) == len(names)]
