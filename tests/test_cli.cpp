@@ -329,7 +329,9 @@ TEST(Cli, ShippedCaseAndRestart) {
 }
 
 // A run cut into parts by --steps (each part stops at a step of its own, between output rows,
-// with a checkpoint there) and continued by --restart ends on the series of the run in one go.
+// with a checkpoint there) and continued by --restart ends on the series of the run in one go;
+// only a run at its case's end leaves the folder's `finished` mark, and a run begun in the folder
+// takes it away.
 TEST(Cli, RunCutByStepsContinuesToTheSameSeries) {
   const fs::path base = fs::temp_directory_path() / "emdem_tests";
   const std::string whole = (base / "steps_whole").string(), parts = (base / "steps_parts").string();
@@ -337,8 +339,10 @@ TEST(Cli, RunCutByStepsContinuesToTheSameSeries) {
   fs::remove_all(parts);
   const std::string kase = std::string(EMDEM_SOURCE_DIR) + "/cases/collision_pair.toml";
   ASSERT_EQ(run("run " + kase + " --quiet --out " + whole).code, 0);
+  EXPECT_TRUE(fs::exists(whole + "/finished"));
   Result r = run("run " + kase + " --quiet --steps 401 --out " + parts);
   ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_FALSE(fs::exists(parts + "/finished"));
   const std::string first = parts + "/checkpoint_000000401.bin";
   EXPECT_TRUE(fs::exists(first)) << r.out;
   EXPECT_NE(r.out.find("done: 401 steps"), std::string::npos) << r.out;
@@ -354,12 +358,15 @@ TEST(Cli, RunCutByStepsContinuesToTheSameSeries) {
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(r.out.find("stopped by --steps"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" s over 3 parts"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(parts + "/finished"));
   std::ifstream fa(whole + "/series.csv"), fb(parts + "/series.csv");
   std::stringstream sa, sb;
   sa << fa.rdbuf();
   sb << fb.rdbuf();
   EXPECT_EQ(sa.str(), sb.str());
   EXPECT_NE(run("run " + kase + " --quiet --steps 0 --out " + parts).code, 0);
+  ASSERT_EQ(run("run " + kase + " --quiet --steps 100 --out " + parts).code, 0);
+  EXPECT_FALSE(fs::exists(parts + "/finished"));
 }
 
 TEST(Cli, NonClosedStlTemplate) {

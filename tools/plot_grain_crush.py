@@ -1,25 +1,33 @@
 #!/usr/bin/python3
 """Platen force and bond breakage against platen displacement for the grain-crush cases.
 Run scripts/run.sh grain_crush, grain_crush_weak and grain_crush_fsd first, then
-    /usr/bin/python3 tools/plot_grain_crush.py [OUT_DIR] [DOCS_DIR]
+    /usr/bin/python3 tools/plot_grain_crush.py [OUT_DIR] [DOCS_DIR] [--results DIR]
 Writes docs/bonds/grain_crush.png and the table between docs/bonds.md's <!-- generated:crush -->
-markers, once all three cases have outputs."""
+markers, once all three cases have finished runs (in out/, or kept in results/ by an earlier
+call: emdem.case_run)."""
+import argparse
 import csv
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python"))
 import docs_blocks  # noqa: E402
+import emdem  # noqa: E402
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-OUT = sys.argv[1] if len(sys.argv) > 1 else "out"
-DOCS = sys.argv[2] if len(sys.argv) > 2 else "docs/bonds"
-MD = os.path.join(os.path.dirname(os.path.abspath(DOCS)), "bonds.md")
-os.makedirs(DOCS, exist_ok=True)
+ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+ap.add_argument("out", nargs="?", default="out", help="the runs' folder (out/<case>/)")
+ap.add_argument("docs", nargs="?", default="docs/bonds", help="where the figure goes (docs/bonds)")
+ap.add_argument("--results", default="results", help="where finished runs are kept (emdem.kept)")
+args = ap.parse_args()
+MD = os.path.join(os.path.dirname(os.path.abspath(args.docs)), "bonds.md")
+os.makedirs(args.docs, exist_ok=True)
 CASES = ("grain_crush", "grain_crush_weak", "grain_crush_fsd")
-if not all(os.path.exists(os.path.join(OUT, c, "series.csv")) for c in CASES):
+RUNS = {c: emdem.case_run(args.out, args.results, c)[0] for c in CASES}
+if not all(RUNS.values()):
     sys.exit("run " + ", ".join(CASES) + " first (scripts/run.sh NAME): the figure and table show all three")
 table = ["| case | bonds | first bond breaks at | peak platen force | force at the end | broken at 0.4 mm | broken at the end | pieces at the end |",
          "|---|---|---|---|---|---|---|---|"]
@@ -27,8 +35,8 @@ fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
 for case, colour, label in (("grain_crush", "tab:blue", "thesis bonds (sigma_max 1e8 Pa)"),
                             ("grain_crush_weak", "tab:red", "weak bonds (sigma_max 2e5 Pa)"),
                             ("grain_crush_fsd", "tab:green", "weak bonds, Voro-Pack fragments 50-500 um")):
-    path = os.path.join(OUT, case, "series.csv")
-    rows = list(csv.DictReader(open(path)))
+    with emdem.open_series(os.path.join(RUNS[case], "series.csv")) as f:
+        rows = list(csv.DictReader(f))
     disp = [-float(r["top_dz_m"]) * 1e3 for r in rows]
     force = [float(r["top_fz_N"]) for r in rows]
     broken = [int(r["broken_bonds"]) for r in rows]
@@ -53,5 +61,5 @@ ax2.set_ylabel("broken bonds (%)")
 ax2.grid(alpha=0.3)
 fig.suptitle("1 mm silica grain (0.1 mm lattice or Voro-Pack fragments) crushed between steel platens at 0.05 m/s")
 fig.tight_layout()
-fig.savefig(os.path.join(DOCS, "grain_crush.png"), dpi=120)
+fig.savefig(os.path.join(args.docs, "grain_crush.png"), dpi=120)
 docs_blocks.generated(MD, "crush", "\n".join(table))

@@ -141,20 +141,21 @@ def family_table(rows, family, sweep, extra=()):
     return "\n".join(out)
 
 
-def finished_run(folder):
-    """The turn's rows of a run of `emdem run` that reached its end (its log.txt says done), else None."""
-    log = os.path.join(OUT, folder, "log.txt")
-    if not os.path.exists(log) or not any(line.startswith("done:") for line in open(log)):
-        return None
-    return series(os.path.join(OUT, folder))
-
-
 # the thesis' own turning speed, 1 deg/s: cases/hpt_c2.toml run to its end
-# (mkdir -p out/hpt_c2; build/emdem run cases/hpt_c2.toml > out/hpt_c2/log.txt)
-reference = finished_run("hpt_c2")
+# (mkdir -p out/hpt_c2; build/emdem run cases/hpt_c2.toml > out/hpt_c2/log.txt), kept one row in
+# ten (emdem.case_run) with its CoT mean and largest inertial number over every row of the turn
+ref_folder, ref_kept = emdem.case_run(OUT, args.results, "hpt_c2", full_from_stage=math.inf, every=10)
+reference = series(ref_folder) if ref_folder else None
+
+
+def turn_measures():
+    cots = [float(q["cot"]) for q in reference]
+    return {"cot_mean": sum(cots) / len(cots), "inertial_number_max": max(float(q["inertial_number"]) for q in reference)}
+
+
 if reference:  # its CoT at the end of the sweep and over it
-    ref_cots = [float(q["cot"]) for q in reference]
-    ref_end, ref_mean = ref_cots[-1], sum(ref_cots) / len(ref_cots)
+    ref_measures = emdem.derived(ref_folder, ref_kept, "turn", turn_measures)
+    ref_end, ref_mean = float(reference[-1]["cot"]), ref_measures["cot_mean"]
 
 
 def deg_per_s(r):
@@ -204,9 +205,9 @@ if speed and any(r["status"] == "finished" for r in speed):
     if reference:
         # each speed against the thesis' own, measured: the bias a faster turn carries
         end, mean = ref_end, ref_mean
-        secs = emdem.read_run_log(os.path.join(OUT, "hpt_c2"))[0]
+        secs = emdem.read_run_log(ref_folder)[0]
         lines.append(f"\nThe thesis' own speed, cases/hpt_c2.toml at 1 deg/s: CoT at 0.4 mm {end:.3f}, CoT mean {mean:.3f}, "
-                     f"largest inertial number {max(float(q['inertial_number']) for q in reference):.2g}, fragments in the "
+                     f"largest inertial number {ref_measures['inertial_number_max']:.2g}, fragments in the "
                      f"bin at the end {float(reference[-1]['fragments_in_bin']):.0f}" +
                      (f"; {int(reference[-1]['step']):,} steps in {secs:.0f} s." if secs else "."))
         for _, r in speeds:

@@ -2,27 +2,35 @@
 """Plots of the electro-mechanical validation rigs (thesis 4.4) from their outputs.
 
 Run the rigs first (scripts/run.sh rig_single_particle, ... ; outputs in out/<case>/), then
-    /usr/bin/python3 tools/plot_rigs.py [OUT_DIR] [DOCS_DIR]
+    /usr/bin/python3 tools/plot_rigs.py [OUT_DIR] [DOCS_DIR] [--results DIR]
 Writes docs/rigs/*.png and the numbers of docs/rigs.md (the tables between its
 <!-- generated:NAME --> markers). A figure or table is redrawn only when every case it shows
-has outputs, so a partial set of runs never replaces a complete one. The closed forms here
-are evaluated independently of emdem from the measured piston force (Hertz overlap from F).
+has outputs, so a partial set of runs never replaces a complete one. A run that reached its end
+is kept in results/<case>/ (emdem.case_run), and read from there where out/ lacks it. The closed
+forms here are evaluated independently of emdem from the measured piston force (Hertz overlap
+from F).
 """
+import argparse
 import csv
-import glob
 import math
 import os
 import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python"))
 import docs_blocks  # noqa: E402
+import emdem  # noqa: E402
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-OUT = sys.argv[1] if len(sys.argv) > 1 else "out"
-DOCS = sys.argv[2] if len(sys.argv) > 2 else "docs/rigs"
+ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+ap.add_argument("out", nargs="?", default="out", help="the runs' folder (out/<case>/)")
+ap.add_argument("docs", nargs="?", default="docs/rigs", help="where the figures go (docs/rigs)")
+ap.add_argument("--results", default="results", help="where finished runs are kept (emdem.kept)")
+args = ap.parse_args()
+OUT, DOCS = args.out, args.docs
 MD = os.path.join(os.path.dirname(os.path.abspath(DOCS)), "rigs.md")
 os.makedirs(DOCS, exist_ok=True)
 
@@ -31,12 +39,18 @@ def generated(name, text):
     docs_blocks.generated(MD, name, text)
 
 
+def run(case):
+    """(folder, kept) of the case's finished run (emdem.case_run)."""
+    return emdem.case_run(OUT, args.results, case)
+
+
 def rows(case):
-    path = os.path.join(OUT, case, "series.csv")
-    if not os.path.exists(path):
-        print(f"skip {case}: no {path}")
+    folder, _ = run(case)
+    if folder is None:
+        print(f"skip {case}: no finished run in {os.path.join(OUT, case)} or {os.path.join(args.results, case)}")
         return None
-    return list(csv.DictReader(open(path)))
+    with emdem.open_series(os.path.join(folder, "series.csv")) as f:
+        return list(csv.DictReader(f))
 
 
 def e_star(E1, n1, E2, n2):
@@ -92,17 +106,6 @@ def rig_curve(case, closed, title, label, fname):
             f"{err * 100:.2g} % (at {worst[0]:.3g} N) | {max(hi) * 100:.2g} % |")
 
 
-def read_vtp(path):
-    """Points and point-data arrays of an ASCII .vtp written by emdem."""
-    text = open(path).read()
-    arrays = {}
-    for m in re.finditer(r'<DataArray type="[^"]+" Name="([^"]+)" NumberOfComponents="(\d)" format="ascii">\s*([^<]*)</DataArray>', text):
-        vals = [float(v) for v in m.group(3).split()]
-        comps = int(m.group(2))
-        arrays[m.group(1)] = [vals[i:i + comps] for i in range(0, len(vals), comps)] if comps > 1 else vals
-    return arrays
-
-
 def main():
     es_nc = e_star(199.5e9, 0.312, 129.8e9, 0.343)
     table = []
@@ -120,32 +123,40 @@ def main():
                             "|---|---|---|---|---|---|\n" + "\n".join(table))
     # potential along the chain at the snapshot nearest 100 N (thesis Fig. 4.8: 100 N, 1e-4 A)
     rs = rows("rig_bead_chain")
-    if rs:
-        snaps = sorted(glob.glob(os.path.join(OUT, "rig_bead_chain", "particles_*.vtp")))
+    folder, kept = run("rig_bead_chain")
+
+    def potential():
+        """The snapshot nearest 100 N: its load and each bead's (height, potential), low to high."""
         best = None
-        for s in snaps:
-            step = int(re.search(r"_(\d+)\.vtp", s).group(1))
-            row = min(rs, key=lambda r: abs(int(r["step"]) - step))
+        for name in sorted(os.listdir(folder)):
+            m = re.fullmatch(r"particles_(\d+)\.vtp", name)
+            if not m:
+                continue
+            row = min(rs, key=lambda r: abs(int(r["step"]) - int(m.group(1))))
             F = float(row["top_fz_N"])
             if best is None or abs(F - 100) < abs(best[1] - 100):
-                best = (s, F)
-        a = read_vtp(best[0])
-        zs = sorted(zip([p[2] for p in a["Points"]], a["potential_V"]))
+                best = (os.path.join(folder, name), F)
+        a = emdem.read_vtp(best[0])
+        return {"load_N": best[1], "beads": sorted([float(p[2]), float(v)] for p, v in zip(a["points"], a["potential_V"]))}
+
+    at = emdem.derived(folder, kept, "potential_near_100N", potential) if rs else None
+    if at:
+        load, zs = at["load_N"], at["beads"]
         plt.figure(figsize=(6, 4.2))
         plt.plot([z * 1e3 for z, _ in zs], [v * 1e3 for _, v in zs], "o-", ms=4, color="tab:red")
         plt.xlabel("bead centre height (mm)")
         plt.ylabel("potential (mV)")
-        plt.title(f"Rig 3: potential along the chain at {best[1]:.0f} N, 1e-4 A (Fig. 4.8)")
+        plt.title(f"Rig 3: potential along the chain at {load:.0f} N, 1e-4 A (Fig. 4.8)")
         plt.grid(alpha=0.3)
         plt.tight_layout()
         plt.savefig(os.path.join(DOCS, "rig3_bead_chain_potential.png"), dpi=120)
         plt.close()
-        print(f"rig_bead_chain potential at {best[1]:.1f} N: top bead {zs[-1][1]:.4g} V, bottom bead {zs[0][1]:.4g} V")
-        generated("potential", f"At {best[1]:.1f} N and 1e-4 A the potential falls from {zs[-1][1] * 1e6:.3g} micro-V "
+        print(f"rig_bead_chain potential at {load:.1f} N: top bead {zs[-1][1]:.4g} V, bottom bead {zs[0][1]:.4g} V")
+        generated("potential", f"At {load:.1f} N and 1e-4 A the potential falls from {zs[-1][1] * 1e6:.3g} micro-V "
                                f"(top bead) to {zs[0][1] * 1e6:.3g} micro-V (bottom bead).")
     # steel beds: R(F) in the loading phase and the high-load exponent
     beds = ((3, "tab:blue"), (5, "tab:green"), (10, "tab:red"))
-    if not all(os.path.exists(os.path.join(OUT, f"rig_steel_bed_{L}", "series.csv")) for L, _ in beds):
+    if not all(run(f"rig_steel_bed_{L}")[0] for L, _ in beds):
         print("skip rig 4: it needs the outputs of all three beds (rig_steel_bed_3, _5, _10)")
         return
     fig = plt.figure(figsize=(6, 4.2))

@@ -25,7 +25,7 @@ The engine itself, where the build made emdem/_engine (pybind11-dev present):
 from .readers import Series, open_series, read_series, read_summary, summary_members, read_vtp, read_pvd, read_run_log, read_run_threads, run_log_resumed, latest_checkpoint, wall_gap  # noqa: F401
 from .checkpoint import Checkpoint, read_checkpoint  # noqa: F401,E402
 from . import fabric  # noqa: F401,E402
-from .kept import keep, derived, has_series, first_run, sweep_members  # noqa: F401,E402
+from .kept import keep, derived, has_series, first_run, case_run, sweep_members  # noqa: F401,E402
 from .cli import network  # noqa: F401,E402
 try:  # the compiled engine, where the build made it
     from ._engine import Simulation, Wall, Error, run  # noqa: F401,E402

@@ -99,6 +99,23 @@ def derived(folder, kept, name, compute):
     return value
 
 
+FINISHED = "finished"  # written by emdem into a run folder whose run reached its case's end
+
+
+def case_run(out, results, case, full_from_stage=0, every=1):
+    """(folder, kept) for a shipped case's run (`emdem run cases/CASE.toml`, outputs in OUT/CASE):
+    OUT/CASE where its run reached its end there (emdem wrote its `finished` file), kept first in
+    RESULTS/CASE (keep's full_from_stage and every); else RESULTS/CASE where a run was kept; else
+    (None, None). kept is RESULTS/CASE, or None where nothing is kept."""
+    folder, kept = os.path.join(out, case), os.path.join(results, case)
+    if os.path.exists(os.path.join(folder, FINISHED)) and os.path.exists(os.path.join(folder, "series.csv")):
+        keep(folder, kept, full_from_stage, every)
+        return folder, kept
+    if has_series(kept):
+        return kept, kept
+    return None, None
+
+
 def sweep_members(out, results, sweep, series=True, full_from_stage=0, every=10):
     """A sweep's members by name, each its summary row (summary_members) with two more fields:
     'folder', the run's folder (OUT/SWEEP/RUN, or RESULTS/SWEEP/MEMBER for a kept member), and

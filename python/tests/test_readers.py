@@ -256,3 +256,28 @@ def test_sweep_members_are_kept_when_finished_and_read_back_without_out(tmp_path
     (out / "fam").mkdir(parents=True)
     (out / "fam" / "summary.csv").write_text("family,member,run,status,resistance_ohm_final\nf,a1,a1,finished,2.5\n")
     assert emdem.sweep_members(str(out), str(results), "fam")["a1"]["folder"] == str(results / "fam" / "a1")
+
+
+def test_a_shipped_case_run_is_kept_once_it_reaches_its_end(tmp_path, emdem_tools):
+    emdem_cli, _ = emdem_tools
+    case = tmp_path / "fall.toml"
+    case.write_text(CASE.format(fmt="binary"))
+    out, results = tmp_path / "out", tmp_path / "results"
+    run = out / "fall"
+    emdem_cli("run", case, "--out", run, "--threads", 1, "--quiet", "--steps", 700)
+    assert emdem.case_run(str(out), str(results), "fall") == (None, None)  # cut by --steps: not at its end
+    assert not results.exists()
+    ckpt = emdem.latest_checkpoint(str(run))
+    emdem_cli("run", "--restart", ckpt, "--out", run, "--threads", 1, "--quiet")
+    assert emdem.case_run(str(out), str(results), "fall") == (str(run), str(results / "fall"))
+    whole = emdem.read_series(str(run / "series.csv"))
+    assert whole["time_s"][-1] == pytest.approx(2e-3)
+    shutil.rmtree(out)
+    folder, kept = emdem.case_run(str(out), str(results), "fall")
+    assert folder == kept == str(results / "fall")
+    back = emdem.read_series(os.path.join(folder, "series.csv"))
+    for name in whole.names:
+        np.testing.assert_array_equal(back[name], whole[name])
+    # a run begun again in the folder takes its end mark away until it too reaches the end
+    emdem_cli("run", case, "--out", run, "--threads", 1, "--quiet", "--steps", 300)
+    assert emdem.case_run(str(out), str(results), "fall")[0] == str(results / "fall")

@@ -90,6 +90,9 @@ RunClock clock_at(const std::string& dir, std::int64_t step) {
 // it steps: its series begins with the first row after it)
 RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const RunClock& before, const RunOptions& opt) {
   const FolderLock claim(dir);  // no second run writes this folder while this one does
+  // DIR/finished marks a run that reached its case's end: gone while this one runs
+  const fs::path finished = fs::path(dir) / kFinishedFile;
+  fs::remove(finished);
   World& w = c.world;
   SeriesWriter series((fs::path(dir) / "series.csv").string(), w, c.electric.enabled, !c.stages.empty(),
                       c.rig ? c.rig->columns() : std::vector<std::string>{}, c.probes);
@@ -199,6 +202,7 @@ RunSummary loop(Case& c, Stepper& s, const std::string& dir, bool resumed, const
   sum.threads = omp_get_max_threads();
   if (timed)
     sum.whole = {before.seconds + sum.seconds, before.step_seconds + sum.step_seconds, before.parts + 1};
+  if (!sum.cut) atomic_write(finished.string(), fmt::format("{:.1f} s\n", timed ? sum.whole.seconds : sum.seconds));
   return sum;
 }
 

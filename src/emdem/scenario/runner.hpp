@@ -17,6 +17,10 @@ struct RunOptions {
   std::int64_t max_steps = 0;  // > 0: stop after this many steps of this call, with a checkpoint to continue from
 };
 
+// The file in a run folder that says its run reached its case's end (its text: the run's wall
+// time); a run removes it when it starts and writes it when it ends, not when cut by max_steps.
+inline constexpr const char* kFinishedFile = "finished";
+
 // The wall time a run has taken over all its parts (a start and every resume) up to a checkpoint.
 // The run folder's run_time.csv holds it for every checkpoint (step, run_seconds, step_seconds,
 // parts), beside the checkpoints, which hold the state alone; a resume reads it there.

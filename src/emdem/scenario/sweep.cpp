@@ -23,6 +23,7 @@
 #include "emdem/core/error.hpp"
 #include "emdem/io/case.hpp"
 #include "emdem/io/output.hpp"
+#include "emdem/scenario/runner.hpp"
 #include "emdem/util/csv.hpp"
 #include "emdem/util/files.hpp"
 #include "emdem/util/section.hpp"
@@ -391,7 +392,7 @@ class Sweep {
                              (had_from ? old_from.substr(0, old_from.size() - 1) : std::string("its case's own particles")) + ")",
                   "delete " + r.dir + " to run the member afresh, or restore the sweep file's from");
     if (!had_from && !from.empty() && !opt_.summary_only) atomic_write(from_file, from);
-    if (fs::exists(fs::path(r.dir) / "finished")) r.state = Run::State::Finished;
+    if (fs::exists(fs::path(r.dir) / kFinishedFile)) r.state = Run::State::Finished;
     return series;
   }
 
@@ -452,8 +453,7 @@ class Sweep {
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.second).count();
       running.erase(it);
       if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
-        r.state = Run::State::Finished;
-        atomic_write((fs::path(r.dir) / "finished").string(), fmt::format("{:.1f} s\n", secs));
+        r.state = Run::State::Finished;  // the run wrote its folder's kFinishedFile
         if (opt_.progress) fmt::print("done   {} ({:.0f} s)\n", r.name, secs);
       } else if (const long holder = FolderLock::holder(r.dir)) {  // another process took the folder first
         elsewhere(r, holder);
