@@ -355,7 +355,7 @@ if curves:
                               + "\n".join(roses))
 
 # The speed-up check: Iso sheared at 1 /s (cases/triaxial/rate_check.toml) beside 0.5 /s.
-rate = emdem.sweep_members(args.out, args.results, "rate_check").get("Iso-1") if DEFAULT else None
+rate = emdem.sweep_members(args.out, args.results, "rate_check", full_from_stage=2).get("Iso-1") if DEFAULT else None
 iso = next((c for c in curves if c[0] == "Iso"), None)
 if iso and rate and emdem.has_series(rate["folder"]):
     f = emdem.read_series(os.path.join(rate["folder"], "series.csv"))
