@@ -3,6 +3,7 @@
 proportional to resistivity over fraction, as for parallel bridges of one resistivity); and
 tools/plot_triaxial.py drawing a run from what it kept of it in results/ as it drew the run."""
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -56,12 +57,20 @@ def tiny_triaxial():
     return text
 
 
-def drawn_twice(tmp_path, tool, doc, args=(), positional=False):
+def blanked(text):
+    """text with every generated block emptied (docs_blocks' markers kept)."""
+    return re.sub(r"(<!-- generated:([\w-]+) -->).*?(<!-- /generated:\2 -->)", r"\1\n\3", text, flags=re.S)
+
+
+def drawn_twice(tmp_path, tool, doc, args=(), positional=False, blank=False):
     """The tool run on tmp_path/out (its blocks written into a copy of docs/DOC), then again with
     out/ gone and the copy back to the shipped text: (the first doc, the second, the shipped).
-    positional: the tool takes OUT and DOCS as its first arguments."""
+    positional: the tool takes OUT and DOCS as its first arguments; blank: the copy's blocks are
+    emptied first (for runs the shipped blocks were drawn from)."""
     md = tmp_path / doc
     shipped = open(os.path.join(ROOT, "docs", doc)).read()  # its blocks from other runs
+    if blank:
+        shipped = blanked(shipped)
     md.write_text(shipped)
     out, docs = str(tmp_path / "out"), str(tmp_path / "docs")
     cmd = [sys.executable, os.path.join(ROOT, "tools", tool), *([out, docs] if positional else ["--out", out, "--docs", docs]),
@@ -149,6 +158,37 @@ key = "clusters[0].count"
 members = [{{ name = "d.2", value = 2, thesis = {{ cot = 0.21, erf_avg_m = 0.00711 }} }}]
 """)
     emdem_tools[0]("sweep", sweep, "--out", tmp_path / "out" / "table_3_2")
+    # the speed check with one member, and as its reference (the shipped case hpt_c2 run alone)
+    # d.2's run, which is that case with two grains turned as fast and as short
+    (tmp_path / "speed_check.toml").write_text(f"""[sweep]
+base = "{os.path.join(ROOT, "cases", "hpt_c2.toml")}"
+columns = ["cot", "fragments_in_bin", "erf_avg_m", "broken_bonds", "inertial_number", "normal_force_N", "particles"]
+window_column = "sweep_m"
+window_from = 1e-6
+set = {{ "clusters[0].count" = 2, "stages[2].until" = {{ column = "sweep_m", at_least = 1e-5 }}, "output.series_interval" = "10 us" }}
+
+[[sweep.families]]
+name = "speed"
+key = "stages[2].walls[0].angular_velocity"
+members = [{{ name = "c.2-100", value = "100 deg/s" }}]
+""")
+    emdem_tools[0]("sweep", tmp_path / "speed_check.toml", "--out", tmp_path / "out" / "speed_check")
+    shutil.copytree(tmp_path / "out" / "table_3_2" / "d.2", tmp_path / "out" / "hpt_c2")
     first, again, shipped = drawn_twice(tmp_path, "plot_hpt.py", "hpt.md", positional=True)
     assert "| d.2 | 2 | d.2 |" in first and "over the 1 finished runs of Table 3.2" in first
+    assert "The thesis' own speed, cases/hpt_c2.toml at 1 deg/s: CoT at 0.4 mm" in first
+    assert (tmp_path / "results" / "hpt_c2" / "derived.json").exists()
+    assert again == first != shipped
+
+
+def test_plot_rigs_draws_kept_case_runs_as_it_drew_them(tmp_path, emdem_tools):
+    # rigs 1-3 run as shipped (seconds): kept in results/<case>/ with the bead chain's potential
+    # at the snapshot nearest 100 N, then drawn from there alone
+    emdem_cli, _ = emdem_tools
+    for case in ("rig_single_particle", "rig_particle_pair", "rig_bead_chain"):
+        emdem_cli("run", os.path.join(ROOT, "cases", case + ".toml"), "--out", tmp_path / "out" / case,
+                  "--threads", 1, "--quiet")
+    first, again, shipped = drawn_twice(tmp_path, "plot_rigs.py", "rigs.md", positional=True, blank=True)
+    assert "| `rig_bead_chain` | " in first and "N and 1e-4 A the potential falls from" in first
+    assert (tmp_path / "results" / "rig_bead_chain" / "derived.json").exists()
     assert again == first != shipped
