@@ -165,6 +165,29 @@ TEST(Sweep, ResumesFromTheLastCheckpointWithTheSameSummary) {
   EXPECT_EQ(slurp(s.out + "/summary.csv"), first);
 }
 
+// A member whose run fails is reported failed, by the sweep that ran it (and its exit status)
+// and by any later reading of the folders (--summary-only, another sweep process); it is tried
+// again by the next sweep.
+TEST(Sweep, AFailedMemberStaysFailedUntilTriedAgain) {
+  const SweepDir s = make_sweep("sweep_failed");
+  std::string text = slurp(s.file);
+  // falls out of the domain within its 2 ms: a lost particle stops the run
+  text.insert(text.find("]\n", text.find("g1-again")), "  { name = \"g3\", value = [0, 0, \"-1e7 m/s^2\"] },\n");
+  std::ofstream(s.file) << text;
+  Result r = run("sweep " + s.file);
+  EXPECT_NE(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("failed g3"), std::string::npos) << r.out;
+  EXPECT_EQ(read_csv(s.out + "/summary.csv")[3].at("status"), "failed");
+  EXPECT_TRUE(fs::exists(s.out + "/g3/failed"));
+  r = run("sweep " + s.file + " --summary-only");
+  EXPECT_EQ(read_csv(s.out + "/summary.csv")[3].at("status"), "failed") << r.out;
+  EXPECT_EQ(read_csv(s.out + "/summary.csv")[0].at("status"), "finished");
+  r = run("sweep " + s.file);  // tried again (and failing again), the finished ones not
+  EXPECT_NE(r.out.find("start  g3"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("failed g3"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("g1"), std::string::npos) << r.out;
+}
+
 // --only runs the named members' runs and leaves the others pending in the summary; a name no
 // member has is an error that lists the members.
 TEST(Sweep, OnlyRunsTheNamedMembers) {

@@ -204,6 +204,10 @@ Series read_series(const std::string& path) {
 }
 
 
+// The file in a member's run folder that says its last run failed (its text: the exit status),
+// so that a later sweep or --summary-only reports it so; removed when the run is tried again.
+const char* const kFailedFile = "failed";
+
 class Sweep {
  public:
   explicit Sweep(const SweepOptions& opt) : opt_(opt) { read(); }
@@ -393,10 +397,12 @@ class Sweep {
                   "delete " + r.dir + " to run the member afresh, or restore the sweep file's from");
     if (!had_from && !from.empty() && !opt_.summary_only) atomic_write(from_file, from);
     if (fs::exists(fs::path(r.dir) / kFinishedFile)) r.state = Run::State::Finished;
+    else if (fs::exists(fs::path(r.dir) / kFailedFile)) r.state = Run::State::Failed;
     return series;
   }
 
   pid_t start(const Run& r) {
+    fs::remove(fs::path(r.dir) / kFailedFile);  // tried again
     std::vector<std::string> args{"emdem", "run"};
     const std::string ckpt = latest_checkpoint(r.dir);
     if (ckpt.empty()) args.push_back((fs::path(r.dir) / "case.toml").string());
@@ -459,8 +465,9 @@ class Sweep {
         elsewhere(r, holder);
       } else {
         r.state = Run::State::Failed;
-        fmt::print("failed {} ({}): see {}/log.txt\n", r.name,
-                   WIFEXITED(status) ? fmt::format("exit {}", WEXITSTATUS(status)) : std::string("killed"), r.dir);
+        const std::string how = WIFEXITED(status) ? fmt::format("exit {}", WEXITSTATUS(status)) : std::string("killed");
+        atomic_write((fs::path(r.dir) / kFailedFile).string(), how + "\n");
+        fmt::print("failed {} ({}): see {}/log.txt\n", r.name, how, r.dir);
       }
       std::fflush(stdout);
       write_summary();
