@@ -7,6 +7,7 @@ keep. A tool then reads the run from out/ when it is there and from results/ whe
 a sweep that runs over several checkouts can still be drawn whole."""
 import gzip
 import json
+import math
 import os
 import shutil
 
@@ -122,11 +123,13 @@ def sweep_members(out, results, sweep, series=True, full_from_stage=0, every=10)
     'kept', where the run is kept (None while it has not finished). A member finished in out/ is
     kept first, its summary row with it (and its series, unless series is False: a tool that reads
     only the summary keeps only that; full_from_stage and every as keep takes them); a kept member
-    stands for one that out/ has not finished or whose folder is gone."""
+    stands for one that out/ has not finished or whose folder is gone. The members come in the
+    summary's order (a kept member keeps its place in it)."""
     summary = os.path.join(out, sweep, "summary.csv")
-    rows = {}
-    for m, row in (summary_members(summary) if os.path.exists(summary) else {}).items():
+    rows, place = {}, {}
+    for k, (m, row) in enumerate((summary_members(summary) if os.path.exists(summary) else {}).items()):
         folder, kept = os.path.join(out, sweep, row["run"] or m), None
+        place[m] = k
         # a finished row whose run folder is gone (removed by hand) has nothing to keep
         if row["status"] == "finished" and (not series or os.path.exists(os.path.join(folder, "series.csv"))):
             kept = os.path.join(results, sweep, m)
@@ -135,6 +138,7 @@ def sweep_members(out, results, sweep, series=True, full_from_stage=0, every=10)
             else:
                 os.makedirs(kept, exist_ok=True)
             derived(folder, kept, "summary", lambda: row)
+            derived(folder, kept, "summary_place", lambda: k)
         rows[m] = dict(row, folder=folder, kept=kept)
     root = os.path.join(results, sweep)
     for m in sorted(os.listdir(root)) if os.path.isdir(root) else []:
@@ -142,4 +146,7 @@ def sweep_members(out, results, sweep, series=True, full_from_stage=0, every=10)
         row = derived(kept, kept, "summary", None)
         if row and (m not in rows or rows[m]["kept"] is None):
             rows[m] = dict(row, folder=kept, kept=kept)
-    return rows
+            if m not in place:
+                stored = derived(kept, kept, "summary_place", None)
+                place[m] = stored if stored is not None else math.inf
+    return dict(sorted(rows.items(), key=lambda mr: (place[mr[0]], mr[0])))

@@ -258,6 +258,17 @@ def test_sweep_members_are_kept_when_finished_and_read_back_without_out(tmp_path
     assert emdem.sweep_members(str(out), str(results), "fam")["a1"]["folder"] == str(results / "fam" / "a1")
 
 
+def test_kept_members_come_in_the_summarys_order(tmp_path):
+    out, results = tmp_path / "out", tmp_path / "results"
+    for m in ("zeta", "alpha"):
+        (out / "fam" / m).mkdir(parents=True)
+        (out / "fam" / m / "series.csv").write_text("time_s,stage\n0,0\n")
+    (out / "fam" / "summary.csv").write_text("family,member,run,status\nf,zeta,zeta,finished\nf,alpha,alpha,finished\n")
+    assert list(emdem.sweep_members(str(out), str(results), "fam")) == ["zeta", "alpha"]
+    shutil.rmtree(out)
+    assert list(emdem.sweep_members(str(out), str(results), "fam")) == ["zeta", "alpha"]
+
+
 def test_a_shipped_case_run_is_kept_once_it_reaches_its_end(tmp_path, emdem_tools):
     emdem_cli, _ = emdem_tools
     case = tmp_path / "fall.toml"
