@@ -16,6 +16,7 @@ one row in ten, and the overlaps this tool measures in its last snapshot) and re
 where OUT_DIR lacks it."""
 import argparse
 import csv
+import functools
 import math
 import os
 import sys
@@ -48,9 +49,11 @@ def text(v):
     return v
 
 
+@functools.cache
 def summary(sweep):
     """The sweep's members, out/'s and the kept ones (emdem.sweep_members; the series kept one row
-    in ten), as text rows as summary.csv has them, each with its run's 'folder' and 'kept'."""
+    in ten), as text rows as summary.csv has them, each with its run's 'folder' and 'kept'; read
+    (and kept) once per sweep."""
     members = emdem.sweep_members(OUT, args.results, sweep, full_from_stage=math.inf, every=10)
     return [{k: v if k in ("folder", "kept") else text(v) for k, v in r.items()} for r in members.values()]
 

@@ -12,6 +12,7 @@ from F).
 """
 import argparse
 import csv
+import functools
 import math
 import os
 import re
@@ -39,8 +40,9 @@ def generated(name, text):
     docs_blocks.generated(MD, name, text)
 
 
+@functools.cache
 def run(case):
-    """(folder, kept) of the case's finished run (emdem.case_run)."""
+    """(folder, kept) of the case's finished run (emdem.case_run), kept once per case."""
     return emdem.case_run(OUT, args.results, case)
 
 
